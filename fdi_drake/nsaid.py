@@ -1,0 +1,83 @@
+"""The NS-AID update laws and the nominal-model observer, in plain Python/numpy.
+
+The laws are eqs. (24)-(30) re-derived from the Lyapunov function (33) for the plant as
+written in (8) (notes, section 1), with psi2 built from the estimator's own vhat_dot
+(notes, section 2), so that Vdot = -alpha dv^T M dv <= 0 and no acceleration is needed:
+
+    M^ vhat_dot  = Ga(xi) th_a - ad(v) M^ v - W_pD(v) th_D - W_pG(q) th_G - alpha M^ dv
+    th_M_dot     = gamma_M (W_pM(v)^T psi1 + W_pM(dv)^T psi2),  psi1 = ad(v)^T dv,
+                                                               psi2 = vhat_dot + alpha dv
+    th_Di_dot    = +gamma_Di (|v_i| W_sym(v))^T dv
+    th_G_dot     = +gamma_G W_pG(q)^T dv
+    th_a_dot     = -gamma_a Ga(xi)^T dv
+
+with dv = vhat - v. Written with scalars: these run at every derivative evaluation.
+"""
+
+import math
+from typing import NamedTuple
+
+from .parameters import GRAVITY
+from .uuv3dof import generalized_force, solve_mass
+
+
+class EstimatorDiverged(ArithmeticError):
+    """The NS-AID state is no longer finite."""
+
+
+class NsAidGains(NamedTuple):
+    """Adaptation gains, paper Sec. V-C."""
+    alpha: float = 1.0
+    gamma_M: float = 1.0
+    gamma_D1: float = 20.0
+    gamma_D2: float = 30.0
+    gamma_D3: float = 40.0
+    gamma_G: float = 1.0
+    gamma_a: float = 50.0
+
+
+def observer_acceleration(theta, alpha, q, v, xi, v_obs):
+    """d/dt of an observer velocity under parameters theta: eq. (24) with theta held fixed.
+
+    M vobs_dot = tau - C v - D v - G - alpha M (vobs - v), everything evaluated at the
+    measured v, so the observer equals v exactly while theta is the plant's.
+    """
+    a1, a2, a3 = solve_mass(theta, *generalized_force(theta, q, v, xi))
+    return (a1 - alpha * (v_obs[0] - v[0]),
+            a2 - alpha * (v_obs[1] - v[1]),
+            a3 - alpha * (v_obs[2] - v[2]))
+
+
+def nsaid_derivatives(gains, q, v, xi, vhat, theta_hat):
+    """(vhat_dot, theta_hat_dot) of the NS-AID as a list of 3 + 34 floats."""
+    alpha, g_m, g_d1, g_d2, g_d3, g_g, g_a = gains
+    v1, v2, v3 = v
+    e1, e2, e3 = vhat[0] - v1, vhat[1] - v2, vhat[2] - v3  # dv, eq. (6)
+    a1, a2, a3 = observer_acceleration(theta_hat, alpha, q, v, xi, vhat)  # eq. (24)
+
+    # Mass parameters, eq. (25) corrected: W_pM(a)^T b = [a1 b1, a2 b1 + a1 b2, a2 b2, a3 b3].
+    psi1_1, psi1_2 = -v3 * e2 + v2 * e3, v3 * e1 - v1 * e3  # ad(v)^T dv; third entry is 0
+    psi2_1, psi2_2, psi2_3 = a1 + alpha * e1, a2 + alpha * e2, a3 + alpha * e3
+    rates = [
+        a1, a2, a3,
+        g_m * (v1 * psi1_1 + e1 * psi2_1),
+        g_m * (v2 * psi1_1 + v1 * psi1_2 + e2 * psi2_1 + e1 * psi2_2),
+        g_m * (v2 * psi1_2 + e2 * psi2_2),
+        g_m * (e3 * psi2_3),
+    ]
+    # Drag, eqs. (26)-(28): (|v_i| W_sym(v))^T dv.
+    sym = (v1 * e1, v2 * e1 + v1 * e2, v3 * e1 + v1 * e3, v2 * e2, v3 * e2 + v2 * e3, v3 * e3)
+    for gain, speed in ((g_d1, abs(v1)), (g_d2, abs(v2)), (g_d3, abs(v3))):
+        k = gain * speed
+        rates.extend([k * w for w in sym])
+    # Gravity/buoyancy, eq. (29) with the sign of notes section 1.
+    s, c = math.sin(q[2]), math.cos(q[2])
+    gg = g_g * GRAVITY
+    rates.extend([gg * (c * e2 - s * e1), gg * c * e3, gg * s * e3])
+    # Actuators, eq. (30): Ga(xi)^T dv = outer(dv, xi|xi|) row by row.
+    x1, x2, x3 = xi
+    s1, s2, s3 = x1 * abs(x1), x2 * abs(x2), x3 * abs(x3)
+    for e in (e1, e2, e3):
+        k = -g_a * e
+        rates.extend([k * s1, k * s2, k * s3])
+    return rates

@@ -1,0 +1,175 @@
+"""The 3-DOF (surge, heave, pitch) UUV model of the paper, eqs. (8)-(23), in plain numpy.
+
+    M vdot + C(v) v + D(v) v + G(q) = tau(xi)                         (8)
+    W_pa(vdot, v, q, xi) theta_pa = 0,  W_pa = [W_p(vdot, v, q), -G_a(xi)]   (2)-(3)
+
+Conventions: q = (x, z, pitch) in the world frame, v = (surge, heave, pitch rate) in the
+body frame. R(q) is the rotation from world to body, R = [[cos, -sin], [sin, cos]] of the
+pitch, so R e2 = (-sin pitch, cos pitch); a thruster's torque is r_x u_z - r_z u_x (notes,
+section 4). G(q) is eq. (18) as printed. (This R reproduces the convergence the notes
+report, section 5; its transpose leaves the estimate 3 % off the truth at 1200 s: the
+surge/heave and pitch blocks of theta are tied only weakly.)
+
+The regressor functions (w_*) are the readable reference; `acceleration` is the same
+model written with scalars, since it runs at every derivative evaluation.
+"""
+
+import math
+
+import numpy as np
+
+from .parameters import GRAVITY
+
+
+def ad_se2(v):
+    """The adjoint operator ad_se(2)(v), eq. (14)."""
+    return np.array([[0.0, v[2], 0.0], [-v[2], 0.0, 0.0], [v[1], -v[0], 0.0]])
+
+
+def w_mass(a):
+    """W_pM(a): M a = W_pM(a) theta_M, eq. (10)."""
+    return np.array([[a[0], a[1], 0.0, 0.0], [0.0, a[0], a[1], 0.0], [0.0, 0.0, 0.0, a[2]]])
+
+
+def w_sym(v):
+    """W_sym(v): D_i v = W_sym(v) theta_Di for a symmetric D_i, eq. (16)."""
+    return np.array([
+        [v[0], v[1], v[2], 0.0, 0.0, 0.0],
+        [0.0, v[0], 0.0, v[1], v[2], 0.0],
+        [0.0, 0.0, v[0], 0.0, v[1], v[2]],
+    ])
+
+
+def w_drag(v):
+    """W_pD(v) = [|v1| W_sym, |v2| W_sym, |v3| W_sym], eq. (17)."""
+    ws = w_sym(v)
+    return np.hstack([abs(v[0]) * ws, abs(v[1]) * ws, abs(v[2]) * ws])
+
+
+def w_gravity(q):
+    """W_pG(q), eq. (18)-(19), with theta_G = [m - rho V, r_cb,x rho V, r_cb,z rho V]."""
+    s, c = math.sin(q[2]), math.cos(q[2])
+    g = GRAVITY
+    # force: g R e2 (m - rho V); moment: g r_cb^T J(1) R e2 (-rho V), J(1) w = (-w_z, w_x).
+    return np.array([[-g * s, 0.0, 0.0], [g * c, 0.0, 0.0], [0.0, g * c, g * s]])
+
+
+def thrust_basis(xi):
+    """The signed squares xi_j |xi_j| that the thrust is linear in, eq. (21)."""
+    xi = np.asarray(xi, dtype=float)
+    return xi * np.abs(xi)
+
+
+def g_actuator(xi):
+    """G_a(xi): tau = A (xi |xi|) = G_a(xi) theta_a with theta_a = A row by row, eq. (22)-(23)."""
+    return np.kron(np.eye(3), thrust_basis(xi))
+
+
+def regressor(vdot, v, q, xi):
+    """W_pa(vdot, v, q, xi) (3 x 34), eqs. (2)-(3) and (20)."""
+    w_m = w_mass(vdot) + ad_se2(v) @ w_mass(v)
+    return np.hstack([w_m, w_drag(v), w_gravity(q), -g_actuator(xi)])
+
+
+def mass_matrix(theta):
+    m11, m12, m22, m33 = theta[0:4]
+    return np.array([[m11, m12, 0.0], [m12, m22, 0.0], [0.0, 0.0, m33]])
+
+
+def drag_matrix(theta, v):
+    """D(v) = sum_i |v_i| D_i, eq. (16)-(17)."""
+    d = np.zeros((3, 3))
+    for i in range(3):
+        d11, d12, d13, d22, d23, d33 = theta[4 + 6 * i: 10 + 6 * i]
+        d += abs(v[i]) * np.array([[d11, d12, d13], [d12, d22, d23], [d13, d23, d33]])
+    return d
+
+
+def actuator_matrix(theta):
+    return np.asarray(theta[25:34], dtype=float).reshape(3, 3)
+
+
+def direct_form_residual(theta, vdot, v, q, xi):
+    """M vdot + C(v) v + D(v) v + G(q) - tau(xi), written with the matrices of eq. (8)."""
+    theta, vdot, v, q = (np.asarray(a, dtype=float) for a in (theta, vdot, v, q))
+    m = mass_matrix(theta)
+    m_t = m[:2, :2]
+    j_t = np.array([[0.0, 1.0], [-1.0, 0.0]])  # J(1)^T
+    c = np.zeros((3, 3))  # eq. (12)
+    c[:2, 2] = j_t @ m_t @ v[:2]
+    c[2, :2] = v[:2] @ m_t @ j_t
+    gravity = w_gravity(q) @ theta[22:25]
+    tau = actuator_matrix(theta) @ thrust_basis(xi)
+    return m @ vdot + c @ v + drag_matrix(theta, v) @ v + gravity - tau
+
+
+def kinematics(q, v):
+    """qdot: world-frame velocity R(q)^T (v1, v2) and pitch rate v3."""
+    s, c = math.sin(q[2]), math.cos(q[2])
+    return (c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2])
+
+
+class SingularMassMatrix(ArithmeticError):
+    """The (estimated) mass matrix has no inverse."""
+
+
+def generalized_force(theta, q, v, xi):
+    """tau - C(v) v - D(v) v - G(q) as three floats (the right-hand side of M vdot = ...).
+
+    Scalar code: this runs at every derivative evaluation of the plant, the estimator and
+    the nominal observer. `theta` is any sequence of 34 floats.
+    """
+    (m11, m12, m22, m33,
+     d1_11, d1_12, d1_13, d1_22, d1_23, d1_33,
+     d2_11, d2_12, d2_13, d2_22, d2_23, d2_33,
+     d3_11, d3_12, d3_13, d3_22, d3_23, d3_33,
+     gw, gx, gz,
+     t11, t12, t13, t21, t22, t23, t31, t32, t33) = theta
+    v1, v2, v3 = v
+    x1, x2, x3 = xi
+    s1, s2, s3 = x1 * abs(x1), x2 * abs(x2), x3 * abs(x3)
+    # tau = A (xi |xi|), eq. (22)
+    f1 = t11 * s1 + t12 * s2 + t13 * s3
+    f2 = t21 * s1 + t22 * s2 + t23 * s3
+    f3 = t31 * s1 + t32 * s2 + t33 * s3
+    # C(v) v = ad(v) M v, eq. (13)
+    p1 = m11 * v1 + m12 * v2
+    p2 = m12 * v1 + m22 * v2
+    f1 -= v3 * p2
+    f2 += v3 * p1
+    f3 -= v2 * p1 - v1 * p2
+    # D(v) v = sum_i |v_i| D_i v, eq. (17): the three D_i combined into one matrix.
+    w1, w2, w3 = abs(v1), abs(v2), abs(v3)
+    e11 = w1 * d1_11 + w2 * d2_11 + w3 * d3_11
+    e12 = w1 * d1_12 + w2 * d2_12 + w3 * d3_12
+    e13 = w1 * d1_13 + w2 * d2_13 + w3 * d3_13
+    e22 = w1 * d1_22 + w2 * d2_22 + w3 * d3_22
+    e23 = w1 * d1_23 + w2 * d2_23 + w3 * d3_23
+    e33 = w1 * d1_33 + w2 * d2_33 + w3 * d3_33
+    f1 -= e11 * v1 + e12 * v2 + e13 * v3
+    f2 -= e12 * v1 + e22 * v2 + e23 * v3
+    f3 -= e13 * v1 + e23 * v2 + e33 * v3
+    # G(q), eq. (18)
+    s, c = math.sin(q[2]), math.cos(q[2])
+    g = GRAVITY
+    f1 += g * s * gw
+    f2 -= g * c * gw
+    f3 -= g * (c * gx + s * gz)
+    return f1, f2, f3
+
+
+def solve_mass(theta, f1, f2, f3):
+    """M^-1 f for the block-diagonal M of eq. (10); raises SingularMassMatrix."""
+    m11, m12, m22, m33 = theta[0], theta[1], theta[2], theta[3]
+    det = m11 * m22 - m12 * m12
+    scale = abs(m11 * m22) + m12 * m12
+    if not (abs(det) > 1e-12 * scale and abs(m33) > 1e-12 * (abs(m11) + abs(m22))):
+        raise SingularMassMatrix(
+            f"mass matrix is singular: m11={m11:.6g}, m12={m12:.6g}, m22={m22:.6g}, m33={m33:.6g}")
+    return ((m22 * f1 - m12 * f2) / det, (m11 * f2 - m12 * f1) / det, f3 / m33)
+
+
+def acceleration(theta, q, v, xi):
+    """vdot = M^-1 (tau - C v - D v - G), eq. (8), as a tuple of three floats."""
+    return solve_mass(theta, *generalized_force(theta, q, v, xi))
+

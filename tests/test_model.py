@@ -1,0 +1,115 @@
+"""The 3-DOF model and the NS-AID laws, in numpy alone (no Drake)."""
+
+import numpy as np
+import pytest
+
+from fdi_drake import nsaid, uuv3dof
+from fdi_drake.parameters import (
+    INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAMES)
+
+RNG = np.random.default_rng(20261212)
+
+
+def random_theta(rng):
+    """Random parameters with a well-conditioned, positive-definite mass matrix."""
+    theta = rng.normal(size=NUM_PARAMETERS)
+    theta[INDEX["m11"]] = 1.0 + rng.random()
+    theta[INDEX["m22"]] = 1.0 + rng.random()
+    theta[INDEX["m12"]] = 0.3 * rng.uniform(-1, 1)
+    theta[INDEX["m33"]] = 0.5 + rng.random()
+    return theta
+
+
+def random_state(rng):
+    return rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)  # q, v, xi
+
+
+def test_parameter_names_and_paper_values():
+    assert len(PARAMETER_NAMES) == 34 == len(set(PARAMETER_NAMES))
+    assert PARAMETER_NAMES[22:25] == ("net_weight", "buoy_x", "buoy_z")
+    a = PAPER_TRUE[25:].reshape(3, 3)
+    np.testing.assert_array_equal(a, [[5, 5, 0], [0, 0, 5], [5, -5, 5]])  # notes 4
+    np.testing.assert_allclose(PAPER_TRUE[22:25], [0.2, 0.8, 0.96])
+    np.testing.assert_allclose(PAPER_INITIAL_ESTIMATE[22:25], [0.3, 0.8, 0.96])
+    assert np.count_nonzero(PAPER_TRUE) == 21
+
+
+@pytest.mark.parametrize("trial", range(20))
+def test_regressor_equals_direct_matrix_form(trial):
+    rng = np.random.default_rng(trial)
+    theta = rng.normal(size=NUM_PARAMETERS)
+    vdot = rng.normal(size=3)
+    q, v, xi = random_state(rng)
+    direct = uuv3dof.direct_form_residual(theta, vdot, v, q, xi)
+    np.testing.assert_allclose(uuv3dof.regressor(vdot, v, q, xi) @ theta, direct, atol=1e-12)
+
+
+@pytest.mark.parametrize("trial", range(20))
+def test_acceleration_is_in_the_nullspace_of_the_regressor(trial):
+    rng = np.random.default_rng(100 + trial)
+    theta = random_theta(rng)
+    q, v, xi = random_state(rng)
+    vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
+    np.testing.assert_allclose(uuv3dof.regressor(vdot, v, q, xi) @ theta, 0.0, atol=1e-11)
+    # ... and the scalar generalized force agrees with the matrix form at vdot = 0.
+    np.testing.assert_allclose(uuv3dof.generalized_force(theta, q, v, xi),
+                               -uuv3dof.direct_form_residual(theta, np.zeros(3), v, q, xi),
+                               atol=1e-12)
+
+
+def test_gravity_hand_values():
+    # pitch 0: R e2 = (0, 1): force (0, g (m - rho V)), moment g r_cb,x rho V.
+    w = uuv3dof.w_gravity([0.0, 0.0, 0.0])
+    np.testing.assert_allclose(w @ PAPER_TRUE[22:25], [0.0, 9.81 * 0.2, 9.81 * 0.8])
+    w = uuv3dof.w_gravity([0.0, 0.0, np.pi / 2])  # R e2 = (-1, 0)
+    np.testing.assert_allclose(w @ PAPER_TRUE[22:25], [-9.81 * 0.2, 0.0, 9.81 * 0.96], atol=1e-12)
+
+
+def test_singular_mass_matrix_is_reported():
+    theta = PAPER_TRUE.copy()
+    theta[INDEX["m11"]] = theta[INDEX["m22"]] = theta[INDEX["m12"]] = 1.0
+    with pytest.raises(uuv3dof.SingularMassMatrix, match="singular"):
+        uuv3dof.acceleration(theta, np.zeros(3), np.ones(3), np.ones(3))
+
+
+def lyapunov_rate(gains, theta, q, v, xi, vhat, theta_hat):
+    """Vdot of eq. (33) for the plant `theta` (constant) and the NS-AID state."""
+    rates = np.array(nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta_hat))
+    vhat_dot, theta_hat_dot = rates[:3], rates[3:]
+    vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
+    dv = vhat - v
+    m = uuv3dof.mass_matrix(theta)
+    gamma = np.concatenate([np.full(4, gains.gamma_M), np.full(6, gains.gamma_D1),
+                            np.full(6, gains.gamma_D2), np.full(6, gains.gamma_D3),
+                            np.full(3, gains.gamma_G), np.full(9, gains.gamma_a)])
+    return dv @ m @ (vhat_dot - vdot) + (theta_hat - theta) @ (theta_hat_dot / gamma), dv @ m @ dv
+
+
+@pytest.mark.parametrize("trial", range(50))
+def test_lyapunov_rate_is_minus_alpha_dv_m_dv(trial):
+    rng = np.random.default_rng(1000 + trial)
+    gains = nsaid.NsAidGains(*(0.2 + 5 * rng.random(7)))
+    theta, theta_hat = random_theta(rng), random_theta(rng)
+    q, v, xi = random_state(rng)
+    vhat = v + rng.normal(size=3)
+    v_dot, dv_m_dv = lyapunov_rate(gains, theta, q, v, xi, vhat, theta_hat)
+    assert v_dot <= 1e-9 * (1 + abs(v_dot))
+    np.testing.assert_allclose(v_dot, -gains.alpha * dv_m_dv, rtol=1e-9, atol=1e-9)
+
+
+def test_estimator_at_rest_on_the_truth():
+    rng = np.random.default_rng(7)
+    q, v, xi = random_state(rng)
+    rates = nsaid.nsaid_derivatives(nsaid.NsAidGains(), q, v, xi, v, 2.5 * PAPER_TRUE)
+    # dv = 0 and theta_hat in P: vhat follows the plant and theta_hat does not move.
+    np.testing.assert_allclose(rates[:3], uuv3dof.acceleration(PAPER_TRUE, q, v, xi), atol=1e-12)
+    np.testing.assert_allclose(rates[3:], 0.0, atol=1e-12)
+
+
+def test_nominal_observer_is_exact_for_the_nominal_plant_and_corrects_errors():
+    rng = np.random.default_rng(8)
+    q, v, xi = random_state(rng)
+    a = uuv3dof.acceleration(PAPER_TRUE, q, v, xi)
+    np.testing.assert_allclose(nsaid.observer_acceleration(PAPER_TRUE, 1.0, q, v, xi, v), a)
+    off = nsaid.observer_acceleration(PAPER_TRUE, 2.0, q, v, xi, v + [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(np.subtract(off, a), [-2.0, 0.0, 0.0], atol=1e-12)
