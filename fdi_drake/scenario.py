@@ -1,0 +1,614 @@
+"""Scenario files: what to simulate, with which faults, estimator gains and FDI settings.
+
+A scenario is a YAML mapping loaded into the :class:`Scenario` dataclass with
+``pydrake.common.yaml.yaml_load_typed``. Every field is optional; an empty file
+(or ``{}``) is the paper's study without faults. See ``scenarios/paper_3dof.yaml``
+for every knob written out.
+
+Error handling is the point of this module: every mistake in a scenario raises
+:class:`ScenarioError`, whose ``str()`` is a single line of the form
+``<file>: <field path>: <what is wrong>``, for example::
+
+    bad.yaml: faults[1].scale: unknown parameter 'a44' (did you mean 'a33'?) (line 7)
+
+The raw YAML is first checked against the dataclass schema here, which gives
+precise field paths and line numbers; only then is it handed to
+``yaml_load_typed``, and the resulting object is checked semantically by
+:func:`validate` (which can also be used on a :class:`Scenario` built in Python).
+
+YAML conveniences inherited from Drake's loader: top-level keys starting with an
+underscore are ignored (handy for anchors, ``_base: &base {...}``), and merge keys
+(``<<: *base``) work. Duplicate keys are rejected.
+"""
+
+import dataclasses
+import difflib
+import math
+import numbers
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from fdi_drake import parameters
+
+#: Mirrors ``fdi_drake.isolation.METHODS`` (hard-coded to avoid an import cycle).
+ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
+#: Choices of ``isolation.nominal``.
+NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
+#: Number of thrusters, i.e. of entries of each ``inputs`` list.
+NUM_INPUTS = 3
+
+
+# --------------------------------------------------------------------------- schema
+
+
+@dataclass
+class Fault:
+    """A change of the plant's parameters: theta <- scale * theta and/or + offset."""
+
+    time: float = 0.0  # s; the fault takes effect exactly then
+    scale: dict[str, float] = field(default_factory=dict)  # name -> factor (multiplies)
+    offset: dict[str, float] = field(default_factory=dict)  # name -> offset (adds)
+    ramp: float = 0.0  # s; 0 = abrupt, > 0 = linear ramp over this duration
+
+
+@dataclass
+class Gains:
+    """NS-AID gains, paper Sec. V-C."""
+
+    alpha: float = 1.0
+    gamma_M: float = 1.0
+    gamma_D1: float = 20.0
+    gamma_D2: float = 30.0
+    gamma_D3: float = 40.0
+    gamma_G: float = 1.0
+    gamma_a: float = 50.0
+
+
+@dataclass
+class Inputs:
+    """Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j)."""
+
+    amplitude: list[float] = field(default_factory=lambda: [1.0, 1.0, 1.0])
+    frequency: list[float] = field(default_factory=lambda: [0.7, 1.1, 2.0])  # rad/s
+    phase: list[float] = field(
+        default_factory=lambda: [0.0, -math.pi / 4, -math.pi / 3]
+    )  # rad
+
+
+@dataclass
+class Detection:
+    """MB-FD thresholds (chosen from the paper study's data: README, "Detection")."""
+
+    velocity_error_threshold: float = 0.02  # on ||dv||
+    nominal_error_threshold: float = 0.05  # on ||dv_nominal||
+    arm_time: float = 600.0  # s; detections are only reported after this
+    hold_time: float = 30.0  # s; an alarm ends once its signal stayed under threshold this long
+
+
+@dataclass
+class Isolation:
+    """QS-FI settings."""
+
+    method: str = "exhaustive"  # one of ISOLATION_METHODS
+    eps: float = 0.05
+    k_max: int = 5
+    period: float = 10.0  # s; evaluations at t = period, 2 period, ...
+    nominal: str = "given"  # "given" (the scenario's nominal) or "latched"
+    latch_time: float = 1000.0  # s; with nominal: latched, theta_hat(latch_time)
+    rel_tol: float = 0.1  # relative method's tolerance
+    zero_floor: float = 0.02  # relative method's floor for zero nominals
+    gate: bool = False  # report only while the estimator is settled
+    gate_window: float = 50.0  # s
+    gate_rate_tol: float = 1e-3  # max normalised parameter rate inside the window
+
+
+@dataclass
+class Integrator:
+    """Drake simulator integration settings (see SimulatorConfig)."""
+
+    scheme: str = "runge_kutta3"  # any of GetIntegrationSchemes()
+    accuracy: float = 1e-4
+    max_step_size: float = 0.1
+    use_error_control: bool = True
+
+
+@dataclass
+class Scenario:
+    """One simulation study. All fields default to the paper's study."""
+
+    duration: float = 3600.0  # s
+    true_parameters: dict[str, float] = field(default_factory=dict)  # on PAPER_TRUE
+    initial_estimate: dict[str, float] = field(default_factory=dict)  # on PAPER_INITIAL_ESTIMATE
+    nominal: dict[str, float] = field(default_factory=dict)  # on the true parameters
+    gains: Gains = field(default_factory=Gains)
+    inputs: Inputs = field(default_factory=Inputs)
+    faults: list[Fault] = field(default_factory=list)
+    detection: Detection = field(default_factory=Detection)
+    isolation: Isolation = field(default_factory=Isolation)
+    integrator: Integrator = field(default_factory=Integrator)
+    log_period: float = 0.1  # s, sampling period of the logs
+    seed: int = 0  # for reproducibility of any random parts
+    name: str = ""  # optional label
+
+    def theta_true(self) -> np.ndarray:
+        """The plant's parameters before any fault (PAPER_TRUE + true_parameters)."""
+        return parameters.from_overrides(parameters.PAPER_TRUE, self.true_parameters)
+
+    def theta_initial_estimate(self) -> np.ndarray:
+        """The estimator's initial parameters (PAPER_INITIAL_ESTIMATE + initial_estimate)."""
+        return parameters.from_overrides(
+            parameters.PAPER_INITIAL_ESTIMATE, self.initial_estimate
+        )
+
+    def theta_nominal(self) -> np.ndarray:
+        """The fault-free reference parameters (theta_true() + nominal)."""
+        return parameters.from_overrides(self.theta_true(), self.nominal)
+
+
+# --------------------------------------------------------------------------- errors
+
+
+class ScenarioError(ValueError):
+    """A user's mistake in a scenario: a one-line message naming the file and the field.
+
+    ``str(error)`` is ``"<source>: <field>: <problem>"`` (the field part is left
+    out for file-level problems). The pieces are kept as attributes ``source``,
+    ``field``, ``problem`` and ``line`` (1-based, or None).
+    """
+
+    def __init__(self, problem, *, source=None, field=None, line=None):
+        self.source = source
+        self.field = field
+        self.problem = problem
+        self.line = line
+        parts = [p for p in (source, field) if p]
+        text = str(problem)
+        if line is not None:
+            text += f" (line {line})"
+        message = ": ".join([*parts, text])
+        super().__init__(" ".join(message.split()))  # always exactly one line
+
+
+class _Failure(Exception):
+    """Internal: a problem found while walking, converted to ScenarioError by the caller."""
+
+    def __init__(self, field, problem, where=None):
+        super().__init__(problem)
+        self.field = field
+        self.problem = problem
+        self.where = where  # the path whose line to show, if different from field
+
+
+# --------------------------------------------------------------------------- YAML reading
+
+
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that rejects duplicate keys and remembers where each key/item is."""
+
+    def __init__(self, stream):
+        super().__init__(stream)
+        self.container_marks = {}  # id(container) -> {key or index: yaml Mark}
+
+
+def _construct_map(loader, node):
+    data = {}
+    yield data
+    marks = {}
+    for key_node, _ in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            continue
+        key = loader.construct_object(key_node, deep=True)
+        try:
+            hash(key)
+        except TypeError:
+            continue  # construct_mapping reports unhashable keys
+        if key in marks:
+            raise yaml.constructor.ConstructorError(
+                None, None,
+                f"duplicate key {key!r} (first at line {marks[key].line + 1})",
+                key_node.start_mark,
+            )
+        marks[key] = key_node.start_mark
+    data.update(loader.construct_mapping(node, deep=True))
+    loader.container_marks[id(data)] = marks
+
+
+def _construct_seq(loader, node):
+    data = []
+    yield data
+    data.extend(loader.construct_sequence(node, deep=True))
+    loader.container_marks[id(data)] = dict(enumerate(item.start_mark for item in node.value))
+
+
+_Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
+_Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
+
+
+def _parse_yaml(text, source):
+    """Returns (raw document, marks) or raises ScenarioError for invalid YAML."""
+    loader = _Loader(text)
+    try:
+        document = loader.get_single_data()
+    except yaml.MarkedYAMLError as e:
+        mark = e.problem_mark or e.context_mark
+        problem = e.problem or e.context or "invalid YAML"
+        if e.context and e.problem:
+            problem = f"{e.problem} ({e.context})"
+        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else None
+        raise ScenarioError(f"invalid YAML: {problem}", source=source, field=where) from None
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"invalid YAML: {e}", source=source) from None
+    finally:
+        loader.dispose()
+    return document, loader.container_marks
+
+
+# --------------------------------------------------------------------------- schema walk
+
+
+def _optional_inner(schema):
+    """X for Optional[X], else None."""
+    if typing.get_origin(schema) in (typing.Union, types.UnionType):
+        args = typing.get_args(schema)
+        if len(args) == 2 and args[1] is type(None):
+            return args[0]
+    return None
+
+
+def _describe(value):
+    """A short, one-line rendering of a YAML value for messages."""
+    if value is None:
+        return "null (an empty value)"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _schema_name(schema):
+    if schema is float:
+        return "a number"
+    if schema is int:
+        return "an integer"
+    if schema is bool:
+        return "true or false"
+    if schema is str:
+        return "a string"
+    origin = typing.get_origin(schema)
+    if origin is list:
+        return "a list"
+    if origin is dict or dataclasses.is_dataclass(schema):
+        return "a mapping"
+    return str(schema)
+
+
+def _edit_distance(a, b):
+    """Levenshtein distance."""
+    previous = list(range(len(b) + 1))
+    for i, ca in enumerate(a, 1):
+        current = [i]
+        for j, cb in enumerate(b, 1):
+            current.append(min(previous[j] + 1, current[j - 1] + 1,
+                               previous[j - 1] + (ca != cb)))
+        previous = current
+    return previous[-1]
+
+
+def _suggest(word, choices):
+    """ " (did you mean 'x'?)", " (did you mean 'x' or 'y'?)" or ""."""
+    choices = list(choices)
+    word = str(word)
+    close = difflib.get_close_matches(word, choices, n=5, cutoff=0.6)
+    if not close:
+        return ""
+    best = min(_edit_distance(word, c) for c in close)
+    close = [c for c in choices if c in close and _edit_distance(word, c) == best][:3]
+    names = [repr(c) for c in close]
+    listed = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
+    return f" (did you mean {listed}?)"
+
+
+_PARAMETER_HINT = "valid names: m11..m33, d1_11..d3_33, net_weight, buoy_x, buoy_z, a11..a33"
+
+
+def _unknown_parameter(key):
+    hint = _suggest(key, parameters.PARAMETER_NAMES) or f" ({_PARAMETER_HINT})"
+    return f"unknown parameter {key!r}{hint}"
+
+
+#: Dict fields whose keys are parameter names.
+_PARAMETER_DICTS = {
+    (Scenario, "true_parameters"),
+    (Scenario, "initial_estimate"),
+    (Scenario, "nominal"),
+    (Fault, "scale"),
+    (Fault, "offset"),
+}
+
+
+class _Walker:
+    """Checks a raw YAML tree (or a typed Scenario) against the dataclass schema."""
+
+    def __init__(self, marks=None, raw=True):
+        self.marks = marks if marks is not None else {}
+        self.raw = raw  # raw YAML: strings are accepted as numbers, like yaml_load_typed
+        self.lines = {}  # field path -> 1-based line
+
+    def _note(self, path, container, key):
+        mark = self.marks.get(id(container), {}).get(key)
+        if mark is not None:
+            self.lines.setdefault(path, mark.line + 1)
+
+    def walk(self, value, schema, path, parameter_keys=False):
+        inner = _optional_inner(schema)
+        if inner is not None:
+            if value is None:
+                return
+            schema = inner
+
+        if dataclasses.is_dataclass(schema):
+            self._walk_dataclass(value, schema, path)
+            return
+        origin = typing.get_origin(schema)
+        if origin is list:
+            (item_schema,) = typing.get_args(schema)
+            if not isinstance(value, list):
+                raise _Failure(path, f"expected a list, got {_describe(value)}")
+            for i, item in enumerate(value):
+                item_path = f"{path}[{i}]"
+                self._note(item_path, value, i)
+                self.walk(item, item_schema, item_path)
+            return
+        if origin is dict:
+            _, item_schema = typing.get_args(schema)
+            if not isinstance(value, dict):
+                raise _Failure(path, f"expected a mapping, got {_describe(value)}")
+            for key, item in value.items():
+                item_path = f"{path}.{key}"
+                self._note(item_path, value, key)
+                if not isinstance(key, str):
+                    what = "parameter names" if parameter_keys else "string keys"
+                    raise _Failure(path, f"expected {what}, got key {_describe(key)}",
+                                   where=item_path)
+                if parameter_keys and key not in parameters.INDEX:
+                    raise _Failure(path, _unknown_parameter(key), where=item_path)
+                self.walk(item, item_schema, item_path)
+            return
+        self._check_primitive(value, schema, path)
+
+    def _walk_dataclass(self, value, schema, path):
+        fields = {f.name: f for f in dataclasses.fields(schema)}
+        if isinstance(value, schema):
+            for name in fields:
+                field_path = f"{path}.{name}" if path else name
+                self.walk(getattr(value, name), fields[name].type, field_path,
+                          parameter_keys=(schema, name) in _PARAMETER_DICTS)
+            return
+        if not self.raw:
+            raise _Failure(path or "(top level)",
+                           f"expected a {schema.__name__}, got {type(value).__name__}")
+        if not isinstance(value, dict):
+            expected = f"a mapping of {schema.__name__} fields"
+            raise _Failure(path or "(top level)", f"expected {expected}, got {_describe(value)}")
+        for key in value:
+            key_path = f"{path}.{key}" if path else str(key)
+            if key not in fields:
+                self._note(key_path, value, key)
+                hint = _suggest(key, fields) or f" (expected one of: {', '.join(fields)})"
+                raise _Failure(key_path, f"unknown field{hint}")
+        for key, item in value.items():
+            key_path = f"{path}.{key}" if path else key
+            self._note(key_path, value, key)
+            self.walk(item, fields[key].type, key_path,
+                      parameter_keys=(schema, key) in _PARAMETER_DICTS)
+
+    def _check_primitive(self, value, schema, path):
+        def fail():
+            hint = " (quote it)" if schema is str and value is not None else ""
+            raise _Failure(path, f"expected {_schema_name(schema)}, got {_describe(value)}{hint}")
+
+        if schema is bool:
+            if isinstance(value, (bool, np.bool_)):
+                return
+            if self.raw and value in ("true", "false"):
+                return
+            fail()
+        if schema is str:
+            if not isinstance(value, str):
+                fail()
+            return
+        if schema is int:
+            if isinstance(value, bool):
+                fail()
+            if isinstance(value, numbers.Integral):
+                return
+            if isinstance(value, float) and self.raw:
+                if value.is_integer():
+                    return
+                fail()
+            if isinstance(value, str) and self.raw:
+                try:
+                    int(value)
+                    return
+                except ValueError:
+                    pass
+            fail()
+        if schema is float:
+            if isinstance(value, (bool, np.bool_)):
+                fail()
+            if isinstance(value, str) and self.raw:
+                try:
+                    number = float(value)
+                except ValueError:
+                    fail()
+            elif isinstance(value, numbers.Real):
+                number = float(value)
+            else:
+                fail()
+            if not math.isfinite(number):
+                raise _Failure(path, f"must be a finite number, got {_describe(value)}")
+            return
+        raise _Failure(path, f"unsupported schema type {schema}")  # a bug in this module
+
+
+def _integration_schemes():
+    from pydrake.systems.analysis import GetIntegrationSchemes
+
+    return tuple(GetIntegrationSchemes())
+
+
+# --------------------------------------------------------------------------- API
+
+
+def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
+    """Checks `scenario` (types, finiteness, names, ranges); returns it unchanged.
+
+    Raises ScenarioError on the first problem found.
+    """
+    lines = _lines or {}
+
+    def error(field, problem, where=None):
+        return ScenarioError(problem, source=source, field=field,
+                             line=lines.get(where or field))
+
+    if not isinstance(scenario, Scenario):
+        raise error(None, f"expected a Scenario, got {type(scenario).__name__}")
+    walker = _Walker(raw=False)
+    try:
+        walker.walk(scenario, Scenario, "")
+    except _Failure as f:
+        raise error(f.field, f.problem, f.where) from None
+
+    s = scenario
+
+    def positive(path, value):
+        if not value > 0:
+            raise error(path, f"must be > 0, got {value!r}")
+
+    def non_negative(path, value):
+        if not value >= 0:
+            raise error(path, f"must be >= 0, got {value!r}")
+
+    def one_of(path, value, choices):
+        if value not in choices:
+            hint = _suggest(value, choices)
+            raise error(path, f"must be one of {', '.join(choices)}; got {value!r}{hint}")
+
+    positive("duration", s.duration)
+    positive("log_period", s.log_period)
+    non_negative("seed", s.seed)
+
+    positive("gains.alpha", s.gains.alpha)
+    for name in ("gamma_M", "gamma_D1", "gamma_D2", "gamma_D3", "gamma_G", "gamma_a"):
+        non_negative(f"gains.{name}", getattr(s.gains, name))
+
+    for name in ("amplitude", "frequency", "phase"):
+        values = getattr(s.inputs, name)
+        if len(values) != NUM_INPUTS:
+            raise error(f"inputs.{name}",
+                        f"expected exactly {NUM_INPUTS} entries (one per thruster), "
+                        f"got {len(values)}")
+
+    for i, fault in enumerate(s.faults):
+        non_negative(f"faults[{i}].time", fault.time)
+        non_negative(f"faults[{i}].ramp", fault.ramp)
+
+    positive("detection.velocity_error_threshold", s.detection.velocity_error_threshold)
+    positive("detection.nominal_error_threshold", s.detection.nominal_error_threshold)
+    non_negative("detection.arm_time", s.detection.arm_time)
+    non_negative("detection.hold_time", s.detection.hold_time)
+
+    iso = s.isolation
+    one_of("isolation.method", iso.method, ISOLATION_METHODS)
+    positive("isolation.eps", iso.eps)
+    non_negative("isolation.k_max", iso.k_max)
+    positive("isolation.period", iso.period)
+    one_of("isolation.nominal", iso.nominal, NOMINAL_SOURCES)
+    non_negative("isolation.latch_time", iso.latch_time)
+    positive("isolation.rel_tol", iso.rel_tol)
+    positive("isolation.zero_floor", iso.zero_floor)
+    positive("isolation.gate_window", iso.gate_window)
+    positive("isolation.gate_rate_tol", iso.gate_rate_tol)
+
+    one_of("integrator.scheme", s.integrator.scheme, _integration_schemes())
+    positive("integrator.accuracy", s.integrator.accuracy)
+    positive("integrator.max_step_size", s.integrator.max_step_size)
+    return scenario
+
+
+def load_scenario_text(text, source="<string>") -> Scenario:
+    """Parses and validates a scenario from YAML text; every problem -> ScenarioError."""
+    source = str(source)
+    document, marks = _parse_yaml(text, source)
+    if document is None:  # empty file, only comments, or `null`
+        return validate(Scenario(), source)
+    if isinstance(document, dict):
+        # Like yaml_load_typed: top-level keys starting with '_' are private (anchors).
+        public = {k: v for k, v in document.items()
+                  if not (isinstance(k, str) and k.startswith("_"))}
+        marks[id(public)] = marks.get(id(document), {})
+        document = public
+    walker = _Walker(marks=marks, raw=True)
+    try:
+        walker.walk(document, Scenario, "")
+    except _Failure as f:
+        raise ScenarioError(f.problem, source=source, field=f.field,
+                            line=walker.lines.get(f.where or f.field)) from None
+    try:
+        scenario = yaml_load_typed(schema=Scenario, data=text)
+    except Exception as e:  # noqa: BLE001 - anything left is still the user's file
+        raise ScenarioError(f"cannot load scenario: {e}", source=source) from None
+    return validate(scenario, source, _lines=walker.lines)
+
+
+def load_scenario(path) -> Scenario:
+    """Reads, parses and validates a scenario file; every problem -> ScenarioError."""
+    source = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise ScenarioError("no such scenario file", source=source) from None
+    except IsADirectoryError:
+        raise ScenarioError("is a directory, not a scenario file", source=source) from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(f"not a UTF-8 text file ({e.reason} at byte {e.start})",
+                            source=source) from None
+    except OSError as e:
+        raise ScenarioError(f"cannot read scenario file: {e.strerror or e}",
+                            source=source) from None
+    return load_scenario_text(text, source)
+
+
+def scenario_to_yaml(scenario) -> str:
+    """The (resolved) scenario as YAML text that load_scenario_text() reads back."""
+    return yaml_dump_typed(scenario, schema=Scenario)
+
+
+__all__ = [
+    "Detection",
+    "Fault",
+    "Gains",
+    "ISOLATION_METHODS",
+    "Inputs",
+    "Integrator",
+    "Isolation",
+    "NOMINAL_SOURCES",
+    "NUM_INPUTS",
+    "Scenario",
+    "ScenarioError",
+    "load_scenario",
+    "load_scenario_text",
+    "scenario_to_yaml",
+    "validate",
+]
