@@ -1,0 +1,28 @@
+"""The settling gate: is the estimator settled enough for its estimate to be isolated?
+
+An estimate is only worth isolating once NS-AID has re-converged: ||dv|| has stayed
+under its detection threshold for a whole window and the direction of theta_hat (the
+estimate is defined up to scale) has stopped moving. Until then isolation says
+"undecided". (Paper Sec. V-C suggests this: its false isolations all fall in the
+convergence transients.)
+"""
+
+import numpy as np
+
+
+def unit(theta):
+    norm = float(np.linalg.norm(theta))
+    return theta / norm if norm > 0.0 else np.zeros_like(theta)
+
+
+def direction_rate(theta_now, theta_before, elapsed):
+    """Mean rate of change of theta_hat's direction, ||u_now - u_before|| / elapsed (1/s)."""
+    return float(np.linalg.norm(unit(theta_now) - unit(theta_before))) / elapsed
+
+
+def is_settled(t, last_velocity_exceed_time, theta_now, theta_window_ago, window, rate_tol):
+    """True when ||dv|| has been under threshold for `window` s and theta_hat's direction
+    moved at less than `rate_tol` per second over that window."""
+    if t - last_velocity_exceed_time < window or theta_window_ago is None:
+        return False
+    return direction_rate(theta_now, theta_window_ago, window) < rate_tol
