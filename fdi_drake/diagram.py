@@ -1,0 +1,125 @@
+"""The FDI diagram: control input, fault injector, plant, NS-AID, MB-FD and QS-FI."""
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
+
+from .faults import FaultSchedule, ParameterFault
+from .nsaid import NsAidGains
+from .scenario import Scenario
+from .systems import (FaultInjector, NominalModelDetector, NsAidEstimator, QsFiIsolator,
+                      Uuv3DofPlant)
+
+#: Logged signals: name -> (system attribute of FdiDiagram, output port name).
+LOGGED_SIGNALS = {
+    "xi": ("control_input", "y0"),
+    "theta_pa": ("fault_injector", "theta_pa"),
+    "q": ("plant", "q"),
+    "v": ("plant", "v"),
+    "vhat": ("estimator", "vhat"),
+    "theta_hat": ("estimator", "theta_hat"),
+    "dv": ("estimator", "dv"),
+    "dv_nominal": ("detector", "dv_nominal"),
+    "fault_signals": ("detector", "fault_signals"),
+    "detection": ("detector", "detection"),
+    "isolation": ("isolator", "report"),
+    "theta_nominal": ("isolator", "theta_nominal"),
+}
+
+
+@dataclass
+class FdiDiagram:
+    """The built diagram and handles on its parts."""
+    diagram: Diagram
+    control_input: Sine
+    fault_injector: FaultInjector
+    plant: Uuv3DofPlant
+    estimator: NsAidEstimator
+    detector: NominalModelDetector
+    isolator: QsFiIsolator
+    loggers: dict[str, VectorLogSink]
+
+    def logs(self, root_context):
+        """{signal: (times, values)} from the loggers, copied out of the context."""
+        out = {}
+        for name, logger in self.loggers.items():
+            log = logger.FindLog(root_context)
+            out[name] = (np.array(log.sample_times()), np.array(log.data()).T)
+        return out
+
+
+def fault_schedule(scenario: Scenario) -> FaultSchedule:
+    faults = [ParameterFault(time=f.time, scale=dict(f.scale), offset=dict(f.offset),
+                             ramp=f.ramp) for f in scenario.faults]
+    return FaultSchedule(scenario.theta_true(), faults)
+
+
+def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
+    """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal."""
+    builder = DiagramBuilder()
+    inputs = scenario.inputs
+    control_input = builder.AddNamedSystem("control_input", Sine(
+        amplitudes=np.array(inputs.amplitude, dtype=float),
+        frequencies=np.array(inputs.frequency, dtype=float),
+        phases=np.array(inputs.phase, dtype=float)))
+    injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
+    plant = builder.AddNamedSystem("plant", Uuv3DofPlant())
+    g = scenario.gains
+    gains = NsAidGains(g.alpha, g.gamma_M, g.gamma_D1, g.gamma_D2, g.gamma_D3, g.gamma_G,
+                       g.gamma_a)
+    estimator = builder.AddNamedSystem(
+        "estimator", NsAidEstimator(scenario.theta_initial_estimate(), gains))
+    d = scenario.detection
+    detector = builder.AddNamedSystem("detector", NominalModelDetector(
+        scenario.theta_nominal(), g.alpha, d.velocity_error_threshold,
+        d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
+        sample_period=scenario.log_period))
+    iso = scenario.isolation
+    latched = iso.nominal == "latched"
+    isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
+        None if latched else scenario.theta_nominal(), method=iso.method, eps=iso.eps,
+        k_max=iso.k_max, period=iso.period, latch_time=iso.latch_time if latched else None,
+        rel_tol=iso.rel_tol, zero_floor=iso.zero_floor, gate=iso.gate,
+        gate_window=iso.gate_window, gate_rate_tol=iso.gate_rate_tol))
+
+    xi = control_input.get_output_port(0)
+    builder.Connect(xi, plant.GetInputPort("xi"))
+    builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
+    for system in (estimator, detector):
+        builder.Connect(plant.GetOutputPort("q"), system.GetInputPort("q"))
+        builder.Connect(plant.GetOutputPort("v"), system.GetInputPort("v"))
+        builder.Connect(xi, system.GetInputPort("xi"))
+    builder.Connect(estimator.GetOutputPort("dv"), detector.GetInputPort("dv"))
+    builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
+    builder.Connect(detector.GetOutputPort("detection"), isolator.GetInputPort("detection"))
+
+    parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
+                 estimator=estimator, detector=detector, isolator=isolator)
+    loggers = {}
+    for name, (part, port) in LOGGED_SIGNALS.items():
+        logger = LogVectorOutput(parts[part].GetOutputPort(port), builder,
+                                 publish_period=scenario.log_period)
+        logger.set_name(f"log_{name}")
+        loggers[name] = logger
+    diagram = builder.Build()
+    diagram.set_name("fdi_uuv3dof")
+    return FdiDiagram(diagram=diagram, loggers=loggers, **parts)
+
+
+def make_simulator(fdi: FdiDiagram, scenario: Scenario) -> Simulator:
+    """A Simulator for the diagram, with the scenario's integrator settings."""
+    simulator = Simulator(fdi.diagram)
+    s = scenario.integrator
+    ApplySimulatorConfig(SimulatorConfig(
+        integration_scheme=s.scheme, max_step_size=s.max_step_size, accuracy=s.accuracy,
+        use_error_control=s.use_error_control, target_realtime_rate=0.0), simulator)
+    # A diverging estimate drives error control towards zero steps; stop it early
+    # rather than grinding down to Drake's default minimum of 1e-14 s.
+    if s.use_error_control:
+        integrator = simulator.get_mutable_integrator()
+        integrator.set_requested_minimum_step_size(s.min_step_size)
+        integrator.set_throw_on_minimum_step_size_violation(True)
+    return simulator

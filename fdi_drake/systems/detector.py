@@ -1,0 +1,96 @@
+"""The nominal-model detector (MB-FD) as a Drake system."""
+
+import math
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ._fast import continuous_state_list, input_list
+from ..nsaid import observer_acceleration
+
+#: Entries of the ``detection`` output (and discrete state).
+DETECTION_FIELDS = ("armed", "velocity_alarm", "nominal_alarm", "velocity_onset_time",
+                    "nominal_onset_time", "last_velocity_exceed_time",
+                    "last_nominal_exceed_time")
+_ARMED, _V_ALARM, _N_ALARM, _V_ONSET, _N_ONSET, _V_LAST, _N_LAST = range(len(DETECTION_FIELDS))
+_INITIAL = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf)
+
+
+class NominalModelDetector(LeafSystem):
+    """MB-FD: the fault signals ||dv|| and ||dv_nominal|| against thresholds.
+
+    A nominal observer (notes section 6) integrates the velocity under the nominal
+    parameters with the estimator's correction, M* vnom_dot = tau* - C* v - D* v - G* -
+    alpha M* (vnom - v): zero while the plant is nominal, persistent under a fault.
+    Every `sample_period` s the signals are compared with their thresholds. After
+    `arm_time` (the estimator's initial convergence) a signal above its threshold raises
+    its alarm: an onset. The alarm ends once the signal has stayed under the threshold for
+    `hold_time` s, so a signal that oscillates about its threshold (||dv|| while NS-AID
+    re-converges) makes one onset, not one per oscillation.
+
+    Input ports: ``q``, ``v``, ``xi`` (3 each), ``dv`` (3, from the estimator).
+    Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = [||dv||,
+    ||dv_nominal||]; ``detection`` (6, DETECTION_FIELDS; onset times NaN until the
+    first onset, last_velocity_exceed_time = last sample with ||dv|| >= its threshold).
+    Continuous state: vnom (3). Discrete state: the detection vector.
+    """
+
+    def __init__(self, theta_nominal, alpha, velocity_error_threshold,
+                 nominal_error_threshold, arm_time, hold_time=30.0, sample_period=0.1,
+                 v0=(0.0, 0.0, 0.0)):
+        super().__init__()
+        self._theta = [float(x) for x in theta_nominal]
+        self._alpha = float(alpha)
+        self.thresholds = (float(velocity_error_threshold), float(nominal_error_threshold))
+        self.arm_time, self.hold_time = float(arm_time), float(hold_time)
+        self._q = self.DeclareVectorInputPort("q", 3)
+        self._v = self.DeclareVectorInputPort("v", 3)
+        self._xi = self.DeclareVectorInputPort("xi", 3)
+        self._dv = self.DeclareVectorInputPort("dv", 3)
+        self.DeclareContinuousState(BasicVector(np.array(v0, dtype=float)))
+        self._detection = self.DeclareDiscreteState(np.array(_INITIAL))
+        self.DeclarePeriodicDiscreteUpdateEvent(
+            period_sec=sample_period, offset_sec=0.0, update=self._sample)
+        self.DeclareVectorOutputPort("dv_nominal", 3, self._calc_dv_nominal)
+        self.DeclareVectorOutputPort("fault_signals", 2, self._calc_signals)
+        self.DeclareVectorOutputPort("detection", len(DETECTION_FIELDS), self._calc_detection,
+                                     prerequisites_of_calc={self.xd_ticket()})
+
+    def DoCalcTimeDerivatives(self, context, derivatives):
+        v_nom = continuous_state_list(context)
+        rates = observer_acceleration(
+            self._theta, self._alpha, input_list(self._q, context),
+            input_list(self._v, context), input_list(self._xi, context), v_nom)
+        derivatives.get_mutable_vector().SetFromVector(np.array(rates))
+
+    def _dv_nominal(self, context):
+        return context.get_continuous_state_vector().CopyToVector() - self._v.Eval(context)
+
+    def _signals(self, context):
+        return (float(np.linalg.norm(self._dv.Eval(context))),
+                float(np.linalg.norm(self._dv_nominal(context))))
+
+    def _calc_dv_nominal(self, context, output: BasicVector):
+        output.SetFromVector(self._dv_nominal(context))
+
+    def _calc_signals(self, context, output: BasicVector):
+        output.SetFromVector(np.array(self._signals(context)))
+
+    def _calc_detection(self, context, output: BasicVector):
+        output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())
+
+    def _sample(self, context, discrete_state):
+        t = context.get_time()
+        d = context.get_discrete_state(self._detection).CopyToVector()
+        armed = t >= self.arm_time
+        d[_ARMED] = float(armed)
+        channels = ((_V_ALARM, _V_ONSET, _V_LAST), (_N_ALARM, _N_ONSET, _N_LAST))
+        for (alarm, onset, last), signal, threshold in zip(
+                channels, self._signals(context), self.thresholds):
+            if signal > threshold:
+                d[last] = t
+                if armed and not d[alarm]:
+                    d[alarm], d[onset] = 1.0, t
+            elif d[alarm] and t - d[last] >= self.hold_time:
+                d[alarm] = 0.0
+        discrete_state.get_mutable_vector(self._detection).SetFromVector(d)

@@ -1,0 +1,40 @@
+"""The fault injector: the plant's true parameters over time."""
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from ..faults import FaultSchedule
+from ..parameters import NUM_PARAMETERS
+
+_NEVER_AGAIN = 1e12  # period of a one-shot "periodic" event, s
+
+
+class FaultInjector(LeafSystem):
+    """Outputs ``theta_pa`` (34): the healthy parameters with the scheduled faults applied.
+
+    Each fault start (and ramp end) is a discrete event at exactly its time, so the
+    integrator steps onto it rather than over it; the discrete state counts the faults
+    started. No inputs.
+    """
+
+    def __init__(self, schedule: FaultSchedule):
+        super().__init__()
+        self.schedule = schedule
+        self._count = self.DeclareDiscreteState(np.array([schedule.num_started(0.0)], float))
+        for t in schedule.event_times():
+            self.DeclarePeriodicDiscreteUpdateEvent(
+                period_sec=_NEVER_AGAIN, offset_sec=t, update=self._start_faults)
+        # Without ramps theta only changes at the events: cache it on the discrete state
+        # alone, so it is not recomputed at every derivative evaluation.
+        ramps = any(f.ramp > 0.0 for f in schedule.faults)
+        tickets = {self.xd_ticket()} | ({self.time_ticket()} if ramps else set())
+        self.DeclareVectorOutputPort("theta_pa", NUM_PARAMETERS, self._calc_theta,
+                                     prerequisites_of_calc=tickets)
+
+    def _start_faults(self, context, discrete_state):
+        discrete_state.get_mutable_vector(self._count).SetAtIndex(
+            0, self.schedule.num_started(context.get_time()))
+
+    def _calc_theta(self, context, output: BasicVector):
+        count = int(context.get_discrete_state(self._count).GetAtIndex(0))
+        output.SetFromVector(self.schedule.theta(context.get_time(), count))

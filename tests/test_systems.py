@@ -1,0 +1,195 @@
+"""The Drake systems: ports, states, derivatives against the numpy model, events."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from fdi_drake import nsaid, uuv3dof
+from fdi_drake.diagram import build_fdi_diagram, make_simulator
+from fdi_drake.faults import FaultSchedule, ParameterFault
+from fdi_drake.parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
+from fdi_drake.scenario import Fault, Scenario
+from fdi_drake.systems import (FaultInjector, NominalModelDetector, NsAidEstimator,
+                               QsFiIsolator, Uuv3DofPlant)
+from fdi_drake.systems.detector import DETECTION_FIELDS
+
+Q = np.array([1.0, -2.0, 0.4])
+V = np.array([0.3, -0.2, 0.5])
+XI = np.array([0.8, -0.5, 0.3])
+
+
+def ports(system):
+    inputs = {system.get_input_port(i).get_name(): system.get_input_port(i).size()
+              for i in range(system.num_input_ports())}
+    outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
+               for i in range(system.num_output_ports())}
+    return inputs, outputs
+
+
+def test_plant_ports_state_and_derivatives():
+    plant = Uuv3DofPlant()
+    assert ports(plant) == ({"xi": 3, "theta_pa": 34}, {"q": 3, "v": 3})
+    context = plant.CreateDefaultContext()
+    assert context.num_continuous_states() == 6
+    np.testing.assert_array_equal(context.get_continuous_state_vector().CopyToVector(), 0.0)
+    context.SetContinuousState(np.concatenate([Q, V]))
+    plant.get_input_port(0).FixValue(context, XI)
+    plant.get_input_port(1).FixValue(context, PAPER_TRUE)
+    xdot = plant.EvalTimeDerivatives(context).CopyToVector()
+    # Hand values: world velocity R^T (v1, v2) with R = rotation of the pitch.
+    c, s = math.cos(Q[2]), math.sin(Q[2])
+    np.testing.assert_allclose(xdot[:3], [c * V[0] + s * V[1], -s * V[0] + c * V[1], V[2]])
+    residual = uuv3dof.direct_form_residual(PAPER_TRUE, xdot[3:], V, Q, XI)
+    np.testing.assert_allclose(residual, 0.0, atol=1e-12)
+    # Output ports read the state only: no direct feedthrough.
+    for i in range(2):
+        assert not plant.HasDirectFeedthrough(input_port=i, output_port=0)
+        assert not plant.HasDirectFeedthrough(input_port=i, output_port=1)
+
+
+def test_estimator_ports_state_and_derivatives():
+    est = NsAidEstimator(PAPER_INITIAL_ESTIMATE)
+    assert ports(est) == ({"q": 3, "v": 3, "xi": 3}, {"vhat": 3, "theta_hat": 34, "dv": 3})
+    context = est.CreateDefaultContext()
+    assert context.num_continuous_states() == 37
+    np.testing.assert_array_equal(context.get_continuous_state_vector().CopyToVector()[3:],
+                                  PAPER_INITIAL_ESTIMATE)
+    vhat = V + [0.1, -0.05, 0.02]
+    context.SetContinuousState(np.concatenate([vhat, PAPER_INITIAL_ESTIMATE]))
+    for name, value in (("q", Q), ("v", V), ("xi", XI)):
+        est.GetInputPort(name).FixValue(context, value)
+    expected = nsaid.nsaid_derivatives(nsaid.NsAidGains(), Q, V, XI, vhat, PAPER_INITIAL_ESTIMATE)
+    np.testing.assert_allclose(est.EvalTimeDerivatives(context).CopyToVector(), expected)
+    np.testing.assert_allclose(est.GetOutputPort("dv").Eval(context), vhat - V)
+    v_port = est.GetInputPort("v").get_index()
+    assert not est.HasDirectFeedthrough(input_port=v_port,
+                                        output_port=est.GetOutputPort("theta_hat").get_index())
+    assert est.HasDirectFeedthrough(input_port=v_port,
+                                    output_port=est.GetOutputPort("dv").get_index())
+
+
+def test_estimator_reports_a_non_finite_state():
+    est = NsAidEstimator(PAPER_INITIAL_ESTIMATE)
+    context = est.CreateDefaultContext()
+    context.SetContinuousState(np.full(37, np.nan))
+    for name, value in (("q", Q), ("v", V), ("xi", XI)):
+        est.GetInputPort(name).FixValue(context, value)
+    with pytest.raises(nsaid.EstimatorDiverged, match="not finite"):
+        est.EvalTimeDerivatives(context)
+
+
+def test_detector_observer_is_exact_on_the_nominal_plant():
+    det = NominalModelDetector(PAPER_TRUE, alpha=1.0, velocity_error_threshold=0.02,
+                               nominal_error_threshold=0.05, arm_time=10.0)
+    inputs, outputs = ports(det)
+    assert inputs == {"q": 3, "v": 3, "xi": 3, "dv": 3}
+    assert outputs == {"dv_nominal": 3, "fault_signals": 2, "detection": len(DETECTION_FIELDS)}
+    context = det.CreateDefaultContext()
+    assert context.num_continuous_states() == 3
+    context.SetContinuousState(V)
+    for name, value in (("q", Q), ("v", V), ("xi", XI), ("dv", [0.0, 0.03, 0.04])):
+        det.GetInputPort(name).FixValue(context, value)
+    np.testing.assert_allclose(det.EvalTimeDerivatives(context).CopyToVector(),
+                               uuv3dof.acceleration(PAPER_TRUE, Q, V, XI))
+    np.testing.assert_allclose(det.GetOutputPort("fault_signals").Eval(context), [0.05, 0.0])
+
+
+def test_diagram_runs():
+    scenario = Scenario(duration=2.0)
+    fdi = build_fdi_diagram(scenario)
+    simulator = make_simulator(fdi, scenario)
+    simulator.AdvanceTo(scenario.duration)
+    logs = fdi.logs(simulator.get_context())
+    t, v = logs["v"]
+    assert t[-1] == pytest.approx(2.0)
+    assert np.all(np.isfinite(v)) and np.abs(v).max() > 0.0
+
+
+def test_diagram_has_no_algebraic_loop():
+    # DiagramBuilder.Build() throws on an algebraic loop; a plant whose outputs fed
+    # through its inputs (no state-only prerequisites) would make one with the estimator.
+    fdi = build_fdi_diagram(Scenario(duration=1.0))
+    context = fdi.diagram.CreateDefaultContext()
+    xdot = fdi.diagram.EvalTimeDerivatives(context).CopyToVector()
+    assert xdot.shape == (6 + 37 + 3,)
+    graph = fdi.diagram.GetGraphvizString()
+    for name in ("control_input", "fault_injector", "plant", "estimator", "detector", "isolator"):
+        assert name in graph
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(Uuv3DofPlant())
+    est = builder.AddSystem(NsAidEstimator(PAPER_INITIAL_ESTIMATE))
+    builder.Connect(est.GetOutputPort("dv"), plant.GetInputPort("xi"))
+    builder.Connect(plant.GetOutputPort("v"), est.GetInputPort("v"))
+    builder.Build()  # dv depends on v, but v is state-only: still no loop
+
+
+def run_injector(faults, times):
+    schedule = FaultSchedule(PAPER_TRUE, faults)
+    builder = DiagramBuilder()
+    injector = builder.AddSystem(FaultInjector(schedule))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    context = injector.GetMyContextFromRoot(simulator.get_context())
+    values = []
+    for t in times:
+        simulator.AdvanceTo(t)
+        values.append(injector.GetOutputPort("theta_pa").Eval(context).copy())
+    return np.array(values)
+
+
+def test_faults_land_at_their_exact_times_in_a_simulation():
+    fault = Fault(time=1.2345, scale={"a11": 0.5})
+    scenario = Scenario(duration=2.0, faults=[fault])
+    fdi = build_fdi_diagram(scenario)
+    simulator = make_simulator(fdi, scenario)
+    context = simulator.get_context()
+    plant_context = fdi.plant.GetMyContextFromRoot(context)
+    simulator.AdvanceTo(1.2345)  # the step lands on the event ...
+    a11 = INDEX["a11"]
+    assert context.get_time() == 1.2345
+    # ... and the parameters before the update are the old ones, after it the new ones.
+    assert fdi.plant.GetInputPort("theta_pa").Eval(plant_context)[a11] == 5.0
+    simulator.AdvanceTo(1.2345 + 1e-9)
+    assert fdi.plant.GetInputPort("theta_pa").Eval(plant_context)[a11] == 2.5
+
+
+def test_injector_ramps_and_composes_faults():
+    faults = [ParameterFault(time=1.0, scale={"d2_11": 1.5}, ramp=2.0),
+              ParameterFault(time=4.0, offset={"d2_11": -1.0, "net_weight": 0.2})]
+    theta = run_injector(faults, [0.5, 2.0, 3.5, 4.5])
+    i, j = INDEX["d2_11"], INDEX["net_weight"]
+    np.testing.assert_allclose(theta[:, i], [3.0, 3.75, 4.5, 3.5])
+    np.testing.assert_allclose(theta[:, j], [0.2, 0.2, 0.2, 0.4])
+
+
+def test_isolator_reports_on_its_period_and_latches_the_nominal():
+    faulty = PAPER_TRUE.copy()
+    faulty[[INDEX["a11"], INDEX["a31"]]] *= 0.5
+    builder = DiagramBuilder()
+    source = builder.AddSystem(ConstantVectorSource(3.0 * faulty))
+    detection = builder.AddSystem(ConstantVectorSource(np.zeros(len(DETECTION_FIELDS))))
+    given = builder.AddSystem(QsFiIsolator(PAPER_TRUE, period=10.0))
+    latched = builder.AddSystem(QsFiIsolator(None, period=10.0, latch_time=15.0))
+    for iso in (given, latched):
+        builder.Connect(source.get_output_port(), iso.GetInputPort("theta_hat"))
+        builder.Connect(detection.get_output_port(), iso.GetInputPort("detection"))
+    diagram = builder.Build()
+    simulator = Simulator(diagram)
+    root = simulator.get_context()
+    simulator.AdvanceTo(9.9)
+    assert given.GetOutputPort("k").Eval(given.GetMyContextFromRoot(root))[0] == -1
+    simulator.AdvanceTo(10.5)
+    report = given.GetOutputPort("report").Eval(given.GetMyContextFromRoot(root))
+    assert report[0] == 10.0 and report[1] == 2
+    assert set(np.flatnonzero(report[2:] > 0)) == {INDEX["a11"], INDEX["a31"]}
+    # Latched at 15 s from the (faulty) estimate itself: nothing to isolate against it.
+    assert latched.GetOutputPort("k").Eval(latched.GetMyContextFromRoot(root))[0] == -1
+    simulator.AdvanceTo(20.5)
+    assert latched.GetOutputPort("k").Eval(latched.GetMyContextFromRoot(root))[0] == 0
+    np.testing.assert_allclose(
+        latched.GetOutputPort("theta_nominal").Eval(latched.GetMyContextFromRoot(root)),
+        3.0 * faulty)
