@@ -65,19 +65,22 @@ def nsaid_derivatives(gains, q, v, xi, vhat, theta_hat):
         g_m * (v2 * psi1_2 + e2 * psi2_2),
         g_m * (e3 * psi2_3),
     ]
-    # Drag, eqs. (26)-(28): (|v_i| W_sym(v))^T dv.
-    sym = (v1 * e1, v2 * e1 + v1 * e2, v3 * e1 + v1 * e3, v2 * e2, v3 * e2 + v2 * e3, v3 * e3)
-    for gain, speed in ((g_d1, abs(v1)), (g_d2, abs(v2)), (g_d3, abs(v3))):
-        k = gain * speed
-        rates.extend([k * w for w in sym])
+    # Drag, eqs. (26)-(28): (|v_i| W_sym(v))^T dv, W_sym(v)^T dv listed once.
+    w1, w2, w3 = v1 * e1, v2 * e1 + v1 * e2, v3 * e1 + v1 * e3
+    w4, w5, w6 = v2 * e2, v3 * e2 + v2 * e3, v3 * e3
+    k1, k2, k3 = g_d1 * abs(v1), g_d2 * abs(v2), g_d3 * abs(v3)
     # Gravity/buoyancy, eq. (29) with the sign of notes section 1.
     s, c = math.sin(q[2]), math.cos(q[2])
     gg = g_g * GRAVITY
-    rates.extend([gg * (c * e2 - s * e1), gg * c * e3, gg * s * e3])
     # Actuators, eq. (30): Ga(xi)^T dv = outer(dv, xi|xi|) row by row.
     x1, x2, x3 = xi
     s1, s2, s3 = x1 * abs(x1), x2 * abs(x2), x3 * abs(x3)
-    for e in (e1, e2, e3):
-        k = -g_a * e
-        rates.extend([k * s1, k * s2, k * s3])
+    ka1, ka2, ka3 = -g_a * e1, -g_a * e2, -g_a * e3
+    rates += [
+        k1 * w1, k1 * w2, k1 * w3, k1 * w4, k1 * w5, k1 * w6,
+        k2 * w1, k2 * w2, k2 * w3, k2 * w4, k2 * w5, k2 * w6,
+        k3 * w1, k3 * w2, k3 * w3, k3 * w4, k3 * w5, k3 * w6,
+        gg * (c * e2 - s * e1), gg * c * e3, gg * s * e3,
+        ka1 * s1, ka1 * s2, ka1 * s3, ka2 * s1, ka2 * s2, ka2 * s3, ka3 * s1, ka3 * s2, ka3 * s3,
+    ]
     return rates

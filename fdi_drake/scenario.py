@@ -114,9 +114,10 @@ class Integrator:
     """Drake simulator integration settings (see SimulatorConfig)."""
 
     scheme: str = "runge_kutta3"  # any of GetIntegrationSchemes()
-    accuracy: float = 1e-4
+    accuracy: float = 1e-2  # Drake default 1e-4; README "Speed": same results, 4x faster
     max_step_size: float = 0.1
     use_error_control: bool = True
+    min_step_size: float = 1e-6  # s; error control asking for less means the run diverged
 
 
 @dataclass
@@ -544,6 +545,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     one_of("integrator.scheme", s.integrator.scheme, _integration_schemes())
     positive("integrator.accuracy", s.integrator.accuracy)
     positive("integrator.max_step_size", s.integrator.max_step_size)
+    positive("integrator.min_step_size", s.integrator.min_step_size)
     return scenario
 
 

@@ -66,6 +66,7 @@ isolation:
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:
   scheme: runge_kutta3  # e.g. runge_kutta2, runge_kutta3, runge_kutta5, radau3, implicit_euler
-  accuracy: 0.0001
+  accuracy: 0.01        # Drake default 1e-4 gives the same flags and detections, 4x slower
   max_step_size: 0.1    # s
   use_error_control: true
+  min_step_size: 1.0e-6  # s; error control asking for less stops the run (it diverged)

@@ -1,0 +1,127 @@
+"""Figures in the spirit of the paper's Figs. 2-4, from a run's logs."""
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; no display needed
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
+
+from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M  # noqa: E402
+from .systems.detector import DETECTION_FIELDS  # noqa: E402
+
+FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
+_BLOCKS = (("mass", SLICE_M), ("drag D1", slice(4, 10)), ("drag D2", slice(10, 16)),
+           ("drag D3", slice(16, 22)), ("gravity/buoyancy", SLICE_G), ("actuators", SLICE_A))
+
+
+def _fault_lines(ax, scenario):
+    for fault in scenario.faults:
+        ax.axvline(fault.time, color="k", ls=":", lw=0.8)
+
+
+def figure_velocity_errors(scenario, logs):
+    """Fig. 2: dv = vhat - v, dv_nominal = vnom - v, and both fault signals vs thresholds."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, constrained_layout=True)
+    t, dv = logs["dv"]
+    _, dv_nom = logs["dv_nominal"]
+    labels = ("surge", "heave", "pitch rate")
+    for ax, data, title in ((axes[0], dv, r"$\Delta v = \hat v - v$ (NS-AID)"),
+                            (axes[1], dv_nom, r"$\Delta v_{\theta^*} = v_{\theta^*} - v$ "
+                                              "(nominal model)")):
+        for j in range(3):
+            ax.plot(t, data[:, j], lw=0.6, label=labels[j])
+        ax.set_title(title, fontsize=10)
+        ax.set_ylabel("velocity error")
+        _fault_lines(ax, scenario)
+    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    ts, signals = logs["fault_signals"]
+    d = scenario.detection
+    ax = axes[2]
+    ax.semilogy(ts, np.maximum(signals[:, 0], 1e-12), lw=0.6, label=r"$\|\Delta v\|$")
+    ax.semilogy(ts, np.maximum(signals[:, 1], 1e-12), lw=0.6, label=r"$\|\Delta v_{\theta^*}\|$")
+    ax.axhline(d.velocity_error_threshold, color="C0", ls="--", lw=0.8)
+    ax.axhline(d.nominal_error_threshold, color="C1", ls="--", lw=0.8)
+    ax.axvspan(0, d.arm_time, color="0.9", zorder=-1, label="not armed")
+    _, det = logs["detection"]
+    for field, color in (("velocity_onset_time", "C0"), ("nominal_onset_time", "C1")):
+        col = det[:, DETECTION_FIELDS.index(field)]
+        for onset in np.unique(col[np.isfinite(col)]):
+            ax.axvline(onset, color=color, lw=1.2, alpha=0.7)
+    _fault_lines(ax, scenario)
+    ax.set_ylim(1e-6, None)
+    ax.set_ylabel("fault signal")
+    ax.set_xlabel("time (s)")
+    ax.set_title("MB-FD signals, thresholds (dashed) and detection onsets (solid)", fontsize=10)
+    ax.legend(loc="lower right", fontsize=8, ncol=3)
+    return fig
+
+
+def figure_parameter_estimates(scenario, logs):
+    """Fig. 3: theta_hat scaled onto the initial true parameters, with the truth."""
+    t, theta_hat = logs["theta_hat"]
+    _, theta_true = logs["theta_pa"]
+    reference = scenario.theta_true()
+    # Least-squares scale c(t) with c theta_hat ~ theta_true(0): the estimate is only
+    # defined up to scale (eq. (4)).
+    c = (theta_hat @ reference) / np.maximum(np.einsum("ij,ij->i", theta_hat, theta_hat), 1e-300)
+    scaled = theta_hat * c[:, None]
+    fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True, constrained_layout=True)
+    for ax, (title, block) in zip(axes.T.ravel(), _BLOCKS):
+        for i in range(block.start, block.stop):
+            line, = ax.plot(t, scaled[:, i], lw=0.8, label=PARAMETER_NAMES[i])
+            ax.plot(t, theta_true[:, i], lw=0.8, ls="--", color=line.get_color())
+        ax.set_title(title, fontsize=10)
+        ax.legend(fontsize=6, ncol=3, loc="best")
+        _fault_lines(ax, scenario)
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    fig.suptitle("normalised parameter estimates (solid) and true parameters (dashed)",
+                 fontsize=11)
+    return fig
+
+
+def figure_isolation_flags(scenario, logs):
+    """Fig. 4: the isolator's flags per parameter and evaluation."""
+    _, report = logs["isolation"]
+    keep = np.isfinite(report[:, 0])
+    report = report[keep]
+    times, first = np.unique(report[:, 0], return_index=True)
+    report = report[first]
+    flags = report[:, 2:].T if len(report) else np.full((len(PARAMETER_NAMES), 1), -1.0)
+    k_max = max(int(scenario.isolation.k_max), 1)
+    colors = ["0.8", "white"] + [plt.cm.Reds(0.35 + 0.6 * j / k_max) for j in range(1, k_max + 1)]
+    cmap = ListedColormap(colors)
+    norm = BoundaryNorm(np.arange(-1.5, k_max + 1.5), cmap.N)
+    fig, (ax, ax_k) = plt.subplots(2, 1, figsize=(9, 8), sharex=True, constrained_layout=True,
+                                   gridspec_kw={"height_ratios": [5, 1]})
+    period = scenario.isolation.period
+    extent = (times[0] - period / 2 if len(times) else 0, times[-1] + period / 2 if len(times)
+              else scenario.duration, len(PARAMETER_NAMES) - 0.5, -0.5)
+    image = ax.imshow(flags, aspect="auto", interpolation="nearest", cmap=cmap, norm=norm,
+                      extent=extent)
+    ax.set_yticks(range(len(PARAMETER_NAMES)), PARAMETER_NAMES, fontsize=6)
+    ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided, white healthy, "
+                 "red member of a k-parameter fault", fontsize=10)
+    bar = fig.colorbar(image, ax=ax, ticks=range(-1, k_max + 1), fraction=0.03)
+    bar.ax.set_yticklabels(["undecided", "healthy"] + [f"k={j}" for j in range(1, k_max + 1)],
+                           fontsize=7)
+    _fault_lines(ax, scenario)
+    k = report[:, 1] if len(report) else np.array([])
+    ax_k.step(times, np.where(k < 0, np.nan, k), where="mid", color="C3")
+    ax_k.plot(times[k < 0], np.zeros(np.count_nonzero(k < 0)) - 0.5, "|", color="0.5",
+              label="undecided")
+    ax_k.set_ylabel("k")
+    ax_k.set_xlabel("time (s)")
+    ax_k.set_ylim(-1, k_max + 0.5)
+    _fault_lines(ax_k, scenario)
+    return fig
+
+
+def save_figures(scenario, logs, out_dir, dpi=150):
+    """Write the three figures as PNG into out_dir."""
+    makers = (figure_velocity_errors, figure_parameter_estimates, figure_isolation_flags)
+    for name, make in zip(FIGURES, makers):
+        fig = make(scenario, logs)
+        fig.savefig(out_dir / name, dpi=dpi)
+        plt.close(fig)

@@ -1,0 +1,139 @@
+"""Run a scenario: simulate the FDI diagram and write what it found."""
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .diagram import FdiDiagram, build_fdi_diagram, make_simulator
+from .scenario import Scenario, scenario_to_yaml
+from .summary import summarize
+
+#: Failures of a run that are the model's, not the program's: reported, logs kept.
+#: ArithmeticError covers EstimatorDiverged and SingularMassMatrix; RuntimeError is how
+#: Drake's integrators report a blow-up (step size below the minimum).
+SIMULATION_FAILURES = (ArithmeticError, RuntimeError)
+
+
+@dataclass
+class RunResult:
+    scenario: Scenario
+    fdi: FdiDiagram
+    logs: dict          # signal -> (times, values)
+    summary: dict
+    error: str | None   # why the run stopped early, or None
+
+
+class Progress:
+    """Progress lines on a stream: at most one per `every` fraction of the run."""
+
+    def __init__(self, duration, stream=sys.stderr, every=0.05):
+        self.duration, self.stream, self.every = duration, stream, every
+        self._next = 0.0
+        self._start = time.perf_counter()
+
+    def __call__(self, t):
+        fraction = t / self.duration
+        if fraction + 1e-12 < self._next and t < self.duration:
+            return
+        self._next = fraction + self.every
+        wall = time.perf_counter() - self._start
+        rate = t / wall if wall > 0 else math.inf
+        self.stream.write(f"  t = {t:8.1f} / {self.duration:.1f} s ({100 * fraction:5.1f} %), "
+                          f"{wall:6.1f} s wall, {rate:6.0f} sim s per wall s\n")
+        self.stream.flush()
+
+
+def simulate(scenario: Scenario, progress=None, chunk=None) -> RunResult:
+    """Simulate the scenario to its duration, or until the model diverges.
+
+    `progress(t)` is called after each chunk of simulated time. A run whose estimate
+    diverges (non-finite state, singular mass matrix) stops with `error` set; its logs
+    hold what was recorded up to then.
+    """
+    fdi = build_fdi_diagram(scenario)
+    simulator = make_simulator(fdi, scenario)
+    chunk = chunk or max(scenario.duration / 100.0, scenario.log_period)
+    error = None
+    start = time.perf_counter()
+    simulator.Initialize()
+    t = 0.0
+    while t < scenario.duration and error is None:
+        t = min(t + chunk, scenario.duration)
+        try:
+            simulator.AdvanceTo(t)
+        except SIMULATION_FAILURES as e:
+            now = simulator.get_context().get_time()
+            first_sentence = str(e).strip().split(". ")[0].splitlines()[0].rstrip(".")
+            error = f"simulation stopped at t = {now:.6g} s: {first_sentence}"
+        if progress is not None and error is None:
+            progress(t)
+    wall = time.perf_counter() - start
+    logs = fdi.logs(simulator.get_context())
+    return RunResult(scenario, fdi, logs, summarize(scenario, logs, wall, error), error)
+
+
+def _json_safe(value):
+    """NaN and inf are not JSON: write them as null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def render_diagram(diagram, out_dir: Path, stem="diagram"):
+    """Write the diagram as Graphviz source, and as SVG where Graphviz's dot exists."""
+    dot_source = diagram.GetGraphvizString(max_depth=1)
+    (out_dir / f"{stem}.dot").write_text(dot_source)
+    dot = shutil.which("dot")
+    if dot is None:
+        return False
+    svg = subprocess.run([dot, "-Tsvg"], input=dot_source.encode(), capture_output=True,
+                         check=True).stdout
+    (out_dir / f"{stem}.svg").write_bytes(svg)
+    return True
+
+
+def write_outputs(result: RunResult, out_dir) -> Path:
+    """Write summary.json, logs.npz, the figures, the diagram and the resolved scenario.
+
+    Everything is written into a fresh folder beside `out_dir` and moved into place at
+    the end, so an interrupted write leaves no half-written output.
+    """
+    from .figures import save_figures  # matplotlib only when writing
+
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    try:
+        (staging / "summary.json").write_text(
+            json.dumps(_json_safe(result.summary), indent=2) + "\n")
+        arrays = {}
+        for name, (times, values) in result.logs.items():
+            arrays[f"{name}_t"] = times
+            arrays[name] = values
+        np.savez_compressed(staging / "logs.npz", **arrays)
+        (staging / "scenario.yaml").write_text(scenario_to_yaml(result.scenario))
+        save_figures(result.scenario, result.logs, staging)
+        render_diagram(result.fdi.diagram, staging)
+        if out_dir.exists():
+            for item in staging.iterdir():
+                os.replace(item, out_dir / item.name)
+            staging.rmdir()
+        else:
+            os.replace(staging, out_dir)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)
+    return out_dir
