@@ -29,7 +29,11 @@ def _check_out_dir(path):
 def cmd_run(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
-    from .run import Progress, simulate, write_outputs  # Drake loads here, after the checks
+    from .run import (  # Drake loads here, after the checks
+        Progress,
+        simulate,
+        write_outputs,
+    )
 
     progress = None if args.quiet else Progress(scenario.duration)
     if not args.quiet:

@@ -8,10 +8,16 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 
 from .faults import FaultSchedule, ParameterFault
+from .isolation_report import IsolatorSettings
 from .nsaid import NsAidGains
 from .scenario import Scenario
-from .systems import (FaultInjector, NominalModelDetector, NsAidEstimator, QsFiIsolator,
-                      Uuv3DofPlant)
+from .systems import (
+    FaultInjector,
+    NominalModelDetector,
+    NsAidEstimator,
+    QsFiIsolator,
+    Uuv3DofPlant,
+)
 
 #: Logged signals: name -> (system attribute of FdiDiagram, output port name).
 LOGGED_SIGNALS = {
@@ -80,10 +86,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     iso = scenario.isolation
     latched = iso.nominal == "latched"
     isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
-        None if latched else scenario.theta_nominal(), method=iso.method, eps=iso.eps,
-        k_max=iso.k_max, period=iso.period, latch_time=iso.latch_time if latched else None,
-        rel_tol=iso.rel_tol, zero_floor=iso.zero_floor, gate=iso.gate,
-        gate_window=iso.gate_window, gate_rate_tol=iso.gate_rate_tol))
+        None if latched else scenario.theta_nominal(), IsolatorSettings.from_scenario(iso),
+        latch_time=iso.latch_time if latched else None))
 
     xi = control_input.get_output_port(0)
     builder.Connect(xi, plant.GetInputPort("xi"))

@@ -7,8 +7,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
 
+from .detection import DETECTION_FIELDS  # noqa: E402
 from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M  # noqa: E402
-from .systems.detector import DETECTION_FIELDS  # noqa: E402
 
 FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
 _BLOCKS = (("mass", SLICE_M), ("drag D1", slice(4, 10)), ("drag D2", slice(10, 16)),

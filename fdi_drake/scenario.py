@@ -32,7 +32,6 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from fdi_drake import parameters

@@ -4,8 +4,8 @@ import math
 
 import numpy as np
 
+from .detection import DETECTION_FIELDS
 from .parameters import PARAMETER_NAMES
-from .systems.detector import DETECTION_FIELDS
 
 _SIGNALS = (("velocity_onset_time", "velocity_error"), ("nominal_onset_time", "nominal_error"))
 

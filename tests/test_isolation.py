@@ -6,9 +6,20 @@ import numpy as np
 import pytest
 
 from fdi_drake import isolation
-from fdi_drake.isolation import METHODS, IsolationResult, _exhaustive_reference, isolate, undecided
+from fdi_drake.isolation import (
+    METHODS,
+    IsolationResult,
+    _exhaustive_reference,
+    isolate,
+    undecided,
+)
 from fdi_drake.parameters import (
-    INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES, from_overrides)
+    INDEX,
+    NUM_PARAMETERS,
+    PAPER_TRUE,
+    PARAMETER_NAMES,
+    from_overrides,
+)
 
 QSFI = ("exhaustive", "fast")
 

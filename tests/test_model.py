@@ -5,7 +5,12 @@ import pytest
 
 from fdi_drake import nsaid, uuv3dof
 from fdi_drake.parameters import (
-    INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAMES)
+    INDEX,
+    NUM_PARAMETERS,
+    PAPER_INITIAL_ESTIMATE,
+    PAPER_TRUE,
+    PARAMETER_NAMES,
+)
 
 RNG = np.random.default_rng(20261212)
 

@@ -1,19 +1,12 @@
 """The nominal-model detector (MB-FD) as a Drake system."""
 
-import math
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ._fast import continuous_state_list, input_list
+from ..detection import DETECTION_FIELDS, INITIAL_DETECTION, update_detection
 from ..nsaid import observer_acceleration
-
-#: Entries of the ``detection`` output (and discrete state).
-DETECTION_FIELDS = ("armed", "velocity_alarm", "nominal_alarm", "velocity_onset_time",
-                    "nominal_onset_time", "last_velocity_exceed_time",
-                    "last_nominal_exceed_time")
-_ARMED, _V_ALARM, _N_ALARM, _V_ONSET, _N_ONSET, _V_LAST, _N_LAST = range(len(DETECTION_FIELDS))
-_INITIAL = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf)
+from ._fast import continuous_state_list, input_list
 
 
 class NominalModelDetector(LeafSystem):
@@ -22,11 +15,8 @@ class NominalModelDetector(LeafSystem):
     A nominal observer (notes section 6) integrates the velocity under the nominal
     parameters with the estimator's correction, M* vnom_dot = tau* - C* v - D* v - G* -
     alpha M* (vnom - v): zero while the plant is nominal, persistent under a fault.
-    Every `sample_period` s the signals are compared with their thresholds. After
-    `arm_time` (the estimator's initial convergence) a signal above its threshold raises
-    its alarm: an onset. The alarm ends once the signal has stayed under the threshold for
-    `hold_time` s, so a signal that oscillates about its threshold (||dv|| while NS-AID
-    re-converges) makes one onset, not one per oscillation.
+    Every `sample_period` s the signals go through the alarm logic of
+    ``fdi_drake.detection`` (arming after `arm_time`, alarms held for `hold_time`).
 
     Input ports: ``q``, ``v``, ``xi`` (3 each), ``dv`` (3, from the estimator).
     Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = [||dv||,
@@ -48,7 +38,7 @@ class NominalModelDetector(LeafSystem):
         self._xi = self.DeclareVectorInputPort("xi", 3)
         self._dv = self.DeclareVectorInputPort("dv", 3)
         self.DeclareContinuousState(BasicVector(np.array(v0, dtype=float)))
-        self._detection = self.DeclareDiscreteState(np.array(_INITIAL))
+        self._detection = self.DeclareDiscreteState(np.array(INITIAL_DETECTION))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=sample_period, offset_sec=0.0, update=self._sample)
         self.DeclareVectorOutputPort("dv_nominal", 3, self._calc_dv_nominal)
@@ -80,17 +70,7 @@ class NominalModelDetector(LeafSystem):
         output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())
 
     def _sample(self, context, discrete_state):
-        t = context.get_time()
         d = context.get_discrete_state(self._detection).CopyToVector()
-        armed = t >= self.arm_time
-        d[_ARMED] = float(armed)
-        channels = ((_V_ALARM, _V_ONSET, _V_LAST), (_N_ALARM, _N_ONSET, _N_LAST))
-        for (alarm, onset, last), signal, threshold in zip(
-                channels, self._signals(context), self.thresholds):
-            if signal > threshold:
-                d[last] = t
-                if armed and not d[alarm]:
-                    d[alarm], d[onset] = 1.0, t
-            elif d[alarm] and t - d[last] >= self.hold_time:
-                d[alarm] = 0.0
+        update_detection(d, context.get_time(), self._signals(context), self.thresholds,
+                         self.arm_time, self.hold_time)
         discrete_state.get_mutable_vector(self._detection).SetFromVector(d)

@@ -5,9 +5,9 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ._fast import continuous_state_list, input_list
 from ..nsaid import EstimatorDiverged, NsAidGains, nsaid_derivatives
 from ..parameters import NUM_PARAMETERS
+from ._fast import continuous_state_list, input_list
 
 
 class NsAidEstimator(LeafSystem):

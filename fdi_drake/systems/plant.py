@@ -3,9 +3,9 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ._fast import continuous_state_list, input_list
 from ..parameters import NUM_PARAMETERS
 from ..uuv3dof import acceleration, kinematics
+from ._fast import continuous_state_list, input_list
 
 
 class Uuv3DofPlant(LeafSystem):
