@@ -1,0 +1,71 @@
+"""The paper's 3-DOF study, end to end: what a correct implementation reproduces
+(issue 2; PAPER-NOTES section 5)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fdi_drake.run import simulate
+from fdi_drake.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+ACTUATOR_FAULT = {"a11", "a31"}
+BOTH_FAULTS = {"a11", "a31", "d2_11", "d2_22", "d2_33"}
+
+
+@pytest.fixture(scope="module")
+def study():
+    result = simulate(load_scenario(ROOT / "scenarios" / "paper_3dof.yaml"))
+    assert result.error is None
+    return result
+
+
+def reports_between(summary, start, end):
+    reports = [r for r in summary["isolations"] if start <= r["time"] <= end]
+    assert len(reports) >= 10
+    return reports
+
+
+@pytest.mark.slow
+def test_isolation_reproduces_fig4(study):
+    s = study.summary
+    for r in reports_between(s, 1100.0, 1200.0):
+        assert r["k"] == 0 and r["faulty"] == [], r
+    for r in reports_between(s, 2300.0, 2400.0):
+        assert set(r["faulty"]) == ACTUATOR_FAULT and r["k"] == 2, r
+    for r in reports_between(s, 3500.0, 3600.0):
+        assert set(r["faulty"]) == BOTH_FAULTS and r["k"] == 5, r
+
+
+@pytest.mark.slow
+def test_detection_onsets(study):
+    scenario = study.scenario
+    onsets = study.summary["detections"]
+    armed_before_fault = [d for d in onsets
+                          if scenario.detection.arm_time <= d["time"] < 1200.0]
+    assert armed_before_fault == []
+    for fault_time in (1200.0, 2400.0):
+        assert any(d["signal"] == "velocity_error" and fault_time <= d["time"] <= fault_time + 60
+                   for d in onsets), onsets
+    assert any(d["signal"] == "nominal_error" and 1200.0 <= d["time"] <= 1260.0 for d in onsets)
+
+
+@pytest.mark.slow
+def test_convergence_as_the_notes_report(study):
+    t, theta_hat = study.logs["theta_hat"]
+    truth = study.scenario.theta_true()
+
+    def normalised_error(time):
+        h = theta_hat[np.searchsorted(t, time)]
+        return np.linalg.norm(h / np.linalg.norm(h) - truth / np.linalg.norm(truth))
+
+    assert normalised_error(600.0) < 0.05     # notes: about 0.03
+    assert normalised_error(1190.0) < 0.01    # notes: below 0.01
+    ts, signals = study.logs["fault_signals"]
+    before = ts < 1200.0
+    assert np.max(signals[before, 1]) < 1e-9          # nominal observer exact while healthy
+    settled = (ts > 1100) & before
+    assert np.median(signals[settled, 0]) < 1e-3      # notes: ||dv|| falls to about 1e-3
+    assert np.max(signals[settled, 0]) < 0.5 * study.scenario.detection.velocity_error_threshold
+    assert np.median(signals[(ts > 1300) & (ts < 2400), 1]) > 0.5  # persists under the fault
