@@ -153,7 +153,7 @@ def _validate(theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor)
 
 
 def isolate(theta_nominal, theta_hat, method="exhaustive", eps=0.05, k_max=5, *,
-            rel_tol=0.1, zero_floor=0.02) -> IsolationResult:
+            rel_tol=0.2, zero_floor=0.1) -> IsolationResult:
     """Isolate the parameters responsible for the difference between two parameter vectors.
 
     theta_nominal: the nominal (known good) parameters theta*_pa; theta_hat: the estimate
@@ -660,10 +660,15 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
     1. the common scale s is the median of theta_hat_i / theta_nominal_i over the clearly
        non-zero nominals (robust to fewer than half of them being faulty), then refined as
        the mean of those ratios over the parameters not currently flagged (a few rounds);
-    2. parameter i is flagged iff |theta_hat_i - s theta_nominal_i| >
-       rel_tol * max(|s theta_nominal_i|, zero_floor * s_ref), with s_ref the median of
-       |s theta_nominal_i| over the non-zero nominals: a relative test with a floor, so that
-       zero nominals are flagged only when their estimate is no longer near zero.
+    2. a parameter with a non-zero nominal is flagged iff
+       |theta_hat_i - s theta_nominal_i| > rel_tol |s theta_nominal_i| (relative, so a
+       small parameter is judged on its own size); one with a zero nominal iff
+       |theta_hat_i| > zero_floor * s_ref, with s_ref the median of |s theta_nominal_i|
+       over the non-zero nominals (an estimate of an absent coupling is never exactly zero).
+
+    The defaults (rel_tol 0.2, zero_floor 0.1) come from the paper study: once converged,
+    the estimates of its non-zero parameters stay within 15 % of the truth (d1_33 is the
+    slowest after the drag fault) and those of its zero parameters within 0.035 s_ref.
 
     Everything scales with s, so the result is invariant to scaling theta_hat by any
     non-zero constant (negative too, as for QS-FI, whose classes are spans).  Parameters
@@ -678,7 +683,8 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
 
     def flagged(s):
         sx = s * x
-        return np.abs(h - sx) > rel_tol * np.maximum(np.abs(sx), zero_floor * abs(s) * typical)
+        return np.abs(h - sx) > np.where(nonzero, rel_tol * np.abs(sx),
+                                         zero_floor * abs(s) * typical)
 
     s = _median(ratios)
     previous = None

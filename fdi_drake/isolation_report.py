@@ -20,8 +20,8 @@ class IsolatorSettings:
     eps: float = 0.05
     k_max: int = 5
     period: float = 10.0
-    rel_tol: float = 0.1
-    zero_floor: float = 0.02
+    rel_tol: float = 0.2
+    zero_floor: float = 0.1
     gate: bool = False
     gate_window: float = 50.0
     gate_rate_tol: float = 1e-3

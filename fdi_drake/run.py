@@ -30,6 +30,7 @@ class RunResult:
     logs: dict          # signal -> (times, values)
     summary: dict
     error: str | None   # why the run stopped early, or None
+    integrator_stats: dict  # steps taken and derivative evaluations
 
 
 class Progress:
@@ -78,7 +79,10 @@ def simulate(scenario: Scenario, progress=None, chunk=None) -> RunResult:
             progress(t)
     wall = time.perf_counter() - start
     logs = fdi.logs(simulator.get_context())
-    return RunResult(scenario, fdi, logs, summarize(scenario, logs, wall, error), error)
+    integrator = simulator.get_integrator()
+    stats = {"steps": integrator.get_num_steps_taken(),
+             "derivative_evaluations": integrator.get_num_derivative_evaluations()}
+    return RunResult(scenario, fdi, logs, summarize(scenario, logs, wall, error), error, stats)
 
 
 def _json_safe(value):

@@ -101,8 +101,8 @@ class Isolation:
     period: float = 10.0  # s; evaluations at t = period, 2 period, ...
     nominal: str = "given"  # "given" (the scenario's nominal) or "latched"
     latch_time: float = 1000.0  # s; with nominal: latched, theta_hat(latch_time)
-    rel_tol: float = 0.1  # relative method's tolerance
-    zero_floor: float = 0.02  # relative method's floor for zero nominals
+    rel_tol: float = 0.2  # relative method: tolerance on |theta_hat_i - s theta*_i| / |s theta*_i|
+    zero_floor: float = 0.1  # relative method: bound on zero nominals' estimates, x typical size
     gate: bool = False  # report only while the estimator is settled
     gate_window: float = 50.0  # s
     gate_rate_tol: float = 1e-3  # max normalised parameter rate inside the window

@@ -16,11 +16,11 @@ nominal: {}             # on the true parameters (the fault-free reference for F
 gains:
   alpha: 1.0
   gamma_M: 1.0          # mass block
-  gamma_D1: 20.0        # linear drag
-  gamma_D2: 30.0        # quadratic drag
-  gamma_D3: 40.0        # cubic drag
+  gamma_D1: 20.0        # drag matrix D1 (weighted by |surge|)
+  gamma_D2: 30.0        # drag matrix D2 (weighted by |heave|)
+  gamma_D3: 40.0        # drag matrix D3 (weighted by |pitch rate|)
   gamma_G: 1.0          # gravity / buoyancy
-  gamma_a: 50.0         # thruster allocation
+  gamma_a: 50.0         # actuator matrix A
 
 # Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j), j = 1..3.
 inputs:
@@ -57,8 +57,8 @@ isolation:
   period: 10.0          # s; evaluations at t = period, 2 period, ...
   nominal: given        # given (the nominal above) | latched (theta_hat at latch_time)
   latch_time: 1000.0    # s; used with nominal: latched
-  rel_tol: 0.1          # relative method: tolerance
-  zero_floor: 0.02      # relative method: floor for zero nominals
+  rel_tol: 0.2          # relative method: tolerance on each non-zero parameter
+  zero_floor: 0.1       # relative method: bound for zero nominals, x typical size
   gate: false           # report only while the estimator is settled
   gate_window: 50.0     # s
   gate_rate_tol: 0.001  # max normalised parameter rate inside the window

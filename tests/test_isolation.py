@@ -372,15 +372,24 @@ def test_relative_scale_invariant():
 
 def test_relative_zero_floor_and_undecided():
     theta_hat = PAPER_TRUE.copy()
-    theta_hat[INDEX["m12"]] = 0.001                  # below rel_tol * zero_floor * s_ref
+    s_ref = np.median(np.abs(PAPER_TRUE[PAPER_TRUE != 0]))
+    theta_hat[INDEX["m12"]] = 0.9 * 0.1 * s_ref      # below zero_floor * s_ref
     assert isolate(PAPER_TRUE, theta_hat, "relative").k == 0
-    theta_hat[INDEX["m12"]] = 0.1                    # above it
+    theta_hat[INDEX["m12"]] = 1.1 * 0.1 * s_ref      # above it
     result = isolate(PAPER_TRUE, theta_hat, "relative")
     assert result.k == 1 and list(result.faulty) == [INDEX["m12"]]
-    assert isolate(PAPER_TRUE, theta_hat, "relative", zero_floor=1.0).k == 0
+    assert isolate(PAPER_TRUE, theta_hat, "relative", zero_floor=0.2).k == 0
     assert isolate(PAPER_TRUE, theta_hat, "relative", k_max=0) == undecided(34)
     # Zero parameters (nominal and estimate zero) are never flagged.
     assert np.all(result.flags[(PAPER_TRUE == 0) & (theta_hat == 0)] == 0)
+
+
+def test_relative_small_nonzero_parameter_has_no_floor():
+    # net_weight (0.2) is 15 times smaller than s_ref: it is judged relative to itself.
+    theta_hat = from_overrides(PAPER_TRUE, {"net_weight": 0.2 * 1.25})
+    assert list(isolate(PAPER_TRUE, theta_hat, "relative").faulty) == [INDEX["net_weight"]]
+    theta_hat = from_overrides(PAPER_TRUE, {"net_weight": 0.2 * 1.15})
+    assert isolate(PAPER_TRUE, theta_hat, "relative").k == 0
 
 
 def test_relative_tolerance_is_a_parameter():

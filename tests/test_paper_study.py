@@ -6,6 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from fdi_drake.isolation_report import IsolatorSettings, replay
+from fdi_drake.parameters import PARAMETER_NAMES
 from fdi_drake.run import simulate
 from fdi_drake.scenario import load_scenario
 
@@ -69,3 +71,34 @@ def test_convergence_as_the_notes_report(study):
     assert np.median(signals[settled, 0]) < 1e-3      # notes: ||dv|| falls to about 1e-3
     assert np.max(signals[settled, 0]) < 0.5 * study.scenario.detection.velocity_error_threshold
     assert np.median(signals[(ts > 1300) & (ts < 2400), 1]) > 0.5  # persists under the fault
+
+
+def truth_at(t):
+    # An evaluation at a fault's time sees the estimate from before the fault.
+    return set() if t <= 1200.0 else ACTUATOR_FAULT if t <= 2400.0 else BOTH_FAULTS
+
+
+@pytest.mark.slow
+def test_replay_of_the_logs_gives_the_isolator_reports(study):
+    settings = IsolatorSettings.from_scenario(study.scenario.isolation)
+    replayed = replay(settings, study.logs)
+    logged = study.summary["isolations"]
+    assert [t for t, _ in replayed] == [r["time"] for r in logged]
+    for (t, result), r in zip(replayed, logged):
+        assert result.k == r["k"]
+        assert [PARAMETER_NAMES[i] for i in result.faulty] == r["faulty"], t
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["exhaustive", "relative"])
+def test_settling_gate_leaves_no_wrong_report(study, method):
+    settings = IsolatorSettings.from_scenario(study.scenario.isolation, method=method,
+                                              gate=True)
+    reports = replay(settings, study.logs)
+    decided = [(t, r) for t, r in reports if r.k is not None]
+    for t, r in decided:
+        assert {PARAMETER_NAMES[i] for i in r.faulty} == truth_at(t), (t, r)
+        assert r.k == len(truth_at(t)), (t, r)
+    # ... and it still reports each interval's fault set, not just "undecided".
+    for start, end in ((1100.0, 1200.0), (2300.0, 2400.0), (3500.0, 3600.0)):
+        assert sum(1 for t, _ in decided if start <= t <= end) >= 9
