@@ -1,14 +1,11 @@
 """Figures in the spirit of the paper's Figs. 2-4, from a run's logs."""
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.colors import BoundaryNorm, ListedColormap
 
-matplotlib.use("Agg")  # files only; no display needed
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import BoundaryNorm, ListedColormap  # noqa: E402
-
-from .detection import DETECTION_FIELDS  # noqa: E402
-from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M  # noqa: E402
+from .detection import DETECTION_FIELDS
+from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M
 
 FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
 _BLOCKS = (("mass", SLICE_M), ("drag D1", slice(4, 10)), ("drag D2", slice(10, 16)),

@@ -20,8 +20,8 @@ class NominalModelDetector(LeafSystem):
 
     Input ports: ``q``, ``v``, ``xi`` (3 each), ``dv`` (3, from the estimator).
     Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = [||dv||,
-    ||dv_nominal||]; ``detection`` (6, DETECTION_FIELDS; onset times NaN until the
-    first onset, last_velocity_exceed_time = last sample with ||dv|| >= its threshold).
+    ||dv_nominal||]; ``detection`` (DETECTION_FIELDS: the latest onset times, NaN
+    before any; last_*_exceed_time = last sample above the threshold).
     Continuous state: vnom (3). Discrete state: the detection vector.
     """
 
