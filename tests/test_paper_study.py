@@ -102,3 +102,15 @@ def test_settling_gate_leaves_no_wrong_report(study, method):
     # ... and it still reports each interval's fault set, not just "undecided".
     for start, end in ((1100.0, 1200.0), (2300.0, 2400.0), (3500.0, 3600.0)):
         assert sum(1 for t, _ in decided if start <= t <= end) >= 9
+
+
+@pytest.mark.slow
+def test_relative_method_flags_nothing_once_converged_and_reproduces_the_paper(study):
+    settings = IsolatorSettings.from_scenario(study.scenario.isolation, method="relative")
+    reports = replay(settings, study.logs)
+    healthy = [r for t, r in reports if study.scenario.detection.arm_time <= t <= 1200.0]
+    assert len(healthy) >= 60 and all(r.k == 0 for r in healthy)
+    for start, end, truth in ((2300.0, 2400.0, ACTUATOR_FAULT), (3500.0, 3600.0, BOTH_FAULTS)):
+        for t, r in reports:
+            if start <= t <= end:
+                assert {PARAMETER_NAMES[i] for i in r.faulty} == truth, (t, r)
