@@ -9,7 +9,6 @@ from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 
 from .faults import FaultSchedule, ParameterFault
 from .isolation_report import IsolatorSettings
-from .nsaid import NsAidGains
 from .scenario import Scenario
 from .systems import (
     FaultInjector,
@@ -73,14 +72,11 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         phases=np.array(inputs.phase, dtype=float)))
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
     plant = builder.AddNamedSystem("plant", Uuv3DofPlant())
-    g = scenario.gains
-    gains = NsAidGains(g.alpha, g.gamma_M, g.gamma_D1, g.gamma_D2, g.gamma_D3, g.gamma_G,
-                       g.gamma_a)
     estimator = builder.AddNamedSystem(
-        "estimator", NsAidEstimator(scenario.theta_initial_estimate(), gains))
+        "estimator", NsAidEstimator(scenario.theta_initial_estimate(), scenario.gains))
     d = scenario.detection
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
-        scenario.theta_nominal(), g.alpha, d.velocity_error_threshold,
+        scenario.theta_nominal(), scenario.gains.alpha, d.velocity_error_threshold,
         d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
         sample_period=scenario.log_period))
     iso = scenario.isolation

@@ -15,7 +15,7 @@ with dv = vhat - v. Written with scalars: these run at every derivative evaluati
 """
 
 import math
-from typing import NamedTuple
+from dataclasses import astuple, dataclass
 
 from .parameters import GRAVITY
 from .uuv3dof import generalized_force, solve_mass
@@ -25,15 +25,22 @@ class EstimatorDiverged(ArithmeticError):
     """The NS-AID state is no longer finite."""
 
 
-class NsAidGains(NamedTuple):
-    """Adaptation gains, paper Sec. V-C."""
+@dataclass
+class NsAidGains:
+    """Adaptation gains, paper Sec. V-C (also the ``gains`` section of a scenario).
+
+    Iterating gives them in the order `nsaid_derivatives` unpacks.
+    """
     alpha: float = 1.0
-    gamma_M: float = 1.0
-    gamma_D1: float = 20.0
-    gamma_D2: float = 30.0
-    gamma_D3: float = 40.0
-    gamma_G: float = 1.0
-    gamma_a: float = 50.0
+    gamma_M: float = 1.0    # mass parameters
+    gamma_D1: float = 20.0  # drag matrix D1 (weighted by |surge|)
+    gamma_D2: float = 30.0  # drag matrix D2 (weighted by |heave|)
+    gamma_D3: float = 40.0  # drag matrix D3 (weighted by |pitch rate|)
+    gamma_G: float = 1.0    # gravity/buoyancy
+    gamma_a: float = 50.0   # actuator matrix
+
+    def __iter__(self):
+        return iter(astuple(self))
 
 
 def observer_acceleration(theta, alpha, q, v, xi, v_obs):

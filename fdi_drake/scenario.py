@@ -35,6 +35,7 @@ import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from fdi_drake import parameters
+from fdi_drake.nsaid import NsAidGains
 
 #: Mirrors ``fdi_drake.isolation.METHODS`` (hard-coded to avoid an import cycle).
 ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
@@ -57,17 +58,8 @@ class Fault:
     ramp: float = 0.0  # s; 0 = abrupt, > 0 = linear ramp over this duration
 
 
-@dataclass
-class Gains:
-    """NS-AID gains, paper Sec. V-C."""
-
-    alpha: float = 1.0
-    gamma_M: float = 1.0
-    gamma_D1: float = 20.0
-    gamma_D2: float = 30.0
-    gamma_D3: float = 40.0
-    gamma_G: float = 1.0
-    gamma_a: float = 50.0
+#: NS-AID gains, paper Sec. V-C (the dataclass lives with the laws that use them).
+Gains = NsAidGains
 
 
 @dataclass

@@ -142,7 +142,7 @@ def test_validate_python_built():
         validate(Scenario(duration=-1.0))
     with pytest.raises(ScenarioError, match=r"^x\.py: faults\[0\]\.scale: unknown parameter 'a44'"):
         validate(Scenario(faults=[Fault(scale={"a44": 1.0})]), source="x.py")
-    with pytest.raises(ScenarioError, match=r"gains: expected a Gains"):
+    with pytest.raises(ScenarioError, match=r"gains: expected a NsAidGains"):
         validate(Scenario(gains={"alpha": 1.0}))
     with pytest.raises(ScenarioError, match=r"log_period: must be a finite number"):
         validate(Scenario(log_period=math.inf))

@@ -20,7 +20,7 @@ class NsAidEstimator(LeafSystem):
 
     def __init__(self, theta_hat0, gains=NsAidGains(), vhat0=(0.0, 0.0, 0.0)):
         super().__init__()
-        self.gains = NsAidGains(*gains)
+        self.gains = tuple(gains)  # a plain tuple: unpacked at every evaluation
         self._q = self.DeclareVectorInputPort("q", 3)
         self._v = self.DeclareVectorInputPort("v", 3)
         self._xi = self.DeclareVectorInputPort("xi", 3)
