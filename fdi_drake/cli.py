@@ -74,6 +74,59 @@ def cmd_diagram(args):
     return 0
 
 
+def cmd_isolability(args):
+    scenario = load_scenario(args.scenario)
+    out = _check_out_dir(args.out)
+    import dataclasses
+    import time
+
+    from . import campaign  # no Drake systems are built in this process
+
+    def number(text, option):
+        try:
+            return float(text)
+        except ValueError:
+            raise UsageError(f"{option}: expected a number, got {text!r}") from None
+
+    base = dataclasses.replace(scenario, faults=[])
+    try:
+        cases = campaign.campaign_cases(
+            base, args.parameters, [number(f, "--factors") for f in args.factors],
+            number(args.fault_time, "--fault-time"))
+        methods = campaign.check_methods(args.methods)
+        workers = campaign.check_workers(args.workers)
+    except campaign.CampaignError as e:
+        raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
+    workers = min(workers, len(cases))
+    if not args.quiet:
+        parameters = len({c.parameter for c in cases})
+        print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({parameters} "
+              f"parameters x {len(cases) // parameters} factors, fault at "
+              f"{cases[0].fault_time:g} s of {scenario.duration:g} s), methods "
+              f"{', '.join(methods)}, {workers} workers", file=sys.stderr)
+    start = time.perf_counter()
+    rows = campaign.run_campaign(base, cases, methods, workers,
+                                 progress=None if args.quiet else campaign.progress_printer())
+    wall = time.perf_counter() - start
+    settings = {"scenario_file": str(args.scenario), "workers": workers,
+                "wall_time_s": round(wall, 1)}
+    campaign.write_campaign(rows, out, scenario=base, cases=cases, methods=methods,
+                            settings=settings)
+    if not args.quiet:
+        for m in methods:
+            s = campaign.method_summary(rows, m)
+            median = s["median_isolation_delay_s"]
+            print(f"fdi-drake: {m}: {s['isolated']}/{s['cases']} isolated"
+                  + ("" if median is None else f", median delay {median:.4g} s")
+                  + f", {s['with_wrong_reports']} cases with wrong reports", file=sys.stderr)
+        diverged = len({(r["parameter"], r["factor"]) for r in rows if r["error"]})
+        if diverged:
+            print(f"fdi-drake: {diverged} cases diverged (see the note column)",
+                  file=sys.stderr)
+        print(f"fdi-drake: {len(cases)} cases in {wall:.0f} s; wrote {out}", file=sys.stderr)
+    return 0
+
+
 def make_parser():
     parser = argparse.ArgumentParser(
         prog="fdi-drake",
@@ -90,11 +143,32 @@ def make_parser():
     diagram.add_argument("--out", default="diagrams", help="output folder (default: diagrams)")
     diagram.add_argument("--name", default="paper_3dof", help="file stem (default: paper_3dof)")
     diagram.set_defaults(func=cmd_diagram)
+    iso = sub.add_parser("isolability",
+                         help="campaign: which single-parameter faults each method isolates")
+    iso.add_argument("scenario", help="scenario YAML file (its faults are replaced)")
+    iso.add_argument("--out", required=True, help="output folder")
+    iso.add_argument("--factors", nargs="+", default=["0.7", "1.3"], metavar="F",
+                     help="fault factors: the parameter is multiplied by each (default: 0.7 1.3)")
+    iso.add_argument("--fault-time", default="1200", metavar="T",
+                     help="time of the fault, s (default: 1200)")
+    iso.add_argument("--parameters", nargs="+", metavar="NAME",
+                     help="parameters to fault (default: every one with a non-zero nominal)")
+    iso.add_argument("--methods", nargs="+", default=["exhaustive", "relative+gate"],
+                     metavar="METHOD", help="isolation methods to compare: exhaustive, fast, "
+                                            "relative, each optionally with +gate (the "
+                                            "settling gate on); default: exhaustive "
+                                            "relative+gate")
+    iso.add_argument("--workers", metavar="N",
+                     help="worker processes (default: the number of CPUs)")
+    iso.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    iso.set_defaults(func=cmd_isolability)
     return parser
 
 
 def main(argv=None):
     args = make_parser().parse_args(argv)
+    import matplotlib
+    matplotlib.use("Agg")  # the command line only writes figures to files
     try:
         return args.func(args)
     except (ScenarioError, UsageError) as e:

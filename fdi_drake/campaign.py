@@ -1,0 +1,633 @@
+"""Isolability campaign: which single-parameter faults does each isolation method isolate?
+
+For every parameter (by default those with a non-zero nominal) and every factor, one
+case: the scenario with its own faults replaced by a single abrupt fault
+``Fault(time=fault_time, scale={parameter: factor})``. Each case is simulated once, in a
+worker process; the isolator is then replayed on its logs with each method
+(``isolation_report.replay``), so one simulation serves all methods.
+
+Per case and method, :func:`case_metrics` records
+
+``detected_delay_s``   first detection onset (either signal) at or after the fault, minus
+                       the fault time (None: not detected);
+``isolated``           some evaluation after the fault reported exactly the right set
+                       (k == 1, flags > 0 exactly at the parameter);
+``isolation_delay_s``  time of the first such report minus the fault time (None if not);
+``final_correct``      the last report is exactly the right set;
+``wrong_reports``      decided reports (k not None) from ``detection.arm_time`` on (the time
+                       the detector arms) whose fault set is not the truth at that time: the
+                       empty set (k == 0) up to the fault time, exactly {parameter} after it.
+                       Undecided reports are never wrong. A report made at the fault time
+                       itself reads the estimate from before the fault, so its truth is the
+                       empty set;
+``first_wrong_s``      time of the first wrong report (None if none);
+``error``              why the simulation stopped early (the case then counts as not
+                       isolated, and not finally correct), else None.
+
+Used by ``fdi-drake isolability`` (``fdi_drake.cli``), and from Python::
+
+    cases = campaign_cases(scenario, factors=(0.5,), fault_time=1200.0)
+    rows = run_campaign(scenario, cases, methods=("exhaustive",), workers=4)
+    write_campaign(rows, "results/isolability", scenario=scenario, cases=cases)
+
+Workers are started with the ``spawn`` multiprocessing method (Drake's Python systems
+cannot be pickled, and forking a process that holds Drake objects is unsafe): each
+receives the base scenario as YAML text and the case's parameter and factor, builds and
+simulates its own diagram, and sends back plain data (the metrics, not the logs).
+"""
+
+import concurrent.futures
+import csv
+import dataclasses
+import difflib
+import io
+import json
+import math
+import multiprocessing
+import os
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import isolation
+from .isolation_report import IsolatorSettings, replay
+from .parameters import INDEX, NUM_PARAMETERS, PARAMETER_NAMES
+from .scenario import Fault, Scenario, load_scenario_text, scenario_to_yaml
+from .summary import detections
+
+DEFAULT_FACTORS: tuple[float, ...] = (0.7, 1.3)
+DEFAULT_FAULT_TIME = 1200.0  # s
+DEFAULT_METHODS: tuple[str, ...] = ("exhaustive", "relative+gate")  # the paper's; the new
+
+#: Columns of isolability.csv, in order (the rows hold these and `wall_time_s`).
+CSV_FIELDS = ("parameter", "factor", "method", "detected_delay_s", "isolated",
+              "isolation_delay_s", "final_correct", "wrong_reports", "first_wrong_s", "error")
+OUTPUT_FILES = ("isolability.csv", "isolability.md", "isolability.png", "campaign.json")
+
+_ROUND = 6  # decimals kept for times (s): 100.10000000000001 - 100 -> 0.1
+
+
+class CampaignError(ValueError):
+    """A bad campaign setting. ``str()`` is one line, ``"<setting>: <problem>"``; the
+    setting (``parameters``, ``factors``, ``fault_time``, ``methods``, ``workers``) is
+    also kept as ``setting``."""
+
+    def __init__(self, setting, problem):
+        self.setting, self.problem = setting, problem
+        super().__init__(" ".join(f"{setting}: {problem}".split()))
+
+
+@dataclass(frozen=True)
+class Case:
+    """One campaign case: `parameter` multiplied by `factor` at `fault_time`."""
+
+    parameter: str
+    factor: float
+    fault_time: float
+
+    @property
+    def label(self):
+        return f"{self.parameter} x{self.factor:g}"
+
+
+# --------------------------------------------------------------------------- settings
+
+
+def _suggestion(word, choices):
+    close = difflib.get_close_matches(str(word), list(choices), n=3, cutoff=0.6)
+    return f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else ""
+
+
+def _number(value, setting):
+    if isinstance(value, bool):
+        raise CampaignError(setting, f"expected a number, got {value!r}")
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise CampaignError(setting, f"expected a number, got {value!r}") from None
+
+
+def _unique(values):
+    return tuple(dict.fromkeys(values))
+
+
+def default_parameters(scenario: Scenario) -> tuple[str, ...]:
+    """The parameters whose nominal value is non-zero (21 of 34 for the paper)."""
+    nominal = scenario.theta_nominal()
+    return tuple(name for name, value in zip(PARAMETER_NAMES, nominal) if value != 0.0)
+
+
+def check_parameters(scenario: Scenario, names) -> tuple[str, ...]:
+    """Known parameter names, deduplicated in order. A parameter whose true value is 0 is
+    refused: scaling it changes nothing, so there would be no fault to isolate."""
+    names = [names] if isinstance(names, str) else list(names)
+    if not names:
+        raise CampaignError("parameters", "no parameters given")
+    theta = scenario.theta_true()
+    for name in names:
+        if name not in INDEX:
+            raise CampaignError("parameters", f"unknown parameter {name!r}"
+                                + (_suggestion(name, PARAMETER_NAMES)
+                                   or " (valid names: m11..m33, d1_11..d3_33, net_weight, "
+                                      "buoy_x, buoy_z, a11..a33)"))
+        if theta[INDEX[name]] == 0.0:
+            raise CampaignError("parameters", f"{name} is 0 in the plant, so scaling it is "
+                                              "no fault")
+    return _unique(names)
+
+
+def check_factors(factors) -> tuple[float, ...]:
+    """Finite factors > 0 and != 1 (1 is no fault), deduplicated in order."""
+    factors = [_number(f, "factors") for f in ([factors] if np.isscalar(factors) else factors)]
+    if not factors:
+        raise CampaignError("factors", "no factors given")
+    for f in factors:
+        if not math.isfinite(f) or f <= 0.0:
+            raise CampaignError("factors", f"{f:g} is not a valid factor (must be finite "
+                                           "and > 0)")
+        if f == 1.0:
+            raise CampaignError("factors", "1 is not a fault (the parameter is unchanged)")
+    return _unique(factors)
+
+
+def check_fault_time(scenario: Scenario, fault_time) -> float:
+    """A fault time in [0, duration)."""
+    t = _number(fault_time, "fault_time")
+    if not math.isfinite(t) or t < 0.0:
+        raise CampaignError("fault_time", f"must be finite and >= 0, got {t:g}")
+    if t >= scenario.duration:
+        raise CampaignError("fault_time", f"{t:g} s is not before the end of the scenario "
+                                          f"(duration {scenario.duration:g} s)")
+    return t
+
+
+GATED = "+gate"  # suffix of a method label: the method behind the settling gate
+
+
+def method_settings(scenario: Scenario, label: str) -> IsolatorSettings:
+    """Isolator settings for a method label: ``METHOD`` runs as the scenario's isolation
+    section says, ``METHOD+gate`` with the settling gate on."""
+    method, gated, _ = label.partition(GATED)
+    overrides = {"method": method}
+    if gated:
+        overrides["gate"] = True
+    return IsolatorSettings.from_scenario(scenario.isolation, **overrides)
+
+
+def check_methods(methods) -> tuple[str, ...]:
+    """Method labels (``isolation.METHODS``, each optionally with ``+gate``), deduplicated
+    in order."""
+    methods = [methods] if isinstance(methods, str) else list(methods)
+    if not methods:
+        raise CampaignError("methods", "no methods given")
+    for m in methods:
+        method, gated, rest = m.partition(GATED)
+        if method not in isolation.METHODS or rest:
+            hint = _suggestion(method, isolation.METHODS)
+            raise CampaignError("methods", f"unknown method {m!r}{hint} (one of "
+                                           f"{', '.join(isolation.METHODS)}, each optionally "
+                                           f"with {GATED})")
+    return _unique(methods)
+
+
+def check_workers(workers) -> int:
+    """An integer >= 1; None means os.cpu_count()."""
+    if workers is None:
+        return os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)):
+        try:
+            as_int = int(str(workers))
+        except ValueError:
+            raise CampaignError("workers", f"expected an integer, got {workers!r}") from None
+        workers = as_int
+    if workers < 1:
+        raise CampaignError("workers", f"must be >= 1, got {workers}")
+    return int(workers)
+
+
+def campaign_cases(scenario: Scenario, parameters=None, factors=DEFAULT_FACTORS,
+                   fault_time=DEFAULT_FAULT_TIME) -> list[Case]:
+    """The cases, parameter-major: for each parameter (default: `default_parameters`),
+    each factor. Raises CampaignError on a bad setting."""
+    names = default_parameters(scenario) if parameters is None else check_parameters(
+        scenario, parameters)
+    factors = check_factors(factors)
+    t = check_fault_time(scenario, fault_time)
+    return [Case(name, f, t) for name in names for f in factors]
+
+
+def case_scenario(scenario: Scenario, case: Case) -> Scenario:
+    """The scenario with its faults replaced by the case's single abrupt fault."""
+    fault = Fault(time=float(case.fault_time), scale={case.parameter: float(case.factor)})
+    name = f"{scenario.name or 'scenario'}: {case.label} at {case.fault_time:g} s"
+    return dataclasses.replace(scenario, faults=[fault], name=name)
+
+
+# --------------------------------------------------------------------------- metrics
+
+
+def _seconds(value):
+    return None if value is None else round(float(value), _ROUND)
+
+
+def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAULT_METHODS,
+                 *, factor=None, error=None) -> list[dict]:
+    """The metrics of one case (see the module docstring), one row per method, from the
+    case's logs (``{signal: (times, values)}`` as in ``RunResult.logs``; only
+    ``detection``, ``isolation``, ``theta_hat`` and ``theta_nominal`` are read).
+
+    `scenario` supplies the isolator settings and ``detection.arm_time``; `factor` (only
+    copied into the rows) defaults to the scale of `parameter` in the scenario's faults.
+    `error`: why the run stopped early, if it did (the case is then not isolated).
+    """
+    if factor is None:
+        factor = next((float(f.scale[parameter]) for f in scenario.faults
+                       if parameter in f.scale), None)
+    index = INDEX[parameter]
+    truth_after = np.zeros(NUM_PARAMETERS, dtype=bool)
+    truth_after[index] = True
+    fault_time = float(fault_time)
+    arm_time = float(scenario.detection.arm_time)
+
+    onsets = [d["time"] for d in detections(logs["detection"]) if d["time"] >= fault_time]
+    detected_delay = _seconds(onsets[0] - fault_time) if onsets else None
+
+    rows = []
+    for method in methods:
+        reports = replay(method_settings(scenario, method), logs)
+        first_right = first_wrong = None
+        wrong = 0
+        last_right = False
+        for t, result in reports:
+            after = t > fault_time
+            right = (result.k == 1 and after
+                     and np.array_equal(result.flags > 0, truth_after))
+            if right and first_right is None:
+                first_right = t
+            if result.k is not None and t >= arm_time:
+                correct = right if after else result.k == 0
+                if not correct:
+                    wrong += 1
+                    if first_wrong is None:
+                        first_wrong = t
+            last_right = right
+        isolated = first_right is not None and error is None
+        rows.append({
+            "parameter": parameter,
+            "factor": None if factor is None else float(factor),
+            "method": method,
+            "detected_delay_s": detected_delay,
+            "isolated": isolated,
+            "isolation_delay_s": _seconds(first_right - fault_time) if isolated else None,
+            "final_correct": bool(last_right) and error is None,
+            "wrong_reports": wrong,
+            "first_wrong_s": _seconds(first_wrong),
+            "error": error,
+        })
+    return rows
+
+
+
+# --------------------------------------------------------------------------- running
+
+
+def _run_case(scenario_yaml, parameter, factor, fault_time, methods):
+    """Worker: simulate one case and return its metrics (plain data, picklable)."""
+    from .run import simulate  # Drake's systems: built here, in the worker
+
+    base = load_scenario_text(scenario_yaml, "<campaign scenario>")
+    case = Case(parameter, float(factor), float(fault_time))
+    scenario = case_scenario(base, case)
+    start = time.perf_counter()
+    result = simulate(scenario)
+    rows = case_metrics(scenario, result.logs, parameter, fault_time, methods,
+                        factor=factor, error=result.error)
+    wall = round(time.perf_counter() - start, 3)
+    for row in rows:
+        row["wall_time_s"] = wall
+    return {"rows": rows, "wall_time_s": wall, "error": result.error}
+
+
+def progress_printer(stream=None):
+    """A `progress` callback for run_campaign writing ``[ 5/42] a11 x0.7 done in 14.2 s``."""
+
+    def progress(done, total, case, wall_time_s, error):
+        out = stream if stream is not None else sys.stderr
+        width = len(str(total))
+        line = f"[{done:{width}d}/{total}] {case.label} done in {wall_time_s:.1f} s"
+        if error:
+            line += f" ({error})"
+        out.write(line + "\n")
+        out.flush()
+
+    return progress
+
+
+def run_campaign(scenario: Scenario, cases, methods=DEFAULT_METHODS, workers=None,
+                 progress=None) -> list[dict]:
+    """Simulate every case in worker processes and return the metric rows, one per case
+    and method, in the order of `cases` then `methods`.
+
+    workers: number of processes (default os.cpu_count(); never more than the cases).
+    progress(done, total, case, wall_time_s, error) is called as each case finishes.
+    """
+    methods = check_methods(methods)
+    workers = check_workers(workers)
+    cases = list(cases)
+    if not cases:
+        return []
+    text = scenario_to_yaml(scenario)
+    results = [None] * len(cases)
+    context = multiprocessing.get_context("spawn")
+    executor = concurrent.futures.ProcessPoolExecutor(
+        max_workers=min(workers, len(cases)), mp_context=context)
+    try:
+        futures = {executor.submit(_run_case, text, c.parameter, c.factor, c.fault_time,
+                                   methods): i for i, c in enumerate(cases)}
+        for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
+            i = futures[future]
+            results[i] = future.result()
+            if progress is not None:
+                progress(done, len(cases), cases[i], results[i]["wall_time_s"],
+                         results[i]["error"])
+    except BaseException:
+        executor.shutdown(wait=False, cancel_futures=True)
+        raise
+    executor.shutdown(wait=True)
+    return [row for result in results for row in result["rows"]]
+
+
+# --------------------------------------------------------------------------- outputs
+
+
+def _json_safe(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    return value
+
+
+def _csv_text(rows):
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore",
+                            lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: "" if row.get(k) is None else row[k] for k in CSV_FIELDS})
+    return buffer.getvalue()
+
+
+def _methods_of(rows):
+    return _unique(row["method"] for row in rows)
+
+
+def _cases_of(rows):
+    """[(parameter, factor)] in row order."""
+    return list(_unique((row["parameter"], row["factor"]) for row in rows))
+
+
+def _by_key(rows):
+    return {(row["parameter"], row["factor"], row["method"]): row for row in rows}
+
+
+def _fmt_s(value):
+    return f"{value:.4g} s"
+
+
+def method_summary(rows, method) -> dict:
+    """{"cases", "isolated", "median_isolation_delay_s", "with_wrong_reports",
+    "final_correct", "diverged"} over the rows of one method."""
+    mine = [r for r in rows if r["method"] == method]
+    delays = [r["isolation_delay_s"] for r in mine if r["isolated"]]
+    return {
+        "cases": len(mine),
+        "isolated": sum(1 for r in mine if r["isolated"]),
+        "median_isolation_delay_s": statistics.median(delays) if delays else None,
+        "with_wrong_reports": sum(1 for r in mine if r["wrong_reports"] > 0),
+        "final_correct": sum(1 for r in mine if r["final_correct"]),
+        "diverged": sum(1 for r in mine if r["error"]),
+    }
+
+
+def markdown_table(rows, title="Isolability", fault_time=None) -> str:
+    """isolability.md: a row per parameter x factor, then a summary line per method."""
+    methods = _methods_of(rows)
+    table = _by_key(rows)
+    any_error = any(r["error"] for r in rows)
+    header = ["parameter", "factor", "detected after"]
+    for m in methods:
+        header += [m, f"{m} wrong reports"]
+    if any_error:
+        header.append("note")
+    lines = [f"# {title}", ""]
+    if fault_time is not None:
+        lines += [(f"Single abrupt fault at t = {fault_time:g} s: the parameter is multiplied "
+                   "by the factor. Delays are counted from the fault. Wrong reports: decided "
+                   "isolator reports after arming that name another fault set than the truth "
+                   "(none before the fault, exactly the parameter after it)."), ""]
+    lines += ["| " + " | ".join(header) + " |",
+              "|" + "|".join(["---"] * 2 + ["---:"] + ["---", "---:"] * len(methods)
+                             + (["---"] if any_error else [])) + "|"]
+    for parameter, factor in _cases_of(rows):
+        first = table[(parameter, factor, methods[0])]
+        delay = first["detected_delay_s"]
+        cells = [f"`{parameter}`", f"{factor:g}",
+                 "not detected" if delay is None else _fmt_s(delay)]
+        for m in methods:
+            row = table[(parameter, factor, m)]
+            cells.append(f"isolated after {_fmt_s(row['isolation_delay_s'])}"
+                         if row["isolated"] else "missed")
+            cells.append(str(row["wrong_reports"]))
+        if any_error:
+            cells.append(first["error"].replace("|", "/") if first["error"] else "")
+        lines.append("| " + " | ".join(cells) + " |")
+    lines.append("")
+    for m in methods:
+        s = method_summary(rows, m)
+        median = ("-" if s["median_isolation_delay_s"] is None
+                  else _fmt_s(s["median_isolation_delay_s"]))
+        wrong = s["with_wrong_reports"]
+        line = (f"- **{m}**: {s['isolated']}/{s['cases']} isolated, median isolation delay "
+                f"{median}, {wrong} case{'' if wrong == 1 else 's'} with wrong reports, "
+                f"{s['final_correct']}/{s['cases']} correct at the end")
+        if s["diverged"]:
+            line += f", {s['diverged']} diverged"
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def figure_isolability(rows, title="Isolability of single-parameter faults"):
+    """Parameters across, factor x method down; colour = isolation delay (log scale),
+    grey = missed, black = the simulation diverged; a marker where wrong reports were made."""
+    import matplotlib.pyplot as plt  # imported here: the workers never need it
+    from matplotlib.colors import LogNorm
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    methods = _methods_of(rows)
+    cases = _cases_of(rows)
+    table = _by_key(rows)
+    parameters = list(_unique(p for p, _ in cases))
+    factors = list(_unique(f for _, f in cases))
+    lines_ = [(f, m) for f in factors for m in methods]
+    delay = np.full((len(lines_), len(parameters)), np.nan)
+    state = np.zeros_like(delay)  # 0 no case, 1 isolated, 2 missed, 3 diverged
+    wrong = np.zeros_like(delay)
+    for i, (f, m) in enumerate(lines_):
+        for j, p in enumerate(parameters):
+            row = table.get((p, f, m))
+            if row is None:
+                continue
+            wrong[i, j] = row["wrong_reports"]
+            if row["error"]:
+                state[i, j] = 3
+            elif row["isolated"]:
+                state[i, j], delay[i, j] = 1, max(row["isolation_delay_s"], 1e-3)
+            else:
+                state[i, j] = 2
+
+    width = max(6.0, 0.42 * len(parameters) + 2.8)
+    height = max(2.6, 0.42 * len(lines_) + 1.9)
+    fig, ax = plt.subplots(figsize=(width, height), constrained_layout=True)
+    background = np.where(state == 2, 0.86, np.where(state == 3, 0.0, 1.0))
+    ax.imshow(np.dstack([background] * 3), aspect="auto", interpolation="nearest")
+    finite = delay[np.isfinite(delay)]
+    cmap = plt.get_cmap("viridis")
+    if finite.size:
+        lo, hi = float(finite.min()), float(finite.max())
+        if hi <= lo * 1.5:
+            lo, hi = lo / 1.5, hi * 1.5
+        image = ax.imshow(np.ma.masked_invalid(delay), aspect="auto", interpolation="nearest",
+                          cmap=cmap, norm=LogNorm(vmin=lo, vmax=hi))
+        bar = fig.colorbar(image, ax=ax, fraction=0.04, pad=0.01)
+        bar.set_label("isolation delay after the fault (s)")
+    norm = image.norm if finite.size else None
+    for i, j in zip(*np.nonzero(state == 1)):
+        shade = cmap(norm(delay[i, j]))
+        light = 0.299 * shade[0] + 0.587 * shade[1] + 0.114 * shade[2] > 0.5
+        ax.text(j, i, f"{delay[i, j]:.0f}", ha="center", va="center", fontsize=6.5,
+                color="black" if light else "white")
+    ii, jj = np.nonzero(wrong > 0)
+    ax.scatter(jj + 0.3, ii - 0.28, marker="v", s=22, c="#d62728", edgecolors="white",
+               linewidths=0.5, zorder=3)
+    ax.set_xticks(range(len(parameters)), parameters, rotation=60, ha="right", fontsize=8)
+    ax.set_yticks(range(len(lines_)), [f"\u00d7{f:g}  {m}" for f, m in lines_], fontsize=8)
+    ax.set_xticks(np.arange(len(parameters) + 1) - 0.5, minor=True)
+    ax.set_yticks(np.arange(len(lines_) + 1) - 0.5, minor=True)
+    ax.grid(which="minor", color="white", lw=1.0)
+    ax.tick_params(which="minor", length=0)
+    for k in range(1, len(factors)):
+        ax.axhline(k * len(methods) - 0.5, color="k", lw=1.2)
+    ax.set_xlabel("faulty parameter")
+    ax.set_ylabel("fault factor, isolation method")
+    ax.set_title(title, fontsize=11, loc="left")
+    handles = [Patch(facecolor="0.86", edgecolor="0.6", label="missed"),
+               Line2D([], [], marker="v", ls="", color="#d62728", markeredgecolor="white",
+                      label="wrong reports")]
+    if (state == 3).any():
+        handles.insert(1, Patch(facecolor="black", label="diverged"))
+    ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+              ncol=len(handles), fontsize=8, frameon=False, borderaxespad=0.2)
+    return fig
+
+
+def _write_staged(out_dir, files):
+    """Write {name: bytes or callable(path)} into out_dir all at once: into a fresh
+    folder beside it first, then moved into place, so nothing is half-written."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    try:
+        for name, content in files.items():
+            if callable(content):
+                content(staging / name)
+            else:
+                (staging / name).write_bytes(content)
+        if out_dir.exists():
+            for item in staging.iterdir():
+                os.replace(item, out_dir / item.name)
+            staging.rmdir()
+        else:
+            os.replace(staging, out_dir)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)
+    return out_dir
+
+
+def write_campaign(rows, out_dir, *, scenario=None, cases=None, methods=None, settings=None,
+                   title=None) -> Path:
+    """Write isolability.csv, isolability.md, isolability.png and campaign.json.
+
+    `settings` (a JSON-able dict) goes into campaign.json beside what is known from the
+    other arguments (the scenario as YAML, the cases, the methods) and the summaries.
+    """
+    rows = [dict(r) for r in rows]
+    if not rows:
+        raise ValueError("no rows to write")
+    methods = tuple(methods) if methods is not None else _methods_of(rows)
+    fault_times = _unique(c.fault_time for c in cases) if cases else ()
+    fault_time = fault_times[0] if len(fault_times) == 1 else None
+    name = scenario.name if scenario is not None and scenario.name else None
+    title = title or "Isolability of single-parameter faults" + (f" ({name})" if name else "")
+    everything = dict(settings or {})
+    if scenario is not None:
+        everything.setdefault("scenario_name", scenario.name)
+        everything.setdefault("scenario_yaml", scenario_to_yaml(scenario))
+    if cases is not None:
+        everything.setdefault("parameters", list(_unique(c.parameter for c in cases)))
+        everything.setdefault("factors", list(_unique(c.factor for c in cases)))
+        everything.setdefault("fault_time", fault_time)
+    everything.setdefault("methods", list(methods))
+    document = {"settings": everything,
+                "summary": {m: method_summary(rows, m) for m in methods},
+                "rows": rows}
+
+    def save_png(path):
+        import matplotlib.pyplot as plt
+
+        fig = figure_isolability(rows, title=title)
+        fig.savefig(path, dpi=200)
+        plt.close(fig)
+
+    return _write_staged(out_dir, {
+        "isolability.csv": _csv_text(rows).encode(),
+        "isolability.md": markdown_table(rows, title=title, fault_time=fault_time).encode(),
+        "isolability.png": save_png,
+        "campaign.json": (json.dumps(_json_safe(document), indent=2) + "\n").encode(),
+    })
+
+
+__all__ = [
+    "CSV_FIELDS",
+    "DEFAULT_FACTORS",
+    "DEFAULT_FAULT_TIME",
+    "DEFAULT_METHODS",
+    "OUTPUT_FILES",
+    "CampaignError",
+    "Case",
+    "campaign_cases",
+    "case_metrics",
+    "case_scenario",
+    "check_factors",
+    "check_fault_time",
+    "check_methods",
+    "check_parameters",
+    "check_workers",
+    "default_parameters",
+    "figure_isolability",
+    "markdown_table",
+    "method_summary",
+    "progress_printer",
+    "run_campaign",
+    "write_campaign",
+]

@@ -1,0 +1,377 @@
+"""The isolability campaign: metrics on synthetic logs, a real two-case campaign in worker
+processes, and ``fdi-drake isolability`` end to end (outputs, one-line errors)."""
+
+import csv
+import dataclasses
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fdi_drake import isolation
+from fdi_drake.campaign import (
+    CSV_FIELDS,
+    OUTPUT_FILES,
+    CampaignError,
+    Case,
+    campaign_cases,
+    case_metrics,
+    case_scenario,
+    check_methods,
+    check_workers,
+    default_parameters,
+    markdown_table,
+    run_campaign,
+    write_campaign,
+)
+from fdi_drake.cli import main
+from fdi_drake.detection import DETECTION_FIELDS
+from fdi_drake.diagram import LOGGED_SIGNALS
+from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
+from fdi_drake.scenario import Detection, Fault, Isolation, Scenario, load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "scenarios" / "paper_3dof.yaml"
+CONVERGED = {name: float(value) for name, value in zip(PARAMETER_NAMES, PAPER_TRUE)}
+
+
+def converged_scenario(duration, arm_time, **changes):
+    """The paper's study with the estimator starting at the true parameters."""
+    return Scenario(duration=duration, initial_estimate=dict(CONVERGED),
+                    detection=Detection(arm_time=arm_time), name="converged", **changes)
+
+
+# ----------------------------------------------------------------------- synthetic logs
+
+LOG_PERIOD = 0.1
+NOMINAL = np.array(PAPER_TRUE, dtype=float)
+
+
+def scaled(**factors):
+    theta = NOMINAL.copy()
+    for name, factor in factors.items():
+        theta[INDEX[name]] *= factor
+    return theta
+
+
+#: Estimates that the exhaustive QS-FI isolates as:
+RIGHT = 3.0 * scaled(a11=0.5)                   # {a11} (at another scale: QS-FI is projective)
+WRONG_ONE = scaled(a12=0.5)                     # {a12}
+WRONG_TWO = scaled(a11=0.5, d1_11=1.5)          # {a11, d1_11}
+UNDECIDED = scaled(m11=1.5, d1_22=0.5, d2_33=1.6, d3_11=0.4, a12=1.7, a23=0.3, a33=1.5)
+
+
+def test_the_synthetic_estimates_isolate_as_intended():
+    def faulty(theta):
+        r = isolation.isolate(NOMINAL, theta, "exhaustive")
+        return r.k, [PARAMETER_NAMES[i] for i in r.faulty]
+
+    assert faulty(NOMINAL) == (0, [])
+    assert faulty(RIGHT) == (1, ["a11"])
+    assert faulty(WRONG_ONE) == (1, ["a12"])
+    assert faulty(WRONG_TWO) == (2, ["d1_11", "a11"])
+    assert faulty(UNDECIDED) == (None, [])
+
+
+def fake_logs(duration, estimate, onsets, period=10.0):
+    """Logs shaped like FdiDiagram.logs: estimate(t) -> theta_hat; onsets = {field: [t]}
+    (velocity_onset_time / nominal_onset_time); isolator evaluations every `period` s."""
+    t = np.round(np.arange(0.0, duration + LOG_PERIOD / 2, LOG_PERIOD), 9)
+    theta_hat = np.array([estimate(ti) for ti in t])
+    detection = np.tile(np.array([1.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf]),
+                        (len(t), 1))
+    for field, times in onsets.items():
+        column = DETECTION_FIELDS.index(field)
+        for onset in sorted(times):
+            detection[t >= onset, column] = onset
+    report = np.full((len(t), 2 + NUM_PARAMETERS), -1.0)
+    report[:, 0] = np.where(t >= period, np.floor(t / period + 1e-9) * period, math.nan)
+    logs = {"theta_hat": (t, theta_hat),
+            "theta_nominal": (t, np.tile(NOMINAL, (len(t), 1))),
+            "detection": (t, detection),
+            "isolation": (t, report)}
+    # Only these are read; the rest are there so the dict looks like a real run's logs.
+    for name in LOGGED_SIGNALS:
+        logs.setdefault(name, (t, np.zeros((len(t), 3))))
+    return logs
+
+
+def piecewise(*pieces, default=NOMINAL):
+    """estimate(t) = the theta of the first (start, end, theta) with start < t < end."""
+    def estimate(t):
+        for start, end, theta in pieces:
+            if start < t < end:
+                return theta
+        return default
+    return estimate
+
+
+SYNTHETIC = Scenario(duration=200.0, detection=Detection(arm_time=20.0),
+                     faults=[Fault(time=100.0, scale={"a11": 0.5})])
+
+
+def test_case_metrics_on_synthetic_logs():
+    logs = fake_logs(200.0, piecewise(
+        (5, 15, WRONG_ONE),      # t = 10: wrong, but before arming: not counted
+        (25, 35, WRONG_ONE),     # t = 30: a false isolation before the fault: wrong
+        (45, 55, UNDECIDED),     # t = 50: undecided: never wrong
+        (100, 135, WRONG_TWO),   # t = 110, 120, 130: {a11, d1_11}: wrong
+        (135, 145, RIGHT),       # t = 140: first right report
+        (145, 155, UNDECIDED),   # t = 150: undecided again
+        (155, 1e9, RIGHT),       # t = 160..200: right (at t = 100 still the nominal: right)
+    ), {"nominal_onset_time": [50.0, 100.3], "velocity_onset_time": [101.0]})
+    rows = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive", "fast"))
+    assert [r["method"] for r in rows] == ["exhaustive", "fast"]
+    expected = {"parameter": "a11", "factor": 0.5, "detected_delay_s": 0.3,
+                "isolated": True, "isolation_delay_s": 40.0, "final_correct": True,
+                "wrong_reports": 4, "first_wrong_s": 30.0, "error": None}
+    for row in rows:
+        assert {k: row[k] for k in expected} == expected, row["method"]
+
+
+def test_case_metrics_misses_and_diverged_runs():
+    # Never exactly {a11}: always the pair after the fault; no onset after the fault.
+    logs = fake_logs(200.0, piecewise((100, 1e9, WRONG_TWO)), {"nominal_onset_time": [60.0]})
+    (row,) = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive",))
+    assert row["detected_delay_s"] is None
+    assert not row["isolated"] and row["isolation_delay_s"] is None
+    assert not row["final_correct"]
+    assert row["wrong_reports"] == 10 and row["first_wrong_s"] == 110.0  # t = 110..200
+
+    # Right at the end, but not at the last report.
+    logs = fake_logs(200.0, piecewise((100, 195, RIGHT), (195, 1e9, WRONG_ONE)), {})
+    (row,) = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive",))
+    assert row["isolated"] and row["isolation_delay_s"] == 10.0
+    assert not row["final_correct"] and row["wrong_reports"] == 1
+    assert row["first_wrong_s"] == 200.0
+
+    # A run that stopped early counts as not isolated, whatever it logged.
+    logs = fake_logs(150.0, piecewise((100, 1e9, RIGHT)), {"velocity_onset_time": [100.1]})
+    (row,) = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive",),
+                          error="simulation stopped at t = 150 s: boom")
+    assert row["error"] == "simulation stopped at t = 150 s: boom"
+    assert not row["isolated"] and row["isolation_delay_s"] is None
+    assert not row["final_correct"]
+    assert row["detected_delay_s"] == pytest.approx(0.1) and row["wrong_reports"] == 0
+
+
+def test_case_metrics_uses_the_scenarios_isolator_settings():
+    # With k_max = 1 the pair {a11, d1_11} is undecided, hence not wrong.
+    logs = fake_logs(200.0, piecewise((100, 135, WRONG_TWO), (135, 1e9, RIGHT)), {})
+    narrow = dataclasses.replace(SYNTHETIC, isolation=Isolation(k_max=1))
+    (wide,) = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive",))
+    (row,) = case_metrics(narrow, logs, "a11", 100.0, ("exhaustive",))
+    assert wide["wrong_reports"] == 3
+    assert row["wrong_reports"] == 0 and row["isolation_delay_s"] == 40.0
+
+
+def test_markdown_and_files_from_rows(tmp_path):
+    logs = fake_logs(200.0, piecewise((100, 135, WRONG_TWO), (135, 1e9, RIGHT)), {
+        "velocity_onset_time": [100.2]})
+    rows = (case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive", "relative"))
+            + case_metrics(SYNTHETIC, fake_logs(200.0, piecewise(), {}), "a12", 100.0,
+                           ("exhaustive", "relative"), factor=0.5))
+    text = markdown_table(rows)
+    assert "| `a11` | 0.5 | 0.2 s | isolated after 40 s | 3 |" in text
+    # The estimate stays nominal: "no fault" at each of the 10 evaluations after it.
+    assert "| `a12` | 0.5 | not detected | missed | 10 |" in text
+    assert "- **exhaustive**: 1/2 isolated, median isolation delay 40 s, 2 cases with wrong" \
+           in text
+    out = write_campaign(rows, tmp_path / "out", scenario=SYNTHETIC)
+    assert sorted(p.name for p in out.iterdir()) == sorted(OUTPUT_FILES)
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
+
+
+# ----------------------------------------------------------------------- settings
+
+
+def test_default_cases_of_the_paper():
+    scenario = load_scenario(PAPER)
+    names = default_parameters(scenario)
+    assert len(names) == 21
+    assert names == tuple(n for n, v in zip(PARAMETER_NAMES, scenario.theta_nominal()) if v)
+    cases = campaign_cases(scenario)
+    assert len(cases) == 42
+    assert cases[:2] == [Case("m11", 0.7, 1200.0), Case("m11", 1.3, 1200.0)]
+    one = case_scenario(scenario, cases[1])
+    assert one.faults == [Fault(time=1200.0, scale={"m11": 1.3})]
+    assert scenario.faults != one.faults  # the base is left alone
+
+
+@pytest.mark.parametrize("kwargs, setting, detail", [
+    ({"parameters": ["a44"]}, "parameters", "unknown parameter 'a44'"),
+    ({"parameters": ["m12"]}, "parameters", "m12 is 0"),
+    ({"parameters": []}, "parameters", "no parameters"),
+    ({"factors": [0.0]}, "factors", "0 is not a valid factor"),
+    ({"factors": [-0.5]}, "factors", "-0.5 is not a valid factor"),
+    ({"factors": [math.nan]}, "factors", "nan is not a valid factor"),
+    ({"factors": [math.inf]}, "factors", "inf is not a valid factor"),
+    ({"factors": [1.0]}, "factors", "not a fault"),
+    ({"fault_time": 3600.0}, "fault_time", "not before the end"),
+    ({"fault_time": -1.0}, "fault_time", ">= 0"),
+])
+def test_bad_campaign_settings(kwargs, setting, detail):
+    with pytest.raises(CampaignError) as e:
+        campaign_cases(load_scenario(PAPER), **kwargs)
+    assert e.value.setting == setting and detail in str(e.value)
+    assert "\n" not in str(e.value)
+
+
+def test_bad_methods_and_workers():
+    with pytest.raises(CampaignError, match="unknown method 'exhaustiv'.*did you mean"):
+        check_methods(["exhaustiv"])
+    with pytest.raises(CampaignError, match="must be >= 1"):
+        check_workers(0)
+    assert check_methods(["fast", "exhaustive", "fast"]) == ("fast", "exhaustive")
+    assert check_workers(None) >= 1
+
+
+# ----------------------------------------------------------------------- a real campaign
+
+
+def test_real_campaign_in_two_workers():
+    scenario = converged_scenario(300.0, 20.0)
+    cases = campaign_cases(scenario, ["a11", "d2_22"], [0.5], 100.0)
+    seen = []
+    rows = run_campaign(scenario, cases, ("exhaustive", "fast", "relative"), workers=2,
+                        progress=lambda *a: seen.append(a))
+    assert sorted(done for done, *_ in seen) == [1, 2]
+    assert {case for _, _, case, _, _ in seen} == set(cases)
+    assert [(r["parameter"], r["method"]) for r in rows] == [
+        (p, m) for p in ("a11", "d2_22") for m in ("exhaustive", "fast", "relative")]
+    table = {(r["parameter"], r["method"]): r for r in rows}
+    for row in rows:
+        assert row["error"] is None and row["factor"] == 0.5
+        # The fault shows in both signals at the first detector sample after it.
+        assert 0 < row["detected_delay_s"] <= 0.5
+        # The estimator starts converged: nothing is reported before the fault.
+        assert row["first_wrong_s"] is None or row["first_wrong_s"] > 100.0
+    for parameter in ("a11", "d2_22"):
+        exhaustive = table[(parameter, "exhaustive")]
+        # QS-FI reports larger sets while NS-AID re-converges, then exactly the parameter
+        # from t = 170 s on (a11: k = 3, 2, 2 at 140-160 s; d2_22: 4-5 parameters).
+        assert exhaustive["isolated"], exhaustive
+        assert 30.0 <= exhaustive["isolation_delay_s"] <= 100.0
+        assert exhaustive["final_correct"]
+        assert exhaustive["wrong_reports"] >= 1
+        # `fast` is exact: the same flags, so the same metrics.
+        fast = table[(parameter, "fast")]
+        assert {**fast, "method": "exhaustive"} == exhaustive
+
+
+# ----------------------------------------------------------------------- command line
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "fdi_drake.cli", *map(str, args)],
+                          capture_output=True, text=True, cwd=ROOT, check=False)
+
+
+TINY = ("duration: 60\ndetection: {arm_time: 10}\n"
+        "initial_estimate: {" + ", ".join(f"{k}: {v!r}" for k, v in CONVERGED.items()) + "}\n"
+        "faults: [{time: 5, scale: {d1_11: 2.0}}]\n")  # replaced by the campaign's fault
+
+
+def test_cli_tiny_campaign_writes_every_output(tmp_path):
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY)
+    out = tmp_path / "iso"
+    result = cli("isolability", path, "--out", out, "--parameters", "a11", "--factors", "0.5",
+                 "--fault-time", "30", "--workers", "1")
+    assert result.returncode == 0, result.stderr
+    assert "[1/1] a11 x0.5 done in" in result.stderr
+    assert sorted(p.name for p in out.iterdir()) == sorted(OUTPUT_FILES)
+    with open(out / "isolability.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert tuple(rows[0]) == CSV_FIELDS
+    assert [(r["parameter"], r["factor"], r["method"]) for r in rows] == [
+        ("a11", "0.5", "exhaustive"), ("a11", "0.5", "relative+gate")]
+    assert all(float(r["detected_delay_s"]) <= 0.5 for r in rows)
+    md = (out / "isolability.md").read_text()
+    assert "| parameter | factor | detected after | exhaustive | exhaustive wrong reports |" in md
+    assert md.count("\n| `a11` | 0.5 |") == 1
+    assert "- **exhaustive**: " in md and "- **relative+gate**: " in md
+    assert (out / "isolability.png").stat().st_size > 10_000
+    document = json.loads((out / "campaign.json").read_text())
+    assert document["settings"]["fault_time"] == 30.0
+    assert document["settings"]["parameters"] == ["a11"]
+    assert "faults: []" in document["settings"]["scenario_yaml"]
+    assert len(document["rows"]) == 2
+
+
+def test_cli_quiet_campaign_prints_nothing(tmp_path, capsys):
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY.replace("duration: 60", "duration: 15"))
+    code = main(["isolability", str(path), "--out", str(tmp_path / "o"), "--parameters",
+                 "a11", "--factors", "0.5", "--fault-time", "12", "--methods", "fast",
+                 "--quiet"])
+    assert code == 0
+    assert capsys.readouterr().err == ""
+    assert (tmp_path / "o" / "isolability.md").exists()
+
+
+BAD_ARGUMENTS = [
+    (["--parameters", "a44"], "--parameters: unknown parameter 'a44'"),
+    (["--factors", "0"], "--factors: 0 is not a valid factor"),
+    (["--fault-time", "60"], "--fault-time: 60 s is not before the end"),
+]
+MORE_BAD_ARGUMENTS = [
+    (["--factors", "0.5", "-2"], "--factors: -2 is not a valid factor"),
+    (["--factors", "nan"], "--factors: nan"),
+    (["--factors", "half"], "--factors: expected a number"),
+    (["--fault-time", "-1"], "--fault-time: must be finite and >= 0"),
+    (["--methods", "relatve"], "--methods: unknown method 'relatve'"),
+    (["--workers", "0"], "--workers: must be >= 1"),
+    (["--workers", "two"], "--workers: expected an integer"),
+]
+
+
+@pytest.mark.parametrize("extra, message", BAD_ARGUMENTS)
+def test_cli_bad_input_is_one_line_exit_2_nothing_written(tmp_path, extra, message):
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY)
+    out = tmp_path / "iso"
+    fault_time = [] if "--fault-time" in extra else ["--fault-time", "30"]
+    result = cli("isolability", path, "--out", out, *fault_time, *extra)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr
+    assert not out.exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["tiny.yaml"]
+
+
+@pytest.mark.parametrize("extra, message", MORE_BAD_ARGUMENTS + [
+    (["--parameters", "a11", "a4"], "--parameters: unknown parameter 'a4'"),
+])
+def test_more_bad_input_in_process(tmp_path, capsys, extra, message):
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY)
+    out = tmp_path / "iso"
+    fault_time = [] if "--fault-time" in extra else ["--fault-time", "30"]
+    assert main(["isolability", str(path), "--out", str(out), *fault_time, *extra]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], lines
+    assert not out.exists()
+
+
+def test_cli_bad_scenario_is_one_line(tmp_path, capsys):
+    path = tmp_path / "bad.yaml"
+    path.write_text("duration: -3\n")
+    assert main(["isolability", str(path), "--out", str(tmp_path / "o")]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "duration" in lines[0]
+    assert not (tmp_path / "o").exists()
+
+
+def test_gated_method_label_turns_the_gate_on():
+    from fdi_drake.campaign import method_settings
+    scenario = Scenario()
+    assert method_settings(scenario, "relative").gate is False
+    gated = method_settings(scenario, "relative+gate")
+    assert gated.gate is True and gated.method == "relative"
+    with pytest.raises(CampaignError, match="relative\\+gat"):
+        check_methods(["relative+gat"])
