@@ -14,13 +14,15 @@ Per case and method, :func:`case_metrics` records
                        (k == 1, flags > 0 exactly at the parameter);
 ``isolation_delay_s``  time of the first such report minus the fault time (None if not);
 ``final_correct``      the last report is exactly the right set;
-``wrong_reports``      decided reports (k not None) from ``detection.arm_time`` on (the time
-                       the detector arms) whose fault set is not the truth at that time: the
-                       empty set (k == 0) up to the fault time, exactly {parameter} after it.
-                       Undecided reports are never wrong. A report made at the fault time
-                       itself reads the estimate from before the fault, so its truth is the
-                       empty set;
+``wrong_reports``      decided reports from ``detection.arm_time`` on (the time the detector
+                       arms) that name a wrong fault: any fault before the fault time, a
+                       fault set other than exactly {parameter} after it. Undecided reports
+                       are never wrong, and neither is "no fault" after the fault (counted
+                       apart, below). A report made at the fault time itself reads the
+                       estimate from before the fault, so its truth is the empty set;
 ``first_wrong_s``      time of the first wrong report (None if none);
+``healthy_reports_after_fault``  reports of "no fault" (k == 0) after the fault: the
+                       fault not seen yet, or missed altogether;
 ``error``              why the simulation stopped early (the case then counts as not
                        isolated, and not finally correct), else None.
 
@@ -67,7 +69,8 @@ DEFAULT_METHODS: tuple[str, ...] = ("exhaustive", "relative+gate")  # the paper'
 
 #: Columns of isolability.csv, in order (the rows hold these and `wall_time_s`).
 CSV_FIELDS = ("parameter", "factor", "method", "detected_delay_s", "isolated",
-              "isolation_delay_s", "final_correct", "wrong_reports", "first_wrong_s", "error")
+              "isolation_delay_s", "final_correct", "wrong_reports", "first_wrong_s",
+              "healthy_reports_after_fault", "error")
 OUTPUT_FILES = ("isolability.csv", "isolability.md", "isolability.png", "campaign.json")
 
 _ROUND = 6  # decimals kept for times (s): 100.10000000000001 - 100 -> 0.1
@@ -262,7 +265,7 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
     for method in methods:
         reports = replay(method_settings(scenario, method), logs)
         first_right = first_wrong = None
-        wrong = 0
+        wrong = healthy_after = 0
         last_right = False
         for t, result in reports:
             after = t > fault_time
@@ -271,8 +274,9 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
             if right and first_right is None:
                 first_right = t
             if result.k is not None and t >= arm_time:
-                correct = right if after else result.k == 0
-                if not correct:
+                if after and result.k == 0:
+                    healthy_after += 1      # the fault not seen (yet): a miss, not wrong
+                elif not (right if after else result.k == 0):
                     wrong += 1
                     if first_wrong is None:
                         first_wrong = t
@@ -288,6 +292,7 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
             "final_correct": bool(last_right) and error is None,
             "wrong_reports": wrong,
             "first_wrong_s": _seconds(first_wrong),
+            "healthy_reports_after_fault": healthy_after,
             "error": error,
         })
     return rows
@@ -432,8 +437,9 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
     if fault_time is not None:
         lines += [(f"Single abrupt fault at t = {fault_time:g} s: the parameter is multiplied "
                    "by the factor. Delays are counted from the fault. Wrong reports: decided "
-                   "isolator reports after arming that name another fault set than the truth "
-                   "(none before the fault, exactly the parameter after it)."), ""]
+                   "isolator reports after arming that name a wrong fault (any before the "
+                   "fault, another set than exactly the parameter after it); reports of "
+                   "\"no fault\" after the fault are misses, not counted as wrong."), ""]
     lines += ["| " + " | ".join(header) + " |",
               "|" + "|".join(["---"] * 2 + ["---:"] + ["---", "---:"] * len(methods)
                              + (["---"] if any_error else [])) + "|"]

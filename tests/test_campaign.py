@@ -159,6 +159,14 @@ def test_case_metrics_misses_and_diverged_runs():
     assert row["detected_delay_s"] == pytest.approx(0.1) and row["wrong_reports"] == 0
 
 
+def test_no_fault_after_the_fault_is_a_miss_not_a_wrong_report():
+    # The estimate stays nominal until t = 150: "no fault" at t = 110..140 is late, not wrong.
+    logs = fake_logs(200.0, piecewise((145, 1e9, RIGHT)), {})
+    (row,) = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive",))
+    assert row["healthy_reports_after_fault"] == 4 and row["wrong_reports"] == 0
+    assert row["isolated"] and row["isolation_delay_s"] == 50.0
+
+
 def test_case_metrics_uses_the_scenarios_isolator_settings():
     # With k_max = 1 the pair {a11, d1_11} is undecided, hence not wrong.
     logs = fake_logs(200.0, piecewise((100, 135, WRONG_TWO), (135, 1e9, RIGHT)), {})
@@ -177,9 +185,11 @@ def test_markdown_and_files_from_rows(tmp_path):
                            ("exhaustive", "relative"), factor=0.5))
     text = markdown_table(rows)
     assert "| `a11` | 0.5 | 0.2 s | isolated after 40 s | 3 |" in text
-    # The estimate stays nominal: "no fault" at each of the 10 evaluations after it.
-    assert "| `a12` | 0.5 | not detected | missed | 10 |" in text
-    assert "- **exhaustive**: 1/2 isolated, median isolation delay 40 s, 2 cases with wrong" \
+    # The estimate stays nominal: "no fault" at each of the 10 evaluations after it, a
+    # miss rather than a wrong report.
+    assert "| `a12` | 0.5 | not detected | missed | 0 |" in text
+    assert rows[-1]["healthy_reports_after_fault"] == 10
+    assert "- **exhaustive**: 1/2 isolated, median isolation delay 40 s, 1 case with wrong" \
            in text
     out = write_campaign(rows, tmp_path / "out", scenario=SYNTHETIC)
     assert sorted(p.name for p in out.iterdir()) == sorted(OUTPUT_FILES)
