@@ -23,7 +23,7 @@ try:
 except ImportError:   # run from a checkout: put the repository root on the path
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from fdi_drake.isolation import isolate  # noqa: E402
+from fdi_drake.isolation import _exhaustive_reference, isolate  # noqa: E402
 from fdi_drake.parameters import PAPER_TRUE  # noqa: E402
 
 EPS = 0.05
@@ -112,6 +112,7 @@ def main(argv=None):
     per_unit = None            # seconds per unit of `work`, from the largest run so far
     measured = 0
     speedup_34_5 = None
+    fast_34_5 = None
     for label, n, k in cases:
         x, h = paper_case(k, rng) if label == "paper" else synthetic_case(n, k, rng)
         count = subsets(n, k)
@@ -128,7 +129,7 @@ def main(argv=None):
             ratio = t_exh / t_fast
             exh_text, speedup = fmt(t_exh), f"{ratio:,.0f}x" if ratio >= 10 else f"{ratio:.2f}x"
             if (n, k) == (34, 5):
-                speedup_34_5 = t_exh / t_fast
+                speedup_34_5, fast_34_5, case_34_5 = t_exh / t_fast, t_fast, (x, h)
         else:
             exh_text, speedup = f"skipped (est. {estimate:,.0f} s)", "-"
         print(f"{label:<10}{n:>4}{k:>3}{count:>20,}  {exh_text:>28}{fmt(t_fast):>11}"
@@ -138,6 +139,11 @@ def main(argv=None):
         print(f"\nexhaustive cost per subset of size 5 (largest run): {per_unit * 8e9:.0f} ns")
     if speedup_34_5 is not None:
         print(f"speedup fast vs exhaustive at n = 34, k = 5: {speedup_34_5:,.0f}x")
+        # The paper's Algorithms 1-2 as printed: one projection per subset, in a loop.
+        x, h = case_34_5
+        t_loop = median_time(lambda: _exhaustive_reference(x, h, EPS, 5), 1, warmup=False)
+        print(f"literal per-subset loop (Algorithms 1-2 as printed) at n = 34, k = 5: "
+              f"{fmt(t_loop)}; fast is {t_loop / fast_34_5:,.0f}x faster")
 
 
 if __name__ == "__main__":

@@ -58,7 +58,7 @@ from pathlib import Path
 import numpy as np
 
 from . import isolation
-from .isolation_report import IsolatorSettings, replay
+from .isolation_report import replay
 from .parameters import INDEX, NUM_PARAMETERS, PARAMETER_NAMES
 from .scenario import Fault, Scenario, load_scenario_text, scenario_to_yaml
 from .summary import detections
@@ -173,14 +173,14 @@ def check_fault_time(scenario: Scenario, fault_time) -> float:
 GATED = "+gate"  # suffix of a method label: the method behind the settling gate
 
 
-def method_settings(scenario: Scenario, label: str) -> IsolatorSettings:
+def method_settings(scenario: Scenario, label: str):
     """Isolator settings for a method label: ``METHOD`` runs as the scenario's isolation
     section says, ``METHOD+gate`` with the settling gate on."""
     method, gated, _ = label.partition(GATED)
     overrides = {"method": method}
     if gated:
         overrides["gate"] = True
-    return IsolatorSettings.from_scenario(scenario.isolation, **overrides)
+    return dataclasses.replace(scenario.isolation, **overrides)
 
 
 def check_methods(methods) -> tuple[str, ...]:

@@ -8,7 +8,6 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 
 from .faults import FaultSchedule, ParameterFault
-from .isolation_report import IsolatorSettings
 from .scenario import Scenario
 from .systems import (
     FaultInjector,
@@ -82,7 +81,7 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     iso = scenario.isolation
     latched = iso.nominal == "latched"
     isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
-        None if latched else scenario.theta_nominal(), IsolatorSettings.from_scenario(iso),
+        None if latched else scenario.theta_nominal(), iso,
         latch_time=iso.latch_time if latched else None))
 
     xi = control_input.get_output_port(0)

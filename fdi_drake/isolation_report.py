@@ -1,11 +1,13 @@
 """One isolator evaluation: the settling gate, then QS-FI (or another method).
 
 Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on a run's
-logs with another method, so a campaign compares methods on one simulation.
+logs with other settings, so a campaign compares methods on one simulation. `settings` is
+a scenario's ``isolation`` section (``fdi_drake.scenario.Isolation``) or any object with
+its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
+gate_rate_tol).
 """
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -14,31 +16,9 @@ from .detection import LAST_VELOCITY_EXCEED as _LAST_EXCEED
 from .settling import is_settled
 
 
-@dataclass(frozen=True)
-class IsolatorSettings:
-    method: str = "exhaustive"
-    eps: float = 0.05
-    k_max: int = 5
-    period: float = 10.0
-    rel_tol: float = 0.2
-    zero_floor: float = 0.1
-    gate: bool = False
-    gate_window: float = 50.0
-    gate_rate_tol: float = 1e-3
-
-    @classmethod
-    def from_scenario(cls, iso, **overrides):
-        """Settings from a scenario's `isolation` section."""
-        values = dict(method=iso.method, eps=iso.eps, k_max=iso.k_max, period=iso.period,
-                      rel_tol=iso.rel_tol, zero_floor=iso.zero_floor, gate=iso.gate,
-                      gate_window=iso.gate_window, gate_rate_tol=iso.gate_rate_tol)
-        values.update(overrides)
-        return cls(**values)
-
-    @property
-    def history_length(self):
-        """How many past evaluations the gate keeps to look one window back."""
-        return max(1, math.ceil(self.gate_window / self.period - 1e-9))
+def history_length(settings):
+    """How many past evaluations the gate keeps to look one window back."""
+    return max(1, math.ceil(settings.gate_window / settings.period - 1e-9))
 
 
 def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_velocity_exceed_time):
@@ -65,7 +45,7 @@ def replay(settings, logs):
     t_det, detection = logs["detection"]
     _, report = logs["isolation"]
     times = np.unique(report[np.isfinite(report[:, 0]), 0])
-    history = settings.history_length
+    history = history_length(settings)
 
     def at(ts, values, t):
         # The log sample at an evaluation time precedes that time's discrete updates.

@@ -97,7 +97,7 @@ class Isolation:
     zero_floor: float = 0.1  # relative method: bound on zero nominals' estimates, x typical size
     gate: bool = False  # report only while the estimator is settled
     gate_window: float = 50.0  # s
-    gate_rate_tol: float = 1e-3  # max normalised parameter rate inside the window
+    gate_rate_tol: float = 5e-4  # 1/s; max rate of the estimate's direction over the window
 
 
 @dataclass

@@ -61,7 +61,7 @@ isolation:
   zero_floor: 0.1       # relative method: bound for zero nominals, x typical size
   gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
-  gate_rate_tol: 0.001  # max normalised parameter rate inside the window
+  gate_rate_tol: 0.0005 # 1/s: max rate of the estimate's direction over the window
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:

@@ -1,12 +1,13 @@
 """The paper's 3-DOF study, end to end: what a correct implementation reproduces
 (issue 2; PAPER-NOTES section 5)."""
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from fdi_drake.isolation_report import IsolatorSettings, replay
+from fdi_drake.isolation_report import replay
 from fdi_drake.parameters import PARAMETER_NAMES
 from fdi_drake.run import simulate
 from fdi_drake.scenario import load_scenario
@@ -80,7 +81,7 @@ def truth_at(t):
 
 @pytest.mark.slow
 def test_replay_of_the_logs_gives_the_isolator_reports(study):
-    settings = IsolatorSettings.from_scenario(study.scenario.isolation)
+    settings = study.scenario.isolation
     replayed = replay(settings, study.logs)
     logged = study.summary["isolations"]
     assert [t for t, _ in replayed] == [r["time"] for r in logged]
@@ -92,8 +93,7 @@ def test_replay_of_the_logs_gives_the_isolator_reports(study):
 @pytest.mark.slow
 @pytest.mark.parametrize("method", ["exhaustive", "relative"])
 def test_settling_gate_leaves_no_wrong_report(study, method):
-    settings = IsolatorSettings.from_scenario(study.scenario.isolation, method=method,
-                                              gate=True)
+    settings = dataclasses.replace(study.scenario.isolation, method=method, gate=True)
     reports = replay(settings, study.logs)
     decided = [(t, r) for t, r in reports if r.k is not None]
     for t, r in decided:
@@ -106,7 +106,7 @@ def test_settling_gate_leaves_no_wrong_report(study, method):
 
 @pytest.mark.slow
 def test_relative_method_flags_nothing_once_converged_and_reproduces_the_paper(study):
-    settings = IsolatorSettings.from_scenario(study.scenario.isolation, method="relative")
+    settings = dataclasses.replace(study.scenario.isolation, method="relative")
     reports = replay(settings, study.logs)
     healthy = [r for t, r in reports if study.scenario.detection.arm_time <= t <= 1200.0]
     assert len(healthy) >= 60 and all(r.k == 0 for r in healthy)

@@ -12,9 +12,8 @@ from fdi_drake import nsaid, uuv3dof
 from fdi_drake.detection import DETECTION_FIELDS
 from fdi_drake.diagram import build_fdi_diagram, make_simulator
 from fdi_drake.faults import FaultSchedule, ParameterFault
-from fdi_drake.isolation_report import IsolatorSettings
 from fdi_drake.parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
-from fdi_drake.scenario import Fault, Scenario
+from fdi_drake.scenario import Fault, Isolation, Scenario
 from fdi_drake.systems import (
     FaultInjector,
     NominalModelDetector,
@@ -178,9 +177,9 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantVectorSource(3.0 * faulty))
     detection = builder.AddSystem(ConstantVectorSource(np.zeros(len(DETECTION_FIELDS))))
-    given = builder.AddSystem(QsFiIsolator(PAPER_TRUE, IsolatorSettings(period=10.0)))
+    given = builder.AddSystem(QsFiIsolator(PAPER_TRUE, Isolation(period=10.0)))
     latched = builder.AddSystem(
-        QsFiIsolator(None, IsolatorSettings(period=10.0), latch_time=15.0))
+        QsFiIsolator(None, Isolation(period=10.0), latch_time=15.0))
     for iso in (given, latched):
         builder.Connect(source.get_output_port(), iso.GetInputPort("theta_hat"))
         builder.Connect(detection.get_output_port(), iso.GetInputPort("detection"))

@@ -7,7 +7,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..detection import DETECTION_FIELDS
 from ..detection import LAST_VELOCITY_EXCEED as _LAST_EXCEED
-from ..isolation_report import IsolatorSettings, evaluate
+from ..isolation_report import evaluate, history_length
 from ..parameters import NUM_PARAMETERS
 
 _NEVER_AGAIN = 1e12  # period of a one-shot "periodic" event, s
@@ -17,7 +17,9 @@ class QsFiIsolator(LeafSystem):
     """Quotient-space fault isolation (Algorithms 1-2, corrected per the notes), run as a
     periodic discrete update on theta_hat against the nominal theta*.
 
-    The nominal is `theta_nominal` when given, else theta_hat latched at `latch_time`
+    `settings` is a scenario's isolation section (``fdi_drake.scenario.Isolation``:
+    method, eps, k_max, period, gate...). The nominal is `theta_nominal` when given
+    (not None), else theta_hat latched at `latch_time`
     (until then every report is undecided). With `gate`, a report is made only while the
     estimator is settled (``fdi_drake.settling``), else it is undecided.
 
@@ -29,7 +31,7 @@ class QsFiIsolator(LeafSystem):
     Discrete state: the report; the nominal; the recent estimates the gate compares.
     """
 
-    def __init__(self, theta_nominal=None, settings=IsolatorSettings(), latch_time=None):
+    def __init__(self, theta_nominal, settings, latch_time=None):
         super().__init__()
         if theta_nominal is None and latch_time is None:
             raise ValueError("QsFiIsolator needs theta_nominal or latch_time")
@@ -45,7 +47,7 @@ class QsFiIsolator(LeafSystem):
         # The gate compares theta_hat now with theta_hat one window ago: keep the
         # estimates of the last evaluations, oldest first.
         self._history = self.DeclareDiscreteState(
-            np.full(settings.history_length * NUM_PARAMETERS, math.nan))
+            np.full(history_length(settings) * NUM_PARAMETERS, math.nan))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=settings.period, offset_sec=settings.period, update=self._evaluate)
         if theta_nominal is None:
