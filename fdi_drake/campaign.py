@@ -43,14 +43,11 @@ import csv
 import dataclasses
 import difflib
 import io
-import json
 import math
 import multiprocessing
 import os
-import shutil
 import statistics
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -59,6 +56,7 @@ import numpy as np
 
 from . import isolation
 from .isolation_report import replay
+from .output import json_text, staged_folder
 from .parameters import INDEX, NUM_PARAMETERS, PARAMETER_NAMES
 from .scenario import Fault, Scenario, load_scenario_text, scenario_to_yaml
 from .summary import detections
@@ -371,16 +369,6 @@ def run_campaign(scenario: Scenario, cases, methods=DEFAULT_METHODS, workers=Non
 # --------------------------------------------------------------------------- outputs
 
 
-def _json_safe(value):
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    return value
-
-
 def _csv_text(rows):
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore",
@@ -546,30 +534,6 @@ def figure_isolability(rows, title="Isolability of single-parameter faults"):
     return fig
 
 
-def _write_staged(out_dir, files):
-    """Write {name: bytes or callable(path)} into out_dir all at once: into a fresh
-    folder beside it first, then moved into place, so nothing is half-written."""
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
-    try:
-        for name, content in files.items():
-            if callable(content):
-                content(staging / name)
-            else:
-                (staging / name).write_bytes(content)
-        if out_dir.exists():
-            for item in staging.iterdir():
-                os.replace(item, out_dir / item.name)
-            staging.rmdir()
-        else:
-            os.replace(staging, out_dir)
-    finally:
-        if staging.exists():
-            shutil.rmtree(staging, ignore_errors=True)
-    return out_dir
-
-
 def write_campaign(rows, out_dir, *, scenario=None, cases=None, methods=None, settings=None,
                    title=None) -> Path:
     """Write isolability.csv, isolability.md, isolability.png and campaign.json.
@@ -598,19 +562,17 @@ def write_campaign(rows, out_dir, *, scenario=None, cases=None, methods=None, se
                 "summary": {m: method_summary(rows, m) for m in methods},
                 "rows": rows}
 
-    def save_png(path):
-        import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt
 
+    with staged_folder(out_dir) as folder:
+        (folder / "isolability.csv").write_text(_csv_text(rows))
+        (folder / "isolability.md").write_text(
+            markdown_table(rows, title=title, fault_time=fault_time))
         fig = figure_isolability(rows, title=title)
-        fig.savefig(path, dpi=200)
+        fig.savefig(folder / "isolability.png", dpi=200)
         plt.close(fig)
-
-    return _write_staged(out_dir, {
-        "isolability.csv": _csv_text(rows).encode(),
-        "isolability.md": markdown_table(rows, title=title, fault_time=fault_time).encode(),
-        "isolability.png": save_png,
-        "campaign.json": (json.dumps(_json_safe(document), indent=2) + "\n").encode(),
-    })
+        (folder / "campaign.json").write_text(json_text(document))
+    return Path(out_dir)
 
 
 __all__ = [

@@ -1,12 +1,9 @@
 """Run a scenario: simulate the FDI diagram and write what it found."""
 
-import json
 import math
-import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .diagram import FdiDiagram, build_fdi_diagram, make_simulator
+from .output import json_text, staged_folder
 from .scenario import Scenario, scenario_to_yaml
 from .summary import summarize
 
@@ -85,17 +83,6 @@ def simulate(scenario: Scenario, progress=None, chunk=None) -> RunResult:
     return RunResult(scenario, fdi, logs, summarize(scenario, logs, wall, error), error, stats)
 
 
-def _json_safe(value):
-    """NaN and inf are not JSON: write them as null."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    return value
-
-
 def render_diagram(diagram, out_dir: Path, stem="diagram"):
     """Write the diagram as Graphviz source, and as SVG where Graphviz's dot exists."""
     dot_source = diagram.GetGraphvizString(max_depth=1)
@@ -117,27 +104,14 @@ def write_outputs(result: RunResult, out_dir) -> Path:
     """
     from .figures import save_figures  # matplotlib only when writing
 
-    out_dir = Path(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
-    try:
-        (staging / "summary.json").write_text(
-            json.dumps(_json_safe(result.summary), indent=2) + "\n")
+    with staged_folder(out_dir) as folder:
+        (folder / "summary.json").write_text(json_text(result.summary))
+        (folder / "scenario.yaml").write_text(scenario_to_yaml(result.scenario))
         arrays = {}
         for name, (times, values) in result.logs.items():
             arrays[f"{name}_t"] = times
             arrays[name] = values
-        np.savez_compressed(staging / "logs.npz", **arrays)
-        (staging / "scenario.yaml").write_text(scenario_to_yaml(result.scenario))
-        save_figures(result.scenario, result.logs, staging)
-        render_diagram(result.fdi.diagram, staging)
-        if out_dir.exists():
-            for item in staging.iterdir():
-                os.replace(item, out_dir / item.name)
-            staging.rmdir()
-        else:
-            os.replace(staging, out_dir)
-    finally:
-        if staging.exists():
-            shutil.rmtree(staging, ignore_errors=True)
-    return out_dir
+        np.savez_compressed(folder / "logs.npz", **arrays)
+        save_figures(result.scenario, result.logs, folder)
+        render_diagram(result.fdi.diagram, folder)
+    return Path(out_dir)

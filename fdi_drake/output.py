@@ -1,0 +1,45 @@
+"""Writing results: all files of an output folder at once, and JSON without NaN."""
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from contextlib import contextmanager
+from pathlib import Path
+
+
+def json_safe(value):
+    """NaN and inf are not JSON: write them as null."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [json_safe(v) for v in value]
+    return value
+
+
+def json_text(value):
+    return json.dumps(json_safe(value), indent=2) + "\n"
+
+
+@contextmanager
+def staged_folder(out_dir):
+    """Yield a fresh folder beside `out_dir` to write into; when the block ends without
+    an error its files are moved into `out_dir`, else the folder is removed. So an
+    interrupted or failed write leaves no half-written output."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
+    try:
+        yield staging
+        if out_dir.exists():
+            for item in staging.iterdir():
+                os.replace(item, out_dir / item.name)
+            staging.rmdir()
+        else:
+            os.replace(staging, out_dir)
+    finally:
+        if staging.exists():
+            shutil.rmtree(staging, ignore_errors=True)
