@@ -114,3 +114,19 @@ def test_relative_method_flags_nothing_once_converged_and_reproduces_the_paper(s
         for t, r in reports:
             if start <= t <= end:
                 assert {PARAMETER_NAMES[i] for i in r.faulty} == truth, (t, r)
+
+
+@pytest.mark.slow
+def test_gated_scenario_runs_the_gate_in_the_isolator_system():
+    gated = simulate(load_scenario(ROOT / "scenarios" / "paper_3dof_gated.yaml"))
+    assert gated.error is None
+    iso = gated.scenario.isolation
+    assert iso.gate and iso.method == "relative"
+    logged = gated.summary["isolations"]
+    replayed = replay(iso, gated.logs)
+    assert [(r["time"], r["k"], r["faulty"]) for r in logged] == [
+        (t, r.k, [PARAMETER_NAMES[i] for i in r.faulty]) for t, r in replayed]
+    decided = [r for r in logged if r["k"] is not None]
+    assert len(decided) > 150
+    for r in decided:
+        assert set(r["faulty"]) == truth_at(r["time"]) and r["k"] == len(truth_at(r["time"])), r
