@@ -1,5 +1,6 @@
 """The QS-FI isolator as a Drake system."""
 
+import copy
 import math
 
 import numpy as np
@@ -35,7 +36,7 @@ class QsFiIsolator(LeafSystem):
         super().__init__()
         if theta_nominal is None and latch_time is None:
             raise ValueError("QsFiIsolator needs theta_nominal or latch_time")
-        self.settings = settings
+        self.settings = copy.copy(settings)  # later edits of the scenario don't reach it
         self._theta_hat = self.DeclareVectorInputPort("theta_hat", NUM_PARAMETERS)
         self._detection = self.DeclareVectorInputPort("detection", len(DETECTION_FIELDS))
 
