@@ -34,8 +34,9 @@ class RunResult:
 class Progress:
     """Progress lines on a stream: at most one per `every` fraction of the run."""
 
-    def __init__(self, duration, stream=sys.stderr, every=0.05):
-        self.duration, self.stream, self.every = duration, stream, every
+    def __init__(self, duration, stream=None, every=0.05):
+        self.duration, self.every = duration, every
+        self.stream = stream if stream is not None else sys.stderr
         self._next = 0.0
         self._start = time.perf_counter()
 

@@ -5,8 +5,7 @@ from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..faults import FaultSchedule
 from ..parameters import NUM_PARAMETERS
-
-_NEVER_AGAIN = 1e12  # period of a one-shot "periodic" event, s
+from ._events import declare_one_shot_update
 
 
 class FaultInjector(LeafSystem):
@@ -22,8 +21,7 @@ class FaultInjector(LeafSystem):
         self.schedule = schedule
         self._count = self.DeclareDiscreteState(np.array([schedule.num_started(0.0)], float))
         for t in schedule.event_times():
-            self.DeclarePeriodicDiscreteUpdateEvent(
-                period_sec=_NEVER_AGAIN, offset_sec=t, update=self._start_faults)
+            declare_one_shot_update(self, t, self._start_faults)
         # Without ramps theta only changes at the events: cache it on the discrete state
         # alone, so it is not recomputed at every derivative evaluation.
         ramps = any(f.ramp > 0.0 for f in schedule.faults)

@@ -10,8 +10,7 @@ from ..detection import DETECTION_FIELDS
 from ..detection import LAST_VELOCITY_EXCEED as _LAST_EXCEED
 from ..isolation_report import evaluate, history_length
 from ..parameters import NUM_PARAMETERS
-
-_NEVER_AGAIN = 1e12  # period of a one-shot "periodic" event, s
+from ._events import declare_one_shot_update
 
 
 class QsFiIsolator(LeafSystem):
@@ -52,8 +51,7 @@ class QsFiIsolator(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=settings.period, offset_sec=settings.period, update=self._evaluate)
         if theta_nominal is None:
-            self.DeclarePeriodicDiscreteUpdateEvent(
-                period_sec=_NEVER_AGAIN, offset_sec=latch_time, update=self._latch)
+            declare_one_shot_update(self, latch_time, self._latch)
 
         discrete = {self.xd_ticket()}
         self.DeclareVectorOutputPort("flags", NUM_PARAMETERS, self._calc_flags,
