@@ -130,3 +130,17 @@ def test_gated_scenario_runs_the_gate_in_the_isolator_system():
     assert len(decided) > 150
     for r in decided:
         assert set(r["faulty"]) == truth_at(r["time"]) and r["k"] == len(truth_at(r["time"])), r
+
+
+@pytest.mark.slow
+def test_fault_free_run_flags_nothing_after_convergence():
+    # Issue 3, item 3: over a whole fault-free run, once the estimator has converged
+    # (arming, 600 s), no method reports a fault and no detector raises an alarm.
+    healthy = simulate(load_scenario(ROOT / "scenarios" / "no_fault.yaml"))
+    assert healthy.error is None and healthy.summary["detections"] == []
+    arm = healthy.scenario.detection.arm_time
+    for method, gate in (("relative", False), ("relative", True), ("exhaustive", False)):
+        settings = dataclasses.replace(healthy.scenario.isolation, method=method, gate=gate)
+        after = [r for t, r in replay(settings, healthy.logs) if t >= arm]
+        assert len(after) == 300, method
+        assert all(r.k == 0 and not r.faulty.size for r in after), (method, gate)
