@@ -139,6 +139,15 @@ def main(argv=None):
         print(f"\nexhaustive cost per subset of size 5 (largest run): {per_unit * 8e9:.0f} ns")
     if speedup_34_5 is not None:
         print(f"speedup fast vs exhaustive at n = 34, k = 5: {speedup_34_5:,.0f}x")
+        # What a 1000x target there asks for, against the fixed cost of any call: checking
+        # the arguments and answering at k = 0 (no fault), and one small numpy operation.
+        t_exh_34_5 = speedup_34_5 * fast_34_5
+        t_floor = median_time(lambda: isolate(PAPER_TRUE, 2.3 * PAPER_TRUE, "fast"),
+                              10 * fast_repeats)
+        t_op = median_time(lambda: np.add(PAPER_TRUE, PAPER_TRUE), 10 * fast_repeats)
+        print(f"1000x at n = 34, k = 5 means {fmt(t_exh_34_5 / 1000)} per call; a call that "
+              f"answers k = 0 takes {fmt(t_floor)} (input checks and one test), one small "
+              f"numpy operation {t_op * 1e6:.1f} us")
         # The paper's Algorithms 1-2 as printed: one projection per subset, in a loop.
         x, h = case_34_5
         t_loop = median_time(lambda: _exhaustive_reference(x, h, EPS, 5), 1, warmup=False)
