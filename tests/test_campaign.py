@@ -273,6 +273,30 @@ def test_real_campaign_in_two_workers():
         assert {**fast, "method": "exhaustive"} == exhaustive
 
 
+@pytest.mark.slow
+def test_paper_campaign_every_single_fault_is_isolated_and_docs_are_current():
+    # Issue 3, item 3, in full: each of the 21 non-zero parameters x 0.7 and x 1.3 at
+    # 1200 s of the 3600 s paper run. relative+gate isolates every one by the end of the
+    # run and never reports a wrong set; and the table committed in docs/isolability/ (and
+    # quoted in the README) is what the campaign gives today (wall times aside).
+    committed = json.loads((ROOT / "docs" / "isolability" / "campaign.json").read_text())
+    settings = committed["settings"]
+    scenario = load_scenario(ROOT / settings["scenario_file"])
+    cases = campaign_cases(scenario, settings["parameters"], settings["factors"],
+                           settings["fault_time"])
+    assert len(cases) == 42 and set(settings["parameters"]) == set(default_parameters(scenario))
+    rows = run_campaign(scenario, cases, settings["methods"], workers=2)
+    for row in rows:
+        if row["method"] == "relative+gate":
+            assert row["isolated"] and row["final_correct"], row
+            assert row["wrong_reports"] == 0, row
+
+    def decisive(row):
+        return {k: v for k, v in row.items() if k != "wall_time_s"}
+
+    assert [decisive(r) for r in rows] == [decisive(r) for r in committed["rows"]]
+
+
 # ----------------------------------------------------------------------- command line
 
 
