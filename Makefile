@@ -6,7 +6,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: venv run test test-fast diagram bench clean
+.PHONY: venv run test test-fast diagram isolability bench clean
 
 venv: $(STAMP)
 
@@ -27,6 +27,11 @@ test-fast: venv
 
 diagram: venv
 	$(VENV)/bin/fdi-drake diagram scenarios/paper_3dof.yaml --out diagrams --name paper_3dof
+
+# Re-makes docs/isolability/ (the README's table); a slow test checks it is current.
+isolability: venv
+	$(VENV)/bin/fdi-drake isolability scenarios/paper_3dof.yaml --out docs/isolability \
+		--methods exhaustive relative+gate relative exhaustive+gate
 
 bench: venv
 	$(PY) benchmarks/bench_study.py
