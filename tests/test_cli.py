@@ -40,6 +40,9 @@ def test_short_run_writes_every_output(tmp_path):
     assert len(summary["nominal"]) == len(summary["final_estimate"]) == 34
     assert [r["time"] for r in summary["isolations"]] == [10.0, 20.0]
     assert all(set(r) == {"time", "k", "faulty"} for r in summary["isolations"])
+    # Still converging at 10 s: undecided, written as JSON null (issue 3).
+    assert summary["isolations"][0] == {"time": 10.0, "k": None, "faulty": []}
+    assert '"k": null' in (out / "summary.json").read_text()
     assert summary["wall_time_s"] > 0
     logs = np.load(out / "logs.npz")
     for name in ("q", "v", "vhat", "theta_hat", "theta_pa", "dv", "dv_nominal",
