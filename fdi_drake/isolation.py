@@ -42,7 +42,7 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -100,8 +100,9 @@ def undecided(n: int) -> IsolationResult:
     return IsolationResult(np.full(int(n), -1, dtype=np.int64), None)
 
 
+@lru_cache(maxsize=16)
 def _no_fault(n: int) -> IsolationResult:
-    return IsolationResult(np.zeros(n, dtype=np.int64), 0)
+    return IsolationResult(np.zeros(n, dtype=np.int64), 0)   # immutable, so shared
 
 
 def _fault(good: np.ndarray, k: int) -> IsolationResult:
@@ -110,18 +111,20 @@ def _fault(good: np.ndarray, k: int) -> IsolationResult:
 
 
 # --------------------------------------------------------------------------- validation
-def _vector(value, name: str) -> np.ndarray:
+def _vector(value, name: str) -> tuple[np.ndarray, float]:
+    """value as a float array (not copied if it is one; never modified) and max |value|."""
     try:
-        v = np.array(value, dtype=float)
+        v = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ValueError(f"{name} must be a 1-D array of real numbers") from None
     if v.ndim != 1:
         raise ValueError(f"{name} must be 1-D, got shape {v.shape}")
     if v.size == 0:
         raise ValueError(f"{name} must not be empty")
-    if not np.all(np.isfinite(v)):
+    v_max = float(np.abs(v).max())                     # NaN and inf propagate to the max
+    if not math.isfinite(v_max):
         raise ValueError(f"{name} contains non-finite values")
-    return v
+    return v, v_max
 
 
 def _positive(value, name: str, allow_zero: bool = False) -> float:
@@ -138,18 +141,18 @@ def _positive(value, name: str, allow_zero: bool = False) -> float:
 def _validate(theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor):
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    x = _vector(theta_nominal, "theta_nominal")
-    h = _vector(theta_hat, "theta_hat")
+    x, x_max = _vector(theta_nominal, "theta_nominal")
+    h, h_max = _vector(theta_hat, "theta_hat")
     if x.shape != h.shape:
         raise ValueError(f"theta_hat has length {h.size} but theta_nominal has length {x.size}")
-    if not np.any(x != 0):
+    if x_max == 0.0:
         raise ValueError("theta_nominal must have a non-zero entry")
     eps = _positive(eps, "eps")
     if isinstance(k_max, bool) or not isinstance(k_max, (int, np.integer)) or k_max < 0:
         raise ValueError(f"k_max must be a non-negative integer, got {k_max!r}")
     rel_tol = _positive(rel_tol, "rel_tol")
     zero_floor = _positive(zero_floor, "zero_floor", allow_zero=True)
-    return x, h, eps, int(k_max), rel_tol, zero_floor
+    return x, h, x_max, h_max, eps, int(k_max), rel_tol, zero_floor
 
 
 def isolate(theta_nominal, theta_hat, method="exhaustive", eps=0.05, k_max=5, *,
@@ -164,11 +167,11 @@ def isolate(theta_nominal, theta_hat, method="exhaustive", eps=0.05, k_max=5, *,
     (integer >= 0; QS-FI searches levels up to min(k_max, n - 1)).
     Raises ValueError, with a one-line message naming the argument, on bad arguments.
     """
-    x, h, eps, k_max, rel_tol, zero_floor = _validate(
+    x, h, x_max, h_max, eps, k_max, rel_tol, zero_floor = _validate(
         theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor)
     if method == "relative":
         return _isolate_relative(x, h, k_max, rel_tol, zero_floor)
-    problem = _Problem(x, h, eps)
+    problem = _Problem(x, h, eps, x_max, h_max)
     if method == "exhaustive":
         return _isolate_exhaustive(problem, k_max)
     return _isolate_fast(problem, k_max)
@@ -214,10 +217,9 @@ def _exhaustive_reference(theta_nominal, theta_hat, eps=0.05, k_max=5) -> Isolat
 
 
 # ------------------------------------------------------------------ shared subset test
-def _pow2_scaled(v: np.ndarray) -> np.ndarray:
-    """v, scaled exactly (by a power of two) to max|v| in [0.5, 1) if squares and products
-    could overflow or underflow."""
-    m = float(np.max(np.abs(v)))
+def _pow2_scaled(v: np.ndarray, m: float) -> np.ndarray:
+    """v (with m = max|v|), scaled exactly (by a power of two) to max|v| in [0.5, 1) if
+    squares and products could overflow or underflow."""
     if m == 0.0 or 2.0 ** -100 < m < 2.0 ** 100:
         return v
     return np.ldexp(v, -math.frexp(m)[1])
@@ -229,30 +231,32 @@ class _Problem:
     Both methods evaluate a subset through `passes`, so they compute bit-identical values.
     """
 
-    def __init__(self, x: np.ndarray, h: np.ndarray, eps: float):
-        self.n = n = x.size
+    def __init__(self, x: np.ndarray, h: np.ndarray, eps: float, x_max: float,
+                 h_max: float):
+        self.n = x.size
         self.eps2 = eps * eps
         # ||E|| does not change when either vector is scaled: rescale exactly if needed.
-        x = self.x = _pow2_scaled(x)
-        h = self.h = _pow2_scaled(h)
-        W = self.W = np.empty((3, n))                     # rows: h^2, x^2, h x
-        np.multiply(h, h, out=W[0])
-        np.multiply(x, x, out=W[1])
-        np.multiply(h, x, out=W[2])
-        self.T = W.sum(axis=1)                            # totals over all coordinates
-        self.nnz_h = int(np.count_nonzero(h))
-        self.nnz_x = int(np.count_nonzero(x))
+        x = self.x = _pow2_scaled(x, x_max)
+        h = self.h = _pow2_scaled(h, h_max)
+        self.zero_x, self.zero_h = x_max == 0.0, h_max == 0.0
+        self.T = np.array((h @ h, x @ x, h @ x))          # totals over all coordinates
         # Kept sums (totals minus removed sums) below these are recomputed directly.
         self.cancel_h = _CANCEL * self.T[0]
         self.cancel_x = _CANCEL * self.T[1]
 
+    @cached_property
+    def W(self) -> np.ndarray:
+        """Per-coordinate terms, rows h^2, x^2, h x (only needed beyond k = 0)."""
+        x, h = self.x, self.h
+        return np.stack((h * h, x * x, h * x))
+
     def passes_whole(self) -> bool:
         """k = 0: the whole vector."""
-        if self.nnz_h == 0 and self.nnz_x == 0:
+        if self.zero_h and self.zero_x:
             return True
-        if self.nnz_h == 0 or self.nnz_x == 0:
+        if self.zero_h or self.zero_x:
             return 1.0 < self.eps2
-        t_hh, t_xx, t_hx = (float(v) for v in self.T)
+        t_hh, t_xx, t_hx = self.T.tolist()
         return 1.0 - t_hx * t_hx / (t_xx * t_hh) < self.eps2
 
     def passes(self, drops: np.ndarray) -> np.ndarray:

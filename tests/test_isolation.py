@@ -409,6 +409,21 @@ def test_result_is_immutable_and_comparable():
     assert result.flags.dtype.kind == "i"
 
 
+@pytest.mark.parametrize("scale", [1.0, 1e200, 1e-200])   # the extremes are rescaled
+@pytest.mark.parametrize("method", METHODS)
+def test_inputs_are_read_not_written(method, scale):
+    # Float arrays are used without a copy: read-only ones would raise if written to.
+    x = scale * PAPER_TRUE
+    h = scale * _paper_faults()[1]
+    expected = isolate(x.copy(), h.copy(), method)
+    for v in (x, h):
+        v.setflags(write=False)
+    assert isolate(x, h, method) == expected
+    np.testing.assert_array_equal(h, scale * _paper_faults()[1])
+    assert {PARAMETER_NAMES[i] for i in expected.faulty} == {
+        "a11", "a31", "d2_11", "d2_22", "d2_33"}
+
+
 @pytest.mark.parametrize("kwargs, name", [
     (dict(method="magic"), "method"),
     (dict(theta_hat=[1.0, 2.0]), "length"),
