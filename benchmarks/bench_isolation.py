@@ -111,8 +111,7 @@ def main(argv=None):
     print("-" * len(header))
     per_unit = None            # seconds per unit of `work`, from the largest run so far
     measured = 0
-    speedup_34_5 = None
-    fast_34_5 = None
+    times_34_5 = None
     for label, n, k in cases:
         x, h = paper_case(k, rng) if label == "paper" else synthetic_case(n, k, rng)
         count = subsets(n, k)
@@ -129,7 +128,7 @@ def main(argv=None):
             ratio = t_exh / t_fast
             exh_text, speedup = fmt(t_exh), f"{ratio:,.0f}x" if ratio >= 10 else f"{ratio:.2f}x"
             if (n, k) == (34, 5):
-                speedup_34_5, fast_34_5, case_34_5 = t_exh / t_fast, t_fast, (x, h)
+                times_34_5, case_34_5 = (t_exh, t_fast), (x, h)
         else:
             exh_text, speedup = f"skipped (est. {estimate:,.0f} s)", "-"
         print(f"{label:<10}{n:>4}{k:>3}{count:>20,}  {exh_text:>28}{fmt(t_fast):>11}"
@@ -137,11 +136,11 @@ def main(argv=None):
         sys.stdout.flush()
     if per_unit is not None:
         print(f"\nexhaustive cost per subset of size 5 (largest run): {per_unit * 8e9:.0f} ns")
-    if speedup_34_5 is not None:
-        print(f"speedup fast vs exhaustive at n = 34, k = 5: {speedup_34_5:,.0f}x")
+    if times_34_5 is not None:
+        t_exh_34_5, fast_34_5 = times_34_5
+        print(f"speedup fast vs exhaustive at n = 34, k = 5: {t_exh_34_5 / fast_34_5:,.0f}x")
         # What a 1000x target there asks for, against the fixed cost of any call: checking
         # the arguments and answering at k = 0 (no fault), and one small numpy operation.
-        t_exh_34_5 = speedup_34_5 * fast_34_5
         t_floor = median_time(lambda: isolate(PAPER_TRUE, 2.3 * PAPER_TRUE, "fast"),
                               10 * fast_repeats)
         t_op = median_time(lambda: np.add(PAPER_TRUE, PAPER_TRUE), 10 * fast_repeats)

@@ -238,7 +238,7 @@ class _Problem:
         # ||E|| does not change when either vector is scaled: rescale exactly if needed.
         x = self.x = _pow2_scaled(x, x_max)
         h = self.h = _pow2_scaled(h, h_max)
-        self.zero_x, self.zero_h = x_max == 0.0, h_max == 0.0
+        self.zero_h = h_max == 0.0                        # (the nominal is never all zero)
         self.T = np.array((h @ h, x @ x, h @ x))          # totals over all coordinates
         # Kept sums (totals minus removed sums) below these are recomputed directly.
         self.cancel_h = _CANCEL * self.T[0]
@@ -252,10 +252,8 @@ class _Problem:
 
     def passes_whole(self) -> bool:
         """k = 0: the whole vector."""
-        if self.zero_h and self.zero_x:
-            return True
-        if self.zero_h or self.zero_x:
-            return 1.0 < self.eps2
+        if self.zero_h:
+            return 1.0 < self.eps2                        # ||E|| = 1 by convention
         t_hh, t_xx, t_hx = self.T.tolist()
         return 1.0 - t_hx * t_hx / (t_xx * t_hh) < self.eps2
 
