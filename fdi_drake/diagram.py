@@ -1,6 +1,6 @@
 """The FDI diagram: control input, fault injector, plant, NS-AID, MB-FD and QS-FI."""
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
@@ -14,7 +14,10 @@ from .systems import (
     NominalModelDetector,
     NsAidEstimator,
     QsFiIsolator,
+    Sensors,
     Uuv3DofPlant,
+    add_sensors,
+    seed_random_source,
 )
 
 #: Logged signals: name -> (system attribute of FdiDiagram, output port name).
@@ -45,6 +48,13 @@ class FdiDiagram:
     detector: NominalModelDetector
     isolator: QsFiIsolator
     loggers: dict[str, VectorLogSink]
+    sensors: Sensors | None = None  # None: the FDI systems see the plant's exact q, v
+    #: (RandomSource, seed) pairs: `seed_random_sources` gives each its seed's noise.
+    random_sources: list = field(default_factory=list)
+
+    def seed_random_sources(self, root_context):
+        for source, seed in self.random_sources:
+            seed_random_source(source, self.diagram, root_context, seed)
 
     def logs(self, root_context):
         """{signal: (times, values)} from the loggers, copied out of the context."""
@@ -87,9 +97,16 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     xi = control_input.get_output_port(0)
     builder.Connect(xi, plant.GetInputPort("xi"))
     builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
+    # What the FDI systems see: the plant's state, or with sensors its measurement.
+    measured_q, measured_v = plant.GetOutputPort("q"), plant.GetOutputPort("v")
+    sensors, random_sources = None, []
+    if scenario.sensors.enabled():
+        sensors, noise = add_sensors(builder, measured_q, measured_v, scenario.sensors)
+        random_sources.append((noise, scenario.sensors.seed))
+        measured_q, measured_v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
     for system in (estimator, detector):
-        builder.Connect(plant.GetOutputPort("q"), system.GetInputPort("q"))
-        builder.Connect(plant.GetOutputPort("v"), system.GetInputPort("v"))
+        builder.Connect(measured_q, system.GetInputPort("q"))
+        builder.Connect(measured_v, system.GetInputPort("v"))
         builder.Connect(xi, system.GetInputPort("xi"))
     builder.Connect(estimator.GetOutputPort("dv"), detector.GetInputPort("dv"))
     builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
@@ -97,20 +114,25 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
 
     parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
                  estimator=estimator, detector=detector, isolator=isolator)
+    signals = dict(LOGGED_SIGNALS)
+    if sensors is not None:
+        parts["sensors"] = sensors
+        signals.update(q_measured=("sensors", "q"), v_measured=("sensors", "v"))
     loggers = {}
-    for name, (part, port) in LOGGED_SIGNALS.items():
+    for name, (part, port) in signals.items():
         logger = LogVectorOutput(parts[part].GetOutputPort(port), builder,
                                  publish_period=scenario.log_period)
         logger.set_name(f"log_{name}")
         loggers[name] = logger
     diagram = builder.Build()
     diagram.set_name("fdi_uuv3dof")
-    return FdiDiagram(diagram=diagram, loggers=loggers, **parts)
+    return FdiDiagram(diagram=diagram, loggers=loggers, random_sources=random_sources, **parts)
 
 
 def make_simulator(fdi: FdiDiagram, scenario: Scenario) -> Simulator:
     """A Simulator for the diagram, with the scenario's integrator settings."""
     simulator = Simulator(fdi.diagram)
+    fdi.seed_random_sources(simulator.get_mutable_context())
     s = scenario.integrator
     ApplySimulatorConfig(SimulatorConfig(
         integration_scheme=s.scheme, max_step_size=s.max_step_size, accuracy=s.accuracy,

@@ -43,6 +43,14 @@ ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
 NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
 #: Number of thrusters, i.e. of entries of each ``inputs`` list.
 NUM_INPUTS = 3
+#: Choices of ``estimator.method``.
+ESTIMATOR_METHODS: tuple[str, ...] = ("nsaid", "rls", "ekf")
+#: Choices of ``detection.statistic``.
+DETECTION_STATISTICS: tuple[str, ...] = ("instantaneous", "rms", "cusum")
+#: Sizes of the measured q and v (x, z, pitch; surge, heave, pitch rate).
+NUM_Q = NUM_V = 3
+#: World-frame current components (x, z).
+NUM_CURRENT = 2
 
 
 # --------------------------------------------------------------------------- schema
@@ -77,10 +85,56 @@ class Inputs:
 class Detection:
     """MB-FD thresholds (chosen from the paper study's data: README, "Detection")."""
 
-    velocity_error_threshold: float = 0.02  # on ||dv||
-    nominal_error_threshold: float = 0.05  # on ||dv_nominal||
+    velocity_error_threshold: float = 0.02  # on the velocity-error statistic
+    nominal_error_threshold: float = 0.05  # on the nominal-error statistic
     arm_time: float = 600.0  # s; detections are only reported after this
     hold_time: float = 30.0  # s; an alarm ends once its signal stayed under threshold this long
+    statistic: str = "instantaneous"  # one of DETECTION_STATISTICS: what is thresholded
+    window: float = 5.0  # s; the rms statistic's window
+
+
+@dataclass
+class SensorChannels:
+    """One number per measured channel: q = (x, z, pitch), v = (surge, heave, pitch rate)."""
+
+    q: list[float] = field(default_factory=lambda: [0.0] * NUM_Q)  # m, m, rad
+    v: list[float] = field(default_factory=lambda: [0.0] * NUM_V)  # m/s, m/s, rad/s
+
+
+@dataclass
+class Sensors:
+    """What the FDI systems measure: q and v plus zero-order-held Gaussian noise (drawn
+    every `period` s) and a constant bias. All zero (the default): exact measurements."""
+
+    seed: int = 1
+    period: float = 0.1  # s
+    noise_std: SensorChannels = field(default_factory=SensorChannels)
+    bias: SensorChannels = field(default_factory=SensorChannels)
+
+    def enabled(self) -> bool:
+        return any(x != 0.0 for c in (self.noise_std, self.bias) for x in (*c.q, *c.v))
+
+
+@dataclass
+class Current:
+    """Ocean current in the world frame (x, z): a constant part plus a first-order
+    Gauss-Markov part of stationary std `std` and correlation time `time_constant`.
+    Unknown to the estimator and the nominal model. All zero (the default): still water."""
+
+    velocity: list[float] = field(default_factory=lambda: [0.0] * NUM_CURRENT)  # m/s
+    std: float = 0.0  # m/s, per component
+    time_constant: float = 100.0  # s
+    seed: int = 1
+
+    def enabled(self) -> bool:
+        return self.std != 0.0 or any(x != 0.0 for x in self.velocity)
+
+
+@dataclass
+class Estimator:
+    """Which parameter estimator feeds the detector and the isolator."""
+
+    method: str = "nsaid"  # one of ESTIMATOR_METHODS
 
 
 @dataclass
@@ -125,6 +179,9 @@ class Scenario:
     detection: Detection = field(default_factory=Detection)
     isolation: Isolation = field(default_factory=Isolation)
     integrator: Integrator = field(default_factory=Integrator)
+    sensors: Sensors = field(default_factory=Sensors)
+    current: Current = field(default_factory=Current)
+    estimator: Estimator = field(default_factory=Estimator)
     log_period: float = 0.1  # s, sampling period of the logs
     seed: int = 0  # for reproducibility of any random parts
     name: str = ""  # optional label
@@ -520,6 +577,31 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("detection.nominal_error_threshold", s.detection.nominal_error_threshold)
     non_negative("detection.arm_time", s.detection.arm_time)
     non_negative("detection.hold_time", s.detection.hold_time)
+    one_of("detection.statistic", s.detection.statistic, DETECTION_STATISTICS)
+    positive("detection.window", s.detection.window)
+
+    def length(path, values, expected, what):
+        if len(values) != expected:
+            raise error(path, f"expected exactly {expected} entries ({what}), got {len(values)}")
+
+    sensors = s.sensors
+    non_negative("sensors.seed", sensors.seed)
+    positive("sensors.period", sensors.period)
+    for section in ("noise_std", "bias"):
+        channels = getattr(sensors, section)
+        length(f"sensors.{section}.q", channels.q, NUM_Q, "x, z, pitch")
+        length(f"sensors.{section}.v", channels.v, NUM_V, "surge, heave, pitch rate")
+    for name, value in (("q", sensors.noise_std.q), ("v", sensors.noise_std.v)):
+        for i, x in enumerate(value):
+            non_negative(f"sensors.noise_std.{name}[{i}]", x)
+
+    current = s.current
+    length("current.velocity", current.velocity, NUM_CURRENT, "world-frame x, z")
+    non_negative("current.std", current.std)
+    positive("current.time_constant", current.time_constant)
+    non_negative("current.seed", current.seed)
+
+    one_of("estimator.method", s.estimator.method, ESTIMATOR_METHODS)
 
     iso = s.isolation
     one_of("isolation.method", iso.method, ISOLATION_METHODS)
@@ -589,7 +671,11 @@ def scenario_to_yaml(scenario) -> str:
 
 
 __all__ = [
+    "Current",
+    "DETECTION_STATISTICS",
     "Detection",
+    "ESTIMATOR_METHODS",
+    "Estimator",
     "Fault",
     "Gains",
     "ISOLATION_METHODS",
@@ -600,6 +686,8 @@ __all__ = [
     "NUM_INPUTS",
     "Scenario",
     "ScenarioError",
+    "SensorChannels",
+    "Sensors",
     "load_scenario",
     "load_scenario_text",
     "scenario_to_yaml",

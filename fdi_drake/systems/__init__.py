@@ -5,6 +5,8 @@ from .estimator import NsAidEstimator
 from .fault_injector import FaultInjector
 from .isolator import QsFiIsolator
 from .plant import Uuv3DofPlant
+from .sensors import Sensors, add_sensors, seed_random_source
 
 __all__ = ["FaultInjector", "NominalModelDetector", "NsAidEstimator", "QsFiIsolator",
-           "Uuv3DofPlant"]
+           "Sensors", "Uuv3DofPlant", "add_sensors",
+           "seed_random_source"]
