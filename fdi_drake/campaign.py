@@ -23,6 +23,8 @@ Per case and method, :func:`case_metrics` records
 ``first_wrong_s``      time of the first wrong report (None if none);
 ``healthy_reports_after_fault``  reports of "no fault" (k == 0) after the fault: the
                        fault not seen yet, or missed altogether;
+``unexplained_reports``  reports from ``detection.arm_time`` on of a detected fault that
+                       no fault set explains (neither right nor wrong);
 ``error``              why the simulation stopped early (the case then counts as not
                        isolated, and not finally correct), else None.
 
@@ -68,7 +70,7 @@ DEFAULT_METHODS: tuple[str, ...] = ("exhaustive", "relative+gate")  # the paper'
 #: Columns of isolability.csv, in order (the rows hold these and `wall_time_s`).
 CSV_FIELDS = ("parameter", "factor", "method", "detected_delay_s", "isolated",
               "isolation_delay_s", "final_correct", "wrong_reports", "first_wrong_s",
-              "healthy_reports_after_fault", "error")
+              "healthy_reports_after_fault", "unexplained_reports", "error")
 OUTPUT_FILES = ("isolability.csv", "isolability.md", "isolability.png", "campaign.json")
 
 _ROUND = 6  # decimals kept for times (s): 100.10000000000001 - 100 -> 0.1
@@ -263,7 +265,7 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
     for method in methods:
         reports = replay(method_settings(scenario, method), logs)
         first_right = first_wrong = None
-        wrong = healthy_after = 0
+        wrong = healthy_after = unexplained = 0
         last_right = False
         for t, result in reports:
             after = t > fault_time
@@ -271,7 +273,9 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
                      and np.array_equal(result.flags > 0, truth_after))
             if right and first_right is None:
                 first_right = t
-            if result.k is not None and t >= arm_time:
+            if result.status == "unexplained" and t >= arm_time:
+                unexplained += 1
+            elif result.k is not None and t >= arm_time:
                 if after and result.k == 0:
                     healthy_after += 1      # the fault not seen (yet): a miss, not wrong
                 elif not (right if after else result.k == 0):
@@ -291,6 +295,7 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
             "wrong_reports": wrong,
             "first_wrong_s": _seconds(first_wrong),
             "healthy_reports_after_fault": healthy_after,
+            "unexplained_reports": unexplained,
             "error": error,
         })
     return rows

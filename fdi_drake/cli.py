@@ -2,6 +2,7 @@
 
 import argparse
 import sys
+import tempfile
 from pathlib import Path
 
 from .scenario import ScenarioError, load_scenario
@@ -15,6 +16,8 @@ class UsageError(Exception):
 
 
 def _check_out_dir(path):
+    """The output folder, checked before any simulation: it (or the nearest existing
+    folder above it, where it will be created) must take a file."""
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out: {out} exists and is not a folder")
@@ -23,6 +26,14 @@ def _check_out_dir(path):
         parent = parent.parent
     if not parent.is_dir():
         raise UsageError(f"--out: {parent} is not a folder")
+    # Outputs are staged beside `out` and moved into it: both places must be writable.
+    for folder in (parent, out) if out.is_dir() else (parent,):
+        try:
+            with tempfile.TemporaryFile(dir=folder):
+                pass
+        except OSError as e:
+            raise UsageError(f"--out: cannot write in {folder}: "
+                             f"{e.strerror or e}") from None
     return out
 
 
@@ -51,8 +62,12 @@ def cmd_run(args):
         last = s["isolations"][-1] if s["isolations"] else None
         print(f"fdi-drake: detections: {onsets or 'none'}", file=sys.stderr)
         if last:
-            print(f"fdi-drake: last isolation at {last['time']:.0f} s: k = {last['k']}, "
-                  f"faulty = {last['faulty']}", file=sys.stderr)
+            found = {"fault": f"k = {last['k']}, faulty = {last['faulty']}",
+                     "healthy": "k = 0 (healthy)", "undecided": "undecided",
+                     "unexplained": "unexplained (a fault is detected, but no fault set "
+                                    "explains it)"}[last["status"]]
+            print(f"fdi-drake: last isolation at {last['time']:.0f} s: {found}",
+                  file=sys.stderr)
         print(f"fdi-drake: {scenario.duration / s['wall_time_s']:.0f} simulated s per wall s; "
               f"wrote {out}", file=sys.stderr)
     return 0

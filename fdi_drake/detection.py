@@ -17,6 +17,11 @@ INITIAL_DETECTION = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf)
 LAST_VELOCITY_EXCEED = _V_LAST
 
 
+def alarm_on(d) -> bool:
+    """Is either alarm (velocity or nominal error) on in the detection state `d`?"""
+    return bool(d[_V_ALARM] or d[_N_ALARM])
+
+
 def update_detection(d, t, signals, thresholds, arm_time, hold_time):
     """Advance the detection state `d` (a mutable sequence, DETECTION_FIELDS) by one
     sample at time t of signals = (||dv||, ||dv_nominal||)."""

@@ -46,9 +46,12 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 
-__all__ = ["IsolationResult", "METHODS", "isolate", "undecided"]
+__all__ = ["IsolationResult", "METHODS", "UNEXPLAINED", "isolate", "relative_scale",
+           "undecided", "unexplained"]
 
 METHODS = ("exhaustive", "fast", "relative")
+#: k of an "unexplained" report: a fault is detected but the method finds no fault set.
+UNEXPLAINED = -2
 
 _TWO_PI = 2.0 * math.pi
 _CHUNK_ENTRIES = 1 << 20      # index entries per chunk of subsets in `exhaustive`
@@ -61,7 +64,9 @@ class IsolationResult:
     """Outcome of fault isolation.
 
     flags: int array of length n: -1 undecided, 0 healthy, k > 0 member of a k-parameter fault.
-    k: size of the fault set; 0 = no fault; None = undecided.
+    k: size of the fault set; 0 = no fault; None = undecided; UNEXPLAINED (-2) = a detected
+    fault that no fault set explains (``unexplained``; flags -1, since no parameter is
+    shown healthy or faulty).
 
     As in Alg. 1, only the parameters removed by every passing subset of size k are flagged,
     so fewer than k (even none) are flagged when several fault sets explain the estimate.
@@ -88,6 +93,15 @@ class IsolationResult:
         return hash((self.k, self.flags.tobytes()))
 
     @property
+    def status(self) -> str:
+        """"healthy", "fault", "undecided" or "unexplained"."""
+        if self.k is None:
+            return "undecided"
+        if self.k == UNEXPLAINED:
+            return "unexplained"
+        return "healthy" if self.k == 0 else "fault"
+
+    @property
     def faulty(self) -> np.ndarray:
         """Indices of the parameters flagged as faulty."""
         return np.flatnonzero(self.flags > 0)
@@ -98,6 +112,11 @@ def undecided(n: int) -> IsolationResult:
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
         raise ValueError(f"n must be a non-negative integer, got {n!r}")
     return IsolationResult(np.full(int(n), -1, dtype=np.int64), None)
+
+
+def unexplained(n: int) -> IsolationResult:
+    """All flags -1, k UNEXPLAINED: a fault was detected, but the method reports none."""
+    return IsolationResult(undecided(n).flags, UNEXPLAINED)
 
 
 @lru_cache(maxsize=16)
@@ -138,6 +157,22 @@ def _positive(value, name: str, allow_zero: bool = False) -> float:
     return v
 
 
+def _tolerance(value, name: str, n: int, allow_zero: bool = False):
+    """A scalar tolerance as a float, or a per-parameter one as a float array of length n."""
+    if np.ndim(value) == 0:
+        return _positive(value, name, allow_zero)
+    try:
+        v = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or a 1-D array of numbers") from None
+    if v.shape != (n,):
+        raise ValueError(f"{name} must be a number or have length {n}, got shape {v.shape}")
+    if not np.all(np.isfinite(v)) or np.any(v < 0) or (not allow_zero and np.any(v == 0)):
+        bound = ">= 0" if allow_zero else "> 0"
+        raise ValueError(f"{name} must be finite and {bound} everywhere")
+    return v
+
+
 def _validate(theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor):
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -150,8 +185,8 @@ def _validate(theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor)
     eps = _positive(eps, "eps")
     if isinstance(k_max, bool) or not isinstance(k_max, (int, np.integer)) or k_max < 0:
         raise ValueError(f"k_max must be a non-negative integer, got {k_max!r}")
-    rel_tol = _positive(rel_tol, "rel_tol")
-    zero_floor = _positive(zero_floor, "zero_floor", allow_zero=True)
+    rel_tol = _tolerance(rel_tol, "rel_tol", x.size)
+    zero_floor = _tolerance(zero_floor, "zero_floor", x.size, allow_zero=True)
     return x, h, x_max, h_max, eps, int(k_max), rel_tol, zero_floor
 
 
@@ -162,7 +197,9 @@ def isolate(theta_nominal, theta_hat, method="exhaustive", eps=0.05, k_max=5, *,
     theta_nominal: the nominal (known good) parameters theta*_pa; theta_hat: the estimate
     (1-D, same length, finite; the nominal needs a non-zero entry).
     method: "exhaustive" (Algorithms 1-2), "fast" (exact, same flags, polynomial time) or
-    "relative" (per-parameter test, uses rel_tol > 0 and zero_floor >= 0).
+    "relative" (per-parameter test, uses rel_tol > 0 and zero_floor >= 0, each a number or
+    an array of one tolerance per parameter: rel_tol is read where the nominal is non-zero,
+    zero_floor where it is zero).
     eps: threshold on ||E|| (> 0; QS-FI methods).  k_max: largest fault set considered
     (integer >= 0; QS-FI searches levels up to min(k_max, n - 1)).
     Raises ValueError, with a one-line message naming the argument, on bad arguments.
@@ -668,6 +705,9 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
        |theta_hat_i| > zero_floor * s_ref, with s_ref the median of |s theta_nominal_i|
        over the non-zero nominals (an estimate of an absent coupling is never exactly zero).
 
+    rel_tol and zero_floor are numbers or arrays of one tolerance per parameter
+    (``fdi_drake.isolation_calibration`` derives those from fault-free runs; the smallest
+    isolable relative change of a parameter is then its tolerance).
     The defaults (rel_tol 0.2, zero_floor 0.1) come from the paper study: once converged,
     the estimates of its non-zero parameters stay within 15 % of the truth (d1_33 is the
     slowest after the drag fault) and those of its zero parameters within 0.035 s_ref.
@@ -678,6 +718,20 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
     k_max flagged, or a fitted scale of 0, gives `undecided`.
     """
     n = x.size
+    s, flagged = _relative_fit(x, h, rel_tol, zero_floor)
+    if s == 0.0 or not math.isfinite(s):
+        return undecided(n)
+    bad = flagged(s)
+    count = int(bad.sum())
+    if count == 0:
+        return _no_fault(n)
+    if count > k_max:
+        return undecided(n)
+    return _fault(~bad, count)
+
+
+def _relative_fit(x, h, rel_tol, zero_floor):
+    """The relative method's common scale s (step 1) and its flag test `flagged(s)`."""
     ax = np.abs(x)
     nonzero = ax > 1e-12 * ax.max()
     ratios = h[nonzero] / x[nonzero]
@@ -697,12 +751,11 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
         if not inliers.any() or (previous is not None and np.array_equal(inliers, previous)):
             break
         s, previous = float(np.mean(ratios[inliers])), inliers
-    if s == 0.0 or not math.isfinite(s):
-        return undecided(n)
-    bad = flagged(s)
-    count = int(bad.sum())
-    if count == 0:
-        return _no_fault(n)
-    if count > k_max:
-        return undecided(n)
-    return _fault(~bad, count)
+    return s, flagged
+
+
+def relative_scale(theta_nominal, theta_hat, rel_tol=0.2, zero_floor=0.1) -> float:
+    """The common scale s that the relative method fits between theta_hat and the nominal
+    (theta_hat ~ s theta_nominal; 0 or non-finite when it cannot fit one)."""
+    x, h, *_ = _validate(theta_nominal, theta_hat, "relative", 1.0, 0, rel_tol, zero_floor)
+    return float(_relative_fit(x, h, rel_tol, zero_floor)[0])

@@ -4,7 +4,11 @@ Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
 a scenario's ``isolation`` section (``fdi_drake.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
-gate_rate_tol).
+gate_rate_tol; rel_tols, zero_floors and average_window are optional).
+
+A method's "no fault" (k = 0) while a detection alarm is on is reported as unexplained
+(``isolation.UNEXPLAINED``): something changed that no fault set explains, which is not
+"healthy".
 """
 
 import math
@@ -13,17 +17,49 @@ import numpy as np
 
 from . import isolation
 from .detection import LAST_VELOCITY_EXCEED as _LAST_EXCEED
+from .detection import alarm_on
+from .parameters import INDEX
 from .settling import is_settled
 
 
-def history_length(settings):
-    """How many past evaluations the gate keeps to look one window back."""
+def _gate_samples(settings):
+    """Evaluations per gate window: the gate compares with the estimate this many back."""
     return max(1, math.ceil(settings.gate_window / settings.period - 1e-9))
 
 
-def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_velocity_exceed_time):
+def average_samples(settings):
+    """How many evaluations (this one included) the estimate is averaged over: those in
+    the last ``average_window`` s; 1 (no averaging) when the window is 0."""
+    window = getattr(settings, "average_window", 0.0)
+    return max(1, math.ceil(window / settings.period - 1e-9)) if window > 0 else 1
+
+
+def history_length(settings):
+    """How many past evaluations' estimates the isolator keeps (the gate's look one window
+    back, and the averaging)."""
+    return max(_gate_samples(settings), average_samples(settings) - 1)
+
+
+def tolerances(settings, n=None):
+    """(rel_tol, zero_floor) for `isolation.isolate`: the scalars, or per-parameter arrays
+    where ``rel_tols`` / ``zero_floors`` name parameters (the rest keep the scalar)."""
+    result = []
+    for scalar, per_name in (("rel_tol", "rel_tols"), ("zero_floor", "zero_floors")):
+        value, names = getattr(settings, scalar), getattr(settings, per_name, None) or {}
+        if names:
+            value = np.full(n or len(INDEX), float(value))
+            for name, tol in names.items():
+                value[INDEX[name]] = tol
+        result.append(value)
+    return tuple(result)
+
+
+def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_velocity_exceed_time,
+             *, recent=(), alarm=False):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
-    is not settled or the nominal is not known yet (NaN), else `isolation.isolate`."""
+    is not settled or the nominal is not known yet (NaN), else `isolation.isolate` of
+    theta_hat averaged with the `recent` estimates (earlier evaluations' in the averaging
+    window), made unexplained if it finds no fault while `alarm` (a detection alarm) is on."""
     n = len(theta_hat)
     if settings.gate and not is_settled(t, last_velocity_exceed_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
@@ -31,31 +67,73 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_veloc
         return isolation.undecided(n)
     if np.isnan(theta_nominal[0]):
         return isolation.undecided(n)
-    return isolation.isolate(theta_nominal, theta_hat, method=settings.method, eps=settings.eps,
-                             k_max=settings.k_max, rel_tol=settings.rel_tol,
-                             zero_floor=settings.zero_floor)
+    estimate = _mean_estimate(theta_hat, recent)
+    rel_tol, zero_floor = tolerances(settings, n)
+    result = isolation.isolate(theta_nominal, estimate, method=settings.method,
+                               eps=settings.eps, k_max=settings.k_max, rel_tol=rel_tol,
+                               zero_floor=zero_floor)
+    if result.k == 0 and alarm:
+        return isolation.unexplained(n)
+    return result
+
+
+def _mean_estimate(theta_hat, recent):
+    return np.mean([*recent, theta_hat], axis=0) if len(recent) else theta_hat
+
+
+def _recent(settings, history):
+    """The earlier estimates in the averaging window (history rows, NaN rows dropped)."""
+    m = average_samples(settings)
+    if m == 1:
+        return ()
+    return [row for row in history[len(history) - (m - 1):] if not np.isnan(row[0])]
+
+
+def averaged_estimate(settings, theta_hat, history):
+    """The estimate the method isolates: theta_hat, averaged over the ``average_window``
+    (history as in `evaluate_with_history`)."""
+    history = np.asarray(history, dtype=float).reshape(-1, len(theta_hat))
+    return _mean_estimate(theta_hat, _recent(settings, history))
+
+
+def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detection):
+    """`evaluate` from the isolator's history (the last `history_length` evaluations'
+    estimates, oldest first, NaN rows where there was none yet) and the detection state."""
+    history = np.asarray(history, dtype=float).reshape(-1, len(theta_hat))
+    before = history[len(history) - _gate_samples(settings)]
+    recent = _recent(settings, history)
+    return evaluate(settings, t, theta_hat, theta_nominal,
+                    None if np.isnan(before[0]) else before, detection[_LAST_EXCEED],
+                    recent=recent, alarm=alarm_on(detection))
 
 
 def replay(settings, logs):
     """Re-run the isolator on logged signals: [(t, IsolationResult)] at the evaluation
     times of the logged ``isolation`` report. The estimate, the nominal and the detection
     state are read at each evaluation time, as the isolator system read them."""
+    return [(t, evaluate_with_history(settings, t, *inputs))
+            for t, *inputs in evaluation_inputs(settings, logs)]
+
+
+def evaluation_inputs(settings, logs):
+    """[(t, theta_hat, theta_nominal, history, detection)] at the evaluation times of the
+    logged ``isolation`` report: what the isolator system read at each (see `replay`)."""
     t_theta, theta_hat = logs["theta_hat"]
     t_nominal, nominal = logs["theta_nominal"]
     t_det, detection = logs["detection"]
     _, report = logs["isolation"]
     times = np.unique(report[np.isfinite(report[:, 0]), 0])
-    history = history_length(settings)
+    length = history_length(settings)
 
     def at(ts, values, t):
         # The log sample at an evaluation time precedes that time's discrete updates.
         return values[min(np.searchsorted(ts, t - 1e-9), len(ts) - 1)]
 
+    estimates = [at(t_theta, theta_hat, t) for t in times]
+    missing = np.full(theta_hat.shape[1], math.nan)
     results = []
     for j, t in enumerate(times):
-        before = times[j - history] if j >= history else None
-        results.append((float(t), evaluate(
-            settings, t, at(t_theta, theta_hat, t), at(t_nominal, nominal, t),
-            None if before is None else at(t_theta, theta_hat, before),
-            at(t_det, detection, t)[_LAST_EXCEED])))
+        history = [estimates[i] if i >= 0 else missing for i in range(j - length, j)]
+        results.append((float(t), estimates[j], at(t_nominal, nominal, t),
+                        np.array(history), at(t_det, detection, t)))
     return results

@@ -152,6 +152,11 @@ class Isolation:
     gate: bool = False  # report only while the estimator is settled
     gate_window: float = 50.0  # s
     gate_rate_tol: float = 5e-4  # 1/s; max rate of the estimate's direction over the window
+    # Relative method, per parameter (fdi_drake.isolation_calibration makes them): name ->
+    # tolerance, overriding rel_tol (non-zero nominals) and zero_floor (zero nominals).
+    rel_tols: dict[str, float] = field(default_factory=dict)
+    zero_floors: dict[str, float] = field(default_factory=dict)
+    average_window: float = 0.0  # s; > 0: isolate the mean estimate of the evaluations in it
 
 
 @dataclass
@@ -383,7 +388,13 @@ _PARAMETER_DICTS = {
     (Scenario, "nominal"),
     (Fault, "scale"),
     (Fault, "offset"),
+    (Isolation, "rel_tols"),
+    (Isolation, "zero_floors"),
 }
+
+#: Most subsets (sum over k <= k_max of C(n, k)) the exhaustive search may test per
+#: evaluation: about 0.6 s at its 29 ns per subset; k_max 8 of 34 parameters needs 2.6e7.
+EXHAUSTIVE_MAX_SUBSETS = 20_000_000
 
 
 class _Walker:
@@ -556,6 +567,9 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
     positive("duration", s.duration)
     positive("log_period", s.log_period)
+    if s.log_period > s.duration:  # the detector samples at log_period: never, then
+        raise error("log_period", f"must be <= duration ({s.duration:g} s), got "
+                                  f"{s.log_period:g}")
     non_negative("seed", s.seed)
 
     positive("gains.alpha", s.gains.alpha)
@@ -614,6 +628,29 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("isolation.zero_floor", iso.zero_floor)
     positive("isolation.gate_window", iso.gate_window)
     positive("isolation.gate_rate_tol", iso.gate_rate_tol)
+    n = parameters.NUM_PARAMETERS
+    if iso.k_max > n - 1:
+        raise error("isolation.k_max", f"must be <= {n - 1} (the number of parameters minus "
+                                       f"1: removing all leaves nothing to compare), got "
+                                       f"{iso.k_max}")
+    subsets = sum(math.comb(n, k) for k in range(iso.k_max + 1))
+    if iso.method == "exhaustive" and subsets > EXHAUSTIVE_MAX_SUBSETS:
+        raise error("isolation.k_max", f"{iso.k_max} makes the exhaustive search test "
+                                       f"{subsets:.3g} subsets per evaluation (at most "
+                                       f"{EXHAUSTIVE_MAX_SUBSETS:.0e}): use method: fast "
+                                       f"(the same flags in polynomial time) or a smaller "
+                                       f"k_max")
+    nonzero = s.theta_nominal() != 0.0
+    for section, zero in (("rel_tols", False), ("zero_floors", True)):
+        for name, tol in getattr(iso, section).items():
+            path = f"isolation.{section}.{name}"
+            (non_negative if zero else positive)(path, tol)
+            # (A latched nominal is an estimate, zero nowhere: there rel_tols is read.)
+            if iso.nominal == "given" and nonzero[parameters.INDEX[name]] == zero:
+                other = "rel_tols" if zero else "zero_floors"
+                raise error(path, f"{name}'s nominal is {'non-' if zero else ''}zero: its "
+                                  f"tolerance goes in isolation.{other}")
+    non_negative("isolation.average_window", iso.average_window)
 
     one_of("integrator.scheme", s.integrator.scheme, _integration_schemes())
     positive("integrator.accuracy", s.integrator.accuracy)

@@ -5,6 +5,7 @@ import math
 import numpy as np
 
 from .detection import DETECTION_FIELDS
+from .isolation import UNEXPLAINED
 from .parameters import PARAMETER_NAMES
 
 _SIGNALS = (("velocity_onset_time", "velocity_error"), ("nominal_onset_time", "nominal_error"))
@@ -21,9 +22,16 @@ def detections(detection_log):
     return sorted(onsets, key=lambda d: (d["time"], d["signal"]))
 
 
+def _status(k):
+    if k == UNEXPLAINED:
+        return "unexplained"
+    return "undecided" if k < 0 else "healthy" if k == 0 else "fault"
+
+
 def isolations(isolation_log):
-    """Every isolator evaluation [{"time", "k", "faulty"}] from the logged ``report``
-    ([evaluation time, k, flags]); k is None when undecided."""
+    """Every isolator evaluation [{"time", "k", "faulty", "status"}] from the logged
+    ``report`` ([evaluation time, k, flags]); status is healthy, fault, undecided or
+    unexplained (a detected fault that no fault set explains); k is None for the last two."""
     _, values = isolation_log
     reports = []
     last_time = None
@@ -38,6 +46,7 @@ def isolations(isolation_log):
             "time": float(t),
             "k": None if k < 0 else k,
             "faulty": [PARAMETER_NAMES[i] for i in np.flatnonzero(flags > 0)],
+            "status": _status(k),
         })
     return reports
 

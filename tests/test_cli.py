@@ -39,9 +39,10 @@ def test_short_run_writes_every_output(tmp_path):
     assert summary["parameter_names"] == list(PARAMETER_NAMES)
     assert len(summary["nominal"]) == len(summary["final_estimate"]) == 34
     assert [r["time"] for r in summary["isolations"]] == [10.0, 20.0]
-    assert all(set(r) == {"time", "k", "faulty"} for r in summary["isolations"])
+    assert all(set(r) == {"time", "k", "faulty", "status"} for r in summary["isolations"])
     # Still converging at 10 s: undecided, written as JSON null (issue 3).
-    assert summary["isolations"][0] == {"time": 10.0, "k": None, "faulty": []}
+    assert summary["isolations"][0] == {"time": 10.0, "k": None, "faulty": [],
+                                        "status": "undecided"}
     assert '"k": null' in (out / "summary.json").read_text()
     assert summary["wall_time_s"] > 0
     logs = np.load(out / "logs.npz")

@@ -7,8 +7,7 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..detection import DETECTION_FIELDS
-from ..detection import LAST_VELOCITY_EXCEED as _LAST_EXCEED
-from ..isolation_report import evaluate, history_length
+from ..isolation_report import evaluate_with_history, history_length
 from ..parameters import NUM_PARAMETERS
 from ._events import declare_one_shot_update
 
@@ -21,14 +20,16 @@ class QsFiIsolator(LeafSystem):
     method, eps, k_max, period, gate...). The nominal is `theta_nominal` when given
     (not None), else theta_hat latched at `latch_time`
     (until then every report is undecided). With `gate`, a report is made only while the
-    estimator is settled (``fdi_drake.settling``), else it is undecided.
+    estimator is settled (``fdi_drake.settling``), else it is undecided. "No fault" while a
+    detection alarm is on is reported as unexplained (k = -2).
 
-    Input ports: ``theta_hat`` (34); ``detection`` (from NominalModelDetector; only
-    read by the gate).
+    Input ports: ``theta_hat`` (34); ``detection`` (from NominalModelDetector: read by
+    the gate and for the alarms).
     Output ports: ``flags`` (34: -1 undecided, 0 healthy, k member of a k-fault); ``k``
-    (1: -1 undecided); ``report`` = [evaluation time, k, flags] (36, for logging);
+    (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (36, for logging);
     ``theta_nominal`` (34; NaN until latched).
-    Discrete state: the report; the nominal; the recent estimates the gate compares.
+    Discrete state: the report; the nominal; the recent estimates (the gate compares with
+    them; ``average_window`` averages over them).
     """
 
     def __init__(self, theta_nominal, settings, latch_time=None):
@@ -44,8 +45,8 @@ class QsFiIsolator(LeafSystem):
         nominal0 = (np.full(NUM_PARAMETERS, math.nan) if theta_nominal is None
                     else np.asarray(theta_nominal, dtype=float))
         self._nominal = self.DeclareDiscreteState(nominal0)
-        # The gate compares theta_hat now with theta_hat one window ago: keep the
-        # estimates of the last evaluations, oldest first.
+        # The gate compares theta_hat now with theta_hat one window ago (and the
+        # averaging uses the last few): keep the last evaluations' estimates, oldest first.
         self._history = self.DeclareDiscreteState(
             np.full(history_length(settings) * NUM_PARAMETERS, math.nan))
         self.DeclarePeriodicDiscreteUpdateEvent(
@@ -73,10 +74,9 @@ class QsFiIsolator(LeafSystem):
         discrete_state.get_mutable_vector(self._history).SetFromVector(
             np.concatenate([history[1:].ravel(), theta_hat]))
         t = context.get_time()
-        result = evaluate(self.settings, t, theta_hat,
-                          context.get_discrete_state(self._nominal).CopyToVector(),
-                          None if np.isnan(history[0, 0]) else history[0],
-                          self._detection.Eval(context)[_LAST_EXCEED])
+        result = evaluate_with_history(
+            self.settings, t, theta_hat, context.get_discrete_state(self._nominal).CopyToVector(),
+            history, self._detection.Eval(context))
         k = -1.0 if result.k is None else float(result.k)
         discrete_state.get_mutable_vector(self._report).SetFromVector(
             np.concatenate([[t, k], result.flags]))
