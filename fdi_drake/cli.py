@@ -5,7 +5,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .scenario import ScenarioError, load_scenario
+from .scenario import ScenarioError, load_scenario, scenario_warnings
 
 EXIT_USAGE = 2      # the user's mistake: bad scenario, bad arguments
 EXIT_FAILED = 1     # the run itself failed (diverged); what it logged is still written
@@ -40,6 +40,8 @@ def _check_out_dir(path):
 def cmd_run(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
+    for note in scenario_warnings(scenario, args.scenario):
+        print(f"fdi-drake: warning: {note}", file=sys.stderr)
     from .run import (  # Drake loads here, after the checks
         Progress,
         simulate,

@@ -29,15 +29,16 @@ def _gate_samples(settings):
 
 def average_samples(settings):
     """How many evaluations (this one included) the estimate is averaged over: those in
-    the last ``average_window`` s; 1 (no averaging) when the window is 0."""
+    the last ``average_window`` s; 1 (no averaging) when the window is 0. The gate then
+    compares averaged estimates too, so noise moves its direction less."""
     window = getattr(settings, "average_window", 0.0)
     return max(1, math.ceil(window / settings.period - 1e-9)) if window > 0 else 1
 
 
 def history_length(settings):
-    """How many past evaluations' estimates the isolator keeps (the gate's look one window
-    back, and the averaging)."""
-    return max(_gate_samples(settings), average_samples(settings) - 1)
+    """How many past evaluations' estimates the isolator keeps: the gate looks one window
+    back, at an estimate averaged like the current one."""
+    return _gate_samples(settings) + average_samples(settings) - 1
 
 
 def tolerances(settings, n=None):
@@ -55,11 +56,10 @@ def tolerances(settings, n=None):
 
 
 def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_velocity_exceed_time,
-             *, recent=(), alarm=False):
+             *, alarm=False):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
-    is not settled or the nominal is not known yet (NaN), else `isolation.isolate` of
-    theta_hat averaged with the `recent` estimates (earlier evaluations' in the averaging
-    window), made unexplained if it finds no fault while `alarm` (a detection alarm) is on."""
+    is not settled or the nominal is not known yet (NaN), else `isolation.isolate`, made
+    unexplained if it finds no fault while `alarm` (a detection alarm) is on."""
     n = len(theta_hat)
     if settings.gate and not is_settled(t, last_velocity_exceed_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
@@ -67,9 +67,8 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_veloc
         return isolation.undecided(n)
     if np.isnan(theta_nominal[0]):
         return isolation.undecided(n)
-    estimate = _mean_estimate(theta_hat, recent)
     rel_tol, zero_floor = tolerances(settings, n)
-    result = isolation.isolate(theta_nominal, estimate, method=settings.method,
+    result = isolation.isolate(theta_nominal, theta_hat, method=settings.method,
                                eps=settings.eps, k_max=settings.k_max, rel_tol=rel_tol,
                                zero_floor=zero_floor)
     if result.k == 0 and alarm:
@@ -77,34 +76,31 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_veloc
     return result
 
 
-def _mean_estimate(theta_hat, recent):
-    return np.mean([*recent, theta_hat], axis=0) if len(recent) else theta_hat
+def _mean(rows):
+    """Mean of the rows that exist (not NaN); None when none does."""
+    rows = [row for row in rows if not np.isnan(row[0])]
+    return None if not rows else rows[0] if len(rows) == 1 else np.mean(rows, axis=0)
 
 
-def _recent(settings, history):
-    """The earlier estimates in the averaging window (history rows, NaN rows dropped)."""
-    m = average_samples(settings)
-    if m == 1:
-        return ()
-    return [row for row in history[len(history) - (m - 1):] if not np.isnan(row[0])]
-
-
-def averaged_estimate(settings, theta_hat, history):
-    """The estimate the method isolates: theta_hat, averaged over the ``average_window``
-    (history as in `evaluate_with_history`)."""
+def averaged_estimates(settings, theta_hat, history):
+    """(the estimate to isolate, the one a gate window before it): theta_hat and the
+    history row one window back, each averaged with the estimates of the evaluations
+    before it in ``average_window`` (history as in `evaluate_with_history`; None when
+    there is none yet)."""
     history = np.asarray(history, dtype=float).reshape(-1, len(theta_hat))
-    return _mean_estimate(theta_hat, _recent(settings, history))
+    m = average_samples(settings)
+    now = _mean([*history[len(history) - (m - 1):], theta_hat]) if m > 1 else theta_hat
+    back = len(history) - _gate_samples(settings)                # that evaluation's row
+    before = _mean(history[max(0, back - (m - 1)):back + 1])
+    return now, before
 
 
 def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detection):
     """`evaluate` from the isolator's history (the last `history_length` evaluations'
     estimates, oldest first, NaN rows where there was none yet) and the detection state."""
-    history = np.asarray(history, dtype=float).reshape(-1, len(theta_hat))
-    before = history[len(history) - _gate_samples(settings)]
-    recent = _recent(settings, history)
-    return evaluate(settings, t, theta_hat, theta_nominal,
-                    None if np.isnan(before[0]) else before, detection[_LAST_EXCEED],
-                    recent=recent, alarm=alarm_on(detection))
+    now, before = averaged_estimates(settings, theta_hat, history)
+    return evaluate(settings, t, now, theta_nominal, before, detection[_LAST_EXCEED],
+                    alarm=alarm_on(detection))
 
 
 def replay(settings, logs):

@@ -393,7 +393,7 @@ _PARAMETER_DICTS = {
 }
 
 #: Most subsets (sum over k <= k_max of C(n, k)) the exhaustive search may test per
-#: evaluation: about 0.6 s at its 29 ns per subset; k_max 8 of 34 parameters needs 2.6e7.
+#: evaluation: about 0.6 s at its 29 ns per subset; k_max 8 of 34 parameters needs 2.5e7.
 EXHAUSTIVE_MAX_SUBSETS = 20_000_000
 
 
@@ -659,6 +659,19 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     return scenario
 
 
+def scenario_warnings(scenario, source="<scenario>") -> list[str]:
+    """One-line notes on a valid scenario that will not do all it says: faults at or after
+    the end of the run (they never take effect). Not errors: a study's file is often run
+    shortened, its later faults then simply not reached."""
+    notes = []
+    for i, fault in enumerate(scenario.faults):
+        if fault.time >= scenario.duration:
+            notes.append(f"{source}: faults[{i}].time: {fault.time:g} s is not before the end "
+                         f"of the run (duration {scenario.duration:g} s): this fault never "
+                         f"takes effect")
+    return notes
+
+
 def load_scenario_text(text, source="<string>") -> Scenario:
     """Parses and validates a scenario from YAML text; every problem -> ScenarioError."""
     source = str(source)
@@ -712,6 +725,7 @@ __all__ = [
     "DETECTION_STATISTICS",
     "Detection",
     "ESTIMATOR_METHODS",
+    "EXHAUSTIVE_MAX_SUBSETS",
     "Estimator",
     "Fault",
     "Gains",
@@ -728,5 +742,6 @@ __all__ = [
     "load_scenario",
     "load_scenario_text",
     "scenario_to_yaml",
+    "scenario_warnings",
     "validate",
 ]

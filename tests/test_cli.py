@@ -11,7 +11,7 @@ import pytest
 
 from fdi_drake.cli import main
 from fdi_drake.figures import FIGURES
-from fdi_drake.parameters import PARAMETER_NAMES
+from fdi_drake.parameters import PAPER_TRUE, PARAMETER_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -126,3 +126,56 @@ def test_diagram_command_writes_dot_and_svg(tmp_path):
     assert "estimator" in (tmp_path / "d.dot").read_text()
     if os.environ.get("CI") or (tmp_path / "d.svg").exists():
         assert (tmp_path / "d.svg").read_text().lstrip().startswith("<?xml")
+
+
+# Issue 7, "also found": caught before simulating, one line, exit 2, nothing written.
+@pytest.mark.parametrize("text, detail", [
+    ("isolation: {k_max: 40}\n", "isolation.k_max: must be <= 33"),
+    ("isolation: {k_max: 9}\n", "use method: fast"),
+    ("duration: 100\nlog_period: 1000\n", "log_period: must be <= duration"),
+])
+def test_settings_that_would_hang_or_do_nothing_are_refused(tmp_path, capsys, text, detail):
+    out = tmp_path / "out"
+    assert main(["run", str(write(tmp_path, text)), "--out", str(out)]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fdi-drake: error: ") and detail in lines[0]
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("out", ["/proc/nope", "/proc/nope/deeper"])
+def test_unwritable_out_is_refused_before_simulating(tmp_path, capsys, out):
+    # A whole paper study: were it simulated first, this test would take many seconds.
+    scenario = write(tmp_path, "duration: 3600\n")
+    assert main(["run", str(scenario), "--out", out, "--quiet"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert lines == [f"fdi-drake: error: --out: cannot write in /proc: "
+                     f"{lines[0].rsplit(': ', 1)[-1]}"]
+    assert not Path(out).exists()
+
+
+def test_fault_after_the_end_is_a_warning(tmp_path, capsys):
+    scenario = write(tmp_path, "duration: 2\nfaults: [{time: 2, scale: {a11: 0.5}}]\n")
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "--out", str(out), "--quiet"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"fdi-drake: warning: {scenario}: faults[0].time: 2 s is not before the "
+                   f"end of the run (duration 2 s): this fault never takes effect"]
+    assert (out / "summary.json").exists()
+
+
+def test_last_isolation_line_says_unexplained(tmp_path, capsys):
+    # Converged from the start and armed at once: a33 x 0.85 is detected at 1.1 s, but
+    # a tolerance of 50 % on a33 hides it from the relative method: "unexplained".
+    converged = ", ".join(f"{n}: {float(v)!r}" for n, v in zip(PARAMETER_NAMES, PAPER_TRUE))
+    scenario = write(tmp_path, f"duration: 21\ninitial_estimate: {{{converged}}}\n"
+                               "detection: {arm_time: 0}\n"
+                               "isolation: {method: relative, rel_tols: {a33: 0.5}}\n"
+                               "faults: [{time: 1, scale: {a33: 0.85}}]\n")
+    out = tmp_path / "out"
+    assert main(["run", str(scenario), "--out", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "fdi-drake: last isolation at 20 s: unexplained" in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["isolations"][-1] == {"time": 20.0, "k": None, "faulty": [],
+                                         "status": "unexplained"}
+    assert np.load(out / "logs.npz")["isolation"][-1, 1] == -2

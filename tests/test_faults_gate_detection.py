@@ -1,12 +1,16 @@
 """Fault schedules, the alarm logic and the settling gate, in numpy alone."""
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
-from fdi_drake.detection import DETECTION_FIELDS, INITIAL_DETECTION, update_detection
+from fdi_drake.detection import DETECTION_FIELDS, INITIAL_DETECTION, alarm_on, update_detection
 from fdi_drake.faults import FaultSchedule, ParameterFault
+from fdi_drake.isolation import unexplained
+from fdi_drake.isolation_report import averaged_estimates, evaluate_with_history, history_length
+from fdi_drake.scenario import Isolation
 from fdi_drake.parameters import INDEX, PAPER_TRUE
 from fdi_drake.settling import direction_rate, is_settled
 
@@ -61,3 +65,83 @@ def test_gate_needs_quiet_dv_and_a_still_direction():
     assert rate > 1e-4
     assert not is_settled(100.0, 40.0, moved, theta, window=50.0, rate_tol=rate / 2)
     assert is_settled(100.0, 40.0, moved, theta, window=50.0, rate_tol=rate * 2)
+
+
+# ------------------------------------------------- one evaluation: unexplained, averaging
+
+def detection_state(velocity_alarm=0.0, nominal_alarm=0.0, last_velocity_exceed=-math.inf):
+    d = list(INITIAL_DETECTION)
+    d[DETECTION_FIELDS.index("armed")] = 1.0
+    d[DETECTION_FIELDS.index("velocity_alarm")] = velocity_alarm
+    d[DETECTION_FIELDS.index("nominal_alarm")] = nominal_alarm
+    d[DETECTION_FIELDS.index("last_velocity_exceed_time")] = last_velocity_exceed
+    return np.array(d)
+
+
+def test_alarm_on_reads_either_alarm():
+    assert not alarm_on(detection_state())
+    assert alarm_on(detection_state(velocity_alarm=1.0))
+    assert alarm_on(detection_state(nominal_alarm=1.0))
+
+
+def test_no_fault_under_an_alarm_is_unexplained_not_healthy():
+    settings = Isolation(method="relative")
+    history = np.full((history_length(settings), len(PAPER_TRUE)), math.nan)
+    healthy = evaluate_with_history(settings, 700.0, PAPER_TRUE, PAPER_TRUE, history,
+                                    detection_state())
+    assert healthy.status == "healthy"
+    for alarm in (dict(nominal_alarm=1.0), dict(velocity_alarm=1.0)):
+        report = evaluate_with_history(settings, 700.0, PAPER_TRUE, PAPER_TRUE, history,
+                                       detection_state(**alarm))
+        assert report == unexplained(len(PAPER_TRUE)), alarm
+    # A fault set found under the alarm is reported as such.
+    faulty = PAPER_TRUE.copy()
+    faulty[INDEX["a11"]] *= 0.5
+    report = evaluate_with_history(settings, 700.0, faulty, PAPER_TRUE, history,
+                                   detection_state(nominal_alarm=1.0))
+    assert report.status == "fault" and list(report.faulty) == [INDEX["a11"]]
+    # Behind a closed gate it stays undecided.
+    gated = dataclasses.replace(settings, gate=True)
+    report = evaluate_with_history(gated, 700.0, PAPER_TRUE, PAPER_TRUE, history,
+                                   detection_state(nominal_alarm=1.0))
+    assert report.status == "undecided"
+
+
+def test_average_window_isolates_the_mean_estimate():
+    # Estimates alternate +-30 % in m22 about the truth: each one alone is a fault; their
+    # mean over the window is not.
+    settings = Isolation(method="relative", average_window=20.0, period=10.0)
+    assert history_length(settings) == history_length(Isolation()) + 1
+    high, low = PAPER_TRUE.copy(), PAPER_TRUE.copy()
+    high[INDEX["m22"]] *= 1.3
+    low[INDEX["m22"]] *= 0.7
+    history = np.array([high] * (history_length(settings) - 1) + [low])
+    now, _ = averaged_estimates(settings, high, history)
+    np.testing.assert_allclose(now, PAPER_TRUE)
+    det = detection_state()
+    assert evaluate_with_history(settings, 700.0, high, PAPER_TRUE, history, det).k == 0
+    plain = Isolation(method="relative")
+    assert evaluate_with_history(plain, 700.0, high, PAPER_TRUE,
+                                 history[-history_length(plain):], det).k == 1
+    # Without history yet, the mean is of what there is.
+    empty = np.full_like(history, math.nan)
+    np.testing.assert_array_equal(averaged_estimates(settings, high, empty)[0], high)
+    assert averaged_estimates(settings, high, empty)[1] is None
+
+
+def test_gate_with_averaging_compares_averaged_estimates():
+    settings = Isolation(method="relative", gate=True, gate_window=20.0, period=10.0,
+                         average_window=20.0, gate_rate_tol=1e-4)
+    moved = PAPER_TRUE.copy()
+    moved[INDEX["a11"]] *= 1.05
+    # history rows are t-30, t-20, t-10; now = t. Averages: now (t-10, t), before (t-30, t-20).
+    history = np.array([PAPER_TRUE, PAPER_TRUE, moved])
+    now, before = averaged_estimates(settings, moved, history)
+    np.testing.assert_allclose(now, moved)
+    np.testing.assert_allclose(before, PAPER_TRUE)
+    det = detection_state()
+    assert evaluate_with_history(settings, 700.0, moved, PAPER_TRUE, history, det).status \
+        == "undecided"                                          # the direction moved
+    steady = np.array([moved, moved, moved])
+    assert evaluate_with_history(settings, 700.0, moved, PAPER_TRUE, steady, det).status \
+        == "healthy"                                            # settled: decided (5 % < 20 %)

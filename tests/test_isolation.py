@@ -11,7 +11,9 @@ from fdi_drake.isolation import (
     IsolationResult,
     _exhaustive_reference,
     isolate,
+    relative_scale,
     undecided,
+    unexplained,
 )
 from fdi_drake.parameters import (
     INDEX,
@@ -398,6 +400,47 @@ def test_relative_tolerance_is_a_parameter():
     assert isolate(PAPER_TRUE, theta_hat, "relative", rel_tol=0.2).k == 0
 
 
+def test_relative_per_parameter_tolerances():
+    # m22 up 15 %: flagged under a 10 % tolerance of its own, whatever the scalar says.
+    theta_hat = from_overrides(PAPER_TRUE, {"m22": 1.15, "net_weight": 0.2 * 1.25})
+    tols = np.full(NUM_PARAMETERS, 0.2)
+    assert [PARAMETER_NAMES[i] for i in isolate(PAPER_TRUE, theta_hat, "relative",
+                                                 rel_tol=tols).faulty] == ["net_weight"]
+    tols[INDEX["m22"]] = 0.1
+    tols[INDEX["net_weight"]] = 0.3
+    assert [PARAMETER_NAMES[i] for i in isolate(PAPER_TRUE, theta_hat, "relative",
+                                                 rel_tol=tols).faulty] == ["m22"]
+    # A zero nominal is judged on its own floor; rel_tol's entry there is not read.
+    s_ref = np.median(np.abs(PAPER_TRUE[PAPER_TRUE != 0]))
+    theta_hat = from_overrides(PAPER_TRUE, {"m12": 0.05 * s_ref})
+    floors = np.full(NUM_PARAMETERS, 0.1)
+    assert isolate(PAPER_TRUE, theta_hat, "relative", zero_floor=floors).k == 0
+    floors[INDEX["m12"]] = 0.04
+    tols[INDEX["m12"]] = 100.0
+    result = isolate(PAPER_TRUE, theta_hat, "relative", rel_tol=tols, zero_floor=floors)
+    assert list(result.faulty) == [INDEX["m12"]]
+    # Scalars equal to uniform arrays.
+    h = _paper_faults()[1]
+    assert isolate(PAPER_TRUE, h, "relative", rel_tol=np.full(NUM_PARAMETERS, 0.2),
+                   zero_floor=np.full(NUM_PARAMETERS, 0.1)) == isolate(PAPER_TRUE, h, "relative")
+
+
+def test_relative_scale_is_the_fitted_scale():
+    theta_hat = 2.5 * from_overrides(PAPER_TRUE, {"a11": 0.5, "a31": 0.5})
+    assert relative_scale(PAPER_TRUE, theta_hat) == pytest.approx(2.5)   # faults left out
+    assert relative_scale(PAPER_TRUE, -theta_hat) == pytest.approx(-2.5)
+
+
+def test_unexplained_result_and_statuses():
+    result = unexplained(4)
+    assert result.k == isolation.UNEXPLAINED and result.status == "unexplained"
+    assert list(result.flags) == [-1] * 4 and not result.faulty.size
+    assert result != undecided(4)
+    assert undecided(4).status == "undecided"
+    assert isolate([1.0, 2.0, 3.0], [1.0, 2.0, 3.0]).status == "healthy"
+    assert isolate([1.0, 2.0, 3.0], [1.0, 2.0, 1.5]).status == "fault"
+
+
 # -------------------------------------------------------------------- result & arguments
 def test_result_is_immutable_and_comparable():
     result = isolate([1.0, 2.0, 3.0], [1.0, 2.0, 1.5])
@@ -440,6 +483,9 @@ def test_inputs_are_read_not_written(method, scale):
     (dict(eps=np.nan), "eps"),
     (dict(rel_tol=0.0), "rel_tol"),
     (dict(zero_floor=-1.0), "zero_floor"),
+    (dict(rel_tol=[0.1, 0.2]), "rel_tol"),
+    (dict(rel_tol=[0.1, 0.0, 0.2]), "rel_tol"),
+    (dict(zero_floor=[0.1, np.nan, 0.2]), "zero_floor"),
 ])
 @pytest.mark.parametrize("method", METHODS)
 def test_bad_arguments(kwargs, name, method):

@@ -16,6 +16,7 @@ from fdi_drake.scenario import (
     load_scenario,
     load_scenario_text,
     scenario_to_yaml,
+    scenario_warnings,
     validate,
 )
 
@@ -217,7 +218,48 @@ ERROR_CASES = [
     ("scheme_typo", "integrator: {scheme: runge_kuta3}\n", ["integrator.scheme", "did you mean 'runge_kutta3'"]),
     ("gain_alpha_zero", "gains: {alpha: 0}\n", ["gains.alpha", "must be > 0"]),
     ("seed_negative", "seed: -1\n", ["seed", "must be >= 0"]),
+    # Issue 7, "also found": settings that would hang or silently do nothing.
+    ("k_max_above_n_minus_1", "isolation: {k_max: 40, method: fast}\n",
+     ["isolation.k_max", "must be <= 33", "got 40"]),
+    ("k_max_exhaustive_hangs", "isolation: {k_max: 8}\n",
+     ["isolation.k_max", "2.52e+07 subsets", "method: fast"]),
+    ("log_period_above_duration", "duration: 100\nlog_period: 1000\n",
+     ["log_period", "must be <= duration (100 s)", "got 1000"]),
+    ("rel_tols_unknown", "isolation: {rel_tols: {a44: 0.1}}\n",
+     ["isolation.rel_tols", "unknown parameter 'a44'"]),
+    ("rel_tols_zero", "isolation: {rel_tols: {a11: 0}}\n", ["isolation.rel_tols.a11", "> 0"]),
+    ("rel_tols_of_zero_nominal", "isolation: {rel_tols: {m12: 0.1}}\n",
+     ["isolation.rel_tols.m12", "nominal is zero", "isolation.zero_floors"]),
+    ("zero_floors_of_nonzero_nominal", "isolation: {zero_floors: {a11: 0.1}}\n",
+     ["isolation.zero_floors.a11", "nominal is non-zero", "isolation.rel_tols"]),
+    ("zero_floors_negative", "isolation: {zero_floors: {m12: -0.1}}\n",
+     ["isolation.zero_floors.m12", ">= 0"]),
+    ("average_window_negative", "isolation: {average_window: -1}\n",
+     ["isolation.average_window", ">= 0"]),
 ]
+
+
+def test_largest_searches_that_are_allowed():
+    # The fast search is polynomial: any k_max up to n - 1. Exhaustive up to k_max 7.
+    assert load_scenario_text("isolation: {k_max: 33, method: fast}\n").isolation.k_max == 33
+    assert load_scenario_text("isolation: {k_max: 7}\n").isolation.k_max == 7
+    assert load_scenario_text("duration: 100\nlog_period: 100\n").log_period == 100
+    # Per-parameter tolerances where they belong; a latched nominal is an estimate (zero
+    # nowhere), so there any parameter takes a rel_tol.
+    iso = load_scenario_text("isolation: {rel_tols: {a11: 0.1}, zero_floors: {m12: 0.05},"
+                             " average_window: 50}\n").isolation
+    assert (iso.rel_tols, iso.zero_floors, iso.average_window) == (
+        {"a11": 0.1}, {"m12": 0.05}, 50.0)
+    assert load_scenario_text("isolation: {nominal: latched, rel_tols: {m12: 0.1}}\n")
+
+
+def test_fault_at_or_after_the_end_is_a_warning_not_an_error():
+    scenario = load_scenario_text("duration: 100\nfaults: [{time: 50}, {time: 100}, "
+                                  "{time: 1200}]\n", source="s.yaml")
+    notes = scenario_warnings(scenario, "s.yaml")
+    assert [n.split(":")[1].strip() for n in notes] == ["faults[1].time", "faults[2].time"]
+    assert all("\n" not in n and "never takes effect" in n for n in notes)
+    assert scenario_warnings(load_scenario_text("")) == []
 
 
 def assert_one_line(error, expected, source):
