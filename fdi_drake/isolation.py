@@ -698,7 +698,8 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
 
     1. the common scale s is the median of theta_hat_i / theta_nominal_i over the clearly
        non-zero nominals (robust to fewer than half of them being faulty), then refined as
-       the mean of those ratios over the parameters not currently flagged (a few rounds);
+       the mean of those ratios over the parameters not currently flagged (a few rounds;
+       with per-parameter tolerances, weighted by 1 / rel_tol_i^2);
     2. a parameter with a non-zero nominal is flagged iff
        |theta_hat_i - s theta_nominal_i| > rel_tol |s theta_nominal_i| (relative, so a
        small parameter is judged on its own size); one with a zero nominal iff
@@ -742,6 +743,9 @@ def _relative_fit(x, h, rel_tol, zero_floor):
         return np.abs(h - sx) > np.where(nonzero, rel_tol * np.abs(sx),
                                          zero_floor * abs(s) * typical)
 
+    # Per-parameter tolerances: an inlier's ratio counts by 1 / tol^2, so parameters
+    # known to scatter widely do not drag the scale off the steady ones.
+    weights = 1.0 / np.asarray(rel_tol)[nonzero] ** 2 if np.ndim(rel_tol) else None
     s = _median(ratios)
     previous = None
     for _ in range(5):                                   # refit on the inliers until stable
@@ -750,7 +754,9 @@ def _relative_fit(x, h, rel_tol, zero_floor):
         inliers = ~flagged(s)[nonzero]
         if not inliers.any() or (previous is not None and np.array_equal(inliers, previous)):
             break
-        s, previous = float(np.mean(ratios[inliers])), inliers
+        s = float(np.mean(ratios[inliers]) if weights is None
+                  else np.average(ratios[inliers], weights=weights[inliers]))
+        previous = inliers
     return s, flagged
 
 

@@ -425,6 +425,16 @@ def test_relative_per_parameter_tolerances():
                    zero_floor=np.full(NUM_PARAMETERS, 0.1)) == isolate(PAPER_TRUE, h, "relative")
 
 
+def test_wide_tolerance_inlier_does_not_drag_the_scale():
+    # m22 30 % off but within its own 45 %; the rest known to 1 %. An unweighted refit
+    # would pull the scale 1 % towards m22 and flag everything else.
+    theta_hat = from_overrides(PAPER_TRUE, {"m22": 1.3})
+    tols = np.full(NUM_PARAMETERS, 0.01)
+    tols[INDEX["m22"]] = 0.45
+    assert isolate(PAPER_TRUE, theta_hat, "relative", rel_tol=tols).k == 0
+    assert relative_scale(PAPER_TRUE, theta_hat, rel_tol=tols) == pytest.approx(1.0, abs=1e-3)
+
+
 def test_relative_scale_is_the_fitted_scale():
     theta_hat = 2.5 * from_overrides(PAPER_TRUE, {"a11": 0.5, "a31": 0.5})
     assert relative_scale(PAPER_TRUE, theta_hat) == pytest.approx(2.5)   # faults left out
