@@ -432,7 +432,8 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
                    "by the factor. Delays are counted from the fault. Wrong reports: decided "
                    "isolator reports after arming that name a wrong fault (any before the "
                    "fault, another set than exactly the parameter after it); reports of "
-                   "\"no fault\" after the fault are misses, not counted as wrong."), ""]
+                   "\"no fault\" after the fault are misses, and \"unexplained\" reports (a "
+                   "detected fault that no set explains) are counted apart, neither wrong."), ""]
     lines += ["| " + " | ".join(header) + " |",
               "|" + "|".join(["---"] * 2 + ["---:"] + ["---", "---:"] * len(methods)
                              + (["---"] if any_error else [])) + "|"]
