@@ -5,6 +5,7 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
 from .detection import DETECTION_FIELDS
+from .isolation import UNEXPLAINED
 from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M
 
 FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
@@ -98,7 +99,7 @@ def figure_isolation_flags(scenario, logs):
     image = ax.imshow(flags, aspect="auto", interpolation="nearest", cmap=cmap, norm=norm,
                       extent=extent)
     ax.set_yticks(range(len(PARAMETER_NAMES)), PARAMETER_NAMES, fontsize=6)
-    ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided, white healthy, "
+    ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided or unexplained, white healthy, "
                  "red member of a k-parameter fault", fontsize=10)
     bar = fig.colorbar(image, ax=ax, ticks=range(-1, k_max + 1), fraction=0.03)
     bar.ax.set_yticklabels(["undecided", "healthy"] + [f"k={j}" for j in range(1, k_max + 1)],
@@ -106,8 +107,14 @@ def figure_isolation_flags(scenario, logs):
     _fault_lines(ax, scenario)
     k = report[:, 1] if len(report) else np.array([])
     ax_k.step(times, np.where(k < 0, np.nan, k), where="mid", color="C3")
-    ax_k.plot(times[k < 0], np.zeros(np.count_nonzero(k < 0)) - 0.5, "|", color="0.5",
-              label="undecided")
+    undecided = k == -1
+    ax_k.plot(times[undecided], np.zeros(np.count_nonzero(undecided)) - 0.5, "|",
+              color="0.5", label="undecided")
+    unexplained = k == UNEXPLAINED  # a detected fault that no fault set explains
+    if np.any(unexplained):
+        ax_k.plot(times[unexplained], np.zeros(np.count_nonzero(unexplained)) - 0.5, "|",
+                  color="C1", label="unexplained")
+        ax_k.legend(loc="upper left", fontsize=7)
     ax_k.set_ylabel("k")
     ax_k.set_xlabel("time (s)")
     ax_k.set_ylim(-1, k_max + 0.5)

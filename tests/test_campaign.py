@@ -167,6 +167,18 @@ def test_no_fault_after_the_fault_is_a_miss_not_a_wrong_report():
     assert row["isolated"] and row["isolation_delay_s"] == 50.0
 
 
+def test_no_fault_under_an_alarm_is_unexplained_counted_apart():
+    # Detected at 100.1 s (the nominal alarm stays on), but the estimate only moves at
+    # 145 s: the "no fault" reports at 110..140 s are unexplained, neither miss nor wrong.
+    logs = fake_logs(200.0, piecewise((145, 1e9, RIGHT)), {"nominal_onset_time": [100.1]})
+    t, detection = logs["detection"]
+    detection[t >= 100.1, DETECTION_FIELDS.index("nominal_alarm")] = 1.0
+    (row,) = case_metrics(SYNTHETIC, logs, "a11", 100.0, ("exhaustive",))
+    assert row["unexplained_reports"] == 4 and row["healthy_reports_after_fault"] == 0
+    assert row["wrong_reports"] == 0
+    assert row["isolated"] and row["isolation_delay_s"] == 50.0 and row["final_correct"]
+
+
 def test_case_metrics_uses_the_scenarios_isolator_settings():
     # With k_max = 1 the pair {a11, d1_11} is undecided, hence not wrong.
     logs = fake_logs(200.0, piecewise((100, 135, WRONG_TWO), (135, 1e9, RIGHT)), {})
