@@ -5,7 +5,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from .scenario import ScenarioError, load_scenario, scenario_warnings
+from .scenario import ScenarioError, load_scenario, scenario_warnings, validate
 
 EXIT_USAGE = 2      # the user's mistake: bad scenario, bad arguments
 EXIT_FAILED = 1     # the run itself failed (diverged); what it logged is still written
@@ -114,6 +114,12 @@ def cmd_isolability(args):
         workers = campaign.check_workers(args.workers)
     except campaign.CampaignError as e:
         raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
+    for m in methods:  # e.g. --methods exhaustive on a scenario whose k_max only suits fast
+        try:
+            validate(dataclasses.replace(base, isolation=campaign.method_settings(base, m)),
+                     args.scenario)
+        except ScenarioError as e:
+            raise UsageError(f"--methods {m}: {e}") from None
     workers = min(workers, len(cases))
     if not args.quiet:
         parameters = len({c.parameter for c in cases})

@@ -99,7 +99,8 @@ def figure_isolation_flags(scenario, logs):
     image = ax.imshow(flags, aspect="auto", interpolation="nearest", cmap=cmap, norm=norm,
                       extent=extent)
     ax.set_yticks(range(len(PARAMETER_NAMES)), PARAMETER_NAMES, fontsize=6)
-    ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided or unexplained, white healthy, "
+    ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided or unexplained, "
+                 "white healthy, "
                  "red member of a k-parameter fault", fontsize=10)
     bar = fig.colorbar(image, ax=ax, ticks=range(-1, k_max + 1), fraction=0.03)
     bar.ax.set_yticklabels(["undecided", "healthy"] + [f"k={j}" for j in range(1, k_max + 1)],

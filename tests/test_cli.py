@@ -179,3 +179,15 @@ def test_last_isolation_line_says_unexplained(tmp_path, capsys):
     assert summary["isolations"][-1] == {"time": 20.0, "k": None, "faulty": [],
                                          "status": "unexplained"}
     assert np.load(out / "logs.npz")["isolation"][-1, 1] == -2
+
+
+def test_isolability_refuses_an_exhaustive_search_too_large_for_its_k_max(tmp_path, capsys):
+    scenario = write(tmp_path, "duration: 60\nisolation: {method: fast, k_max: 9}\n")
+    out = tmp_path / "out"
+    code = main(["isolability", str(scenario), "--out", str(out), "--methods", "fast",
+                 "exhaustive", "--parameters", "a11", "--fault-time", "30", "--quiet"])
+    assert code == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("fdi-drake: error: --methods exhaustive: ")
+    assert "isolation.k_max" in lines[0] and "method: fast" in lines[0]
+    assert not out.exists()
