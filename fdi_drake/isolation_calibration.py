@@ -63,8 +63,18 @@ def estimate_spread(scenario, runs, start_time=None):
     return np.reshape(deviations, (-1, n)), np.array(rates)
 
 
+def _round_up(x, digits=3):
+    """x rounded up to `digits` significant digits, strictly above x (the tests are strict
+    inequalities): a readable file that still passes what it was calibrated on."""
+    if x <= 0.0:
+        return float(x)
+    unit = 10.0 ** (math.floor(math.log10(x)) - digits + 1)
+    return float(f"{(math.floor(x / unit) + 1) * unit:.{digits + 1}g}")
+
+
 def calibrate_isolation(scenario, runs, *, start_time=None, margin=DEFAULT_MARGIN,
-                        quantile=1.0, min_rel_tol=0.01, min_zero_floor=0.01) -> dict:
+                        rate_margin=1.0, quantile=1.0, min_rel_tol=0.01,
+                        min_zero_floor=0.01) -> dict:
     """Isolation settings calibrated on fault-free runs of `scenario`.
 
     runs: the runs' logs, each ``{signal: (times, values)}`` as ``RunResult.logs`` (only
@@ -79,14 +89,18 @@ def calibrate_isolation(scenario, runs, *, start_time=None, margin=DEFAULT_MARGI
       largest) of its deviation times `margin`, at least `min_rel_tol`;
     * ``zero_floors``: the same for the parameters with a zero nominal (at least
       `min_zero_floor`);
-    * ``gate_rate_tol``: the `quantile` of the fault-free direction rate times `margin`,
-      so the gate opens in fault-free operation and stays shut while a fault moves the
-      estimate faster than noise does.
+    * ``gate_rate_tol``: the `quantile` of the fault-free direction rate times
+      `rate_margin` (default 1: the largest rate seen), so the gate opens in fault-free
+      operation and stays shut while a fault moves the estimate faster than noise ever
+      did. (A margin here would let re-convergence transients through: at DVL-grade
+      noise, 1.5x the largest rate gives 1-4 wrong reports per run after the paper's
+      faults, 1x none.)
 
     Raises ValueError when the runs give no evaluation from `start_time` on.
     """
-    if not 0.0 < quantile <= 1.0 or not margin >= 1.0:
-        raise ValueError(f"need 0 < quantile <= 1 and margin >= 1, got {quantile}, {margin}")
+    if not 0.0 < quantile <= 1.0 or not margin >= 1.0 or not rate_margin > 0.0:
+        raise ValueError(f"need 0 < quantile <= 1, margin >= 1 and rate_margin > 0, got "
+                         f"{quantile}, {margin}, {rate_margin}")
     deviation, rates = estimate_spread(scenario, runs, start_time)
     if not len(deviation) or not len(rates):
         raise ValueError("no evaluation of a converged estimate in the calibration runs "
@@ -97,12 +111,12 @@ def calibrate_isolation(scenario, runs, *, start_time=None, margin=DEFAULT_MARGI
         nominal, dtype=bool)
 
     def tol(i, floor):
-        return float(f"{max(floor, margin * spread[i]):.3g}")  # 3 digits: a readable file
+        return max(float(floor), _round_up(margin * spread[i]))
 
     return {
         "rel_tols": {name: tol(i, min_rel_tol) for i, name in enumerate(PARAMETER_NAMES)
                      if not zero[i]},
         "zero_floors": {name: tol(i, min_zero_floor) for i, name in enumerate(PARAMETER_NAMES)
                         if zero[i]},
-        "gate_rate_tol": float(f"{margin * np.quantile(rates, quantile):.3g}"),
+        "gate_rate_tol": _round_up(rate_margin * np.quantile(rates, quantile)),
     }

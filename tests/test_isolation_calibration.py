@@ -55,9 +55,9 @@ def test_tolerances_are_the_largest_settled_spread_times_the_margin():
     assert set(rel_tols) | set(zero_floors) == set(PARAMETER_NAMES)
     assert set(zero_floors) == {n for n, v in zip(PARAMETER_NAMES, PAPER_TRUE) if v == 0}
     for name, a in SPREAD.items():
-        assert rel_tols[name] == pytest.approx(1.5 * a, rel=1e-3)
+        assert rel_tols[name] == pytest.approx(1.5 * a, rel=1e-2)   # rounded up, 3 digits
     for name, a in ZERO_SPREAD.items():
-        assert zero_floors[name] == pytest.approx(1.5 * a, rel=1e-3)
+        assert zero_floors[name] == pytest.approx(1.5 * a, rel=1e-2)
     # The rest never moved: the floors. (The early, worse estimates are left out.)
     assert {v for n, v in rel_tols.items() if n not in SPREAD} == {0.01}
     assert {v for n, v in zero_floors.items() if n not in ZERO_SPREAD} == {0.01}
@@ -65,7 +65,10 @@ def test_tolerances_are_the_largest_settled_spread_times_the_margin():
     t, theta = RUNS[0]["theta_hat"]
     rate = direction_rate(theta[t == 150.0][0], theta[t == 100.0][0], 50.0)
     assert rate > 1e-3
-    assert calibrated["gate_rate_tol"] == pytest.approx(1.5 * rate, rel=1e-3)
+    # Above the largest fault-free rate, so the gate opens, and no more by default.
+    assert rate < calibrated["gate_rate_tol"] < 1.01 * rate
+    wider = calibrate_isolation(SCENARIO, RUNS, rate_margin=1.5)
+    assert wider["gate_rate_tol"] == pytest.approx(1.5 * rate, rel=1e-3)
 
 
 def test_quantile_margin_floor_and_start_time():
@@ -73,7 +76,7 @@ def test_quantile_margin_floor_and_start_time():
     assert deviation.shape == (2 * 21, NUM_PARAMETERS)         # evaluations 100..300 s
     assert np.max(deviation[:, INDEX["m22"]]) == pytest.approx(0.3)
     earlier = calibrate_isolation(SCENARIO, RUNS, start_time=50.0, margin=1.0)
-    assert earlier["rel_tols"]["m22"] == pytest.approx(0.9, rel=1e-3)   # 3 x 0.3 early on
+    assert earlier["rel_tols"]["m22"] == pytest.approx(0.9, rel=2e-3)   # 3 x 0.3 early on
     floored = calibrate_isolation(SCENARIO, RUNS, min_rel_tol=0.5, min_zero_floor=0.2)
     assert floored["rel_tols"]["m22"] == 0.5 and floored["rel_tols"]["m11"] == 0.5
     assert floored["zero_floors"]["m12"] == 0.2
