@@ -16,7 +16,7 @@ import math
 import numpy as np
 
 from .isolation import relative_scale
-from .isolation_report import _gate_samples, averaged_estimates, evaluation_inputs, tolerances
+from .isolation_report import averaged_estimates, evaluation_inputs, gate_samples, tolerances
 from .parameters import PARAMETER_NAMES
 from .settling import direction_rate
 
@@ -56,7 +56,7 @@ def estimate_spread(scenario, runs, start_time=None):
             nonzero = a > 1e-12 * a.max()                # as the relative method decides
             scale = np.where(nonzero, np.abs(s) * a, abs(s) * np.median(a[nonzero]))
             deviations.append(np.abs(estimate - np.where(nonzero, s * nominal, 0.0)) / scale)
-            back = j - _gate_samples(settings)
+            back = j - gate_samples(settings)
             if before is not None and back >= 0 and times[back] >= start:
                 rates.append(direction_rate(estimate, before, settings.gate_window))
     n = len(PARAMETER_NAMES)

@@ -22,7 +22,7 @@ from .parameters import INDEX
 from .settling import is_settled
 
 
-def _gate_samples(settings):
+def gate_samples(settings):
     """Evaluations per gate window: the gate compares with the estimate this many back."""
     return max(1, math.ceil(settings.gate_window / settings.period - 1e-9))
 
@@ -38,7 +38,7 @@ def average_samples(settings):
 def history_length(settings):
     """How many past evaluations' estimates the isolator keeps: the gate looks one window
     back, at an estimate averaged like the current one."""
-    return _gate_samples(settings) + average_samples(settings) - 1
+    return gate_samples(settings) + average_samples(settings) - 1
 
 
 def tolerances(settings, n=None):
@@ -90,7 +90,7 @@ def averaged_estimates(settings, theta_hat, history):
     history = np.asarray(history, dtype=float).reshape(-1, len(theta_hat))
     m = average_samples(settings)
     now = _mean([*history[len(history) - (m - 1):], theta_hat]) if m > 1 else theta_hat
-    back = len(history) - _gate_samples(settings)                # that evaluation's row
+    back = len(history) - gate_samples(settings)                # that evaluation's row
     before = _mean(history[max(0, back - (m - 1)):back + 1])
     return now, before
 
