@@ -49,7 +49,7 @@ class FdiDiagram:
     isolator: QsFiIsolator
     loggers: dict[str, VectorLogSink]
     sensors: Sensors | None = None  # None: the FDI systems see the plant's exact q, v
-    #: (RandomSource, seed) pairs: `seed_random_sources` gives each its seed's noise.
+    #: (random system, seed) pairs: `seed_random_sources` gives each its seed's noise.
     random_sources: list = field(default_factory=list)
 
     def seed_random_sources(self, root_context):
@@ -101,8 +101,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     measured_q, measured_v = plant.GetOutputPort("q"), plant.GetOutputPort("v")
     sensors, random_sources = None, []
     if scenario.sensors.enabled():
-        sensors, noise = add_sensors(builder, measured_q, measured_v, scenario.sensors)
-        random_sources.append((noise, scenario.sensors.seed))
+        sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)
+        random_sources.append((sensors, scenario.sensors.seed))
         measured_q, measured_v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
     for system in (estimator, detector):
         builder.Connect(measured_q, system.GetInputPort("q"))

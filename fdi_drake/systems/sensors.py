@@ -2,55 +2,73 @@
 
 import numpy as np
 from pydrake.common import RandomDistribution, RandomGenerator
-from pydrake.systems.framework import BasicVector, LeafSystem
-from pydrake.systems.primitives import RandomSource
+from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import (
+    Adder,
+    AffineSystem,
+    ConstantVectorSource,
+    Demultiplexer,
+    RandomSource,
+)
 
 
-class Sensors(LeafSystem):
+class Sensors(Diagram):
     """Measured q and v: the plant's plus `noise_std` times a unit Gaussian sample held
-    over each sensor period (from the ``noise`` input, a RandomSource), plus `bias`.
+    over each sensor period, plus `bias`.
 
-    Input ports: ``q``, ``v`` (3 each, the plant's), ``noise`` (6, unit variance).
+    Built from Drake's C++ primitives: the measured signals are re-evaluated at every
+    derivative evaluation, and Python output functions cost more there than the rest of
+    a noisy run's overhead. Inside: ``noise`` (RandomSource, 6, only if some std > 0) ->
+    ``error`` (affine: diag(noise_std) w + bias, or a constant bias) -> ``split``
+    (3 + 3) -> ``add_q``, ``add_v`` (adders). The error only changes once a period, so
+    Drake's cache keeps it between samples.
+
+    Input ports: ``q``, ``v`` (3 each, the plant's).
     Output ports: ``q``, ``v`` (3 each, as measured).
+    Discrete state: the held noise sample (6), if any noise.
     """
 
-    def __init__(self, noise_std_q, noise_std_v, bias_q, bias_v):
+    def __init__(self, noise_std_q, noise_std_v, bias_q, bias_v, period=0.1):
         super().__init__()
-        self._std = np.concatenate([noise_std_q, noise_std_v]).astype(float)
-        self._bias = np.concatenate([bias_q, bias_v]).astype(float)
-        self._q = self.DeclareVectorInputPort("q", 3)
-        self._v = self.DeclareVectorInputPort("v", 3)
-        self._noise = self.DeclareVectorInputPort("noise", 6)
-        self.DeclareVectorOutputPort("q", 3, self._calc_q)
-        self.DeclareVectorOutputPort("v", 3, self._calc_v)
-
-    def _error(self, context, part):
-        return self._std[part] * self._noise.Eval(context)[part] + self._bias[part]
-
-    def _calc_q(self, context, output: BasicVector):
-        output.SetFromVector(self._q.Eval(context) + self._error(context, slice(0, 3)))
-
-    def _calc_v(self, context, output: BasicVector):
-        output.SetFromVector(self._v.Eval(context) + self._error(context, slice(3, 6)))
+        std = np.concatenate([noise_std_q, noise_std_v]).astype(float)
+        bias = np.concatenate([bias_q, bias_v]).astype(float)
+        builder = DiagramBuilder()
+        self.noise = None
+        if np.any(std != 0.0):
+            self.noise = builder.AddNamedSystem(
+                "noise", RandomSource(RandomDistribution.kGaussian, 6, period))
+            error = builder.AddNamedSystem("error", AffineSystem(D=np.diag(std), y0=bias))
+            builder.Connect(self.noise.get_output_port(0), error.get_input_port(0))
+        else:
+            error = builder.AddNamedSystem("error", ConstantVectorSource(bias))
+        split = builder.AddNamedSystem("split", Demultiplexer([3, 3]))
+        builder.Connect(error.get_output_port(0), split.get_input_port(0))
+        for i, name in enumerate(("q", "v")):
+            add = builder.AddNamedSystem(f"add_{name}", Adder(2, 3))
+            builder.ExportInput(add.get_input_port(0), name)
+            builder.Connect(split.get_output_port(i), add.get_input_port(1))
+            builder.ExportOutput(add.get_output_port(0), name)
+        builder.BuildInto(self)
 
 
 def add_sensors(builder, q_port, v_port, settings):
     """Add the scenario's sensors (``fdi_drake.scenario.Sensors``) behind the plant's
-    `q_port` and `v_port`: returns (sensors, noise source). Seed the source with
-    ``seed_random_source(noise, root_context, settings.seed)`` (``make_simulator`` does)."""
-    noise = builder.AddNamedSystem("sensor_noise", RandomSource(
-        RandomDistribution.kGaussian, 6, settings.period))
+    `q_port` and `v_port`: returns (sensors, noise source or None). Seed the sensors with
+    ``seed_random_source(sensors, diagram, root_context, settings.seed)``
+    (``make_simulator`` does)."""
     sensors = builder.AddNamedSystem("sensors", Sensors(
-        settings.noise_std.q, settings.noise_std.v, settings.bias.q, settings.bias.v))
+        settings.noise_std.q, settings.noise_std.v, settings.bias.q, settings.bias.v,
+        period=settings.period))
     builder.Connect(q_port, sensors.GetInputPort("q"))
     builder.Connect(v_port, sensors.GetInputPort("v"))
-    builder.Connect(noise.get_output_port(0), sensors.GetInputPort("noise"))
-    return sensors, noise
+    return sensors, sensors.noise
 
 
 def seed_random_source(source, diagram, root_context, seed):
-    """Give `source` (a RandomSource in `diagram`) the noise of `seed`: the same seed gives
-    the same samples bit for bit, whatever else the diagram holds. (pydrake does not bind
+    """Give `source` (a RandomSource, or a sub-diagram holding random systems, anywhere
+    inside `diagram`) the noise of `seed`: the same seed gives the same samples bit for
+    bit, whatever else the diagram holds. (pydrake does not bind
     RandomSource.set_fixed_seed; its seed is drawn from a generator made from `seed`.)"""
-    context = diagram.GetMutableSubsystemContext(source, root_context)
+    del diagram  # the source finds its own context, however deeply it is nested
+    context = source.GetMyMutableContextFromRoot(root_context)
     source.SetRandomContext(context, RandomGenerator(int(seed)))
