@@ -10,12 +10,14 @@ from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 from .faults import FaultSchedule, ParameterFault
 from .scenario import Scenario
 from .systems import (
+    CurrentSource,
     FaultInjector,
     NominalModelDetector,
     NsAidEstimator,
     QsFiIsolator,
     Sensors,
     Uuv3DofPlant,
+    add_current,
     add_sensors,
     seed_random_source,
 )
@@ -49,6 +51,7 @@ class FdiDiagram:
     isolator: QsFiIsolator
     loggers: dict[str, VectorLogSink]
     sensors: Sensors | None = None  # None: the FDI systems see the plant's exact q, v
+    current: CurrentSource | None = None  # None: still water (the plant has no current input)
     #: (random system, seed) pairs: `seed_random_sources` gives each its seed's noise.
     random_sources: list = field(default_factory=list)
 
@@ -80,7 +83,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         frequencies=np.array(inputs.frequency, dtype=float),
         phases=np.array(inputs.phase, dtype=float)))
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
-    plant = builder.AddNamedSystem("plant", Uuv3DofPlant())
+    with_current = scenario.current.enabled()
+    plant = builder.AddNamedSystem("plant", Uuv3DofPlant(with_current=with_current))
     estimator = builder.AddNamedSystem(
         "estimator", NsAidEstimator(scenario.theta_initial_estimate(), scenario.gains))
     d = scenario.detection
@@ -97,9 +101,13 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     xi = control_input.get_output_port(0)
     builder.Connect(xi, plant.GetInputPort("xi"))
     builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
+    current, random_sources = None, []
+    if with_current:
+        current = add_current(builder, plant.GetInputPort("current"), scenario.current)
+        random_sources.append((current, scenario.current.seed))
     # What the FDI systems see: the plant's state, or with sensors its measurement.
     measured_q, measured_v = plant.GetOutputPort("q"), plant.GetOutputPort("v")
-    sensors, random_sources = None, []
+    sensors = None
     if scenario.sensors.enabled():
         sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)
         random_sources.append((sensors, scenario.sensors.seed))
@@ -118,6 +126,9 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     if sensors is not None:
         parts["sensors"] = sensors
         signals.update(q_measured=("sensors", "q"), v_measured=("sensors", "v"))
+    if current is not None:
+        parts["current"] = current
+        signals["current"] = ("current", "current")
     loggers = {}
     for name, (part, port) in signals.items():
         logger = LogVectorOutput(parts[part].GetOutputPort(port), builder,

@@ -12,6 +12,12 @@ surge/heave and pitch blocks of theta are tied only weakly.)
 
 The regressor functions (w_*) are the readable reference; `acceleration` is the same
 model written with scalars, since it runs at every derivative evaluation.
+
+Ocean current (``fdi_drake.current``): given the velocity relative to the water v_r, the
+drag becomes D(v_r) v_r while the Coriolis and inertia terms stay on v. That is an
+approximation: the paper's M lumps rigid-body and added mass (and C(v) their Coriolis
+terms), and only the added-mass part would see v_r, so they cannot be split here. The
+regressor W_pa keeps v: the estimator and the nominal model know nothing of the current.
 """
 
 import math
@@ -89,9 +95,11 @@ def actuator_matrix(theta):
     return np.asarray(theta[25:34], dtype=float).reshape(3, 3)
 
 
-def direct_form_residual(theta, vdot, v, q, xi):
-    """M vdot + C(v) v + D(v) v + G(q) - tau(xi), written with the matrices of eq. (8)."""
+def direct_form_residual(theta, vdot, v, q, xi, v_relative=None):
+    """M vdot + C(v) v + D(v_r) v_r + G(q) - tau(xi), written with the matrices of eq. (8);
+    v_r = `v_relative` (the velocity relative to the water), v in still water."""
     theta, vdot, v, q = (np.asarray(a, dtype=float) for a in (theta, vdot, v, q))
+    v_r = v if v_relative is None else np.asarray(v_relative, dtype=float)
     m = mass_matrix(theta)
     m_t = m[:2, :2]
     j_t = np.array([[0.0, 1.0], [-1.0, 0.0]])  # J(1)^T
@@ -100,7 +108,7 @@ def direct_form_residual(theta, vdot, v, q, xi):
     c[2, :2] = v[:2] @ m_t @ j_t
     gravity = w_gravity(q) @ theta[22:25]
     tau = actuator_matrix(theta) @ thrust_basis(xi)
-    return m @ vdot + c @ v + drag_matrix(theta, v) @ v + gravity - tau
+    return m @ vdot + c @ v + drag_matrix(theta, v_r) @ v_r + gravity - tau
 
 
 def kinematics(q, v):
@@ -113,8 +121,9 @@ class SingularMassMatrix(ArithmeticError):
     """The (estimated) mass matrix has no inverse."""
 
 
-def generalized_force(theta, q, v, xi):
-    """tau - C(v) v - D(v) v - G(q) as three floats (the right-hand side of M vdot = ...).
+def generalized_force(theta, q, v, xi, v_relative=None):
+    """tau - C(v) v - D(v_r) v_r - G(q) as three floats (the right-hand side of M vdot = ...),
+    with v_r = `v_relative` (the velocity relative to the water), v when None (still water).
 
     Scalar code: this runs at every derivative evaluation of the plant, the estimator and
     the nominal observer. `theta` is any sequence of 34 floats.
@@ -139,6 +148,9 @@ def generalized_force(theta, q, v, xi):
     f2 += v3 * p1
     f3 -= v2 * p1 - v1 * p2
     # D(v) v = sum_i |v_i| D_i v, eq. (17): the three D_i combined into one matrix.
+    # In a current, on the velocity relative to the water.
+    if v_relative is not None:
+        v1, v2, v3 = v_relative
     w1, w2, w3 = abs(v1), abs(v2), abs(v3)
     e11 = w1 * d1_11 + w2 * d2_11 + w3 * d3_11
     e12 = w1 * d1_12 + w2 * d2_12 + w3 * d3_12
@@ -169,7 +181,8 @@ def solve_mass(theta, f1, f2, f3):
     return ((m22 * f1 - m12 * f2) / det, (m11 * f2 - m12 * f1) / det, f3 / m33)
 
 
-def acceleration(theta, q, v, xi):
-    """vdot = M^-1 (tau - C v - D v - G), eq. (8), as a tuple of three floats."""
-    return solve_mass(theta, *generalized_force(theta, q, v, xi))
+def acceleration(theta, q, v, xi, v_relative=None):
+    """vdot = M^-1 (tau - C(v) v - D(v_r) v_r - G), eq. (8), as a tuple of three floats
+    (v_r = `v_relative`, v when None)."""
+    return solve_mass(theta, *generalized_force(theta, q, v, xi, v_relative))
 

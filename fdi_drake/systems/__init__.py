@@ -1,5 +1,6 @@
 """Drake LeafSystems: thin layers over the numpy modules of fdi_drake."""
 
+from .current import CurrentSource, add_current
 from .detector import NominalModelDetector
 from .estimator import NsAidEstimator
 from .fault_injector import FaultInjector
@@ -7,6 +8,6 @@ from .isolator import QsFiIsolator
 from .plant import Uuv3DofPlant
 from .sensors import Sensors, add_sensors, seed_random_source
 
-__all__ = ["FaultInjector", "NominalModelDetector", "NsAidEstimator", "QsFiIsolator",
-           "Sensors", "Uuv3DofPlant", "add_sensors",
+__all__ = ["CurrentSource", "FaultInjector", "NominalModelDetector", "NsAidEstimator", "QsFiIsolator",
+           "Sensors", "Uuv3DofPlant", "add_current", "add_sensors",
            "seed_random_source"]
