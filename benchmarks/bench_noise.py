@@ -6,13 +6,16 @@ noise plus a current.
 
 Runs are interleaved (one of each configuration per round), so a change of the shared
 machine's load hits all of them alike; prints the median simulated s per wall s of each,
-derivative evaluations per simulated s, and the ratio of wall times to the noise-free run.
+derivative evaluations per simulated s, and the ratios to the noise-free run of the wall
+time, of the process's CPU time (less sensitive to the other processes on a shared
+machine), and of the derivative evaluations (the integrator's extra work under noise).
 """
 
 import argparse
 import copy
 import statistics
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,23 +45,28 @@ def main():
     args = parser.parse_args()
     configs = configurations(args.duration)
     walls = {name: [] for name in configs}
+    cpus = {name: [] for name in configs}
     evals = {}
     for _ in range(args.repeats):
         for name, scenario in configs.items():
+            cpu_start = time.process_time()
             result = simulate(scenario)
+            cpus[name].append(time.process_time() - cpu_start)
             if result.error:
                 raise SystemExit(f"bench_noise: {name}: {result.error}")
             walls[name].append(result.summary["wall_time_s"])
             evals[name] = result.integrator_stats["derivative_evaluations"]
     print(f"paper study, {args.duration:g} s simulated, median of {args.repeats} "
           f"interleaved runs")
-    reference = statistics.median(walls["noise-free"])
+    reference = {"wall": statistics.median(walls["noise-free"]),
+                 "cpu": statistics.median(cpus["noise-free"]), "evals": evals["noise-free"]}
     for name, times in walls.items():
-        wall = statistics.median(times)
+        wall, cpu = statistics.median(times), statistics.median(cpus[name])
         print(f"{name:36s} {args.duration / wall:6.0f} sim s/wall s   "
               f"wall {wall:6.2f} s ({', '.join(f'{w:.2f}' for w in times)})   "
               f"{evals[name] / args.duration:5.1f} evals/sim s   "
-              f"ratio {wall / reference:4.2f}")
+              f"ratio: wall {wall / reference['wall']:4.2f}, cpu {cpu / reference['cpu']:4.2f}, "
+              f"evals {evals[name] / reference['evals']:4.2f}")
 
 
 if __name__ == "__main__":
