@@ -16,7 +16,8 @@ class CurrentSource(Diagram):
     Built from Drake's C++ primitives: ``noise`` (RandomSource, 2 unit Gaussians per
     period) -> ``gauss_markov`` (discrete AffineSystem x+ = a x + b w, y = x + velocity,
     random initial state N(0, std^2)); with std = 0 only a ConstantVectorSource. Seed it
-    with ``seed_random_source(current, diagram, root_context, seed)``.
+    with ``seed_random_source(current, diagram, root_context, seed)`` (``make_simulator``
+    does): a default context starts the Gauss-Markov part at 0 and draws the default noise.
 
     Output port: ``current`` (2, m/s). Discrete state: x (2) and the noise sample (2).
     """
