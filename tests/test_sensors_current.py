@@ -3,6 +3,7 @@ relative velocity, no cost when off, and one-line errors for bad settings."""
 
 import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,7 +16,7 @@ from fdi_drake import uuv3dof
 from fdi_drake.cli import main
 from fdi_drake.diagram import LOGGED_SIGNALS, build_fdi_diagram, make_simulator
 from fdi_drake.parameters import PAPER_TRUE
-from fdi_drake.scenario import Fault, Scenario
+from fdi_drake.scenario import Fault, Scenario, load_scenario
 from fdi_drake.systems import CurrentSource, Sensors, Uuv3DofPlant, seed_random_source
 
 Q = np.array([1.0, -2.0, 0.4])
@@ -183,6 +184,14 @@ def test_current_gauss_markov_statistics():
     np.testing.assert_array_less(np.abs(starts.std(axis=0) / std - 1), 4 / math.sqrt(400))
 
 
+def test_current_is_held_over_each_sample_period():
+    source = CurrentSource([0.1, 0.0], 0.02, 100.0)
+    _, c = simulate_alone(source, "current", 100.0, source.sample_period / 4, seed=5)
+    held = c[1:].reshape(-1, 4, 2)  # (k dt, (k+1) dt]: one sample
+    assert np.all(held == held[:, :1, :])
+    assert np.all(np.diff(held[:, 0, :], axis=0) != 0.0)
+
+
 def test_constant_current_is_exact():
     _, c = simulate_alone(CurrentSource([0.1, -0.03]), "current", 5.0, 0.5, seed=1)
     np.testing.assert_array_equal(c, np.tile([0.1, -0.03], (len(c), 1)))
@@ -253,6 +262,17 @@ def test_gauss_markov_coefficients_keep_the_stationary_variance():
     assert math.isclose(a * a * 0.02 ** 2 + b * b, 0.02 ** 2, rel_tol=1e-12)
     assert current_math.sample_period(100.0) == 1.0
     assert current_math.sample_period(4.0) == 0.2
+
+
+def test_noisy_scenario_is_the_paper_study_with_dvl_grade_sensors():
+    root = Path(__file__).resolve().parents[1] / "scenarios"
+    noisy = load_scenario(root / "paper_3dof_noisy.yaml")
+    paper = load_scenario(root / "paper_3dof.yaml")
+    assert (noisy.sensors.seed, noisy.sensors.period) == (1, 0.1)
+    assert (noisy.sensors.noise_std.q, noisy.sensors.noise_std.v) == (STD_Q, STD_V)
+    assert not noisy.current.enabled()
+    noisy.sensors, noisy.name = paper.sensors, paper.name
+    assert noisy == paper
 
 
 BAD_SETTINGS = [
