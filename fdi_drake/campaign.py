@@ -32,19 +32,18 @@ Used by ``fdi-drake isolability`` (``fdi_drake.cli``), and from Python::
     rows = run_campaign(scenario, cases, methods=("exhaustive",), workers=4)
     write_campaign(rows, "results/isolability", scenario=scenario, cases=cases)
 
-Workers are started with the ``spawn`` multiprocessing method (Drake's Python systems
-cannot be pickled, and forking a process that holds Drake objects is unsafe): each
-receives the base scenario as YAML text and the case's parameter and factor, builds and
-simulates its own diagram, and sends back plain data (the metrics, not the logs).
+The cases run on the campaign engine (``fdi_drake.engine``: a local Dask cluster of
+worker processes, an existing Dask scheduler, or serially in-process). Drake's Python
+systems cannot be pickled: each task receives the base scenario as YAML text and the
+case's parameter and factor, builds and simulates its own diagram, and sends back plain
+data (the metrics, not the logs).
 """
 
-import concurrent.futures
 import csv
 import dataclasses
 import difflib
 import io
 import math
-import multiprocessing
 import os
 import statistics
 import sys
@@ -321,48 +320,51 @@ def progress_printer(stream=None):
     """A `progress` callback for run_campaign writing ``[ 5/42] a11 x0.7 done in 14.2 s``."""
 
     def progress(done, total, case, wall_time_s, error):
+        from tqdm import tqdm
+
         out = stream if stream is not None else sys.stderr
         width = len(str(total))
         line = f"[{done:{width}d}/{total}] {case.label} done in {wall_time_s:.1f} s"
         if error:
             line += f" ({error})"
-        out.write(line + "\n")
+        tqdm.write(line, file=out)  # above a progress bar on the same stream, if any
         out.flush()
 
     return progress
 
 
 def run_campaign(scenario: Scenario, cases, methods=DEFAULT_METHODS, workers=None,
-                 progress=None) -> list[dict]:
-    """Simulate every case in worker processes and return the metric rows, one per case
-    and method, in the order of `cases` then `methods`.
+                 progress=None, *, scheduler=None, progress_bar=False) -> list[dict]:
+    """Simulate every case on the campaign engine (``fdi_drake.engine.run_tasks``) and
+    return the metric rows, one per case and method, in the order of `cases` then
+    `methods`.
 
-    workers: number of processes (default os.cpu_count(); never more than the cases).
-    progress(done, total, case, wall_time_s, error) is called as each case finishes.
+    workers: number of worker processes of a local Dask cluster (default os.cpu_count();
+    never more than the cases; 1 runs the cases one after another in this process).
+    scheduler: the address of an existing Dask scheduler to run on instead.
+    progress(done, total, case, wall_time_s, error) is called as each case finishes;
+    progress_bar: a tqdm bar on stderr.
     """
+    from .engine import run_tasks
+
     methods = check_methods(methods)
     workers = check_workers(workers)
     cases = list(cases)
     if not cases:
         return []
     text = scenario_to_yaml(scenario)
-    results = [None] * len(cases)
-    context = multiprocessing.get_context("spawn")
-    executor = concurrent.futures.ProcessPoolExecutor(
-        max_workers=min(workers, len(cases)), mp_context=context)
-    try:
-        futures = {executor.submit(_run_case, text, c.parameter, c.factor, c.fault_time,
-                                   methods): i for i, c in enumerate(cases)}
-        for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
-            i = futures[future]
-            results[i] = future.result()
-            if progress is not None:
-                progress(done, len(cases), cases[i], results[i]["wall_time_s"],
-                         results[i]["error"])
-    except BaseException:
-        executor.shutdown(wait=False, cancel_futures=True)
-        raise
-    executor.shutdown(wait=True)
+    tasks = [(text, c.parameter, c.factor, c.fault_time, methods) for c in cases]
+    done = 0
+
+    def on_result(i, result):
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, len(cases), cases[i], result["wall_time_s"], result["error"])
+
+    results = run_tasks(_run_case, tasks, workers=min(workers, len(cases)),
+                        scheduler=scheduler, description="isolability",
+                        progress=progress_bar, on_result=on_result)
     return [row for result in results for row in result["rows"]]
 
 

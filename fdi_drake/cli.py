@@ -4,6 +4,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .engine import EngineError
 from .scenario import ScenarioError, load_scenario
 
 EXIT_USAGE = 2      # the user's mistake: bad scenario, bad arguments
@@ -98,15 +99,20 @@ def cmd_isolability(args):
     except campaign.CampaignError as e:
         raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
     workers = min(workers, len(cases))
+    if args.scheduler is not None and args.workers is not None:
+        raise UsageError("--scheduler: give --workers or --scheduler, not both")
     if not args.quiet:
         parameters = len({c.parameter for c in cases})
         print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({parameters} "
               f"parameters x {len(cases) // parameters} factors, fault at "
               f"{cases[0].fault_time:g} s of {scenario.duration:g} s), methods "
-              f"{', '.join(methods)}, {workers} workers", file=sys.stderr)
+              f"{', '.join(methods)}, "
+              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              file=sys.stderr)
     start = time.perf_counter()
     rows = campaign.run_campaign(base, cases, methods, workers,
-                                 progress=None if args.quiet else campaign.progress_printer())
+                                 progress=None if args.quiet else campaign.progress_printer(),
+                                 scheduler=args.scheduler, progress_bar=not args.quiet)
     wall = time.perf_counter() - start
     settings = {"scenario_file": str(args.scenario), "workers": workers,
                 "wall_time_s": round(wall, 1)}
@@ -125,6 +131,16 @@ def cmd_isolability(args):
                   file=sys.stderr)
         print(f"fdi-drake: {len(cases)} cases in {wall:.0f} s; wrote {out}", file=sys.stderr)
     return 0
+
+
+def _add_engine_arguments(parser):
+    parser.add_argument("--workers", metavar="N",
+                        help="worker processes of a local Dask cluster (default: the number "
+                             "of CPUs; 1 runs serially in this process)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run on an existing Dask cluster (e.g. tcp://host:8786) "
+                             "instead of a local one")
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def make_parser():
@@ -158,9 +174,7 @@ def make_parser():
                                             "relative, each optionally with +gate (the "
                                             "settling gate on); default: exhaustive "
                                             "relative+gate")
-    iso.add_argument("--workers", metavar="N",
-                     help="worker processes (default: the number of CPUs)")
-    iso.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _add_engine_arguments(iso)
     iso.set_defaults(func=cmd_isolability)
     return parser
 
@@ -173,6 +187,9 @@ def main(argv=None):
         return args.func(args)
     except (ScenarioError, UsageError) as e:
         print(f"fdi-drake: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    except EngineError as e:
+        print(f"fdi-drake: error: --{e.setting}: {e.problem}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("fdi-drake: interrupted", file=sys.stderr)

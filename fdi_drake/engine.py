@@ -1,0 +1,147 @@
+"""The campaign engine: run independent simulation tasks on Dask, or serially in-process.
+
+A campaign (``fdi-drake isolability``, ``fdi-drake montecarlo``) is a list of tasks, each a
+tuple of plain data (scenario YAML text, seed, ...), and a module-level function that turns
+one task into plain data (metrics, not logs). Drake's Python systems cannot be pickled, so
+every task builds its own diagram from its YAML text; a task's result depends only on
+the task, so it is the same serially, on a local cluster and in any order.
+
+``run_tasks(function, tasks)`` runs them
+
+- by default on a Dask distributed ``LocalCluster`` of worker processes started for the
+  campaign (``workers`` of them, default ``os.cpu_count()``, one thread each, no
+  dashboard, quiet logs), shut down at the end;
+- with ``scheduler=ADDRESS`` on an existing Dask cluster (``dask scheduler`` and
+  ``dask worker ADDRESS`` on the machines; every worker needs fdi_drake and Drake
+  importable); an unreachable scheduler is an :class:`EngineError`;
+- with ``workers=1`` (and no scheduler) serially in this process, without Dask: the
+  cheapest way to run a few tasks, and what a debugger can step into.
+
+A tqdm progress bar on stderr counts the finished tasks (``progress=False``: none).
+"""
+
+import logging
+import os
+import socket
+import sys
+
+from tqdm import tqdm
+
+#: Seconds to wait for an existing scheduler before giving up.
+CONNECT_TIMEOUT_S = 10.0
+
+
+class EngineError(RuntimeError):
+    """A campaign could not run where asked. ``str()`` is one line,
+    ``"<setting>: <problem>"``; `setting` (``scheduler``, ``workers``) is kept too."""
+
+    def __init__(self, setting, problem):
+        self.setting, self.problem = setting, problem
+        super().__init__(" ".join(f"{setting}: {problem}".split()))
+
+
+def _check_workers(workers):
+    if workers is None:
+        return os.cpu_count() or 1
+    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+        raise EngineError("workers", f"must be an integer >= 1, got {workers!r}")
+    return int(workers)
+
+
+def _unreachable(address, e):
+    reason = " ".join(str(e).split()) or type(e).__name__
+    if len(reason) > 160:
+        reason = reason[:157] + "..."
+    return EngineError("scheduler", f"cannot reach the Dask scheduler at {address!r}: "
+                                    f"{reason}")
+
+
+def connect(address, timeout=CONNECT_TIMEOUT_S):
+    """A Dask ``Client`` of the scheduler at `address`, or EngineError in one line.
+
+    A TCP address is probed with a plain socket first: a Client that fails to connect
+    lingers until interpreter exit (its ``__del__`` waits 20 s to close)."""
+    from dask.distributed import Client
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+
+    try:
+        scheme, location = parse_address(address)
+        if scheme == "tcp":
+            host, port = parse_host_port(location)
+            socket.create_connection((host, port), timeout=timeout).close()
+    except (OSError, ValueError, TypeError) as e:
+        raise _unreachable(address, e) from None
+    try:
+        return Client(address, timeout=f"{timeout:g}s", set_as_default=False)
+    except (OSError, TimeoutError, ValueError, TypeError) as e:
+        raise _unreachable(address, e) from None
+
+
+def _local_client(workers):
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster, set_as_default=False), cluster
+
+
+def run_tasks(function, tasks, *, workers=None, scheduler=None, description="",
+              progress=True, on_result=None):
+    """``[function(*task) for task in tasks]``, computed in parallel (see the module
+    docstring for where), in the order of `tasks`.
+
+    `function` must be a module-level function (Dask sends it by reference) and each task
+    a tuple of picklable plain data. `on_result(index, result)` is called in this process
+    as each task finishes (in completion order). An exception in a task is raised here
+    (the other tasks are cancelled).
+    """
+    tasks = [tuple(task) for task in tasks]
+    if not tasks:
+        return []
+    workers = _check_workers(workers)
+    serial = scheduler is None and workers == 1
+    # Connect (or start the cluster) before drawing the bar: a failure is then one line.
+    client, cluster = (None, None) if serial else (
+        (connect(scheduler), None) if scheduler is not None
+        else _local_client(min(workers, len(tasks))))
+    bar = tqdm(total=len(tasks), desc=description or None, file=sys.stderr,
+               disable=not progress, unit="run", dynamic_ncols=True)
+    results = [None] * len(tasks)
+
+    def finished(index, result):
+        results[index] = result
+        if on_result is not None:
+            on_result(index, result)
+        bar.update(1)
+
+    try:
+        if serial:
+            for index, task in enumerate(tasks):
+                finished(index, function(*task))
+        else:
+            _run_on_dask(client, function, tasks, finished)
+        return results
+    finally:
+        bar.close()
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _run_on_dask(client, function, tasks, finished):
+    from dask.distributed import as_completed
+
+    # pure=False: two equal tasks are still two runs (never deduplicated by Dask).
+    futures = [client.submit(function, *task, pure=False) for task in tasks]
+    index = {future.key: i for i, future in enumerate(futures)}
+    try:
+        for future in as_completed(futures, loop=client.loop):
+            finished(index[future.key], future.result())
+    except BaseException:
+        client.cancel(futures)
+        raise
+
+
+__all__ = ["CONNECT_TIMEOUT_S", "EngineError", "connect", "run_tasks"]
