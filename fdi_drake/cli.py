@@ -133,6 +133,81 @@ def cmd_isolability(args):
     return 0
 
 
+def cmd_montecarlo(args):
+    scenario = load_scenario(args.scenario)
+    out = _check_out_dir(args.out)
+    import time
+
+    from . import campaign, montecarlo
+
+    try:
+        seeds = montecarlo.check_seeds(args.seeds)
+        methods = campaign.check_methods(args.methods)
+        workers = campaign.check_workers(args.workers)
+        noise = (None if args.noise_levels is None
+                 else montecarlo.check_noise_levels(scenario, args.noise_levels))
+        speeds = (None if args.current_speeds is None
+                  else montecarlo.check_current_speeds(args.current_speeds))
+        window = montecarlo.check_detection_window(args.detection_window)
+        if args.scheduler is not None and args.workers is not None:
+            raise UsageError("--scheduler: give --workers or --scheduler, not both")
+        if args.fault_cases is not None:
+            cases = montecarlo.load_fault_cases(args.fault_cases, scenario)
+            if args.fault_free and not any(not c.faults for c in cases):
+                cases.append(montecarlo.FaultCase(montecarlo.FAULT_FREE_CASE, ()))
+        else:
+            cases = montecarlo.default_fault_cases(scenario, args.fault_free)
+        estimators = montecarlo.check_estimators(args.estimators)
+    except (campaign.CampaignError, montecarlo.MonteCarloError) as e:
+        raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
+    tasks = montecarlo.montecarlo_tasks(scenario, seeds=seeds, estimators=estimators,
+                                        methods=methods, noise_levels=noise,
+                                        current_speeds=speeds, fault_cases=cases,
+                                        detection_window=window)
+    if not args.quiet:
+        if args.estimators is None:
+            missing = [m for m in montecarlo.ESTIMATOR_METHODS if m not in estimators]
+            if missing:
+                print(f"fdi-drake: estimators {', '.join(missing)} are not available in this "
+                      f"build: running {', '.join(estimators)}", file=sys.stderr)
+        print(f"fdi-drake: Monte Carlo of {args.scenario}: {len(tasks)} runs of "
+              f"{scenario.duration:g} s ({seeds} seeds x {len(estimators)} estimators x "
+              f"{len(noise or [None])} noise levels x {len(speeds or [None])} current speeds "
+              f"x {len(cases)} fault cases), methods {', '.join(methods)}, "
+              + (f"on {args.scheduler}" if args.scheduler
+                 else f"{min(workers, len(tasks))} workers"), file=sys.stderr)
+    start = time.perf_counter()
+    runs = montecarlo.run_montecarlo(
+        scenario, seeds=seeds, estimators=estimators, methods=methods, noise_levels=noise,
+        current_speeds=speeds, fault_cases=cases, detection_window=window,
+        workers=min(workers, len(tasks)), scheduler=args.scheduler, progress=not args.quiet)
+    wall = time.perf_counter() - start
+    settings = {"scenario_file": str(args.scenario), "seeds": seeds,
+                "estimators": list(estimators), "methods": list(methods),
+                "noise_levels": None if noise is None else list(noise),
+                "current_speeds": None if speeds is None else list(speeds),
+                "fault_cases": [c.name for c in cases], "detection_window_s": window,
+                "wall_time_s": round(wall, 1)}
+    document = montecarlo.summarize(runs, scenario, settings)
+    montecarlo.write_montecarlo(document, runs, out)
+    if not args.quiet:
+        for e, by_method in document["results"].items():
+            for m, a in by_method.items():
+                fa = a["false_alarms_per_hour"]
+                missed = a["missed_detection_rate"]
+                correct = a["isolation_correct_at_end_rate"]
+                print(f"fdi-drake: {e}, {m}: "
+                      + ("" if fa is None else f"{fa:.3g} false alarms/h, ")
+                      + ("" if missed is None else f"{100 * missed:.0f} % missed, ")
+                      + ("" if correct is None else f"{100 * correct:.0f} % correct at the end"),
+                      file=sys.stderr)
+        diverged = sum(1 for r in runs if r["error"])
+        if diverged:
+            print(f"fdi-drake: {diverged} runs diverged (see runs.json)", file=sys.stderr)
+        print(f"fdi-drake: {len(runs)} runs in {wall:.0f} s; wrote {out}", file=sys.stderr)
+    return 0
+
+
 def _add_engine_arguments(parser):
     parser.add_argument("--workers", metavar="N",
                         help="worker processes of a local Dask cluster (default: the number "
@@ -176,6 +251,30 @@ def make_parser():
                                             "relative+gate")
     _add_engine_arguments(iso)
     iso.set_defaults(func=cmd_isolability)
+    mc = sub.add_parser("montecarlo", help="Monte Carlo evaluation: detection and isolation "
+                                           "metrics over seeds, estimators, noise, currents")
+    mc.add_argument("scenario", help="scenario YAML file")
+    mc.add_argument("--out", required=True, help="output folder")
+    mc.add_argument("--seeds", default="20", metavar="N",
+                    help="evaluation seeds 1..N for the sensor noise and current (default 20)")
+    mc.add_argument("--estimators", nargs="+", metavar="NAME",
+                    help="estimators: nsaid, rls, ekf (default: every one available)")
+    mc.add_argument("--methods", nargs="+", default=list(("relative+gate", "exhaustive")),
+                    metavar="METHOD", help="isolation methods, as for isolability (default: "
+                                           "relative+gate exhaustive)")
+    mc.add_argument("--noise-levels", nargs="+", metavar="F",
+                    help="factors on the scenario's sensors.noise_std (0: exact; default: "
+                         "the scenario's noise)")
+    mc.add_argument("--current-speeds", nargs="+", metavar="U",
+                    help="current velocities [U, 0] in m/s (default: the scenario's current)")
+    mc.add_argument("--fault-cases", metavar="FILE",
+                    help="YAML list of {name, faults} cases replacing the scenario's faults")
+    mc.add_argument("--fault-free", action="store_true",
+                    help="also run every configuration without faults (false alarms)")
+    mc.add_argument("--detection-window", default="60", metavar="S",
+                    help="a fault not detected within S s counts as missed (default 60)")
+    _add_engine_arguments(mc)
+    mc.set_defaults(func=cmd_montecarlo)
     return parser
 
 
