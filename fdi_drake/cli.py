@@ -99,8 +99,7 @@ def cmd_isolability(args):
     except campaign.CampaignError as e:
         raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
     workers = min(workers, len(cases))
-    if args.scheduler is not None and args.workers is not None:
-        raise UsageError("--scheduler: give --workers or --scheduler, not both")
+    _check_scheduler(args)
     if not args.quiet:
         parameters = len({c.parameter for c in cases})
         print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({parameters} "
@@ -149,8 +148,6 @@ def cmd_montecarlo(args):
         speeds = (None if args.current_speeds is None
                   else montecarlo.check_current_speeds(args.current_speeds))
         window = montecarlo.check_detection_window(args.detection_window)
-        if args.scheduler is not None and args.workers is not None:
-            raise UsageError("--scheduler: give --workers or --scheduler, not both")
         if args.fault_cases is not None:
             cases = montecarlo.load_fault_cases(args.fault_cases, scenario)
             if args.fault_free and not any(not c.faults for c in cases):
@@ -160,18 +157,18 @@ def cmd_montecarlo(args):
         estimators = montecarlo.check_estimators(args.estimators)
     except (campaign.CampaignError, montecarlo.MonteCarloError) as e:
         raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
+    _check_scheduler(args)
     tasks = montecarlo.montecarlo_tasks(scenario, seeds=seeds, estimators=estimators,
                                         methods=methods, noise_levels=noise,
                                         current_speeds=speeds, fault_cases=cases,
                                         detection_window=window)
     if not args.quiet:
-        if args.estimators is None:
-            missing = [m for m in montecarlo.ESTIMATOR_METHODS if m not in estimators]
-            if missing:
-                print(f"fdi-drake: estimators {', '.join(missing)} are not available in this "
-                      f"build: running {', '.join(estimators)}", file=sys.stderr)
+        missing = [m for m in montecarlo.ESTIMATOR_METHODS if m not in estimators]
+        note = (f" ({', '.join(missing)} not available in this build)"
+                if args.estimators is None and missing else "")
         print(f"fdi-drake: Monte Carlo of {args.scenario}: {len(tasks)} runs of "
-              f"{scenario.duration:g} s ({seeds} seeds x {len(estimators)} estimators x "
+              f"{scenario.duration:g} s ({seeds} seeds x estimators "
+              f"{', '.join(estimators)}{note} x "
               f"{len(noise or [None])} noise levels x {len(speeds or [None])} current speeds "
               f"x {len(cases)} fault cases), methods {', '.join(methods)}, "
               + (f"on {args.scheduler}" if args.scheduler
@@ -206,6 +203,18 @@ def cmd_montecarlo(args):
             print(f"fdi-drake: {diverged} runs diverged (see runs.json)", file=sys.stderr)
         print(f"fdi-drake: {len(runs)} runs in {wall:.0f} s; wrote {out}", file=sys.stderr)
     return 0
+
+
+def _check_scheduler(args):
+    """--workers and --scheduler exclude each other; an unreachable scheduler is refused
+    before anything is printed or started."""
+    if args.scheduler is None:
+        return
+    if args.workers is not None:
+        raise UsageError("--scheduler: give --workers or --scheduler, not both")
+    from .engine import probe_scheduler
+
+    probe_scheduler(args.scheduler)
 
 
 def _add_engine_arguments(parser):

@@ -56,12 +56,9 @@ def _unreachable(address, e):
                                     f"{reason}")
 
 
-def connect(address, timeout=CONNECT_TIMEOUT_S):
-    """A Dask ``Client`` of the scheduler at `address`, or EngineError in one line.
-
-    A TCP address is probed with a plain socket first: a Client that fails to connect
-    lingers until interpreter exit (its ``__del__`` waits 20 s to close)."""
-    from dask.distributed import Client
+def probe_scheduler(address, timeout=CONNECT_TIMEOUT_S):
+    """Raise EngineError (one line) unless `address` is a valid Dask address whose TCP
+    port accepts connections: a cheap check before anything is printed or started."""
     from distributed.comm import parse_address
     from distributed.comm.addressing import parse_host_port
 
@@ -72,6 +69,16 @@ def connect(address, timeout=CONNECT_TIMEOUT_S):
             socket.create_connection((host, port), timeout=timeout).close()
     except (OSError, ValueError, TypeError) as e:
         raise _unreachable(address, e) from None
+
+
+def connect(address, timeout=CONNECT_TIMEOUT_S):
+    """A Dask ``Client`` of the scheduler at `address`, or EngineError in one line.
+
+    The address is probed first (:func:`probe_scheduler`): a Client that fails to
+    connect lingers until interpreter exit (its ``__del__`` waits 20 s to close)."""
+    from dask.distributed import Client
+
+    probe_scheduler(address, timeout)
     try:
         return Client(address, timeout=f"{timeout:g}s", set_as_default=False)
     except (OSError, TimeoutError, ValueError, TypeError) as e:
@@ -144,4 +151,4 @@ def _run_on_dask(client, function, tasks, finished):
         raise
 
 
-__all__ = ["CONNECT_TIMEOUT_S", "EngineError", "connect", "run_tasks"]
+__all__ = ["CONNECT_TIMEOUT_S", "EngineError", "connect", "probe_scheduler", "run_tasks"]

@@ -360,8 +360,14 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
     s = document["settings"]
     lines = [f"# {title}", ""]
     if s:
-        facts = [f"{k.replace('_', ' ')}: {', '.join(map(str, v)) if isinstance(v, list) else v}"
-                 for k, v in s.items() if k != "scenario_yaml"]
+        def shown(v):
+            if v is None:
+                return "as in the scenario"
+            return ", ".join(f"{x:g}" if isinstance(x, float) else str(x) for x in v) \
+                if isinstance(v, list) else v
+
+        facts = [f"{k.replace('_', ' ')}: {shown(v)}" for k, v in s.items()
+                 if k != "scenario_yaml"]
         lines += ["; ".join(facts) + ".", ""]
     lines += [
         "False alarms: detection onsets (either signal) after arming and before the first "
@@ -414,47 +420,72 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
 
 def figure_roc(document):
     """Per detection signal: detection rate against false alarms per armed fault-free
-    hour over the threshold grid, one curve per estimator, the scenario's threshold
-    marked."""
+    hour over the threshold grid, a curve per estimator (and per noise level and current
+    speed when swept), the scenario's threshold marked by a square."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(mx.SIGNALS), figsize=(9, 3.8), constrained_layout=True)
+    method = document["conditions"][0]["method"] if document["conditions"] else None
+    conditions = [c for c in document["conditions"] if c["method"] == method]
+    swept = len({(c["noise_level"], c["current_speed"]) for c in conditions}) > 1
+    estimators = list(document["results"])
+    if swept:
+        curves = []
+        for c in conditions:
+            parts = [c["estimator"]]
+            if c["noise_level"] is not None:
+                parts.append(f"noise x{c['noise_level']:g}")
+            if c["current_speed"] is not None:
+                parts.append(f"current {c['current_speed']:g} m/s")
+            curves.append((", ".join(parts), c["estimator"], c["roc"]))
+    else:
+        curves = [(e, e, document["results"][e][method]["roc"]) for e in estimators]
+    fig, axes = plt.subplots(1, len(mx.SIGNALS), figsize=(10, 4.2), constrained_layout=True)
     titles = {"velocity_error": r"velocity error $\|\Delta v\|$",
               "nominal_error": r"nominal-model error $\|\Delta v_{\theta^*}\|$"}
+    styles = ("-", "--", "-.", ":")
     for ax, signal in zip(axes, mx.SIGNALS):
-        for k, (e, by_method) in enumerate(document["results"].items()):
-            roc = next(iter(by_method.values()))["roc"][signal]
+        seen = dict.fromkeys(estimators, 0)
+        for label, estimator, roc in curves:
+            roc = roc[signal]
             fa, rate = roc["false_alarms_per_hour"], roc["detection_rate"]
+            colour = f"C{estimators.index(estimator)}"
+            style = styles[seen[estimator] % len(styles)]
+            shade = 1.0 - 0.5 * (seen[estimator] // len(styles)) / max(1, len(curves))
+            seen[estimator] += 1
             if fa is None or rate is None:
                 continue
-            ax.plot(fa, rate, "-o", ms=2.5, lw=1.2, color=f"C{k}", label=e)
+            ax.plot(fa, rate, ls=style, marker="o", ms=2.2, lw=1.1, color=colour,
+                    alpha=shade, label=label)
             one = int(np.argmin(np.abs(np.log(roc["multipliers"]))))
-            ax.plot(fa[one], rate[one], "s", ms=7, mfc="none", mec=f"C{k}")
+            ax.plot(fa[one], rate[one], "s", ms=7, mfc="none", mec=colour)
         ax.set_xscale("symlog", linthresh=0.1)
         ax.set_xlim(left=0)
         ax.set_ylim(-0.03, 1.03)
         ax.set_xlabel("false alarms per armed fault-free hour")
         ax.set_title(titles[signal], fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("faults detected (within the window)")
-    axes[-1].legend(fontsize=8, title="estimator (square: scenario threshold)",
-                    title_fontsize=7, loc="lower right")
-    fig.suptitle("Detection ROC: thresholds 0.1x-10x the scenario's", fontsize=11)
+    axes[0].set_ylabel("faults detected within the window")
+    axes[-1].legend(fontsize=7, loc="lower right")
+    fig.suptitle("Detection ROC over thresholds 0.1x-10x the scenario's (square: 1x). A "
+                 "fresh onset is needed after the fault: an alarm held on since before it "
+                 "is no detection", fontsize=9)
     return fig
 
 
 def figure_detection_delays(runs):
-    """Detection delays of the detected faults per estimator and fault case, misses
-    counted under the boxes."""
+    """Detection delays of the detected faults per estimator and fault case (and noise
+    level and current speed when they vary), misses counted under the boxes."""
     import matplotlib.pyplot as plt
 
-    groups = list(dict.fromkeys((r["estimator"], r["fault_case"]) for r in runs
-                                if r["detection"]))
-    fig, ax = plt.subplots(figsize=(max(4.5, 1.2 * len(groups) + 2), 3.8),
+    keys = ["estimator", "fault_case"] + [k for k in ("noise_level", "current_speed")
+                                          if len({r[k] for r in runs}) > 1]
+    names = {"noise_level": "noise x{:g}", "current_speed": "current {:g} m/s"}
+    groups = list(dict.fromkeys(tuple(r[k] for k in keys) for r in runs if r["detection"]))
+    fig, ax = plt.subplots(figsize=(max(4.5, 1.1 * len(groups) + 2), 4.0),
                            constrained_layout=True)
     data, missed = [], []
-    for e, case in groups:
-        faults = [f for r in runs if (r["estimator"], r["fault_case"]) == (e, case)
+    for group in groups:
+        faults = [f for r in runs if tuple(r[k] for k in keys) == group
                   for f in r["detection"]]
         data.append([f["delay_s"] for f in faults if f["detected"]] or [np.nan])
         missed.append(sum(not f["detected"] for f in faults))
@@ -464,9 +495,10 @@ def figure_detection_delays(runs):
         for i, values in enumerate(data, 1):
             ax.plot(i + rng.uniform(-0.15, 0.15, len(values)), values, ".", ms=3,
                     color="C0", alpha=0.6)
-        ax.set_xticks(range(1, len(groups) + 1),
-                      [f"{e}\n{case}\n({n} missed)" for (e, case), n in zip(groups, missed)],
-                      fontsize=8)
+        labels = ["\n".join([*(names[k].format(v) if k in names else str(v)
+                               for k, v in zip(keys, group)), f"({n} missed)"])
+                  for group, n in zip(groups, missed)]
+        ax.set_xticks(range(1, len(groups) + 1), labels, fontsize=7)
         ax.set_yscale("log")
     ax.set_ylabel("detection delay after the fault (s)")
     ax.set_title("Detection delays of every fault", fontsize=11, loc="left")
