@@ -21,6 +21,7 @@ A tqdm progress bar on stderr counts the finished tasks (``progress=False``: non
 """
 
 import logging
+import numbers
 import os
 import socket
 import sys
@@ -43,7 +44,7 @@ class EngineError(RuntimeError):
 def _check_workers(workers):
     if workers is None:
         return os.cpu_count() or 1
-    if isinstance(workers, bool) or int(workers) != workers or workers < 1:
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
         raise EngineError("workers", f"must be an integer >= 1, got {workers!r}")
     return int(workers)
 

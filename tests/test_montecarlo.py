@@ -69,6 +69,12 @@ def test_run_tasks_keeps_task_order_serially_and_on_a_cluster():
     assert run_tasks(math.hypot, [], workers=2) == []
 
 
+@pytest.mark.parametrize("workers", [0, -1, 1.5, "2", True])
+def test_run_tasks_refuses_bad_worker_counts(workers):
+    with pytest.raises(EngineError, match="workers: must be an integer >= 1"):
+        run_tasks(math.hypot, [(3.0, 4.0)], workers=workers, progress=False)
+
+
 def test_unreachable_scheduler_is_one_line():
     with pytest.raises(EngineError) as e:
         run_tasks(math.hypot, [(3.0, 4.0)], scheduler=UNREACHABLE, progress=False)
