@@ -244,6 +244,25 @@ def test_cli_quiet_prints_nothing(tmp_path, capsys):
     assert (tmp_path / "o" / "metrics.json").exists()
 
 
+def test_cli_fault_cases_file_and_fault_free(tmp_path, capsys):
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY.replace("duration: 60", "duration: 40"))
+    cases = tmp_path / "cases.yaml"
+    cases.write_text("- name: drag\n  faults: [{time: 20, scale: {d2_22: 1.5}}]\n")
+    out = tmp_path / "o"
+    assert main(["montecarlo", str(path), "--out", str(out), "--seeds", "1",
+                 "--estimators", "nsaid", "--methods", "fast", "--workers", "1",
+                 "--fault-cases", str(cases), "--fault-free", "--quiet"]) == 0
+    document = json.loads((out / "metrics.json").read_text())
+    assert document["settings"]["fault_cases"] == ["drag", FAULT_FREE_CASE]
+    assert list(document["fault_cases"]) == ["drag", FAULT_FREE_CASE]
+    runs = json.loads((out / "runs.json").read_text())
+    assert [(r["fault_case"], [d["time"] for d in r["detection"]]) for r in runs] == [
+        ("drag", [20.0]), (FAULT_FREE_CASE, [])]
+    assert runs[1]["armed_fault_free_hours"] == pytest.approx(30.0 / 3600.0)
+    assert "## Per fault case" in (out / "metrics.md").read_text()
+
+
 BAD = [
     (["--seeds", "0"], "--seeds: must be between 1 and 1000"),
     (["--seeds", "many"], "--seeds: expected an integer"),
