@@ -255,13 +255,14 @@ def montecarlo_tasks(scenario: Scenario, *, seeds, estimators, methods, noise_le
     seed (the order of the runs returned)."""
     text = scenario_to_yaml(scenario)
     cases = fault_cases if fault_cases is not None else default_fault_cases(scenario)
+    seeds = range(1, check_seeds(seeds) + 1)
     return [(text, seed, estimator, noise, speed, case.name, case.as_yaml(), tuple(methods),
              float(detection_window))
             for estimator in estimators
             for noise in (noise_levels if noise_levels is not None else (None,))
             for speed in (current_speeds if current_speeds is not None else (None,))
             for case in cases
-            for seed in range(1, check_seeds(seeds) + 1)]
+            for seed in seeds]
 
 
 def run_montecarlo(scenario: Scenario, *, seeds, estimators=("nsaid",),
@@ -354,6 +355,10 @@ def _axis_label(value, unit, own):
     return own if value is None else f"{value:g}{unit}"
 
 
+#: Threshold multiples shown in metrics.md (all are points of metrics.ROC_MULTIPLIERS).
+_ROC_TABLE = (0.5, 1.0, 2.0, 5.0)
+
+
 def markdown(document, title="Monte Carlo FDI evaluation") -> str:
     """metrics.md: estimator x method; the sweep over noise levels and current speeds
     when there is one; per fault case; and the confusion of each estimator x method."""
@@ -400,6 +405,23 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
             for e, by_method in by_estimator.items():
                 for m, a in by_method.items():
                     lines.append(f"| {case} | {e} | {m} | " + " | ".join(_cells(a)) + " |")
+    lines += ["", "## Detection ROC at a few thresholds", "",
+              "False alarms per armed fault-free hour / share of faults detected, with the "
+              "alarm logic replayed on the logged fault signals at multiples of the "
+              "scenario's thresholds (the nearest points of the grid).", "",
+              "| estimator | signal | " + " | ".join(f"{m:g}x" for m in _ROC_TABLE) + " |",
+              "|---|---|" + "---:|" * len(_ROC_TABLE)]
+    for e, by_method in document["results"].items():
+        roc = next(iter(by_method.values()))["roc"]
+        for signal in mx.SIGNALS:
+            r = roc[signal]
+            cells = []
+            for m in _ROC_TABLE:
+                i = int(np.argmin(np.abs(np.log(np.asarray(r["multipliers"]) / m))))
+                fa = None if r["false_alarms_per_hour"] is None else r["false_alarms_per_hour"][i]
+                rate = None if r["detection_rate"] is None else r["detection_rate"][i]
+                cells.append(f"{_fmt(fa)} / {_pct(rate)}")
+            lines.append(f"| {e} | {signal.replace('_', ' ')} | " + " | ".join(cells) + " |")
     lines += ["", "## Isolation: true fault against the last report of each stretch", ""]
     for e, by_method in document["results"].items():
         for m, a in by_method.items():
