@@ -317,3 +317,19 @@ def test_scenario_round_trip_keeps_the_sections_a_task_needs():
     text = scenario_to_yaml(run_scenario(SHORT, 5, "nsaid", 1.0, 0.05, SHORT.faults))
     back = load_scenario_text(text)
     assert back.sensors.seed == 5 and back.current.velocity == [0.05, 0.0]
+
+
+def test_isolability_campaign_is_the_same_serially_and_on_a_cluster():
+    from fdi_drake.campaign import campaign_cases, run_campaign
+
+    scenario = dataclasses.replace(SHORT, duration=150.0, sensors=Sensors(), faults=[])
+    cases = campaign_cases(scenario, ["a11", "d2_22"], [0.5], 60.0)
+    serial = run_campaign(scenario, cases, ("exhaustive",), workers=1)
+    cluster = run_campaign(scenario, cases, ("exhaustive",), workers=2)
+
+    def decisive(rows):
+        return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in rows]
+
+    assert decisive(cluster) == decisive(serial)
+    assert [r["parameter"] for r in serial] == ["a11", "d2_22"]
+    assert all(r["detected_delay_s"] is not None for r in serial)
