@@ -461,6 +461,9 @@ def figure_roc(document):
             curves.append((", ".join(parts), c["estimator"], c["roc"]))
     else:
         curves = [(e, e, document["results"][e][method]["roc"]) for e in estimators]
+    # Without faults there is no detection rate: false alarms against the threshold.
+    with_faults = any(roc[signal]["detection_rate"] is not None
+                      for _, _, roc in curves for signal in mx.SIGNALS)
     fig, axes = plt.subplots(1, len(mx.SIGNALS), figsize=(10, 4.2), constrained_layout=True)
     titles = {"velocity_error": r"velocity error $\|\Delta v\|$",
               "nominal_error": r"nominal-model error $\|\Delta v_{\theta^*}\|$"}
@@ -472,25 +475,34 @@ def figure_roc(document):
             fa, rate = roc["false_alarms_per_hour"], roc["detection_rate"]
             colour = f"C{estimators.index(estimator)}"
             style = styles[seen[estimator] % len(styles)]
-            shade = 1.0 - 0.5 * (seen[estimator] // len(styles)) / max(1, len(curves))
             seen[estimator] += 1
-            if fa is None or rate is None:
+            if fa is None or (with_faults and rate is None):
                 continue
-            ax.plot(fa, rate, ls=style, marker="o", ms=2.2, lw=1.1, color=colour,
-                    alpha=shade, label=label)
+            x, y = (fa, rate) if with_faults else (roc["multipliers"], fa)
+            ax.plot(x, y, ls=style, marker="o", ms=2.2, lw=1.1, color=colour, label=label)
             one = int(np.argmin(np.abs(np.log(roc["multipliers"]))))
-            ax.plot(fa[one], rate[one], "s", ms=7, mfc="none", mec=colour)
-        ax.set_xscale("symlog", linthresh=0.1)
-        ax.set_xlim(left=0)
-        ax.set_ylim(-0.03, 1.03)
-        ax.set_xlabel("false alarms per armed fault-free hour")
+            ax.plot(x[one], y[one], "s", ms=7, mfc="none", mec=colour)
+        if with_faults:
+            ax.set_xscale("symlog", linthresh=0.1)
+            ax.set_xlim(left=0)
+            ax.set_ylim(-0.03, 1.03)
+            ax.set_xlabel("false alarms per armed fault-free hour")
+        else:
+            ax.set_xscale("log")
+            ax.set_yscale("symlog", linthresh=0.1)
+            ax.set_ylim(bottom=0)
+            ax.set_xlabel("threshold (x the scenario's)")
         ax.set_title(titles[signal], fontsize=10)
         ax.grid(alpha=0.3)
-    axes[0].set_ylabel("faults detected within the window")
-    axes[-1].legend(fontsize=7, loc="lower right")
-    fig.suptitle("Detection ROC over thresholds 0.1x-10x the scenario's (square: 1x). A "
-                 "fresh onset is needed after the fault: an alarm held on since before it "
-                 "is no detection", fontsize=9)
+    axes[0].set_ylabel("faults detected within the window" if with_faults
+                       else "false alarms per armed hour")
+    if any(ax.get_legend_handles_labels()[0] for ax in axes):
+        axes[-1].legend(fontsize=7, loc="lower right" if with_faults else "upper right")
+    fig.suptitle("Detection ROC over thresholds 0.1x-10x the scenario's (square: 1x)\n"
+                 "a detection is a fresh onset after the fault: an alarm held on since "
+                 "before it is none" if with_faults else
+                 "False alarms against the threshold, 0.1x-10x the scenario's (square: 1x)\n"
+                 "no faults, so no detection rate", fontsize=9)
     return fig
 
 
