@@ -151,6 +151,9 @@ def cmd_montecarlo(args):
         if args.fault_cases is not None:
             cases = montecarlo.load_fault_cases(args.fault_cases, scenario)
             if args.fault_free and not any(not c.faults for c in cases):
+                if any(c.name == montecarlo.FAULT_FREE_CASE for c in cases):
+                    raise UsageError(f"--fault-free: {args.fault_cases} already has a case "
+                                     f"named {montecarlo.FAULT_FREE_CASE!r} (with faults)")
                 cases.append(montecarlo.FaultCase(montecarlo.FAULT_FREE_CASE, ()))
         else:
             cases = montecarlo.default_fault_cases(scenario, args.fault_free)
