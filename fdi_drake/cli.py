@@ -5,6 +5,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from .engine import EngineError
 from .scenario import ScenarioError, load_scenario, scenario_warnings, validate
 
 EXIT_USAGE = 2      # the user's mistake: bad scenario, bad arguments
@@ -121,15 +122,19 @@ def cmd_isolability(args):
         except ScenarioError as e:
             raise UsageError(f"--methods {m}: {e}") from None
     workers = min(workers, len(cases))
+    _check_scheduler(args)
     if not args.quiet:
         parameters = len({c.parameter for c in cases})
         print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({parameters} "
               f"parameters x {len(cases) // parameters} factors, fault at "
               f"{cases[0].fault_time:g} s of {scenario.duration:g} s), methods "
-              f"{', '.join(methods)}, {workers} workers", file=sys.stderr)
+              f"{', '.join(methods)}, "
+              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              file=sys.stderr)
     start = time.perf_counter()
     rows = campaign.run_campaign(base, cases, methods, workers,
-                                 progress=None if args.quiet else campaign.progress_printer())
+                                 progress=None if args.quiet else campaign.progress_printer(),
+                                 scheduler=args.scheduler, progress_bar=not args.quiet)
     wall = time.perf_counter() - start
     settings = {"scenario_file": str(args.scenario), "workers": workers,
                 "wall_time_s": round(wall, 1)}
@@ -148,6 +153,104 @@ def cmd_isolability(args):
                   file=sys.stderr)
         print(f"fdi-drake: {len(cases)} cases in {wall:.0f} s; wrote {out}", file=sys.stderr)
     return 0
+
+
+def cmd_montecarlo(args):
+    scenario = load_scenario(args.scenario)
+    out = _check_out_dir(args.out)
+    import time
+
+    from . import campaign, montecarlo
+
+    try:
+        seeds = montecarlo.check_seeds(args.seeds)
+        methods = campaign.check_methods(args.methods)
+        workers = campaign.check_workers(args.workers)
+        noise = (None if args.noise_levels is None
+                 else montecarlo.check_noise_levels(scenario, args.noise_levels))
+        speeds = (None if args.current_speeds is None
+                  else montecarlo.check_current_speeds(args.current_speeds))
+        window = montecarlo.check_detection_window(args.detection_window)
+        if args.fault_cases is not None:
+            cases = montecarlo.load_fault_cases(args.fault_cases, scenario)
+            if args.fault_free and not any(not c.faults for c in cases):
+                if any(c.name == montecarlo.FAULT_FREE_CASE for c in cases):
+                    raise UsageError(f"--fault-free: {args.fault_cases} already has a case "
+                                     f"named {montecarlo.FAULT_FREE_CASE!r} (with faults)")
+                cases.append(montecarlo.FaultCase(montecarlo.FAULT_FREE_CASE, ()))
+        else:
+            cases = montecarlo.default_fault_cases(scenario, args.fault_free)
+        estimators = montecarlo.check_estimators(args.estimators)
+    except (campaign.CampaignError, montecarlo.MonteCarloError) as e:
+        raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
+    _check_scheduler(args)
+    tasks = montecarlo.montecarlo_tasks(scenario, seeds=seeds, estimators=estimators,
+                                        methods=methods, noise_levels=noise,
+                                        current_speeds=speeds, fault_cases=cases,
+                                        detection_window=window)
+    if not args.quiet:
+        missing = [m for m in montecarlo.ESTIMATOR_METHODS if m not in estimators]
+        note = (f" ({', '.join(missing)} not available in this build)"
+                if args.estimators is None and missing else "")
+        print(f"fdi-drake: Monte Carlo of {args.scenario}: {len(tasks)} runs of "
+              f"{scenario.duration:g} s ({seeds} seeds x estimators "
+              f"{', '.join(estimators)}{note} x "
+              f"{len(noise or [None])} noise levels x {len(speeds or [None])} current speeds "
+              f"x {len(cases)} fault cases), methods {', '.join(methods)}, "
+              + (f"on {args.scheduler}" if args.scheduler
+                 else f"{min(workers, len(tasks))} workers"), file=sys.stderr)
+    start = time.perf_counter()
+    runs = montecarlo.run_montecarlo(
+        scenario, seeds=seeds, estimators=estimators, methods=methods, noise_levels=noise,
+        current_speeds=speeds, fault_cases=cases, detection_window=window,
+        workers=min(workers, len(tasks)), scheduler=args.scheduler, progress=not args.quiet)
+    wall = time.perf_counter() - start
+    settings = {"scenario_file": str(args.scenario), "seeds": seeds,
+                "estimators": list(estimators), "methods": list(methods),
+                "noise_levels": None if noise is None else list(noise),
+                "current_speeds": None if speeds is None else list(speeds),
+                "fault_cases": [c.name for c in cases], "detection_window_s": window,
+                "wall_time_s": round(wall, 1)}
+    document = montecarlo.summarize(runs, scenario, settings)
+    montecarlo.write_montecarlo(document, runs, out)
+    if not args.quiet:
+        for e, by_method in document["results"].items():
+            for m, a in by_method.items():
+                fa = a["false_alarms_per_hour"]
+                missed = a["missed_detection_rate"]
+                correct = a["isolation_correct_at_end_rate"]
+                print(f"fdi-drake: {e}, {m}: "
+                      + ("" if fa is None else f"{fa:.3g} false alarms/h, ")
+                      + ("" if missed is None else f"{100 * missed:.0f} % missed, ")
+                      + ("" if correct is None else f"{100 * correct:.0f} % correct at the end"),
+                      file=sys.stderr)
+        diverged = sum(1 for r in runs if r["error"])
+        if diverged:
+            print(f"fdi-drake: {diverged} runs diverged (see runs.json)", file=sys.stderr)
+        print(f"fdi-drake: {len(runs)} runs in {wall:.0f} s; wrote {out}", file=sys.stderr)
+    return 0
+
+
+def _check_scheduler(args):
+    """--workers and --scheduler exclude each other; an unreachable scheduler is refused
+    before anything is printed or started."""
+    if args.scheduler is None:
+        return
+    if args.workers is not None:
+        raise UsageError("--scheduler: give --workers or --scheduler, not both")
+    from .engine import probe_scheduler
+
+    probe_scheduler(args.scheduler)
+
+
+def _add_engine_arguments(parser):
+    parser.add_argument("--workers", metavar="N",
+                        help="worker processes of a local Dask cluster (default: the number "
+                             "of CPUs; 1 runs serially in this process)")
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run on an existing Dask cluster (e.g. tcp://host:8786) "
+                             "instead of a local one")
+    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
 def make_parser():
@@ -181,10 +284,32 @@ def make_parser():
                                             "relative, each optionally with +gate (the "
                                             "settling gate on); default: exhaustive "
                                             "relative+gate")
-    iso.add_argument("--workers", metavar="N",
-                     help="worker processes (default: the number of CPUs)")
-    iso.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    _add_engine_arguments(iso)
     iso.set_defaults(func=cmd_isolability)
+    mc = sub.add_parser("montecarlo", help="Monte Carlo evaluation: detection and isolation "
+                                           "metrics over seeds, estimators, noise, currents")
+    mc.add_argument("scenario", help="scenario YAML file")
+    mc.add_argument("--out", required=True, help="output folder")
+    mc.add_argument("--seeds", default="20", metavar="N",
+                    help="evaluation seeds 1..N for the sensor noise and current (default 20)")
+    mc.add_argument("--estimators", nargs="+", metavar="NAME",
+                    help="estimators: nsaid, rls, ekf (default: every one available)")
+    mc.add_argument("--methods", nargs="+", default=list(("relative+gate", "exhaustive")),
+                    metavar="METHOD", help="isolation methods, as for isolability (default: "
+                                           "relative+gate exhaustive)")
+    mc.add_argument("--noise-levels", nargs="+", metavar="F",
+                    help="factors on the scenario's sensors.noise_std (0: exact; default: "
+                         "the scenario's noise)")
+    mc.add_argument("--current-speeds", nargs="+", metavar="U",
+                    help="current velocities [U, 0] in m/s (default: the scenario's current)")
+    mc.add_argument("--fault-cases", metavar="FILE",
+                    help="YAML list of {name, faults} cases replacing the scenario's faults")
+    mc.add_argument("--fault-free", action="store_true",
+                    help="also run every configuration without faults (false alarms)")
+    mc.add_argument("--detection-window", default="60", metavar="S",
+                    help="a fault not detected within S s counts as missed (default 60)")
+    _add_engine_arguments(mc)
+    mc.set_defaults(func=cmd_montecarlo)
     return parser
 
 
@@ -196,6 +321,9 @@ def main(argv=None):
         return args.func(args)
     except (ScenarioError, UsageError) as e:
         print(f"fdi-drake: error: {e}", file=sys.stderr)
+        return EXIT_USAGE
+    except EngineError as e:
+        print(f"fdi-drake: error: --{e.setting}: {e.problem}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print("fdi-drake: interrupted", file=sys.stderr)
