@@ -12,6 +12,15 @@ written in (8) (notes, section 1), with psi2 built from the estimator's own vhat
     th_a_dot     = -gamma_a Ga(xi)^T dv
 
 with dv = vhat - v. Written with scalars: these run at every derivative evaluation.
+
+Robust adaptation (`robust_nsaid_derivatives`, off by default): a dead zone scales the
+theta_hat law by max(0, 1 - dead_zone / ||dv||), so adaptation stops while the velocity
+error is at the noise level (continuous in dv, unlike a hard switch, which error-controlled
+integration dislikes); leakage adds -leakage (theta_hat - s theta_hat0) with
+s = theta_hat0.theta_hat / |theta_hat0|^2, i.e. towards the *scaled* initial estimate:
+plain sigma-modification towards theta_hat0 would also pull the estimate's scale, which
+the data cannot fix (W theta = 0 holds on a whole line), while this term is zero anywhere
+on theta_hat0's line and only bounds the drift of the direction.
 """
 
 import math
@@ -38,9 +47,15 @@ class NsAidGains:
     gamma_D3: float = 40.0  # drag matrix D3 (weighted by |pitch rate|)
     gamma_G: float = 1.0    # gravity/buoyancy
     gamma_a: float = 50.0   # actuator matrix
+    dead_zone: float = 0.0  # m/s; theta_hat stops adapting while ||dv|| is below this
+    leakage: float = 0.0    # 1/s; pull of theta_hat towards the scaled initial estimate
 
     def __iter__(self):
-        return iter(astuple(self))
+        """The 7 gains of the laws (alpha, gamma_M ... gamma_a), not the robust terms."""
+        return iter(astuple(self)[:7])
+
+    def robust(self) -> bool:
+        return self.dead_zone != 0.0 or self.leakage != 0.0
 
 
 def observer_acceleration(theta, alpha, q, v, xi, v_obs):
@@ -91,3 +106,19 @@ def nsaid_derivatives(gains, q, v, xi, vhat, theta_hat):
         ka1 * s1, ka1 * s2, ka1 * s3, ka2 * s1, ka2 * s2, ka2 * s3, ka3 * s1, ka3 * s2, ka3 * s3,
     ]
     return rates
+
+
+def robust_nsaid_derivatives(gains, dead_zone, leakage, theta_ref, q, v, xi, vhat, theta_hat):
+    """`nsaid_derivatives` with a dead zone and leakage on theta_hat_dot (module docstring).
+
+    vhat_dot keeps its law, so dv means the same; `theta_ref` is the initial estimate.
+    """
+    rates = nsaid_derivatives(gains, q, v, xi, vhat, theta_hat)
+    dv_norm = math.sqrt(sum((vhat[i] - v[i]) ** 2 for i in range(3)))
+    adapt = max(0.0, 1.0 - dead_zone / dv_norm) if dv_norm > 0.0 else 0.0 if dead_zone else 1.0
+    if leakage:
+        scale = (sum(r * h for r, h in zip(theta_ref, theta_hat))
+                 / sum(r * r for r in theta_ref))
+        return rates[:3] + [adapt * rate - leakage * (h - scale * r)
+                            for rate, h, r in zip(rates[3:], theta_hat, theta_ref)]
+    return rates[:3] + [adapt * rate for rate in rates[3:]]

@@ -118,3 +118,77 @@ def test_nominal_observer_is_exact_for_the_nominal_plant_and_corrects_errors():
     np.testing.assert_allclose(nsaid.observer_acceleration(PAPER_TRUE, 1.0, q, v, xi, v), a)
     off = nsaid.observer_acceleration(PAPER_TRUE, 2.0, q, v, xi, v + [1.0, 0.0, 0.0])
     np.testing.assert_allclose(np.subtract(off, a), [-2.0, 0.0, 0.0], atol=1e-12)
+
+
+def test_gains_iterate_as_the_seven_gains_of_the_laws():
+    gains = nsaid.NsAidGains(dead_zone=0.01, leakage=0.1)
+    assert tuple(gains) == (1.0, 1.0, 20.0, 30.0, 40.0, 1.0, 50.0)
+    assert gains.robust() and not nsaid.NsAidGains().robust()
+
+
+def test_robust_laws_without_dead_zone_or_leakage_are_the_paper_laws():
+    rng = np.random.default_rng(11)
+    q, v, xi = random_state(rng)
+    vhat, theta_hat = v + rng.normal(size=3), random_theta(rng)
+    gains = nsaid.NsAidGains()
+    assert (nsaid.robust_nsaid_derivatives(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
+                                           q, v, xi, vhat, theta_hat)
+            == nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta_hat))
+
+
+def test_dead_zone_stops_adaptation_inside_and_scales_it_outside():
+    rng = np.random.default_rng(12)
+    q, v, xi = random_state(rng)
+    theta_hat, gains = random_theta(rng), nsaid.NsAidGains()
+    dv = np.array([0.03, -0.04, 0.0])  # ||dv|| = 0.05
+    plain = np.array(nsaid.nsaid_derivatives(gains, q, v, xi, v + dv, theta_hat))
+    inside = np.array(nsaid.robust_nsaid_derivatives(gains, 0.06, 0.0, PAPER_INITIAL_ESTIMATE,
+                                                     q, v, xi, v + dv, theta_hat))
+    assert np.all(inside[3:] == 0.0) and np.abs(plain[3:]).max() > 1e-3
+    np.testing.assert_array_equal(inside[:3], plain[:3])  # vhat keeps its law
+    outside = np.array(nsaid.robust_nsaid_derivatives(gains, 0.02, 0.0, PAPER_INITIAL_ESTIMATE,
+                                                      q, v, xi, v + dv, theta_hat))
+    np.testing.assert_allclose(outside[3:], (1 - 0.02 / 0.05) * plain[3:], rtol=1e-12)
+
+
+def test_leakage_keeps_the_line_of_the_initial_estimate_and_pulls_towards_it():
+    rng = np.random.default_rng(13)
+    q, v, xi = random_state(rng)
+    no_adaptation = nsaid.NsAidGains(*([1.0] + [0.0] * 6))
+    theta0 = PAPER_INITIAL_ESTIMATE
+    on_line = nsaid.robust_nsaid_derivatives(no_adaptation, 0.0, 0.5, theta0,
+                                             q, v, xi, v, 2.5 * theta0)
+    np.testing.assert_allclose(on_line[3:], 0.0, atol=1e-12)  # no pull on the scale
+    w = rng.normal(size=NUM_PARAMETERS)
+    w -= (w @ theta0) / (theta0 @ theta0) * theta0  # orthogonal to theta0
+    off = nsaid.robust_nsaid_derivatives(no_adaptation, 0.0, 0.5, theta0,
+                                         q, v, xi, v, 2.5 * theta0 + w)
+    np.testing.assert_allclose(off[3:], -0.5 * w, atol=1e-12)
+
+
+@pytest.mark.parametrize("trial", range(20))
+def test_lyapunov_rate_with_dead_zone_and_leakage_has_the_known_extra_terms(trial):
+    # Vdot = -alpha dv^T M dv - (1 - f) theta_tilde^T Gamma^-1 th_dot_paper
+    #        - leakage theta_tilde^T Gamma^-1 (theta_hat - s theta0),  f = max(0, 1 - d/||dv||)
+    rng = np.random.default_rng(2000 + trial)
+    dead_zone, leakage = 0.5 * rng.random(), rng.random()
+    gains = nsaid.NsAidGains(*(0.2 + 5 * rng.random(7)), dead_zone=dead_zone, leakage=leakage)
+    theta, theta_hat, theta0 = random_theta(rng), random_theta(rng), random_theta(rng)
+    q, v, xi = random_state(rng)
+    vhat = v + rng.normal(size=3)
+    robust = np.array(nsaid.robust_nsaid_derivatives(gains, dead_zone, leakage, theta0,
+                                                     q, v, xi, vhat, theta_hat))
+    plain = np.array(nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta_hat))
+    vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
+    dv = vhat - v
+    m = uuv3dof.mass_matrix(theta)
+    gamma = np.concatenate([np.full(4, gains.gamma_M), np.full(6, gains.gamma_D1),
+                            np.full(6, gains.gamma_D2), np.full(6, gains.gamma_D3),
+                            np.full(3, gains.gamma_G), np.full(9, gains.gamma_a)])
+    tilde = theta_hat - theta
+    v_dot = dv @ m @ (robust[:3] - vdot) + tilde @ (robust[3:] / gamma)
+    f = max(0.0, 1.0 - dead_zone / np.linalg.norm(dv))
+    s = theta0 @ theta_hat / (theta0 @ theta0)
+    expected = (-gains.alpha * dv @ m @ dv - (1 - f) * tilde @ (plain[3:] / gamma)
+                - leakage * tilde @ ((theta_hat - s * theta0) / gamma))
+    np.testing.assert_allclose(v_dot, expected, rtol=1e-9, atol=1e-9)
