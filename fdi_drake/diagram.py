@@ -10,10 +10,12 @@ from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 from .faults import FaultSchedule, ParameterFault
 from .scenario import Scenario
 from .systems import (
+    EkfEstimator,
     FaultInjector,
     NominalModelDetector,
     NsAidEstimator,
     QsFiIsolator,
+    RlsEstimator,
     Sensors,
     Uuv3DofPlant,
     add_sensors,
@@ -44,7 +46,7 @@ class FdiDiagram:
     control_input: Sine
     fault_injector: FaultInjector
     plant: Uuv3DofPlant
-    estimator: NsAidEstimator
+    estimator: NsAidEstimator | RlsEstimator | EkfEstimator  # as estimator.method says
     detector: NominalModelDetector
     isolator: QsFiIsolator
     loggers: dict[str, VectorLogSink]
@@ -71,6 +73,23 @@ def fault_schedule(scenario: Scenario) -> FaultSchedule:
     return FaultSchedule(scenario.theta_true(), faults)
 
 
+def make_estimator(scenario: Scenario):
+    """The scenario's `estimator.method`: NS-AID or one of the baselines (RLS, EKF), all
+    with the ports q, v, xi -> vhat, theta_hat, dv."""
+    theta0, est = scenario.theta_initial_estimate(), scenario.estimator
+    if est.method == "nsaid":
+        return NsAidEstimator(theta0, scenario.gains)
+    fixed = est.fixed_indices()
+    if est.method == "rls":
+        return RlsEstimator(theta0, fixed, scenario.gains.alpha, est.sample_period,
+                            est.forgetting_factor, est.filter_bandwidth,
+                            est.initial_covariance)
+    return EkfEstimator(theta0, fixed, scenario.gains.alpha, est.sample_period,
+                        est.initial_parameter_variance, est.process_noise_v,
+                        est.process_noise_theta,
+                        scenario.measurement_noise_std())
+
+
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal."""
     builder = DiagramBuilder()
@@ -81,8 +100,7 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         phases=np.array(inputs.phase, dtype=float)))
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
     plant = builder.AddNamedSystem("plant", Uuv3DofPlant())
-    estimator = builder.AddNamedSystem(
-        "estimator", NsAidEstimator(scenario.theta_initial_estimate(), scenario.gains))
+    estimator = builder.AddNamedSystem("estimator", make_estimator(scenario))
     d = scenario.detection
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
         scenario.theta_nominal(), scenario.gains.alpha, d.velocity_error_threshold,

@@ -36,6 +36,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from fdi_drake import parameters
 from fdi_drake.nsaid import NsAidGains
+from fdi_drake.rls import PITCH_ONLY
 
 #: Mirrors ``fdi_drake.isolation.METHODS`` (hard-coded to avoid an import cycle).
 ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
@@ -132,9 +133,38 @@ class Current:
 
 @dataclass
 class Estimator:
-    """Which parameter estimator feeds the detector and the isolator."""
+    """Which parameter estimator feeds the detector and the isolator, and the settings of
+    the two baselines (rls, ekf; unused by nsaid, whose settings are `gains`)."""
 
     method: str = "nsaid"  # one of ESTIMATOR_METHODS
+    # rls and ekf: W theta = 0 fixes theta only up to scale, so this parameter stays at its
+    # initial estimate. A mass entry is always non-zero and well excited; m11 is the
+    # surge mass, known as well as a vehicle's weight (the paper starts it at the truth).
+    fixed_parameter: str = "m11"
+    # ... and this one of the pitch row's own parameters (rls.PITCH_ONLY; "" leaves it
+    # free): with m11 = m22, m12 = 0 and no D_i 13/23 entries, as in the paper's plant, the
+    # pitch row shares no parameter with the others and has a scale of its own.
+    pitch_fixed_parameter: str = "m33"
+    sample_period: float = 0.1  # s; the rls/ekf update period (the sensors' period)
+    initial_covariance: float = 100.0  # rls: P(0) = this x identity on the free parameters
+
+    def fixed_indices(self) -> list[int]:
+        """Indices of the parameters the baselines keep at their initial estimates."""
+        names = [self.fixed_parameter] + ([self.pitch_fixed_parameter]
+                                          if self.pitch_fixed_parameter else [])
+        return [parameters.INDEX[name] for name in names]
+    # rls
+    forgetting_factor: float = 0.999  # per update, in (0, 1]; memory ~ period / (1 - this)
+    filter_bandwidth: float = 1.0  # rad/s; lambda of the regressor filter lambda / (s + lambda)
+    # ekf: P(0) of each free parameter, and standard deviations per update of the random
+    # walks and of the v measurement. A large P(0), or a process_noise_v well below the
+    # model error of the initial estimate, lets the first updates explain that error with
+    # the mass parameters alone, and the estimated mass matrix turns singular within 1 s.
+    initial_parameter_variance: float = 0.01
+    process_noise_v: float = 1e-2  # m/s (model and integration error of the v prediction)
+    process_noise_theta: float = 3e-3  # parameter units (how fast theta may change)
+    # m/s, rad/s per channel; empty: the sensors' noise_std.v where > 0, else 1e-3
+    measurement_noise_std: list[float] = field(default_factory=list)
 
 
 @dataclass
@@ -195,6 +225,14 @@ class Scenario:
         return parameters.from_overrides(
             parameters.PAPER_INITIAL_ESTIMATE, self.initial_estimate
         )
+
+    def measurement_noise_std(self) -> np.ndarray:
+        """The ekf's v measurement noise std: estimator.measurement_noise_std, else the
+        sensors' noise_std.v where > 0, else 1e-3 (a floor: exact v is still a model)."""
+        if self.estimator.measurement_noise_std:
+            return np.array(self.estimator.measurement_noise_std, dtype=float)
+        sensed = np.array(self.sensors.noise_std.v, dtype=float)
+        return np.where(sensed > 0.0, sensed, 1e-3)
 
     def theta_nominal(self) -> np.ndarray:
         """The fault-free reference parameters (theta_true() + nominal)."""
@@ -559,7 +597,8 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("seed", s.seed)
 
     positive("gains.alpha", s.gains.alpha)
-    for name in ("gamma_M", "gamma_D1", "gamma_D2", "gamma_D3", "gamma_G", "gamma_a"):
+    for name in ("gamma_M", "gamma_D1", "gamma_D2", "gamma_D3", "gamma_G", "gamma_a",
+                 "dead_zone", "leakage"):
         non_negative(f"gains.{name}", getattr(s.gains, name))
 
     for name in ("amplitude", "frequency", "phase"):
@@ -601,7 +640,40 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("current.time_constant", current.time_constant)
     non_negative("current.seed", current.seed)
 
-    one_of("estimator.method", s.estimator.method, ESTIMATOR_METHODS)
+    est = s.estimator
+    one_of("estimator.method", est.method, ESTIMATOR_METHODS)
+    for path, name in (("estimator.fixed_parameter", est.fixed_parameter),
+                       ("estimator.pitch_fixed_parameter", est.pitch_fixed_parameter)):
+        if not name and path.endswith("pitch_fixed_parameter"):
+            continue
+        if name not in parameters.INDEX:
+            raise error(path, _unknown_parameter(name))
+        if s.theta_initial_estimate()[parameters.INDEX[name]] == 0.0:
+            # theta = 0 would then fit W theta = 0: the scale fix needs a non-zero value.
+            raise error(path, f"{name!r} is 0 in the initial estimate; fix a non-zero one")
+    if est.pitch_fixed_parameter:
+        if est.pitch_fixed_parameter not in PITCH_ONLY:
+            raise error("estimator.pitch_fixed_parameter",
+                        f"must be one of the pitch row's own parameters "
+                        f"({', '.join(PITCH_ONLY)}) or empty; got {est.pitch_fixed_parameter!r}")
+        if est.fixed_parameter in PITCH_ONLY:
+            raise error("estimator.fixed_parameter",
+                        f"{est.fixed_parameter!r} is in the pitch row with "
+                        "pitch_fixed_parameter; fix one outside it (e.g. 'm11')")
+    positive("estimator.sample_period", est.sample_period)
+    positive("estimator.initial_covariance", est.initial_covariance)
+    positive("estimator.initial_parameter_variance", est.initial_parameter_variance)
+    if not 0.0 < est.forgetting_factor <= 1.0:
+        raise error("estimator.forgetting_factor",
+                    f"must be in (0, 1], got {est.forgetting_factor!r}")
+    positive("estimator.filter_bandwidth", est.filter_bandwidth)
+    non_negative("estimator.process_noise_v", est.process_noise_v)
+    non_negative("estimator.process_noise_theta", est.process_noise_theta)
+    if est.measurement_noise_std:
+        length("estimator.measurement_noise_std", est.measurement_noise_std, NUM_V,
+               "surge, heave, pitch rate; or empty for the sensors' noise")
+        for i, x in enumerate(est.measurement_noise_std):
+            positive(f"estimator.measurement_noise_std[{i}]", x)
 
     iso = s.isolation
     one_of("isolation.method", iso.method, ISOLATION_METHODS)

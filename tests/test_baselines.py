@@ -1,0 +1,269 @@
+"""The RLS and EKF baselines: their math, their systems, and what they estimate."""
+
+import numpy as np
+import pytest
+
+from fdi_drake import ekf, nsaid, rls, uuv3dof
+from fdi_drake.diagram import build_fdi_diagram, make_simulator
+from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
+from fdi_drake.scenario import Scenario, ScenarioError, load_scenario_text, validate
+from fdi_drake.systems import EkfEstimator, NsAidEstimator, RlsEstimator
+
+Q = np.array([1.0, -2.0, 0.4])
+V = np.array([0.3, -0.2, 0.5])
+XI = np.array([0.8, -0.5, 0.3])
+FIXED = [INDEX["m11"], INDEX["m33"]]
+
+
+def normalised_error(theta_hat, truth):
+    return np.linalg.norm(theta_hat / np.linalg.norm(theta_hat) - truth / np.linalg.norm(truth))
+
+
+def ports(system):
+    inputs = {system.get_input_port(i).get_name(): system.get_input_port(i).size()
+              for i in range(system.num_input_ports())}
+    outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
+               for i in range(system.num_output_ports())}
+    return inputs, outputs
+
+
+def run(method, duration, **estimator):
+    scenario = Scenario(duration=duration)
+    scenario.estimator.method = method
+    for name, value in estimator.items():
+        setattr(scenario.estimator, name, value)
+    validate(scenario)
+    fdi = build_fdi_diagram(scenario)
+    simulator = make_simulator(fdi, scenario)
+    simulator.AdvanceTo(duration)
+    return fdi, simulator, fdi.logs(simulator.get_context())
+
+
+# ----------------------------------------------------------------- numpy: regressor, RLS
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_regressor_from_signals_is_the_regressor(trial):
+    rng = np.random.default_rng(trial)
+    vdot, v, q, xi = rng.normal(size=(4, 3))
+    np.testing.assert_allclose(
+        rls.regressor_from_signals(vdot, rls.regressor_signals(v, q, xi)),
+        uuv3dof.regressor(vdot, v, q, xi), atol=1e-14)
+
+
+def test_the_pitch_row_has_a_scale_of_its_own_in_the_paper_plant():
+    # Why the baselines fix a second parameter: scaling the pitch-only block of the
+    # paper's truth keeps W theta = 0, so one fixed parameter leaves a free direction.
+    rng = np.random.default_rng(5)
+    pitch = [INDEX[name] for name in rls.PITCH_ONLY]
+    scaled = PAPER_TRUE.copy()
+    scaled[pitch] *= 0.25
+    for _ in range(5):
+        q, v, xi = rng.normal(size=(3, 3))
+        vdot = np.array(uuv3dof.acceleration(PAPER_TRUE, q, v, xi))
+        w = uuv3dof.regressor(vdot, v, q, xi)
+        np.testing.assert_allclose(w @ scaled, 0.0, atol=1e-12)
+    # ... which m12 != 0 ties again (the Coriolis term then reaches the pitch row).
+    tied = PAPER_TRUE.copy()
+    tied[INDEX["m12"]] = 0.3
+    vdot = np.array(uuv3dof.acceleration(tied, Q, V, XI))
+    skewed = tied.copy()
+    skewed[pitch] *= 0.25
+    assert np.abs(uuv3dof.regressor(vdot, V, Q, XI) @ skewed).max() > 1e-3
+
+
+def test_fixed_parameters_split_and_insert():
+    theta = np.arange(1.0, NUM_PARAMETERS + 1.0)
+    w = np.random.default_rng(3).normal(size=(3, NUM_PARAMETERS))
+    y, phi = rls.split_fixed(w, FIXED, theta[FIXED])
+    free = np.delete(theta, FIXED)
+    np.testing.assert_allclose(phi @ free - y, w @ theta, atol=1e-12)
+    np.testing.assert_array_equal(rls.with_fixed(free, FIXED, theta[FIXED]), theta)
+
+
+def test_rls_recovers_a_linear_model_and_forgets():
+    rng = np.random.default_rng(4)
+    truth = rng.normal(size=5)
+    theta, cov = np.zeros(5), 1e8 * np.eye(5)  # a weak prior: the data decide
+    for _ in range(40):
+        phi = rng.normal(size=(3, 5))
+        theta, cov = rls.rls_update(theta, cov, phi @ truth, phi, 1.0)
+    np.testing.assert_allclose(theta, truth, atol=1e-4)
+    # With forgetting, a change of the truth is tracked; without it, barely.
+    changed = truth + 1.0
+    tracked, stuck = (theta, cov), (theta, cov)
+    for _ in range(200):
+        phi = rng.normal(size=(3, 5))
+        tracked = rls.rls_update(*tracked, phi @ changed, phi, 0.9)
+        stuck = rls.rls_update(*stuck, phi @ changed, phi, 1.0)
+    np.testing.assert_allclose(tracked[0], changed, atol=1e-6)
+    assert np.abs(stuck[0] - changed).max() > np.abs(tracked[0] - changed).max()
+
+
+# ----------------------------------------------------------------- numpy: EKF
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_ekf_jacobians_match_finite_differences(trial):
+    rng = np.random.default_rng(50 + trial)
+    theta = PAPER_INITIAL_ESTIMATE + 0.2 * rng.normal(size=NUM_PARAMETERS)
+    q, v, xi = rng.normal(size=(3, 3))
+    vdot, d_v, d_theta = ekf.acceleration_jacobians(theta, q, v, xi)
+    np.testing.assert_allclose(vdot, uuv3dof.acceleration(theta, q, v, xi))
+    h = 1e-6
+
+    def central(f, x, i):
+        e = np.zeros(len(x))
+        e[i] = h
+        return (np.array(f(x + e)) - np.array(f(x - e))) / (2 * h)
+
+    fd_theta = np.column_stack([central(lambda t: uuv3dof.acceleration(t, q, v, xi), theta, i)
+                                for i in range(NUM_PARAMETERS)])
+    fd_v = np.column_stack([central(lambda u: uuv3dof.acceleration(theta, q, u, xi), v, i)
+                            for i in range(3)])
+    np.testing.assert_allclose(d_theta, fd_theta, atol=1e-7)
+    np.testing.assert_allclose(d_v, fd_v, atol=1e-7)
+
+
+def test_ekf_update_moves_nothing_without_innovation_and_corrects_with_it():
+    free = np.delete(PAPER_TRUE, FIXED)
+    cov = ekf.initial_covariance(len(free), 0.01, [1e-3] * 3)
+    args = (Q, V, XI, FIXED, PAPER_TRUE[FIXED], 0.1, 1e-2, 1e-3, np.full(3, 1e-3))
+    v_post, theta, p = ekf.ekf_update(V, free, cov, *args)
+    np.testing.assert_allclose(v_post, V, atol=1e-15)
+    np.testing.assert_allclose(theta, free, atol=1e-15)
+    assert np.all(np.linalg.eigvalsh(p) > 0)
+    # A prior 0.01 off: the posterior v moves most of the way to the measurement.
+    v_post, theta, _ = ekf.ekf_update(V + 0.01, free, cov, *args)
+    assert np.abs(v_post - V).max() < 0.002 and np.abs(theta - free).max() > 0
+
+
+# ----------------------------------------------------------------- Drake systems
+
+
+@pytest.mark.parametrize("system", [
+    RlsEstimator(PAPER_INITIAL_ESTIMATE, FIXED, 1.0, 0.1, 0.999, 1.0, 100.0),
+    EkfEstimator(PAPER_INITIAL_ESTIMATE, FIXED, 1.0, 0.1, 0.01, 1e-2, 3e-3, [1e-3] * 3),
+], ids=["rls", "ekf"])
+def test_baseline_ports_state_and_feedthrough(system):
+    assert ports(system) == ({"q": 3, "v": 3, "xi": 3}, {"vhat": 3, "theta_hat": 34, "dv": 3})
+    context = system.CreateDefaultContext()
+    np.testing.assert_array_equal(system.GetOutputPort("theta_hat").Eval(context),
+                                  PAPER_INITIAL_ESTIMATE)
+    n_free = NUM_PARAMETERS - 2
+    n_cov = n_free if isinstance(system, RlsEstimator) else n_free + 3
+    assert context.get_discrete_state_vector().size() == n_free + n_cov ** 2
+    assert context.num_continuous_states() == (26 if isinstance(system, RlsEstimator) else 6)
+    vhat = V + [0.1, -0.05, 0.02]
+    x = context.get_continuous_state_vector().CopyToVector()
+    x[:3] = vhat
+    context.SetContinuousState(x)
+    for name, value in (("q", Q), ("v", V), ("xi", XI)):
+        system.GetInputPort(name).FixValue(context, value)
+    # vhat follows NS-AID's observer law with theta held at the estimate.
+    np.testing.assert_allclose(
+        system.EvalTimeDerivatives(context).CopyToVector()[:3],
+        nsaid.observer_acceleration(PAPER_INITIAL_ESTIMATE, 1.0, Q, V, XI, vhat))
+    np.testing.assert_allclose(system.GetOutputPort("dv").Eval(context), vhat - V)
+    v_port = system.GetInputPort("v").get_index()
+    for port in ("vhat", "theta_hat"):
+        assert not system.HasDirectFeedthrough(
+            input_port=v_port, output_port=system.GetOutputPort(port).get_index())
+
+
+def test_estimator_method_picks_the_system_and_nsaid_stays_as_it_was():
+    for method, kind in (("nsaid", NsAidEstimator), ("rls", RlsEstimator),
+                         ("ekf", EkfEstimator)):
+        scenario = Scenario(duration=1.0)
+        scenario.estimator.method = method
+        fdi = build_fdi_diagram(scenario)
+        assert type(fdi.estimator) is kind
+        assert fdi.diagram.GetSubsystemByName("estimator") is fdi.estimator
+    # The default diagram has the same states as before the baselines existed.
+    context = build_fdi_diagram(Scenario(duration=1.0)).diagram.CreateDefaultContext()
+    assert context.num_continuous_states() == 6 + 37 + 3
+
+
+def test_robust_gains_reach_the_nsaid_system():
+    scenario = load_scenario_text("gains: {dead_zone: 0.06, leakage: 0.2}")
+    est = build_fdi_diagram(scenario).estimator
+    context = est.CreateDefaultContext()
+    vhat, theta_hat = V + [0.03, -0.04, 0.0], 1.5 * PAPER_TRUE
+    context.SetContinuousState(np.concatenate([vhat, theta_hat]))
+    for name, value in (("q", Q), ("v", V), ("xi", XI)):
+        est.GetInputPort(name).FixValue(context, value)
+    expected = nsaid.robust_nsaid_derivatives(scenario.gains, 0.06, 0.2, PAPER_INITIAL_ESTIMATE,
+                                              Q, V, XI, vhat, theta_hat)
+    np.testing.assert_allclose(est.EvalTimeDerivatives(context).CopyToVector(), expected)
+
+
+def test_filtered_regressor_annihilates_the_truth_along_a_trajectory():
+    fdi, simulator, _ = run("rls", 30.0)
+    context = fdi.estimator.GetMyContextFromRoot(simulator.get_context())
+    x = context.get_continuous_state_vector().CopyToVector()
+    v = fdi.estimator.GetInputPort("v").Eval(context)
+    y_f = rls.filtered_regressor(1.0, v, x[3:6], x[6:])
+    scale = np.linalg.norm(y_f) * np.linalg.norm(PAPER_TRUE)
+    assert np.linalg.norm(y_f @ PAPER_TRUE) < 1e-3 * scale
+    assert np.linalg.norm(y_f @ PAPER_INITIAL_ESTIMATE) > 1e-2 * scale  # not trivially zero
+
+
+@pytest.mark.parametrize("method, duration, bound, dv_median", [("rls", 300.0, 0.003, 0.001),
+                                                                ("ekf", 600.0, 0.003, 0.001)])
+def test_baselines_recover_the_true_parameters_noise_free(method, duration, bound, dv_median):
+    # Measured: rls 0.0003 at 300 s (median ||dv|| of the last 100 s 4e-4);
+    # ekf 0.007 at 300 s, 0.0003 at 600 s (2.5e-4).
+    _, _, logs = run(method, duration)
+    t, theta_hat = logs["theta_hat"]
+    assert t[-1] == pytest.approx(duration)
+    # The fixed parameters equal the truth here, so the scale is the truth's too.
+    np.testing.assert_array_equal(theta_hat[-1][FIXED], PAPER_TRUE[FIXED])
+    assert normalised_error(theta_hat[-1], PAPER_TRUE) < bound
+    assert normalised_error(theta_hat[0], PAPER_TRUE) > 0.3
+    _, dv = logs["dv"]
+    last = np.linalg.norm(dv[t > duration - 100.0], axis=1)
+    # ... and dv is settled under the detection threshold (0.02): no alarm once converged.
+    assert np.median(last) < dv_median and np.max(last) < 0.02, (np.median(last), last.max())
+
+
+# ----------------------------------------------------------------- scenario settings
+
+
+@pytest.mark.parametrize("text, message", [
+    ("estimator: {forgetting_factor: 0.0}",
+     r"^<string>: estimator\.forgetting_factor: must be in \(0, 1\], got 0\.0 \(line 1\)$"),
+    ("estimator: {forgetting_factor: 1.5}", r"forgetting_factor: must be in \(0, 1\]"),
+    ("estimator: {sample_period: 0}", r"estimator\.sample_period: must be > 0"),
+    ("estimator: {filter_bandwidth: -1}", r"estimator\.filter_bandwidth: must be > 0"),
+    ("estimator: {initial_covariance: 0}", r"estimator\.initial_covariance: must be > 0"),
+    ("estimator: {initial_parameter_variance: 0}", r"initial_parameter_variance: must be > 0"),
+    ("estimator: {process_noise_v: -1e-3}", r"estimator\.process_noise_v: must be >= 0"),
+    ("estimator: {process_noise_theta: -1}", r"estimator\.process_noise_theta: must be >= 0"),
+    ("estimator: {measurement_noise_std: [0.1, 0.1]}",
+     r"measurement_noise_std: expected exactly 3 entries"),
+    ("estimator: {measurement_noise_std: [0.1, 0.0, 0.1]}",
+     r"measurement_noise_std\[1\]: must be > 0"),
+    ("estimator: {fixed_parameter: m1}",
+     r"estimator\.fixed_parameter: unknown parameter 'm1' \(did you mean"),
+    ("estimator: {fixed_parameter: m12}", r"fixed_parameter: 'm12' is 0 in the initial estimate"),
+    ("estimator: {fixed_parameter: a31}", r"fixed_parameter: 'a31' is in the pitch row"),
+    ("estimator: {pitch_fixed_parameter: m22}",
+     r"estimator\.pitch_fixed_parameter: must be one of the pitch row's own parameters"),
+    ("gains: {dead_zone: -0.01}", r"gains\.dead_zone: must be >= 0"),
+    ("gains: {leakage: -1}", r"gains\.leakage: must be >= 0"),
+])
+def test_bad_estimator_settings_are_one_line_scenario_errors(text, message):
+    with pytest.raises(ScenarioError, match=message) as info:
+        load_scenario_text(text)
+    assert "\n" not in str(info.value)
+
+
+def test_estimator_settings_load_and_measurement_noise_defaults():
+    scenario = load_scenario_text(
+        "estimator: {method: ekf, pitch_fixed_parameter: '', forgetting_factor: 1.0}\n"
+        "sensors: {noise_std: {v: [0.005, 0.0, 0.002]}}\n")
+    assert scenario.estimator.fixed_indices() == [INDEX["m11"]]
+    np.testing.assert_array_equal(scenario.measurement_noise_std(), [0.005, 1e-3, 0.002])
+    assert Scenario().estimator.fixed_indices() == FIXED
+    scenario.estimator.measurement_noise_std = [0.1, 0.2, 0.3]
+    np.testing.assert_array_equal(scenario.measurement_noise_std(), [0.1, 0.2, 0.3])
