@@ -20,9 +20,10 @@ class EkfEstimator(LeafSystem):
     Output ports: ``vhat`` (3), ``theta_hat`` (34, the fixed parameters in place) (both
     state only), ``dv`` = vhat - v (3).
     Continuous state: [vhat (3): NS-AID's observer (eq. 24) with theta held at the
-    estimate, v_ekf (3): the EKF's v, following the model between updates]. Discrete state:
-    [theta without the fixed parameters (32 by default), P (35 x 35) row-major]; every `sample_period`
-    s an unrestricted update corrects both with the measured v.
+    estimate, v_ekf (3): the EKF's v, following the model between updates].
+    Discrete state: [theta without the fixed parameters (32 by default), P (35 x 35)
+    row-major]. Every `sample_period` s an unrestricted update corrects v_ekf, theta and
+    P with the measured v.
     """
 
     def __init__(self, theta_hat0, fixed_indices, alpha, sample_period, parameter_variance,
