@@ -146,14 +146,8 @@ class Estimator:
     # pitch row shares no parameter with the others and has a scale of its own.
     pitch_fixed_parameter: str = "m33"
     sample_period: float = 0.1  # s; the rls/ekf update period (the sensors' period)
-    initial_covariance: float = 100.0  # rls: P(0) = this x identity on the free parameters
-
-    def fixed_indices(self) -> list[int]:
-        """Indices of the parameters the baselines keep at their initial estimates."""
-        names = [self.fixed_parameter] + ([self.pitch_fixed_parameter]
-                                          if self.pitch_fixed_parameter else [])
-        return [parameters.INDEX[name] for name in names]
     # rls
+    initial_covariance: float = 100.0  # P(0) = this x identity on the free parameters
     forgetting_factor: float = 0.999  # per update, in (0, 1]; memory ~ period / (1 - this)
     filter_bandwidth: float = 1.0  # rad/s; lambda of the regressor filter lambda / (s + lambda)
     # ekf: P(0) of each free parameter, and standard deviations per update of the random
@@ -165,6 +159,12 @@ class Estimator:
     process_noise_theta: float = 3e-3  # parameter units (how fast theta may change)
     # m/s, rad/s per channel; empty: the sensors' noise_std.v where > 0, else 1e-3
     measurement_noise_std: list[float] = field(default_factory=list)
+
+    def fixed_indices(self) -> list[int]:
+        """Indices of the parameters the baselines keep at their initial estimates."""
+        names = [self.fixed_parameter] + ([self.pitch_fixed_parameter]
+                                          if self.pitch_fixed_parameter else [])
+        return [parameters.INDEX[name] for name in names]
 
 
 @dataclass
@@ -642,14 +642,15 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
     est = s.estimator
     one_of("estimator.method", est.method, ESTIMATOR_METHODS)
-    for path, name in (("estimator.fixed_parameter", est.fixed_parameter),
-                       ("estimator.pitch_fixed_parameter", est.pitch_fixed_parameter)):
-        if not name and path.endswith("pitch_fixed_parameter"):
-            continue
+    fixed = [("estimator.fixed_parameter", est.fixed_parameter)]
+    if est.pitch_fixed_parameter:  # "" leaves the pitch row's scale free
+        fixed.append(("estimator.pitch_fixed_parameter", est.pitch_fixed_parameter))
+    for path, name in fixed:
         if name not in parameters.INDEX:
             raise error(path, _unknown_parameter(name))
-        if s.theta_initial_estimate()[parameters.INDEX[name]] == 0.0:
-            # theta = 0 would then fit W theta = 0: the scale fix needs a non-zero value.
+        # theta = 0 would then fit W theta = 0: the scale fix needs a non-zero value.
+        # (Checked only where used, so an nsaid scenario may start m11 at 0.)
+        if est.method != "nsaid" and s.theta_initial_estimate()[parameters.INDEX[name]] == 0.0:
             raise error(path, f"{name!r} is 0 in the initial estimate; fix a non-zero one")
     if est.pitch_fixed_parameter:
         if est.pitch_fixed_parameter not in PITCH_ONLY:

@@ -245,7 +245,10 @@ def test_baselines_recover_the_true_parameters_noise_free(method, duration, boun
      r"measurement_noise_std\[1\]: must be > 0"),
     ("estimator: {fixed_parameter: m1}",
      r"estimator\.fixed_parameter: unknown parameter 'm1' \(did you mean"),
-    ("estimator: {fixed_parameter: m12}", r"fixed_parameter: 'm12' is 0 in the initial estimate"),
+    ("estimator: {method: rls, fixed_parameter: m12}",
+     r"fixed_parameter: 'm12' is 0 in the initial estimate"),
+    ("estimator: {method: ekf}\ninitial_estimate: {m33: 0.0}",
+     r"estimator\.pitch_fixed_parameter: 'm33' is 0 in the initial estimate"),
     ("estimator: {fixed_parameter: a31}", r"fixed_parameter: 'a31' is in the pitch row"),
     ("estimator: {pitch_fixed_parameter: m22}",
      r"estimator\.pitch_fixed_parameter: must be one of the pitch row's own parameters"),
@@ -265,5 +268,34 @@ def test_estimator_settings_load_and_measurement_noise_defaults():
     assert scenario.estimator.fixed_indices() == [INDEX["m11"]]
     np.testing.assert_array_equal(scenario.measurement_noise_std(), [0.005, 1e-3, 0.002])
     assert Scenario().estimator.fixed_indices() == FIXED
+    # NS-AID fixes nothing, so its scenarios may start the baselines' fixed parameters at 0.
+    assert load_scenario_text("initial_estimate: {m11: 0.0}").estimator.method == "nsaid"
     scenario.estimator.measurement_noise_std = [0.1, 0.2, 0.3]
     np.testing.assert_array_equal(scenario.measurement_noise_std(), [0.1, 0.2, 0.3])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", ["rls", "ekf"])
+def test_baselines_in_the_paper_study_detect_and_isolate_both_faults(method):
+    # Measured: both give the paper's reports (exhaustive QS-FI) in the last 100 s before
+    # each fault and at the end, and detections at 1200.1 s (both signals) and 2400.1 s.
+    from pathlib import Path
+
+    from fdi_drake.run import simulate
+    from fdi_drake.scenario import load_scenario
+
+    scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios/paper_3dof.yaml")
+    scenario.estimator.method = method
+    result = simulate(scenario)
+    assert result.error is None
+    reports = result.summary["isolations"]
+    for start, end, truth in ((1100.0, 1200.0, set()), (2300.0, 2400.0, {"a11", "a31"}),
+                              (3500.0, 3600.0, {"a11", "a31", "d2_11", "d2_22", "d2_33"})):
+        interval = [r for r in reports if start <= r["time"] <= end]
+        assert len(interval) >= 9
+        assert all(set(r["faulty"]) == truth and r["k"] == len(truth) for r in interval)
+    onsets = result.summary["detections"]
+    assert not [d for d in onsets if scenario.detection.arm_time <= d["time"] < 1200.0]
+    for fault_time in (1200.0, 2400.0):
+        assert any(d["signal"] == "velocity_error" and fault_time <= d["time"] <= fault_time + 1
+                   for d in onsets), onsets
