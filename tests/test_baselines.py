@@ -27,8 +27,13 @@ def ports(system):
     return inputs, outputs
 
 
-def run(method, duration, **estimator):
+DVL_NOISE = {"q": [0.05, 0.05, 0.002], "v": [0.005, 0.005, 0.002]}  # issue 7
+
+
+def run(method, duration, noise=None, **estimator):
     scenario = Scenario(duration=duration)
+    if noise:
+        scenario.sensors.noise_std.q, scenario.sensors.noise_std.v = noise["q"], noise["v"]
     scenario.estimator.method = method
     for name, value in estimator.items():
         setattr(scenario.estimator, name, value)
@@ -224,6 +229,16 @@ def test_baselines_recover_the_true_parameters_noise_free(method, duration, boun
     last = np.linalg.norm(dv[t > duration - 100.0], axis=1)
     # ... and dv is settled under the detection threshold (0.02): no alarm once converged.
     assert np.median(last) < dv_median and np.max(last) < 0.02, (np.median(last), last.max())
+
+
+@pytest.mark.parametrize("method, bound", [("rls", 0.005), ("ekf", 0.02)])
+def test_baselines_converge_under_dvl_grade_noise(method, bound):
+    # Measured at 300 s: rls 0.0014, ekf 0.0082 (NS-AID: 0.146; 0.039 at 1200 s).
+    fdi, _, logs = run(method, 300.0, noise=DVL_NOISE)
+    assert fdi.sensors is not None
+    t, theta_hat = logs["theta_hat"]
+    assert t[-1] == pytest.approx(300.0)
+    assert normalised_error(theta_hat[-1], PAPER_TRUE) < bound
 
 
 # ----------------------------------------------------------------- scenario settings
