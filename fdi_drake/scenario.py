@@ -148,7 +148,9 @@ class Estimator:
     sample_period: float = 0.1  # s; the rls/ekf update period (the sensors' period)
     # rls
     initial_covariance: float = 100.0  # P(0) = this x identity on the free parameters
-    forgetting_factor: float = 0.999  # per update, in (0, 1]; memory ~ period / (1 - this)
+    # per update, in (0, 1]; memory ~ period / (1 - this) = 20 s: 0.999 (100 s) halves the
+    # error under noise but takes 5x longer to follow a fault (README, "Baseline estimators")
+    forgetting_factor: float = 0.995
     filter_bandwidth: float = 1.0  # rad/s; lambda of the regressor filter lambda / (s + lambda)
     # ekf: P(0) of each free parameter, and standard deviations per update of the random
     # walks and of the v measurement. A large P(0), or a process_noise_v well below the

@@ -213,10 +213,10 @@ def test_filtered_regressor_annihilates_the_truth_along_a_trajectory():
     assert np.linalg.norm(y_f @ PAPER_INITIAL_ESTIMATE) > 1e-2 * scale  # not trivially zero
 
 
-@pytest.mark.parametrize("method, duration, bound, dv_median", [("rls", 300.0, 0.003, 0.001),
+@pytest.mark.parametrize("method, duration, bound, dv_median", [("rls", 300.0, 1e-5, 0.001),
                                                                 ("ekf", 600.0, 0.003, 0.001)])
 def test_baselines_recover_the_true_parameters_noise_free(method, duration, bound, dv_median):
-    # Measured: rls 0.0003 at 300 s (median ||dv|| of the last 100 s 4e-4);
+    # Measured: rls 8e-9 at 300 s (median ||dv|| of the last 100 s 1e-8);
     # ekf 0.007 at 300 s, 0.0003 at 600 s (2.5e-4).
     _, _, logs = run(method, duration)
     t, theta_hat = logs["theta_hat"]
@@ -233,7 +233,7 @@ def test_baselines_recover_the_true_parameters_noise_free(method, duration, boun
 
 @pytest.mark.parametrize("method, bound", [("rls", 0.005), ("ekf", 0.02)])
 def test_baselines_converge_under_dvl_grade_noise(method, bound):
-    # Measured at 300 s: rls 0.0014, ekf 0.0082 (NS-AID: 0.146; 0.039 at 1200 s).
+    # Measured at 300 s: rls 0.0031, ekf 0.0082 (NS-AID: 0.146; 0.039 at 1200 s).
     fdi, _, logs = run(method, 300.0, noise=DVL_NOISE)
     assert fdi.sensors is not None
     t, theta_hat = logs["theta_hat"]
