@@ -20,14 +20,23 @@ integration dislikes); leakage adds -leakage (theta_hat - s theta_hat0) with
 s = theta_hat0.theta_hat / |theta_hat0|^2, i.e. towards the *scaled* initial estimate:
 plain sigma-modification towards theta_hat0 would also pull the estimate's scale, which
 the data cannot fix (W theta = 0 holds on a whole line), while this term is zero anywhere
-on theta_hat0's line and only bounds the drift of the direction.
+on theta_hat0's line and only bounds the drift of the direction. Projection keeps the
+parameters that are positive in any physical vehicle (`NON_NEGATIVE`: the mass and drag
+diagonals) from crossing zero: at theta_hat_i <= 0 an outward rate is set to 0. Signs do
+not change with the free (positive) scale, so this bound needs no knowledge of it, and it
+only removes terms that raise V while the plant's theta_i >= 0.
 """
 
 import math
 from dataclasses import astuple, dataclass
 
-from .parameters import GRAVITY
+from .parameters import GRAVITY, INDEX
 from .uuv3dof import generalized_force, solve_mass
+
+
+#: Parameters that are >= 0 for any vehicle: the diagonals of M and of each D_i.
+NON_NEGATIVE = tuple(INDEX[name] for name in (
+    "m11", "m22", "m33", *(f"d{i}_{e}" for i in (1, 2, 3) for e in ("11", "22", "33"))))
 
 
 class EstimatorDiverged(ArithmeticError):
@@ -49,13 +58,14 @@ class NsAidGains:
     gamma_a: float = 50.0   # actuator matrix
     dead_zone: float = 0.0  # m/s; theta_hat stops adapting while ||dv|| is below this
     leakage: float = 0.0    # 1/s; pull of theta_hat towards the scaled initial estimate
+    projection: bool = False  # keep the mass and drag diagonals (NON_NEGATIVE) >= 0
 
     def __iter__(self):
         """The 7 gains of the laws (alpha, gamma_M ... gamma_a), not the robust terms."""
         return iter(astuple(self)[:7])
 
     def robust(self) -> bool:
-        return self.dead_zone != 0.0 or self.leakage != 0.0
+        return self.dead_zone != 0.0 or self.leakage != 0.0 or self.projection
 
 
 def observer_acceleration(theta, alpha, q, v, xi, v_obs):
@@ -108,8 +118,10 @@ def nsaid_derivatives(gains, q, v, xi, vhat, theta_hat):
     return rates
 
 
-def robust_nsaid_derivatives(gains, dead_zone, leakage, theta_ref, q, v, xi, vhat, theta_hat):
-    """`nsaid_derivatives` with a dead zone and leakage on theta_hat_dot (module docstring).
+def robust_nsaid_derivatives(gains, dead_zone, leakage, theta_ref, q, v, xi, vhat, theta_hat,
+                             non_negative=()):
+    """`nsaid_derivatives` with a dead zone, leakage and projection onto theta_hat_i >= 0
+    for i in `non_negative` (module docstring).
 
     vhat_dot keeps its law, so dv means the same; `theta_ref` is the initial estimate.
     """
@@ -119,6 +131,11 @@ def robust_nsaid_derivatives(gains, dead_zone, leakage, theta_ref, q, v, xi, vha
     if leakage:
         scale = (sum(r * h for r, h in zip(theta_ref, theta_hat))
                  / sum(r * r for r in theta_ref))
-        return rates[:3] + [adapt * rate - leakage * (h - scale * r)
-                            for rate, h, r in zip(rates[3:], theta_hat, theta_ref)]
-    return rates[:3] + [adapt * rate for rate in rates[3:]]
+        theta_rates = [adapt * rate - leakage * (h - scale * r)
+                       for rate, h, r in zip(rates[3:], theta_hat, theta_ref)]
+    else:
+        theta_rates = [adapt * rate for rate in rates[3:]]
+    for i in non_negative:
+        if theta_hat[i] <= 0.0 and theta_rates[i] < 0.0:
+            theta_rates[i] = 0.0
+    return rates[:3] + theta_rates

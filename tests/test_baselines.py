@@ -190,16 +190,23 @@ def test_estimator_method_picks_the_system_and_nsaid_stays_as_it_was():
 
 
 def test_robust_gains_reach_the_nsaid_system():
-    scenario = load_scenario_text("gains: {dead_zone: 0.06, leakage: 0.2}")
+    scenario = load_scenario_text("gains: {dead_zone: 0.01, leakage: 0.01, projection: true}")
     est = build_fdi_diagram(scenario).estimator
     context = est.CreateDefaultContext()
-    vhat, theta_hat = V + [0.03, -0.04, 0.0], 1.5 * PAPER_TRUE
+    vhat, theta_hat = V + [-0.03, 0.04, 0.0], 1.5 * PAPER_TRUE
+    theta_hat[list(nsaid.NON_NEGATIVE[3:])] = 0.0  # the drag diagonals at their bound,
+    # with this dv some of them pointing outwards
     context.SetContinuousState(np.concatenate([vhat, theta_hat]))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    expected = nsaid.robust_nsaid_derivatives(scenario.gains, 0.06, 0.2, PAPER_INITIAL_ESTIMATE,
-                                              Q, V, XI, vhat, theta_hat)
-    np.testing.assert_allclose(est.EvalTimeDerivatives(context).CopyToVector(), expected)
+    expected = nsaid.robust_nsaid_derivatives(scenario.gains, 0.01, 0.01, PAPER_INITIAL_ESTIMATE,
+                                              Q, V, XI, vhat, theta_hat, nsaid.NON_NEGATIVE)
+    rates = est.EvalTimeDerivatives(context).CopyToVector()
+    np.testing.assert_allclose(rates, expected)
+    unprojected = nsaid.robust_nsaid_derivatives(scenario.gains, 0.01, 0.01,
+                                                 PAPER_INITIAL_ESTIMATE, Q, V, XI, vhat,
+                                                 theta_hat)
+    assert not np.allclose(rates, unprojected)  # the projection acted
 
 
 def test_filtered_regressor_annihilates_the_truth_along_a_trajectory():

@@ -192,3 +192,48 @@ def test_lyapunov_rate_with_dead_zone_and_leakage_has_the_known_extra_terms(tria
     expected = (-gains.alpha * dv @ m @ dv - (1 - f) * tilde @ (plain[3:] / gamma)
                 - leakage * tilde @ ((theta_hat - s * theta0) / gamma))
     np.testing.assert_allclose(v_dot, expected, rtol=1e-9, atol=1e-9)
+
+
+def test_projection_stops_only_outward_rates_at_zero():
+    rng = np.random.default_rng(14)
+    q, v, xi = random_state(rng)
+    gains = nsaid.NsAidGains(projection=True)
+    theta_hat, vhat = np.abs(random_theta(rng)), v + rng.normal(size=3)  # inside the bounds
+    i = INDEX["d2_22"]
+    for at, sign in ((0.0, 1.0), (-0.1, 1.0), (0.0, -1.0)):
+        theta = theta_hat.copy()
+        theta[i] = at
+        # choose dv so the unprojected rate of d2_22 has the sign we want
+        rate = nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta)[3 + i]
+        e = vhat if np.sign(rate) == sign else 2 * v - vhat  # dv -> -dv flips this rate
+        rates = nsaid.robust_nsaid_derivatives(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
+                                               q, v, xi, e, theta, nsaid.NON_NEGATIVE)
+        unprojected = nsaid.nsaid_derivatives(gains, q, v, xi, e, theta)
+        assert np.sign(unprojected[3 + i]) == sign
+        assert rates[3 + i] == (unprojected[3 + i] if sign > 0 else 0.0)
+        others = [j for j in range(NUM_PARAMETERS) if j != i]
+        np.testing.assert_array_equal(np.array(rates)[3:][others],
+                                      np.array(unprojected)[3:][others])
+
+
+@pytest.mark.parametrize("trial", range(20))
+def test_projection_never_raises_the_lyapunov_rate(trial):
+    rng = np.random.default_rng(3000 + trial)
+    gains = nsaid.NsAidGains(*(0.2 + 5 * rng.random(7)), projection=True)
+    theta, theta_hat = np.abs(random_theta(rng)), random_theta(rng)  # plant: all >= 0
+    # Estimates on both sides of the bounds (mass entries not 0: the observer inverts M).
+    for i in nsaid.NON_NEGATIVE:
+        theta_hat[i] *= rng.choice([-1.0, 1.0] if i < 4 else [-1.0, 0.0, 1.0])
+    q, v, xi = random_state(rng)
+    vhat = v + rng.normal(size=3)
+    plain, _ = lyapunov_rate(gains, theta, q, v, xi, vhat, theta_hat)
+    rates = np.array(nsaid.robust_nsaid_derivatives(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
+                                                    q, v, xi, vhat, theta_hat,
+                                                    nsaid.NON_NEGATIVE))
+    vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
+    gamma = np.concatenate([np.full(4, gains.gamma_M), np.full(6, gains.gamma_D1),
+                            np.full(6, gains.gamma_D2), np.full(6, gains.gamma_D3),
+                            np.full(3, gains.gamma_G), np.full(9, gains.gamma_a)])
+    m = uuv3dof.mass_matrix(theta)
+    projected = (vhat - v) @ m @ (rates[:3] - vdot) + (theta_hat - theta) @ (rates[3:] / gamma)
+    assert projected <= plain + 1e-9 * (1 + abs(plain))

@@ -5,7 +5,13 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..nsaid import EstimatorDiverged, NsAidGains, nsaid_derivatives, robust_nsaid_derivatives
+from ..nsaid import (
+    NON_NEGATIVE,
+    EstimatorDiverged,
+    NsAidGains,
+    nsaid_derivatives,
+    robust_nsaid_derivatives,
+)
 from ..parameters import NUM_PARAMETERS
 from ._fast import continuous_state_list, input_list
 
@@ -16,8 +22,8 @@ class NsAidEstimator(LeafSystem):
     Input ports: ``q`` (3), ``v`` (3), ``xi`` (3).
     Output ports: ``vhat`` (3), ``theta_hat`` (34) (state only), ``dv`` = vhat - v (3).
     Continuous state: [vhat, theta_hat]; vhat(0) should equal v(0) (paper Sec. V-B).
-    With `gains.dead_zone` or `gains.leakage` set, theta_hat adapts by
-    ``robust_nsaid_derivatives`` (leaking towards the scaled `theta_hat0`).
+    With `gains.dead_zone`, `gains.leakage` or `gains.projection` set, theta_hat adapts
+    by ``robust_nsaid_derivatives`` (leaking towards the scaled `theta_hat0`).
     """
 
     def __init__(self, theta_hat0, gains=NsAidGains(), vhat0=(0.0, 0.0, 0.0)):
@@ -26,6 +32,7 @@ class NsAidEstimator(LeafSystem):
         # None keeps the paper's laws exactly (and their cost) when nothing robust is set.
         self._robust = ((float(gains.dead_zone), float(gains.leakage),
                          [float(x) for x in theta_hat0]) if gains.robust() else None)
+        self._non_negative = NON_NEGATIVE if gains.projection else ()
         self._q = self.DeclareVectorInputPort("q", 3)
         self._v = self.DeclareVectorInputPort("v", 3)
         self._xi = self.DeclareVectorInputPort("xi", 3)
@@ -46,7 +53,8 @@ class NsAidEstimator(LeafSystem):
         if self._robust is None:
             rates = nsaid_derivatives(self.gains, q, v, xi, x[:3], x[3:])
         else:
-            rates = robust_nsaid_derivatives(self.gains, *self._robust, q, v, xi, x[:3], x[3:])
+            rates = robust_nsaid_derivatives(self.gains, *self._robust, q, v, xi, x[:3], x[3:],
+                                             self._non_negative)
         derivatives.get_mutable_vector().SetFromVector(np.array(rates))
 
     def _calc_vhat(self, context, output: BasicVector):
