@@ -18,7 +18,6 @@ from ..rls import (
 from ._fast import continuous_state_list, input_list
 
 
-
 class RlsEstimator(LeafSystem):
     """Recursive least squares with forgetting on the filtered regressor, in NS-AID's place.
 
@@ -27,7 +26,8 @@ class RlsEstimator(LeafSystem):
     state only), ``dv`` = vhat - v (3).
     Continuous state: [vhat (3): NS-AID's observer (eq. 24) with theta held at the
     estimate, v_f (3), filtered regressor signals (20)]. Discrete state: [theta without
-    the fixed parameters (32 by default), P (32 x 32) row-major], updated every `sample_period` s.
+    the fixed parameters (32 by default), P (32 x 32) row-major], updated every
+    `sample_period` s.
     """
 
     def __init__(self, theta_hat0, fixed_indices, alpha, sample_period, forgetting_factor,
