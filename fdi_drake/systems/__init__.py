@@ -2,12 +2,15 @@
 
 from .current import CurrentSource, add_current
 from .detector import NominalModelDetector
+from .ekf_estimator import EkfEstimator
 from .estimator import NsAidEstimator
 from .fault_injector import FaultInjector
 from .isolator import QsFiIsolator
 from .plant import Uuv3DofPlant
+from .rls_estimator import RlsEstimator
 from .sensors import Sensors, add_sensors, seed_random_source
 
-__all__ = ["CurrentSource", "FaultInjector", "NominalModelDetector", "NsAidEstimator", "QsFiIsolator",
-           "Sensors", "Uuv3DofPlant", "add_current", "add_sensors",
+__all__ = ["CurrentSource", "EkfEstimator", "FaultInjector", "NominalModelDetector",
+           "NsAidEstimator", "QsFiIsolator", "RlsEstimator", "Sensors", "Uuv3DofPlant",
+           "add_current", "add_sensors",
            "seed_random_source"]
