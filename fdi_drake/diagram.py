@@ -7,6 +7,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 
+from .detection import Statistic
 from .faults import FaultSchedule, ParameterFault
 from .scenario import Scenario
 from .systems import (
@@ -87,7 +88,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
         scenario.theta_nominal(), scenario.gains.alpha, d.velocity_error_threshold,
         d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
-        sample_period=scenario.log_period))
+        sample_period=scenario.log_period,
+        statistic=Statistic.from_settings(d, scenario.log_period)))
     iso = scenario.isolation
     latched = iso.nominal == "latched"
     isolator = builder.AddNamedSystem("isolator", QsFiIsolator(

@@ -91,6 +91,12 @@ class Detection:
     hold_time: float = 30.0  # s; an alarm ends once its signal stayed under threshold this long
     statistic: str = "instantaneous"  # one of DETECTION_STATISTICS: what is thresholded
     window: float = 5.0  # s; the rms statistic's window
+    # rms and cusum: per-channel noise levels (surge, heave, pitch rate) that normalise
+    # each residual, z = sum_i (r_i / s_i)^2 (fdi-drake calibrate measures them)
+    velocity_error_scale: list[float] = field(default_factory=lambda: [1.0] * NUM_V)
+    nominal_error_scale: list[float] = field(default_factory=lambda: [1.0] * NUM_V)
+    cusum_drift: float = 6.0  # subtracted from z per sample (z's mean on noise is 3)
+    cusum_cap: float = 2.0  # the CUSUM is held at most this x its threshold (> 1)
 
 
 @dataclass
@@ -579,6 +585,20 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("detection.hold_time", s.detection.hold_time)
     one_of("detection.statistic", s.detection.statistic, DETECTION_STATISTICS)
     positive("detection.window", s.detection.window)
+    if s.detection.statistic == "rms" and s.detection.window < s.log_period:
+        raise error("detection.window", f"must be >= log_period ({s.log_period:g} s, the "
+                                        f"detector's sample period), got {s.detection.window!r}")
+    for name in ("velocity_error_scale", "nominal_error_scale"):
+        values = getattr(s.detection, name)
+        if len(values) != NUM_V:
+            raise error(f"detection.{name}", f"expected exactly {NUM_V} entries (surge, "
+                                             f"heave, pitch rate), got {len(values)}")
+        for i, x in enumerate(values):
+            positive(f"detection.{name}[{i}]", x)
+    non_negative("detection.cusum_drift", s.detection.cusum_drift)
+    if not s.detection.cusum_cap > 1.0:
+        raise error("detection.cusum_cap", f"must be > 1 (a multiple of the threshold), "
+                                           f"got {s.detection.cusum_cap!r}")
 
     def length(path, values, expected, what):
         if len(values) != expected:

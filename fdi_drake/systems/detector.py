@@ -4,9 +4,20 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..detection import DETECTION_FIELDS, INITIAL_DETECTION, update_detection
+from ..detection import (
+    DETECTION_FIELDS,
+    INITIAL_DETECTION,
+    Statistic,
+    advance_statistic,
+    initial_statistic_state,
+    restarts_at_arming,
+    statistic_values,
+    update_detection,
+)
 from ..nsaid import observer_acceleration
 from ._fast import continuous_state_list, input_list
+
+_ARMED = DETECTION_FIELDS.index("armed")
 
 
 class NominalModelDetector(LeafSystem):
@@ -17,17 +28,22 @@ class NominalModelDetector(LeafSystem):
     alpha M* (vnom - v): zero while the plant is nominal, persistent under a fault.
     Every `sample_period` s the signals go through the alarm logic of
     ``fdi_drake.detection`` (arming after `arm_time`, alarms held for `hold_time`).
+    `statistic` (``fdi_drake.detection.Statistic``, default instantaneous) says what is
+    thresholded: the norms themselves, or their windowed RMS or CUSUM.
 
     Input ports: ``q``, ``v``, ``xi`` (3 each), ``dv`` (3, from the estimator).
-    Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = [||dv||,
-    ||dv_nominal||]; ``detection`` (DETECTION_FIELDS: the latest onset times, NaN
-    before any; last_*_exceed_time = last sample above the threshold).
-    Continuous state: vnom (3). Discrete state: the detection vector.
+    Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = the two
+    thresholded values, [||dv||, ||dv_nominal||] or their statistic (at a sample time,
+    the value that sample's update thresholds); ``detection`` (DETECTION_FIELDS: the
+    latest onset times, NaN before any; last_*_exceed_time = last sample above the
+    threshold).
+    Continuous state: vnom (3). Discrete state: the detection vector; for rms and cusum
+    the statistic's memory.
     """
 
     def __init__(self, theta_nominal, alpha, velocity_error_threshold,
                  nominal_error_threshold, arm_time, hold_time=30.0, sample_period=0.1,
-                 v0=(0.0, 0.0, 0.0)):
+                 v0=(0.0, 0.0, 0.0), statistic=None):
         super().__init__()
         self._theta = [float(x) for x in theta_nominal]
         self._alpha = float(alpha)
@@ -39,6 +55,11 @@ class NominalModelDetector(LeafSystem):
         self._dv = self.DeclareVectorInputPort("dv", 3)
         self.DeclareContinuousState(BasicVector(np.array(v0, dtype=float)))
         self._detection = self.DeclareDiscreteState(np.array(INITIAL_DETECTION))
+        self.statistic = statistic if statistic is not None else Statistic()
+        self._memory = None  # the instantaneous statistic has none: no state, no cost
+        if self.statistic.kind != "instantaneous":
+            self._memory = self.DeclareDiscreteState(
+                np.array(initial_statistic_state(self.statistic)))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=sample_period, offset_sec=0.0, update=self._sample)
         self.DeclareVectorOutputPort("dv_nominal", 3, self._calc_dv_nominal)
@@ -63,14 +84,30 @@ class NominalModelDetector(LeafSystem):
     def _calc_dv_nominal(self, context, output: BasicVector):
         output.SetFromVector(self._dv_nominal(context))
 
+    def _residuals(self, context):
+        return (self._dv.Eval(context).tolist(), self._dv_nominal(context).tolist())
+
     def _calc_signals(self, context, output: BasicVector):
-        output.SetFromVector(np.array(self._signals(context)))
+        if self._memory is None:
+            output.SetFromVector(np.array(self._signals(context)))
+            return
+        memory = context.get_discrete_state(self._memory).value().tolist()
+        output.SetFromVector(np.array(
+            statistic_values(self.statistic, memory, self._residuals(context))))
 
     def _calc_detection(self, context, output: BasicVector):
         output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())
 
     def _sample(self, context, discrete_state):
         d = context.get_discrete_state(self._detection).CopyToVector()
-        update_detection(d, context.get_time(), self._signals(context), self.thresholds,
-                         self.arm_time, self.hold_time)
+        t = context.get_time()
+        if self._memory is None:
+            signals = self._signals(context)
+        else:
+            memory = context.get_discrete_state(self._memory).value().tolist()
+            if restarts_at_arming(self.statistic) and not d[_ARMED] and t >= self.arm_time:
+                memory = initial_statistic_state(self.statistic)
+            signals = advance_statistic(self.statistic, memory, self._residuals(context))
+            discrete_state.get_mutable_vector(self._memory).SetFromVector(np.array(memory))
+        update_detection(d, t, signals, self.thresholds, self.arm_time, self.hold_time)
         discrete_state.get_mutable_vector(self._detection).SetFromVector(d)
