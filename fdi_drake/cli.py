@@ -127,6 +127,54 @@ def cmd_isolability(args):
     return 0
 
 
+def cmd_calibrate(args):
+    scenario = load_scenario(args.scenario)
+    out = _check_out_dir(args.out)
+    import time
+
+    from . import calibration  # no Drake systems are built in this process
+    from .campaign import CampaignError, check_workers
+
+    def number(text, option):
+        try:
+            return float(text)
+        except ValueError:
+            raise UsageError(f"{option}: expected a number, got {text!r}") from None
+
+    hours = number(args.hours, "--hours")
+    rate = number(args.false_alarms_per_hour, "--false-alarms-per-hour")
+    if not 0.0 < rate < 1.0:
+        raise UsageError("--false-alarms-per-hour: must be in (0, 1), got "
+                         f"{args.false_alarms_per_hour}")
+    try:
+        workers = check_workers(args.workers)
+        runs = calibration.number_of_runs(scenario, hours)
+    except CampaignError as e:
+        raise UsageError(f"--workers: {e.problem}") from None
+    except calibration.CalibrationError as e:
+        option = "--hours" if e.setting == "hours" else args.scenario
+        raise UsageError(f"{option}: {e.problem}") from None
+    if not args.quiet:
+        seeds = calibration.calibration_seeds(runs)
+        print(f"fdi-drake: calibrating {args.scenario} ({scenario.detection.statistic}): "
+              f"{runs} fault-free runs of {scenario.duration:g} s, seeds {seeds[0]}.."
+              f"{seeds[-1]}, {min(workers, runs)} workers", file=sys.stderr)
+    start = time.perf_counter()
+    runs_logs = calibration.run_calibration(scenario, hours, workers=workers,
+                                            progress=not args.quiet)
+    fragment, numbers = calibration.calibration_fragment(scenario, runs_logs, rate)
+    numbers["wall_time_s"] = round(time.perf_counter() - start, 1)
+    calibration.write_calibration(fragment, numbers, out, scenario_source=args.scenario,
+                                  scenario=scenario)
+    if not args.quiet:
+        d = fragment["detection"]
+        print(f"fdi-drake: thresholds velocity_error {d['velocity_error_threshold']:g}, "
+              f"nominal_error {d['nominal_error_threshold']:g} (largest seen "
+              f"{numbers['velocity_error']['largest']:.4g}, "
+              f"{numbers['nominal_error']['largest']:.4g}); wrote {out}", file=sys.stderr)
+    return 0
+
+
 def make_parser():
     parser = argparse.ArgumentParser(
         prog="fdi-drake",
@@ -162,6 +210,18 @@ def make_parser():
                      help="worker processes (default: the number of CPUs)")
     iso.add_argument("--quiet", action="store_true", help="no progress on stderr")
     iso.set_defaults(func=cmd_isolability)
+    cal = sub.add_parser("calibrate", help="detection thresholds for a false-alarm rate, "
+                                           "from fault-free runs at the scenario's noise")
+    cal.add_argument("scenario", help="scenario YAML file (its faults are removed)")
+    cal.add_argument("--out", required=True, help="output folder (calibration.yaml, .json)")
+    cal.add_argument("--hours", default="10", metavar="H",
+                     help="armed fault-free hours to simulate (default: 10)")
+    cal.add_argument("--false-alarms-per-hour", default="0.01", metavar="RATE",
+                     help="target false-alarm rate (default: 0.01)")
+    cal.add_argument("--workers", metavar="N",
+                     help="worker processes (default: the number of CPUs)")
+    cal.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    cal.set_defaults(func=cmd_calibrate)
     return parser
 
 

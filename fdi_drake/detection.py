@@ -154,3 +154,12 @@ def replay_statistic(statistic, times, dv, dv_nominal, arm_time):
         armed = t >= arm_time
         out[i] = advance_statistic(statistic, state, residuals)
     return out
+
+
+def detector_samples(sampled_residuals_log):
+    """(sample times, dv, dv_nominal) of the detector's samples, from its logged
+    ``sampled_residuals`` (times, rows): the row logged at t holds the sample taken one
+    log period before (the first row, before any sample, is dropped)."""
+    times, rows = sampled_residuals_log
+    rows = np.asarray(rows)
+    return np.asarray(times)[:-1], rows[1:, :3], rows[1:, 3:]

@@ -120,6 +120,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     if sensors is not None:
         parts["sensors"] = sensors
         signals.update(q_measured=("sensors", "q"), v_measured=("sensors", "v"))
+    if detector.HasOutputPort("sampled_residuals"):  # a statistic with memory
+        signals["sampled_residuals"] = ("detector", "sampled_residuals")
     loggers = {}
     for name, (part, port) in signals.items():
         logger = LogVectorOutput(parts[part].GetOutputPort(port), builder,

@@ -11,7 +11,6 @@ from ..detection import (
     advance_statistic,
     initial_statistic_state,
     restarts_at_arming,
-    statistic_values,
     update_detection,
 )
 from ..nsaid import observer_acceleration
@@ -33,12 +32,16 @@ class NominalModelDetector(LeafSystem):
 
     Input ports: ``q``, ``v``, ``xi`` (3 each), ``dv`` (3, from the estimator).
     Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = the two
-    thresholded values, [||dv||, ||dv_nominal||] or their statistic (at a sample time,
-    the value that sample's update thresholds); ``detection`` (DETECTION_FIELDS: the
-    latest onset times, NaN before any; last_*_exceed_time = last sample above the
-    threshold).
+    thresholded values: instantaneous, [||dv||, ||dv_nominal||] now; rms and cusum, the
+    statistic the last sample thresholded (state only, like ``detection``);
+    ``detection`` (DETECTION_FIELDS: the latest onset times, NaN before any;
+    last_*_exceed_time = last sample above the threshold); rms and cusum only:
+    ``sampled_residuals`` = [dv, dv_nominal] as the last sample read them (6, state
+    only). A sensor draws its noise at the same instants as the detector samples and
+    before it, so the residuals sampled differ from those logged at that instant: these
+    are the ones to calibrate and replay the statistic on.
     Continuous state: vnom (3). Discrete state: the detection vector; for rms and cusum
-    the statistic's memory.
+    the statistic's memory and the last sample (residuals, signals).
     """
 
     def __init__(self, theta_nominal, alpha, velocity_error_threshold,
@@ -60,12 +63,20 @@ class NominalModelDetector(LeafSystem):
         if self.statistic.kind != "instantaneous":
             self._memory = self.DeclareDiscreteState(
                 np.array(initial_statistic_state(self.statistic)))
+            self._last_sample = self.DeclareDiscreteState(np.zeros(6 + 2))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=sample_period, offset_sec=0.0, update=self._sample)
         self.DeclareVectorOutputPort("dv_nominal", 3, self._calc_dv_nominal)
-        self.DeclareVectorOutputPort("fault_signals", 2, self._calc_signals)
+        if self._memory is None:
+            self.DeclareVectorOutputPort("fault_signals", 2, self._calc_signals)
+        else:
+            self.DeclareVectorOutputPort("fault_signals", 2, self._calc_sampled_signals,
+                                         prerequisites_of_calc={self.xd_ticket()})
         self.DeclareVectorOutputPort("detection", len(DETECTION_FIELDS), self._calc_detection,
                                      prerequisites_of_calc={self.xd_ticket()})
+        if self._memory is not None:
+            self.DeclareVectorOutputPort("sampled_residuals", 6, self._calc_sampled_residuals,
+                                         prerequisites_of_calc={self.xd_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         v_nom = continuous_state_list(context)
@@ -88,12 +99,13 @@ class NominalModelDetector(LeafSystem):
         return (self._dv.Eval(context).tolist(), self._dv_nominal(context).tolist())
 
     def _calc_signals(self, context, output: BasicVector):
-        if self._memory is None:
-            output.SetFromVector(np.array(self._signals(context)))
-            return
-        memory = context.get_discrete_state(self._memory).value().tolist()
-        output.SetFromVector(np.array(
-            statistic_values(self.statistic, memory, self._residuals(context))))
+        output.SetFromVector(np.array(self._signals(context)))
+
+    def _calc_sampled_signals(self, context, output: BasicVector):
+        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[6:])
+
+    def _calc_sampled_residuals(self, context, output: BasicVector):
+        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:6])
 
     def _calc_detection(self, context, output: BasicVector):
         output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())
@@ -107,7 +119,10 @@ class NominalModelDetector(LeafSystem):
             memory = context.get_discrete_state(self._memory).value().tolist()
             if restarts_at_arming(self.statistic) and not d[_ARMED] and t >= self.arm_time:
                 memory = initial_statistic_state(self.statistic)
-            signals = advance_statistic(self.statistic, memory, self._residuals(context))
+            residuals = self._residuals(context)
+            signals = advance_statistic(self.statistic, memory, residuals)
             discrete_state.get_mutable_vector(self._memory).SetFromVector(np.array(memory))
+            discrete_state.get_mutable_vector(self._last_sample).SetFromVector(
+                np.array([*residuals[0], *residuals[1], *signals]))
         update_detection(d, t, signals, self.thresholds, self.arm_time, self.hold_time)
         discrete_state.get_mutable_vector(self._detection).SetFromVector(d)

@@ -1,0 +1,304 @@
+"""Calibrating detection to a false-alarm rate: ``fdi-drake calibrate SCENARIO.yaml``.
+
+The scenario is run without its faults, at its own sensor noise and current, for enough
+runs that their armed time (after ``detection.arm_time``) adds up to `hours`. The runs use
+**calibration seeds** 1001, 1002, ... for ``sensors.seed`` and ``current.seed``, kept apart
+from the evaluation seeds 1, 2, ... of a Monte Carlo study, so a threshold is never judged
+on the noise it was fitted to.
+
+From the residuals (dv, dv_nominal) the detector sampled in those runs (its
+``sampled_residuals`` log: a sensor draws new noise at the sample instants, just before
+the detector reads it, so the logged ``dv`` is not what was thresholded):
+
+1. the per-channel noise levels (``velocity_error_scale``, ``nominal_error_scale``): the
+   RMS of each channel over every armed sample. With them the normalised residual
+   z = sum_i (r_i / s_i)^2 has mean 3 on noise alone, whatever the channel's units;
+2. the statistic (``detection.statistic``) replayed over each run exactly as the detector
+   computes it (``fdi_drake.detection.replay_statistic``);
+3. a threshold per signal from the maxima of the armed statistic.
+
+Why an extreme-value fit: 10 h at a target of 0.01 false alarms per hour would show 0.1
+alarms, so the rate cannot be observed, only extrapolated. The armed time is cut into
+blocks of ``BLOCK_S`` (300 s: much longer than the statistics' memory, a 5 s window or a
+CUSUM excursion of a few s, so block maxima are close to independent; 120 blocks in
+10 h) and a Gumbel law fitted to the block maxima (method of moments). The maximum over
+an hour then is Gumbel with the location moved by beta ln(3600 / BLOCK_S), and the
+threshold is its quantile exceeded with probability `false_alarms_per_hour` (an alarm
+needs an exceedance, and an hour with two is much rarer than one with one). The
+statistics are maxima of sums of squared near-Gaussian noise, light tailed, which is
+the Gumbel domain. As a guard against a poor fit the threshold is never below
+``MARGIN`` (1.2) x the largest value seen in all the calibration hours.
+
+The settling gate needs no level of its own: it reads ``last_velocity_exceed_time``, the
+last sample where the velocity statistic was above this threshold, and with a calibrated
+threshold that is quiet on noise and fires on a fault or a re-converging estimator.
+
+:func:`calibration_fragment` (the run logs in, the scenario fragment and its numbers
+out) is the hook for other calibrations (the isolation tolerances): add an
+``isolation`` key to the fragment it returns.
+"""
+
+import concurrent.futures
+import dataclasses
+import math
+import multiprocessing
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from .detection import Statistic, detector_samples, replay_statistic
+from .output import json_text, staged_folder
+from .scenario import Scenario, load_scenario_text, scenario_to_yaml
+
+CALIBRATION_SEED_BASE = 1000  # run j (1-based) uses seed 1000 + j; evaluation uses 1..N
+BLOCK_S = 300.0  # s of armed time per block maximum
+MARGIN = 1.2  # the threshold is at least this x the largest calibration value
+MIN_BLOCKS = 5  # fewer block maxima cannot fit a Gumbel law (two parameters)
+SIGNALS = ("velocity_error", "nominal_error")
+OUTPUT_FILES = ("calibration.yaml", "calibration.json")
+_EULER_GAMMA = 0.5772156649015329
+
+
+class CalibrationError(ValueError):
+    """A bad calibration setting: ``"<setting>: <problem>"`` (setting also kept)."""
+
+    def __init__(self, setting, problem):
+        self.setting, self.problem = setting, problem
+        super().__init__(" ".join(f"{setting}: {problem}".split()))
+
+
+# --------------------------------------------------------------------------- runs
+
+
+def armed_duration(scenario: Scenario) -> float:
+    return scenario.duration - scenario.detection.arm_time
+
+
+def number_of_runs(scenario: Scenario, hours) -> int:
+    """ceil(hours x 3600 / armed duration); enough armed time for MIN_BLOCKS blocks."""
+    if not (isinstance(hours, (int, float)) and math.isfinite(hours) and hours > 0):
+        raise CalibrationError("hours", f"must be a number > 0, got {hours!r}")
+    armed = armed_duration(scenario)
+    if armed <= 0:
+        raise CalibrationError("scenario", f"detection.arm_time ({scenario.detection.arm_time:g}"
+                                           f" s) is not before the end ({scenario.duration:g}"
+                                           " s): nothing is armed")
+    runs = math.ceil(hours * 3600.0 / armed - 1e-9)
+    if runs * blocks_per_run(scenario) < MIN_BLOCKS:
+        raise CalibrationError("hours", f"{hours:g} h gives {runs} run(s) of {armed:g} s armed"
+                                        f", fewer than {MIN_BLOCKS} blocks of "
+                                        f"{min(BLOCK_S, armed):g} s for the fit")
+    return runs
+
+
+def blocks_per_run(scenario: Scenario) -> int:
+    armed = armed_duration(scenario)
+    return max(1, int(armed // BLOCK_S)) if armed > 0 else 0
+
+
+def calibration_seeds(runs) -> list[int]:
+    return [CALIBRATION_SEED_BASE + j for j in range(1, runs + 1)]
+
+
+def calibration_scenario(scenario: Scenario, seed) -> Scenario:
+    """The scenario without faults, with `seed` for its sensor noise and its current.
+    The detector is given a statistic with memory (for `instantaneous`, a one-sample
+    rms), only so that it logs the residuals it samples (``sampled_residuals``)."""
+    detection = scenario.detection
+    if detection.statistic == "instantaneous":
+        detection = dataclasses.replace(detection, statistic="rms", window=scenario.log_period)
+    return dataclasses.replace(
+        scenario, faults=[], detection=detection,
+        sensors=dataclasses.replace(scenario.sensors, seed=int(seed)),
+        current=dataclasses.replace(scenario.current, seed=int(seed)))
+
+
+def _calibration_run(scenario_yaml, seed):
+    """Worker: one fault-free run; returns its residual logs as plain arrays."""
+    from .run import simulate  # Drake's systems: built here, in the worker
+
+    scenario = calibration_scenario(load_scenario_text(scenario_yaml, "<calibration>"), seed)
+    start = time.perf_counter()
+    result = simulate(scenario)
+    times, dv, dv_nominal = detector_samples(result.logs["sampled_residuals"])
+    return {"seed": int(seed), "times": times, "dv": dv, "dv_nominal": dv_nominal,
+            "error": result.error, "wall_time_s": round(time.perf_counter() - start, 2)}
+
+
+def run_tasks(function, tasks, *, workers=None, scheduler=None, description="",
+              progress=True):
+    """``[function(*task) for task in tasks]`` in spawned worker processes, in task order.
+
+    A stand-in with the signature of ``fdi_drake.engine.run_tasks`` (the Dask engine);
+    `scheduler` is not supported here. Progress lines on stderr unless not `progress`.
+    """
+    if scheduler is not None:
+        raise CalibrationError("scheduler", "this engine runs local processes only")
+    tasks = [tuple(task) for task in tasks]
+    if not tasks:
+        return []
+    workers = min(workers or multiprocessing.cpu_count(), len(tasks))
+    results = [None] * len(tasks)
+    with concurrent.futures.ProcessPoolExecutor(
+            max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {pool.submit(function, *task): i for i, task in enumerate(tasks)}
+        try:
+            for done, future in enumerate(concurrent.futures.as_completed(futures), 1):
+                results[futures[future]] = future.result()
+                if progress:
+                    print(f"  [{done:{len(str(len(tasks)))}d}/{len(tasks)}] {description}",
+                          file=sys.stderr, flush=True)
+        except BaseException:
+            pool.shutdown(wait=False, cancel_futures=True)
+            raise
+    return results
+
+
+def run_calibration(scenario: Scenario, hours, *, workers=None, progress=True):
+    """The fault-free calibration runs of `scenario` for `hours` of armed time."""
+    seeds = calibration_seeds(number_of_runs(scenario, hours))
+    text = scenario_to_yaml(scenario)
+    return run_tasks(_calibration_run, [(text, s) for s in seeds], workers=workers,
+                     description="calibration runs", progress=progress)
+
+
+# --------------------------------------------------------------------------- thresholds
+
+
+def gumbel_fit(maxima):
+    """(location mu, scale beta) of a Gumbel law by the method of moments."""
+    maxima = np.asarray(maxima, dtype=float)
+    beta = math.sqrt(6.0) * float(np.std(maxima, ddof=1)) / math.pi
+    return float(np.mean(maxima)) - _EULER_GAMMA * beta, beta
+
+
+def rate_threshold(block_maxima, block_s, false_alarms_per_hour):
+    """The level whose hourly maximum exceeds it with probability false_alarms_per_hour,
+    from a Gumbel fit to maxima over blocks of `block_s` s."""
+    mu, beta = gumbel_fit(block_maxima)
+    mu_hour = mu + beta * math.log(3600.0 / block_s)
+    return mu_hour - beta * math.log(-math.log1p(-false_alarms_per_hour))
+
+
+def _armed(run, arm_time):
+    return np.asarray(run["times"]) >= arm_time
+
+
+def noise_scales(scenario, runs):
+    """Per-channel RMS of dv and dv_nominal over every armed sample of every run."""
+    arm = scenario.detection.arm_time
+    scales = []
+    for name in ("dv", "dv_nominal"):
+        pooled = np.concatenate([np.asarray(r[name])[_armed(r, arm)] for r in runs])
+        rms = np.sqrt(np.mean(pooled ** 2, axis=0))
+        scales.append([float(x) if x > 0 else 1.0 for x in rms])  # exact: keep unit scale
+    return scales
+
+
+def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
+    """From fault-free runs (dicts with times, dv, dv_nominal, seed: `_calibration_run`),
+    the scenario fragment ``{"detection": {...}}`` and the numbers behind it."""
+    if not 0.0 < false_alarms_per_hour < 1.0:
+        raise CalibrationError("false_alarms_per_hour",
+                               f"must be in (0, 1), got {false_alarms_per_hour!r}")
+    d = scenario.detection
+    normalised = d.statistic != "instantaneous"
+    v_scale, n_scale = noise_scales(scenario, runs) if normalised else (
+        list(d.velocity_error_scale), list(d.nominal_error_scale))
+    calibrated = dataclasses.replace(d, velocity_error_scale=v_scale,
+                                     nominal_error_scale=n_scale)
+    # Replayed without a cap (infinite thresholds): on noise the armed CUSUM stays below
+    # the threshold chosen here, hence below any cap, so the values are the detector's.
+    statistic = dataclasses.replace(Statistic.from_settings(calibrated, scenario.log_period),
+                                    thresholds=(math.inf, math.inf))
+    block = min(BLOCK_S, armed_duration(scenario))
+    per_block = blocks_per_run(scenario)
+    maxima = {s: [] for s in SIGNALS}
+    run_maxima = {s: [] for s in SIGNALS}
+    for run in runs:
+        times = np.asarray(run["times"])
+        values = replay_statistic(statistic, times, run["dv"], run["dv_nominal"], d.arm_time)
+        armed = _armed(run, d.arm_time)
+        block_index = np.floor((times[armed] - d.arm_time) / block).astype(int)
+        for j, signal in enumerate(SIGNALS):
+            armed_values = values[armed, j]
+            run_maxima[signal].append(float(armed_values.max()))
+            for b in range(per_block):
+                in_block = armed_values[block_index == b]
+                if len(in_block):
+                    maxima[signal].append(float(in_block.max()))
+    numbers = {"statistic": d.statistic, "false_alarms_per_hour": false_alarms_per_hour,
+               "seeds": [int(r["seed"]) for r in runs], "runs": len(runs),
+               "armed_hours": round(len(runs) * armed_duration(scenario) / 3600.0, 6),
+               "block_s": block, "blocks": len(maxima[SIGNALS[0]]), "margin": MARGIN,
+               "velocity_error_scale": v_scale, "nominal_error_scale": n_scale,
+               "stopped_early": {str(r["seed"]): r["error"] for r in runs if r.get("error")}}
+    thresholds = {}
+    for signal in SIGNALS:
+        largest = max(run_maxima[signal])
+        mu, beta = gumbel_fit(maxima[signal])
+        fitted = rate_threshold(maxima[signal], block, false_alarms_per_hour)
+        thresholds[signal] = max(fitted, MARGIN * largest)
+        numbers[signal] = {"largest": largest, "run_maxima": run_maxima[signal],
+                           "gumbel_mu": mu, "gumbel_beta": beta,
+                           "fitted_threshold": fitted, "threshold": thresholds[signal],
+                           "from": "gumbel fit" if fitted >= MARGIN * largest
+                           else f"{MARGIN:g} x largest"}
+    detection = {"statistic": d.statistic,
+                 "velocity_error_threshold": _round(thresholds["velocity_error"]),
+                 "nominal_error_threshold": _round(thresholds["nominal_error"])}
+    if normalised:
+        detection["velocity_error_scale"] = [_round(x) for x in v_scale]
+        detection["nominal_error_scale"] = [_round(x) for x in n_scale]
+        if d.statistic == "rms":
+            detection["window"] = d.window
+        else:
+            detection["cusum_drift"] = d.cusum_drift
+            detection["cusum_cap"] = d.cusum_cap
+    return {"detection": detection}, numbers
+
+
+def _round(x, digits=4):
+    """`digits` significant digits, as a plain float for YAML."""
+    return float(f"{x:.{digits}g}")
+
+
+# --------------------------------------------------------------------------- outputs
+
+
+def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
+    n = numbers
+    seeds = n["seeds"]
+    lines = [
+        f"fdi-drake calibrate: detection thresholds for {scenario_source}"
+        + (f" ({scenario.name})" if scenario.name else ""),
+        f"statistic {n['statistic']}; {n['runs']} fault-free runs of {scenario.duration:g} s "
+        f"(faults removed), armed from {scenario.detection.arm_time:g} s: "
+        f"{n['armed_hours']:.4g} h armed in all",
+        f"calibration seeds (sensors.seed = current.seed) {seeds[0]}..{seeds[-1]}; "
+        "evaluation seeds are 1, 2, ...",
+        f"target {n['false_alarms_per_hour']:g} false alarms per hour: threshold = the "
+        f"Gumbel fit to {n['blocks']} maxima over {n['block_s']:g} s blocks, extrapolated to "
+        f"that rate, and at least {n['margin']:g} x the largest value seen",
+    ]
+    for signal in SIGNALS:
+        s = n[signal]
+        lines.append(f"{signal}: largest armed statistic {s['largest']:.4g}, Gumbel mu "
+                     f"{s['gumbel_mu']:.4g} beta {s['gumbel_beta']:.4g}, fitted "
+                     f"{s['fitted_threshold']:.4g} -> threshold {s['threshold']:.4g} "
+                     f"({s['from']})")
+    lines.append("paste into the scenario:")
+    return "".join(f"# {line}\n" for line in lines)
+
+
+def write_calibration(fragment, numbers, out_dir, *, scenario_source, scenario):
+    """DIR/calibration.yaml (the fragment with a header) and DIR/calibration.json."""
+    with staged_folder(out_dir) as folder:
+        (folder / "calibration.yaml").write_text(
+            yaml_header(numbers, scenario_source, scenario)
+            + yaml.safe_dump(fragment, sort_keys=False, default_flow_style=None))
+        (folder / "calibration.json").write_text(
+            json_text({"scenario_file": str(scenario_source), "fragment": fragment,
+                       **numbers}))
