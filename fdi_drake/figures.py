@@ -35,8 +35,11 @@ def figure_velocity_errors(scenario, logs):
     ts, signals = logs["fault_signals"]
     d = scenario.detection
     ax = axes[2]
-    ax.semilogy(ts, np.maximum(signals[:, 0], 1e-12), lw=0.6, label=r"$\|\Delta v\|$")
-    ax.semilogy(ts, np.maximum(signals[:, 1], 1e-12), lw=0.6, label=r"$\|\Delta v_{\theta^*}\|$")
+    labels = (r"$\|\Delta v\|$", r"$\|\Delta v_{\theta^*}\|$")
+    if d.statistic != "instantaneous":  # the statistic of the normalised residuals
+        labels = tuple(f"{d.statistic} of {label}" for label in labels)
+    ax.semilogy(ts, np.maximum(signals[:, 0], 1e-12), lw=0.6, label=labels[0])
+    ax.semilogy(ts, np.maximum(signals[:, 1], 1e-12), lw=0.6, label=labels[1])
     ax.axhline(d.velocity_error_threshold, color="C0", ls="--", lw=0.8)
     ax.axhline(d.nominal_error_threshold, color="C1", ls="--", lw=0.8)
     ax.axvspan(0, d.arm_time, color="0.9", zorder=-1, label="not armed")

@@ -1,0 +1,128 @@
+"""fdi-drake calibrate: thresholds from fault-free runs that hold on held-out seeds."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from fdi_drake import calibration
+from fdi_drake.cli import main
+from fdi_drake.scenario import load_scenario_text
+from fdi_drake.summary import detections
+
+# 300 s runs armed from 100 s: 200 s of armed time each, so the test stays short.
+SHORT = """\
+name: short_noisy
+duration: 300.0
+detection: {arm_time: 100.0, statistic: cusum}
+sensors: {seed: 1, noise_std: {q: [0.05, 0.05, 0.002], v: [0.005, 0.005, 0.002]}}
+faults: [{time: 150.0, scale: {a11: 0.5, a21: 0.5, a31: 0.5}}]
+"""
+
+
+def test_gumbel_fit_and_rate_threshold_recover_a_known_law():
+    rng = np.random.default_rng(1)
+    mu, beta = 10.0, 2.0
+    maxima = rng.gumbel(mu, beta, size=20000)
+    fit_mu, fit_beta = calibration.gumbel_fit(maxima)
+    assert fit_mu == pytest.approx(mu, abs=0.05) and fit_beta == pytest.approx(beta, abs=0.05)
+    # Blocks of 300 s: the hourly maximum is the max of 12, Gumbel(mu + beta ln 12, beta);
+    # the level it exceeds with probability 0.01 is its 0.99 quantile.
+    level = calibration.rate_threshold(maxima, 300.0, 0.01)
+    hourly = rng.gumbel(mu, beta, size=(20000, 12)).max(axis=1)
+    assert np.mean(hourly > level) == pytest.approx(0.01, abs=0.003)
+
+
+def test_runs_and_seeds():
+    scenario = load_scenario_text(SHORT)
+    assert calibration.number_of_runs(scenario, 0.3) == 6          # 1080 s / 200 s armed
+    assert calibration.number_of_runs(scenario, 1.0) == 18
+    paper = load_scenario_text("")
+    assert calibration.number_of_runs(paper, 10) == 12            # 36000 s / 3000 s armed
+    assert calibration.calibration_seeds(3) == [1001, 1002, 1003]
+    run = calibration.calibration_scenario(scenario, 1002)
+    assert run.faults == [] and run.sensors.seed == 1002 and run.current.seed == 1002
+    assert scenario.faults and scenario.sensors.seed == 1                 # not changed
+    for hours, problem in ((0.0, "must be a number > 0"), (math.nan, "must be a number > 0"),
+                           (0.1, "fewer than 5 blocks")):
+        with pytest.raises(calibration.CalibrationError, match=problem):
+            calibration.number_of_runs(scenario, hours)
+
+
+def synthetic_runs(scale_v, scale_n, runs=8, samples=3000, arm_time=100.0, seed=0):
+    rng = np.random.default_rng(seed)
+    times = np.arange(samples) * 0.1
+    return [{"seed": 1001 + j, "times": times,
+             "dv": rng.normal(size=(samples, 3)) * scale_v,
+             "dv_nominal": rng.normal(size=(samples, 3)) * scale_n} for j in range(runs)]
+
+
+def test_fragment_normalises_each_channel_and_keeps_a_margin():
+    scenario = load_scenario_text(SHORT)
+    scale_v, scale_n = np.array([0.005, 0.005, 0.002]), np.array([0.01, 0.02, 0.001])
+    runs = synthetic_runs(scale_v, scale_n)
+    fragment, numbers = calibration.calibration_fragment(scenario, runs, 0.05)
+    d = fragment["detection"]
+    assert set(fragment) == {"detection"}
+    np.testing.assert_allclose(d["velocity_error_scale"], scale_v, rtol=0.03)
+    np.testing.assert_allclose(d["nominal_error_scale"], scale_n, rtol=0.03)
+    for signal in calibration.SIGNALS:
+        s = numbers[signal]
+        assert s["threshold"] >= calibration.MARGIN * s["largest"]
+        assert s["largest"] == max(s["run_maxima"])
+        assert d[f"{signal}_threshold"] == pytest.approx(s["threshold"], rel=1e-3)
+    pasted = load_scenario_text(yaml.safe_dump(fragment)).detection  # a valid fragment
+    assert pasted.statistic == "cusum" and pasted.velocity_error_scale == d["velocity_error_scale"]
+    with pytest.raises(calibration.CalibrationError, match="false_alarms_per_hour"):
+        calibration.calibration_fragment(scenario, runs, 1.5)
+
+
+def test_calibrate_reaches_its_target_on_held_out_seeds(tmp_path, capsys):
+    from fdi_drake.run import simulate
+
+    source = tmp_path / "short.yaml"
+    source.write_text(SHORT)
+    out = tmp_path / "cal"
+    rate = 0.05  # per hour: the held-out hour below expects 0.05 false alarms
+    assert main(["calibrate", str(source), "--hours", "0.3", "--false-alarms-per-hour",
+                 str(rate), "--out", str(out), "--workers", "2", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    text = (out / "calibration.yaml").read_text()
+    assert text.startswith("# fdi-drake calibrate") and "1001..1006" in text
+    numbers = json.loads((out / "calibration.json").read_text())
+    assert numbers["seeds"] == [1001, 1002, 1003, 1004, 1005, 1006]
+    fragment = yaml.safe_load(text)
+    calibrated = load_scenario_text(SHORT.replace(
+        "detection: {arm_time: 100.0, statistic: cusum}",
+        yaml.safe_dump({"detection": {**fragment["detection"], "arm_time": 100.0}})))
+
+    # Held out: evaluation seeds 1..6 (1 h armed), never seen by the calibration.
+    false_alarms = 0
+    for seed in range(1, 7):
+        calibrated.sensors.seed = calibrated.current.seed = seed
+        fault_free = calibration.calibration_scenario(calibrated, seed)
+        false_alarms += len(detections(simulate(fault_free).logs["detection"]))
+    assert false_alarms == 0
+    # ... and the thresholds still see the thrust fault at once.
+    calibrated.sensors.seed = 1
+    onsets = detections(simulate(calibrated).logs["detection"])
+    assert onsets and 150.0 <= onsets[0]["time"] < 152.0
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--hours", "-1"], "--hours: must be a number > 0"),
+    (["--hours", "x"], "--hours: expected a number"),
+    (["--hours", "0.05"], "--hours: 0.05 h gives 1 run(s)"),
+    (["--false-alarms-per-hour", "0"], "--false-alarms-per-hour: must be in (0, 1)"),
+    (["--workers", "0"], "--workers: must be >= 1"),
+])
+def test_bad_arguments_are_one_line_and_write_nothing(tmp_path, capsys, args, message):
+    source = tmp_path / "short.yaml"
+    source.write_text(SHORT)
+    out = tmp_path / "cal"
+    assert main(["calibrate", str(source), "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fdi-drake: error: ") and message in err and err.count("\n") == 1
+    assert not out.exists() and list(tmp_path.iterdir()) == [source]
