@@ -67,7 +67,7 @@ class Statistic:
     window_samples: int = 50
     scales: tuple = ((1.0, 1.0, 1.0), (1.0, 1.0, 1.0))
     thresholds: tuple = (math.inf, math.inf)
-    cusum_drift: float = 6.0
+    cusum_drift: float = 18.0
     cusum_cap: float = 2.0
 
     @classmethod

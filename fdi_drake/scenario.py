@@ -95,7 +95,7 @@ class Detection:
     # each residual, z = sum_i (r_i / s_i)^2 (fdi-drake calibrate measures them)
     velocity_error_scale: list[float] = field(default_factory=lambda: [1.0] * NUM_V)
     nominal_error_scale: list[float] = field(default_factory=lambda: [1.0] * NUM_V)
-    cusum_drift: float = 6.0  # subtracted from z per sample (z's mean on noise is 3)
+    cusum_drift: float = 18.0  # subtracted from z per sample: 6 x z's mean on noise (3)
     cusum_cap: float = 2.0  # the CUSUM is held at most this x its threshold (> 1)
 
 
