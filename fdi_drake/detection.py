@@ -14,15 +14,24 @@ import numpy as np
 #: Entries of the detection state (the detector's ``detection`` output).
 DETECTION_FIELDS = ("armed", "velocity_alarm", "nominal_alarm", "velocity_onset_time",
                     "nominal_onset_time", "last_velocity_exceed_time",
-                    "last_nominal_exceed_time")
-_ARMED, _V_ALARM, _N_ALARM, _V_ONSET, _N_ONSET, _V_LAST, _N_LAST = range(len(DETECTION_FIELDS))
-INITIAL_DETECTION = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf)
+                    "last_nominal_exceed_time", "nominal_channels_alarmed")
+(_ARMED, _V_ALARM, _N_ALARM, _V_ONSET, _N_ONSET, _V_LAST, _N_LAST,
+ _N_CHANNELS) = range(len(DETECTION_FIELDS))
+INITIAL_DETECTION = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf, 0.0)
 LAST_VELOCITY_EXCEED = _V_LAST
 
 
-def update_detection(d, t, signals, thresholds, arm_time, hold_time):
+def update_detection(d, t, signals, thresholds, arm_time, hold_time, nominal_channels=None):
     """Advance the detection state `d` (a mutable sequence, DETECTION_FIELDS) by one
-    sample at time t of signals = (||dv||, ||dv_nominal||)."""
+    sample at time t of signals = (||dv||, ||dv_nominal||) or their statistics.
+
+    nominal_channels: the nominal signal's per-channel values (their max is signals[1]),
+    from a statistic with memory. A channel that exceeds the threshold while the alarm is
+    already on for others is a new onset: a later fault shows where an earlier one did
+    not (the drag fault in heave, after the thrust fault in surge and pitch), instead of
+    hiding behind the alarm that stays on. ``nominal_channels_alarmed`` is the bitmask of
+    the channels seen above the threshold since the alarm's onset.
+    """
     armed = t >= arm_time
     d[_ARMED] = float(armed)
     channels = ((_V_ALARM, _V_ONSET, _V_LAST), (_N_ALARM, _N_ONSET, _N_LAST))
@@ -33,6 +42,15 @@ def update_detection(d, t, signals, thresholds, arm_time, hold_time):
                 d[alarm], d[onset] = 1.0, t
         elif d[alarm] and t - d[last] >= hold_time:
             d[alarm] = 0.0
+    if nominal_channels is not None:
+        if d[_N_ALARM]:
+            above = sum(1 << i for i, x in enumerate(nominal_channels) if x > thresholds[1])
+            known = int(d[_N_CHANNELS])
+            if known and above & ~known:
+                d[_N_ONSET] = t
+            d[_N_CHANNELS] = float(known | above)
+        else:
+            d[_N_CHANNELS] = 0.0
     return d
 
 
@@ -42,7 +60,8 @@ def update_detection(d, t, signals, thresholds, arm_time, hold_time):
 # sample. Under sensor noise those exceed any useful threshold now and then, so `rms` and
 # `cusum` accumulate evidence over time, on a per-channel normalised residual
 # z = sum_i (r_i / s_i)^2 (s_i: the channel's noise level, from `fdi-drake calibrate`;
-# with s_i = the channel's noise RMS, z has mean 3 on noise alone). Normalising matters:
+# with s_i = the channel's noise RMS, z has mean 3 on noise alone), and for the nominal
+# error on each channel's (r_i / s_i)^2 apart (NUM_STREAMS). Normalising matters:
 # the pitch-rate channel's noise is a third of the others', so a fault showing in it
 # would drown in a plain norm.
 
@@ -89,25 +108,43 @@ def normalised_square(residual, scale):
     return sum((r / s) * (r / s) for r, s in zip(residual, scale))
 
 
+#: The statistic runs on four streams: the velocity error's z over its three channels,
+#: and the nominal error's channels one by one (their max is the nominal signal), so that
+#: a fault in a channel the nominal alarm is not yet on for makes a new onset.
+NUM_STREAMS = 4
+
+
+def _streams(statistic, residuals):
+    dv, dn = residuals
+    sv, sn = statistic.scales
+    return [normalised_square(dv, sv), *((r / s) * (r / s) for r, s in zip(dn, sn))]
+
+
+def _drifts_and_caps(statistic):
+    """Per stream: the drift (a single channel's z has a third of the mean of a sum of
+    three) and the cap."""
+    d, c = statistic.cusum_drift, statistic.cusum_cap
+    h_v, h_n = statistic.thresholds
+    return ((d, c * h_v), (d / 3.0, c * h_n), (d / 3.0, c * h_n), (d / 3.0, c * h_n))
+
+
 def initial_statistic_state(statistic):
-    """The statistic's memory: rms [next slot, samples seen, ring buffer of z per signal];
-    cusum [g per signal]; instantaneous none."""
+    """The statistic's memory: rms [next slot, samples seen, ring buffer per stream];
+    cusum [g per stream]; instantaneous none."""
     if statistic.kind == "rms":
-        return [0.0, 0.0] + [0.0] * (NUM_SIGNALS * statistic.window_samples)
+        return [0.0, 0.0] + [0.0] * (NUM_STREAMS * statistic.window_samples)
     if statistic.kind == "cusum":
-        return [0.0] * NUM_SIGNALS
+        return [0.0] * NUM_STREAMS
     return []
 
 
-def statistic_values(statistic, state, residuals):
-    """The two signals at a sample whose residuals are (dv, dv_nominal), given the
-    memory `state` of the samples before; `state` is not changed."""
-    if statistic.kind == "instantaneous":
-        return tuple(math.sqrt(normalised_square(r, (1.0, 1.0, 1.0))) for r in residuals)
-    z = [normalised_square(r, s) for r, s in zip(residuals, statistic.scales)]
+def stream_values(statistic, state, residuals):
+    """rms, cusum: the four stream values at a sample whose residuals are (dv,
+    dv_nominal), given the memory `state` of the samples before (not changed)."""
+    z = _streams(statistic, residuals)
     if statistic.kind == "cusum":
-        return tuple(min(max(0.0, g + zj - statistic.cusum_drift), statistic.cusum_cap * h)
-                     for g, zj, h in zip(state, z, statistic.thresholds))
+        return [min(max(0.0, g + zj - drift), cap)
+                for g, zj, (drift, cap) in zip(state, z, _drifts_and_caps(statistic))]
     n = statistic.window_samples
     slot, seen = int(state[0]), int(state[1])
     values = []
@@ -115,22 +152,43 @@ def statistic_values(statistic, state, residuals):
         buffer = state[2 + j * n: 2 + (j + 1) * n]
         total = sum(buffer) + zj - (buffer[slot] if seen >= n else 0.0)
         values.append(math.sqrt(max(total, 0.0) / min(seen + 1, n)))
-    return tuple(values)
+    return values
+
+
+def signals_of_streams(streams):
+    """(velocity signal, nominal signal = the max of its channels)."""
+    return streams[0], max(streams[1:])
+
+
+def statistic_values(statistic, state, residuals):
+    """The two signals at a sample whose residuals are (dv, dv_nominal), given the
+    memory `state` of the samples before; `state` is not changed."""
+    if statistic.kind == "instantaneous":
+        return tuple(math.sqrt(normalised_square(r, (1.0, 1.0, 1.0))) for r in residuals)
+    return signals_of_streams(stream_values(statistic, state, residuals))
+
+
+def advance_streams(statistic, state, residuals):
+    """rms, cusum: stream_values, and `state` (a mutable sequence) moved on by that
+    sample."""
+    values = stream_values(statistic, state, residuals)
+    if statistic.kind == "cusum":
+        state[:] = values
+    else:
+        n = statistic.window_samples
+        slot = int(state[0])
+        for j, zj in enumerate(_streams(statistic, residuals)):
+            state[2 + j * n + slot] = zj
+        state[0] = float((slot + 1) % n)
+        state[1] = float(min(int(state[1]) + 1, n))
+    return values
 
 
 def advance_statistic(statistic, state, residuals):
     """statistic_values, and `state` (a mutable sequence) moved on by that sample."""
-    values = statistic_values(statistic, state, residuals)
-    if statistic.kind == "cusum":
-        state[:] = values
-    elif statistic.kind == "rms":
-        n = statistic.window_samples
-        slot = int(state[0])
-        for j, r in enumerate(residuals):
-            state[2 + j * n + slot] = normalised_square(r, statistic.scales[j])
-        state[0] = float((slot + 1) % n)
-        state[1] = float(min(int(state[1]) + 1, n))
-    return values
+    if statistic.kind == "instantaneous":
+        return statistic_values(statistic, state, residuals)
+    return signals_of_streams(advance_streams(statistic, state, residuals))
 
 
 def restarts_at_arming(statistic):

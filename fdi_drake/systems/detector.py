@@ -8,9 +8,10 @@ from ..detection import (
     DETECTION_FIELDS,
     INITIAL_DETECTION,
     Statistic,
-    advance_statistic,
+    advance_streams,
     initial_statistic_state,
     restarts_at_arming,
+    signals_of_streams,
     update_detection,
 )
 from ..nsaid import observer_acceleration
@@ -120,9 +121,11 @@ class NominalModelDetector(LeafSystem):
             if restarts_at_arming(self.statistic) and not d[_ARMED] and t >= self.arm_time:
                 memory = initial_statistic_state(self.statistic)
             residuals = self._residuals(context)
-            signals = advance_statistic(self.statistic, memory, residuals)
+            streams = advance_streams(self.statistic, memory, residuals)
+            signals = signals_of_streams(streams)
             discrete_state.get_mutable_vector(self._memory).SetFromVector(np.array(memory))
             discrete_state.get_mutable_vector(self._last_sample).SetFromVector(
                 np.array([*residuals[0], *residuals[1], *signals]))
-        update_detection(d, t, signals, self.thresholds, self.arm_time, self.hold_time)
+        update_detection(d, t, signals, self.thresholds, self.arm_time, self.hold_time,
+                         nominal_channels=None if self._memory is None else streams[1:])
         discrete_state.get_mutable_vector(self._detection).SetFromVector(d)
