@@ -7,13 +7,18 @@ import numpy as np
 import pytest
 
 from fdi_drake.detection import (
+    DETECTION_FIELDS,
+    INITIAL_DETECTION,
     Statistic,
     advance_statistic,
+    advance_streams,
     detector_samples,
     initial_statistic_state,
     normalised_square,
     replay_statistic,
+    signals_of_streams,
     statistic_values,
+    update_detection,
 )
 from fdi_drake.scenario import Scenario, ScenarioError, load_scenario_text
 from fdi_drake.summary import detections
@@ -162,3 +167,32 @@ def test_logged_fault_signals_are_the_replayed_statistic(statistic):
     nominal = [d["time"] for d in detections(logs["detection"])
                if d["signal"] == "nominal_error"]
     assert nominal and 25.0 <= nominal[0] < 27.0
+
+
+def test_nominal_channels_a_later_fault_in_a_new_channel_is_a_new_onset():
+    """The nominal signal is the max of its channels' statistics; while its alarm is on
+    (surge, from a first fault), heave exceeding is a new onset; surge alone is not."""
+    statistic = Statistic(kind="cusum", cusum_drift=3.0, thresholds=(1e9, 5.0))
+    state = initial_statistic_state(statistic)
+    d = list(INITIAL_DETECTION)
+    onset = DETECTION_FIELDS.index("nominal_onset_time")
+    channels = DETECTION_FIELDS.index("nominal_channels_alarmed")
+    onsets = []
+    for i in range(60):
+        t = float(i)
+        surge = 3.0 if t >= 10 else 0.0          # z = 9 from t = 10 on: alarm, stays on
+        heave = 3.0 if 30 <= t < 33 else 0.0     # a burst in heave at t = 30
+        streams = advance_streams(statistic, state, (ZERO, (surge, heave, 0.0)))
+        assert signals_of_streams(streams)[1] == max(streams[1:])
+        update_detection(d, t, signals_of_streams(streams), statistic.thresholds,
+                         arm_time=5.0, hold_time=10.0, nominal_channels=streams[1:])
+        if d[onset] == t:
+            onsets.append(t)
+    # Channel drift 1 (a third of 3): surge's CUSUM +8 per sample, heave's as well.
+    assert onsets == [10.0, 30.0]
+    assert d[channels] == 0b011                  # surge and heave seen since the onset
+    # Without the channels (instantaneous), the same alarm makes one onset only.
+    d = list(INITIAL_DETECTION)
+    update_detection(d, 10.0, (0.0, 9.0), (1.0, 5.0), 5.0, 10.0)
+    update_detection(d, 30.0, (0.0, 9.0), (1.0, 5.0), 5.0, 10.0)
+    assert d[onset] == 10.0 and d[channels] == 0.0
