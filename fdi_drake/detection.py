@@ -4,6 +4,10 @@ After `arm_time` (the estimator's initial convergence) a signal above its thresh
 raises its alarm: an onset. The alarm ends once the signal has stayed under the threshold
 for `hold_time` s, so a signal that oscillates about its threshold (||dv|| while NS-AID
 re-converges) makes one onset, not one per oscillation.
+
+What is thresholded is a statistic of the residuals (``detection.statistic``, below):
+the instantaneous norms (the paper's), or under sensor noise their windowed RMS or a
+CUSUM, on per-channel normalised residuals.
 """
 
 import math
