@@ -133,3 +133,21 @@ def evaluation_inputs(settings, logs):
         results.append((float(t), estimates[j], at(t_nominal, nominal, t),
                         np.array(history), at(t_det, detection, t)))
     return results
+
+
+REPLAY_SIGNALS = ("theta_hat", "theta_nominal", "detection", "isolation")
+
+
+def thin_for_replay(logs):
+    """The logs `replay` and `evaluation_inputs` read, cut down to the samples they read
+    (one per isolator evaluation instead of one per log period): what a campaign worker
+    sends back instead of whole logs. Replaying the thinned logs gives the same results."""
+    _, report = logs["isolation"]
+    finite = np.isfinite(report[:, 0])
+    times, first = np.unique(report[finite, 0], return_index=True)
+    thinned = {"isolation": (times, report[finite][first])}
+    for name in REPLAY_SIGNALS[:3]:
+        ts, values = logs[name]
+        rows = np.minimum(np.searchsorted(ts, times - 1e-9), len(ts) - 1)
+        thinned[name] = (ts[rows], values[rows])
+    return thinned
