@@ -6,7 +6,8 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
-.PHONY: venv run test test-fast diagram isolability bench clean
+.PHONY: venv run test test-fast diagram isolability bench clean calibrate montecarlo baselines \
+	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone
 
 venv: $(STAMP)
 
@@ -33,9 +34,50 @@ isolability: venv
 	$(VENV)/bin/fdi-drake isolability scenarios/paper_3dof.yaml --out docs/isolability \
 		--methods exhaustive relative+gate relative exhaustive+gate
 
+# The DVL-grade noise study (README, "Under sensor noise and currents"): each target
+# re-makes one folder of docs/noisy/; slow tests check seed 1 / calibration seed 1001 of
+# each against what is committed. `make calibrate` only writes the fragment: paste it
+# into $(NOISY) (the other targets read the scenario as committed).
+NOISY := scenarios/paper_3dof_noisy.yaml
+FDI := $(VENV)/bin/fdi-drake
+
+calibrate: venv
+	$(FDI) calibrate $(NOISY) --hours 10 --false-alarms-per-hour 0.01 --out docs/noisy/calibration
+
+montecarlo: venv
+	$(FDI) montecarlo $(NOISY) --seeds 20 --estimators nsaid --fault-free \
+		--methods relative+gate exhaustive --out docs/noisy/montecarlo
+
+baselines: venv
+	$(FDI) montecarlo $(NOISY) --seeds 5 --estimators nsaid rls ekf --fault-free \
+		--methods relative+gate exhaustive --out docs/noisy/baselines
+
+sweep: venv
+	$(FDI) montecarlo $(NOISY) --seeds 3 --estimators nsaid --fault-free \
+		--noise-levels 0 1 2 4 --methods relative+gate --out docs/noisy/noise_levels
+	$(FDI) montecarlo $(NOISY) --seeds 3 --estimators nsaid --fault-free \
+		--current-speeds 0 0.05 0.1 0.2 --methods relative+gate --out docs/noisy/current_speeds
+
+# NS-AID with a dead zone (robust adaptation), calibrated on its own.
+DEADZONE := scenarios/paper_3dof_noisy_deadzone.yaml
+
+calibrate-deadzone: venv
+	$(FDI) calibrate $(DEADZONE) --hours 10 --false-alarms-per-hour 0.01 \
+		--out docs/noisy/deadzone/calibration
+
+montecarlo-deadzone: venv
+	$(FDI) montecarlo $(DEADZONE) --seeds 10 --estimators nsaid --fault-free \
+		--methods relative+gate exhaustive --out docs/noisy/deadzone/montecarlo
+
+isolability-noisy: venv
+	$(FDI) isolability $(NOISY) --out docs/noisy/isolability --methods relative+gate exhaustive
+
+noisy-docs: montecarlo baselines sweep isolability-noisy montecarlo-deadzone
+
 bench: venv
 	$(PY) benchmarks/bench_study.py
 	$(PY) benchmarks/bench_isolation.py
+	$(PY) benchmarks/bench_noise.py
 
 clean:
 	rm -rf $(VENV) results

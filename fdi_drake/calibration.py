@@ -29,8 +29,8 @@ statistics are maxima of sums of squared near-Gaussian noise, light tailed, whic
 the Gumbel domain. As a guard against a poor fit the threshold is never below
 ``MARGIN`` (1.2) x the largest value seen in all the calibration hours.
 
-The settling gate needs no level of its own: it reads ``last_velocity_exceed_time``, the
-last sample where the velocity statistic was above this threshold, and with a calibrated
+The settling gate needs no level of its own: it reads the last sample where the velocity
+statistic was above this threshold (or an onset was raised), and with a calibrated
 threshold that is quiet on noise and fires on a fault or a re-converging estimator.
 
 :func:`calibration_fragment` (the run logs in, the scenario fragment and its numbers

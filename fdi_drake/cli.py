@@ -49,11 +49,15 @@ def cmd_run(args):
         write_outputs,
     )
 
-    progress = None if args.quiet else Progress(scenario.duration)
     if not args.quiet:
         print(f"fdi-drake: running {args.scenario} ({scenario.duration:g} s simulated)",
               file=sys.stderr)
-    result = simulate(scenario, progress=progress)
+    progress = None if args.quiet else Progress(scenario.duration)
+    try:
+        result = simulate(scenario, progress=progress)
+    finally:
+        if progress is not None:
+            progress.close()
     write_outputs(result, out)
     if result.error is not None:
         print(f"fdi-drake: error: {result.error}; wrote what was logged to {out}",

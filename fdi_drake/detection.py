@@ -25,6 +25,15 @@ INITIAL_DETECTION = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf, 0.
 LAST_VELOCITY_EXCEED = _V_LAST
 
 
+def last_unsettled_time(d) -> float:
+    """The last time the detector saw the estimator unsettled: its velocity statistic
+    above threshold, or any onset (a new nominal-error channel included). A fault seen by
+    the nominal model alone leaves ||dv|| quiet for a while, yet NS-AID starts to move."""
+    times = [d[_V_LAST], d[_V_ONSET], d[_N_ONSET]]
+    return max(t for t in times if not math.isnan(t)) if any(
+        not math.isnan(t) for t in times) else -math.inf
+
+
 def alarm_on(d) -> bool:
     """Is either alarm (velocity or nominal error) on in the detection state `d`?"""
     return bool(d[_V_ALARM] or d[_N_ALARM])

@@ -16,8 +16,7 @@ import math
 import numpy as np
 
 from . import isolation
-from .detection import LAST_VELOCITY_EXCEED as _LAST_EXCEED
-from .detection import alarm_on
+from .detection import alarm_on, last_unsettled_time
 from .parameters import INDEX
 from .settling import is_settled
 
@@ -55,13 +54,13 @@ def tolerances(settings, n=None):
     return tuple(result)
 
 
-def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_velocity_exceed_time,
+def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unsettled_time,
              *, alarm=False):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
     is not settled or the nominal is not known yet (NaN), else `isolation.isolate`, made
     unexplained if it finds no fault while `alarm` (a detection alarm) is on."""
     n = len(theta_hat)
-    if settings.gate and not is_settled(t, last_velocity_exceed_time, theta_hat,
+    if settings.gate and not is_settled(t, last_unsettled_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
                                         settings.gate_rate_tol):
         return isolation.undecided(n)
@@ -99,16 +98,40 @@ def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detect
     """`evaluate` from the isolator's history (the last `history_length` evaluations'
     estimates, oldest first, NaN rows where there was none yet) and the detection state."""
     now, before = averaged_estimates(settings, theta_hat, history)
-    return evaluate(settings, t, now, theta_nominal, before, detection[_LAST_EXCEED],
+    return evaluate(settings, t, now, theta_nominal, before, last_unsettled_time(detection),
                     alarm=alarm_on(detection))
+
+
+def persistence_samples(settings):
+    """How many consecutive evaluations must agree before a result is reported (the
+    ``persistence`` setting; 1: every result is reported as it comes)."""
+    return max(1, int(getattr(settings, "persistence", 1)))
+
+
+def persistent(settings, result, previous):
+    """`result` when the evaluations before it (`previous`: their own results, oldest
+    first) gave the same for ``persistence`` evaluations in all, else undecided. A decision
+    filter: under noise a slowly re-converging parameter can cross its tolerance for a
+    report or two after a fault; a set that holds for several evaluations is no fluke."""
+    m = persistence_samples(settings)
+    if m == 1 or result.k is None:
+        return result
+    recent = list(previous)[-(m - 1):]
+    if len(recent) < m - 1 or any(other != result for other in recent):
+        return isolation.undecided(len(result.flags))
+    return result
 
 
 def replay(settings, logs):
     """Re-run the isolator on logged signals: [(t, IsolationResult)] at the evaluation
     times of the logged ``isolation`` report. The estimate, the nominal and the detection
     state are read at each evaluation time, as the isolator system read them."""
-    return [(t, evaluate_with_history(settings, t, *inputs))
-            for t, *inputs in evaluation_inputs(settings, logs)]
+    results, raw = [], []
+    for t, *inputs in evaluation_inputs(settings, logs):
+        result = evaluate_with_history(settings, t, *inputs)
+        results.append((t, persistent(settings, result, raw)))
+        raw.append(result)
+    return results
 
 
 def evaluation_inputs(settings, logs):

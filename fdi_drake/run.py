@@ -1,6 +1,5 @@
 """Run a scenario: simulate the FDI diagram and write what it found."""
 
-import math
 import shutil
 import subprocess
 import sys
@@ -32,24 +31,25 @@ class RunResult:
 
 
 class Progress:
-    """Progress lines on a stream: at most one per `every` fraction of the run."""
+    """A tqdm progress bar on a stream (default stderr) over the simulated time, with the
+    simulated seconds per wall second; call it with the time reached, `close()` at the end."""
 
-    def __init__(self, duration, stream=None, every=0.05):
-        self.duration, self.every = duration, every
-        self.stream = stream if stream is not None else sys.stderr
-        self._next = 0.0
-        self._start = time.perf_counter()
+    def __init__(self, duration, stream=None):
+        from tqdm import tqdm
+
+        self.duration = duration
+        self._bar = tqdm(total=duration, file=stream if stream is not None else sys.stderr,
+                         unit="sim s", unit_scale=False, dynamic_ncols=True,
+                         bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} s [{elapsed}<{remaining}, "
+                                    "{rate_fmt}]")
 
     def __call__(self, t):
-        fraction = t / self.duration
-        if fraction + 1e-12 < self._next and t < self.duration:
-            return
-        self._next = fraction + self.every
-        wall = time.perf_counter() - self._start
-        rate = t / wall if wall > 0 else math.inf
-        self.stream.write(f"  t = {t:8.1f} / {self.duration:.1f} s ({100 * fraction:5.1f} %), "
-                          f"{wall:6.1f} s wall, {rate:6.0f} sim s per wall s\n")
-        self.stream.flush()
+        self._bar.update(t - self._bar.n)
+        if t >= self.duration:
+            self.close()
+
+    def close(self):
+        self._bar.close()
 
 
 def simulate(scenario: Scenario, progress=None, chunk=None) -> RunResult:

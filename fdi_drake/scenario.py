@@ -195,6 +195,7 @@ class Isolation:
     rel_tols: dict[str, float] = field(default_factory=dict)
     zero_floors: dict[str, float] = field(default_factory=dict)
     average_window: float = 0.0  # s; > 0: isolate the mean estimate of the evaluations in it
+    persistence: int = 1  # report a result once this many consecutive evaluations agree
 
 
 @dataclass
@@ -746,6 +747,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
                 raise error(path, f"{name}'s nominal is {'non-' if zero else ''}zero: its "
                                   f"tolerance goes in isolation.{other}")
     non_negative("isolation.average_window", iso.average_window)
+    positive("isolation.persistence", iso.persistence)
 
     one_of("integrator.scheme", s.integrator.scheme, _integration_schemes())
     positive("integrator.accuracy", s.integrator.accuracy)

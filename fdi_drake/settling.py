@@ -1,7 +1,7 @@
 """The settling gate: is the estimator settled enough for its estimate to be isolated?
 
 An estimate is only worth isolating once NS-AID has re-converged: ||dv|| has stayed
-under its detection threshold for a whole window and the direction of theta_hat (the
+under its detection threshold, and no new detection onset was raised, for a whole window and the direction of theta_hat (the
 estimate is defined up to scale) has stopped moving. Until then isolation says
 "undecided". (Paper Sec. V-C suggests this: its false isolations all fall in the
 convergence transients.)
@@ -20,9 +20,10 @@ def direction_rate(theta_now, theta_before, elapsed):
     return float(np.linalg.norm(unit(theta_now) - unit(theta_before))) / elapsed
 
 
-def is_settled(t, last_velocity_exceed_time, theta_now, theta_window_ago, window, rate_tol):
-    """True when ||dv|| has been under threshold for `window` s and theta_hat's direction
+def is_settled(t, last_unsettled_time, theta_now, theta_window_ago, window, rate_tol):
+    """True when the detector has seen nothing unsettled (``detection.last_unsettled_time``:
+    ||dv|| over its threshold, or a new onset) for `window` s and theta_hat's direction
     moved at less than `rate_tol` per second over that window."""
-    if t - last_velocity_exceed_time < window or theta_window_ago is None:
+    if t - last_unsettled_time < window or theta_window_ago is None:
         return False
     return direction_rate(theta_now, theta_window_ago, window) < rate_tol

@@ -21,6 +21,9 @@ gains:
   gamma_D3: 40.0        # drag matrix D3 (weighted by |pitch rate|)
   gamma_G: 1.0          # gravity / buoyancy
   gamma_a: 50.0         # actuator matrix A
+  dead_zone: 0.0        # m/s; robust adaptation: theta_hat stops while ||dv|| is below this
+  leakage: 0.0          # 1/s; robust adaptation: pull towards the scaled initial estimate
+  projection: false     # robust adaptation: keep the mass and drag diagonals >= 0
 
 # Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j), j = 1..3.
 inputs:
@@ -48,6 +51,12 @@ detection:
   nominal_error_threshold: 0.05    # on ||dv_nominal||
   arm_time: 600.0                  # s; detections are only reported after this
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
+  statistic: instantaneous         # instantaneous | rms | cusum: what is thresholded
+  window: 5.0                      # s; the rms statistic's window
+  velocity_error_scale: [1.0, 1.0, 1.0]  # rms/cusum: per-channel noise levels (calibrate)
+  nominal_error_scale: [1.0, 1.0, 1.0]
+  cusum_drift: 18.0                # cusum: subtracted per sample from the normalised square
+  cusum_cap: 2.0                   # cusum: held at most this x its threshold
 
 # QS-FI: quotient-space fault isolation (Algorithms 1-2).
 isolation:
@@ -62,6 +71,10 @@ isolation:
   gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
   gate_rate_tol: 0.0005 # 1/s: max rate of the estimate's direction over the window
+  rel_tols: {}          # relative method: per-parameter tolerances (calibrate)
+  zero_floors: {}       # ... for the zero nominals
+  average_window: 0.0   # s; > 0: isolate the estimate averaged over this long
+  persistence: 1        # report a result once this many consecutive evaluations agree
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:
@@ -70,3 +83,31 @@ integrator:
   max_step_size: 0.1    # s
   use_error_control: true
   min_step_size: 1.0e-6  # s; error control asking for less stops the run (it diverged)
+
+# Parameter estimator: nsaid (the paper's NS-AID) | rls | ekf (baselines; README).
+estimator:
+  method: nsaid
+  fixed_parameter: m11        # rls/ekf: held at its initial estimate (the scale)
+  pitch_fixed_parameter: m33  # rls/ekf: ... and the pitch row's own scale
+  sample_period: 0.1          # s; rls/ekf update period
+  initial_covariance: 100.0   # rls: P(0) = this x identity
+  forgetting_factor: 0.995    # rls: per update
+  filter_bandwidth: 1.0       # rad/s; rls: regressor filter lambda / (s + lambda)
+  initial_parameter_variance: 0.01  # ekf
+  process_noise_v: 0.01       # ekf: m/s per update
+  process_noise_theta: 0.003  # ekf: per update
+  measurement_noise_std: []   # ekf: empty = the sensors' v noise (else 1e-3)
+
+# What the FDI systems measure; all zero = the plant's exact q and v.
+sensors:
+  seed: 1
+  period: 0.1           # s; noise drawn and held this long
+  noise_std: {q: [0.0, 0.0, 0.0], v: [0.0, 0.0, 0.0]}  # x, z, pitch; surge, heave, pitch rate
+  bias: {q: [0.0, 0.0, 0.0], v: [0.0, 0.0, 0.0]}
+
+# Ocean current (world x, z), unknown to the FDI; all zero = still water.
+current:
+  velocity: [0.0, 0.0]  # m/s, constant part
+  std: 0.0              # m/s, stationary std of the Gauss-Markov part
+  time_constant: 100.0  # s
+  seed: 1

@@ -21,6 +21,9 @@ gains:
   gamma_D3: 40.0        # drag matrix D3 (weighted by |pitch rate|)
   gamma_G: 1.0          # gravity / buoyancy
   gamma_a: 50.0         # actuator matrix A
+  dead_zone: 0.0        # m/s; robust adaptation: theta_hat stops while ||dv|| is below this
+  leakage: 0.0          # 1/s; robust adaptation: pull towards the scaled initial estimate
+  projection: false     # robust adaptation: keep the mass and drag diagonals >= 0
 
 # Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j), j = 1..3.
 inputs:
@@ -42,31 +45,51 @@ faults:
     offset: {}
     ramp: 0.0
 
-# MB-FD: model-based fault detection. These are still the noise-free defaults: the
-# thresholds, arming time and statistic for this noise come from calibration on noisy
-# fault-free runs and will be filled in from it.
+# MB-FD: model-based fault detection, calibrated for this noise. The thresholds, the
+# per-channel noise levels and (below) the isolation tolerances and gate rate come from
+#   fdi-drake calibrate scenarios/paper_3dof_noisy.yaml --hours 10 \
+#       --false-alarms-per-hour 0.01 --out docs/noisy/calibration
+# on 12 fault-free runs with the calibration seeds 1001..1012 (make calibrate), never the
+# evaluation seeds 1..N of the Monte Carlo study: docs/noisy/calibration/calibration.yaml.
 detection:
-  velocity_error_threshold: 0.02   # on ||dv||
-  nominal_error_threshold: 0.05    # on ||dv_nominal||
+  velocity_error_threshold: 93.47  # on the velocity-error CUSUM
+  nominal_error_threshold: 268.1   # on the nominal-error CUSUM (per channel)
   arm_time: 600.0                  # s; detections are only reported after this
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
-  statistic: instantaneous         # instantaneous | rms | cusum: what is thresholded
-  window: 5.0                      # s; the rms statistic's window
+  statistic: cusum                 # instantaneous | rms | cusum: what is thresholded
+  window: 5.0                      # s; the rms statistic's window (unused by cusum)
+  velocity_error_scale: [0.01309, 0.01338, 0.007929]  # per-channel noise levels of dv
+  nominal_error_scale: [0.008573, 0.0082, 0.00649]    # ... and of dv_nominal
+  cusum_drift: 18.0                # subtracted per sample from the normalised square
+  cusum_cap: 2.0                   # the CUSUM is held at most this x its threshold
 
-# QS-FI: quotient-space fault isolation (Algorithms 1-2). Defaults as well, until
-# calibration.
+# QS-FI: the relative method behind the settling gate, with per-parameter tolerances
+# of 1.5 x the largest fault-free deviation seen in calibration (the smallest change of
+# each parameter that can be isolated at this noise) and the gate's rate from the same
+# runs; the estimate is averaged over 30 s before it is isolated, and a result is only
+# reported once 4 consecutive evaluations agree: on faulty runs of the calibration seeds
+# 1001-1004 the smallest persistence without a wrong report is 2, doubled for margin.
 isolation:
-  method: exhaustive    # exhaustive | fast | relative
+  method: relative      # exhaustive | fast | relative
   eps: 0.05
   k_max: 5
   period: 10.0          # s; evaluations at t = period, 2 period, ...
   nominal: given        # given (the nominal above) | latched (theta_hat at latch_time)
   latch_time: 1000.0    # s; used with nominal: latched
-  rel_tol: 0.2          # relative method: tolerance on each non-zero parameter
-  zero_floor: 0.1       # relative method: bound for zero nominals, x typical size
-  gate: false           # report only while the estimator is settled
+  rel_tol: 0.2          # relative method: tolerance of parameters not in rel_tols
+  zero_floor: 0.1       # relative method: bound for zero nominals not in zero_floors
+  gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
-  gate_rate_tol: 0.0005 # 1/s: max rate of the estimate's direction over the window
+  gate_rate_tol: 0.000811  # 1/s: max rate of the estimate's direction over the window
+  average_window: 30.0  # s; isolate the estimate averaged over this long
+  persistence: 4        # report a result once 4 consecutive evaluations agree (40 s)
+  rel_tols: {m11: 0.119, m22: 0.13, m33: 0.178, d1_11: 0.213, d1_22: 0.218, d1_33: 0.179,
+    d2_11: 0.183, d2_22: 0.17, d2_33: 0.196, d3_11: 0.172, d3_22: 0.169, d3_33: 0.18,
+    net_weight: 0.342, buoy_x: 0.159, buoy_z: 0.163, a11: 0.13, a12: 0.138, a23: 0.14,
+    a31: 0.193, a32: 0.17, a33: 0.168}
+  zero_floors: {m12: 0.0214, d1_12: 0.0956, d1_13: 0.0957, d1_23: 0.0845, d2_12: 0.116,
+    d2_13: 0.134, d2_23: 0.109, d3_12: 0.167, d3_13: 0.116, d3_23: 0.129, a13: 0.136,
+    a21: 0.151, a22: 0.14}
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:

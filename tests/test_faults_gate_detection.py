@@ -145,3 +145,20 @@ def test_gate_with_averaging_compares_averaged_estimates():
     steady = np.array([moved, moved, moved])
     assert evaluate_with_history(settings, 700.0, moved, PAPER_TRUE, steady, det).status \
         == "healthy"                                            # settled: decided (5 % < 20 %)
+
+
+def test_persistence_reports_a_result_once_enough_evaluations_agree():
+    from fdi_drake.isolation import IsolationResult
+    from fdi_drake.isolation_report import persistent
+    from fdi_drake.scenario import Isolation
+
+    settings = Isolation(persistence=3)
+    fault = IsolationResult(np.array([0, 1, 0]), 1)
+    other = IsolationResult(np.array([1, 0, 0]), 1)
+    assert persistent(settings, fault, []).k is None                 # nothing before it
+    assert persistent(settings, fault, [fault]).k is None            # 2 of 3
+    assert persistent(settings, fault, [other, fault, fault]) == fault   # the last 3 agree
+    assert persistent(settings, fault, [fault, other, fault]).k is None
+    undecided_now = IsolationResult(np.full(3, -1), None)
+    assert persistent(settings, undecided_now, []) == undecided_now
+    assert persistent(Isolation(), fault, []) == fault               # default: off

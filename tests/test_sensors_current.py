@@ -265,13 +265,17 @@ def test_gauss_markov_coefficients_keep_the_stationary_variance():
 
 
 def test_noisy_scenario_is_the_paper_study_with_dvl_grade_sensors():
+    """... and with detection and isolation calibrated for that noise (README)."""
     root = Path(__file__).resolve().parents[1] / "scenarios"
     noisy = load_scenario(root / "paper_3dof_noisy.yaml")
     paper = load_scenario(root / "paper_3dof.yaml")
     assert (noisy.sensors.seed, noisy.sensors.period) == (1, 0.1)
     assert (noisy.sensors.noise_std.q, noisy.sensors.noise_std.v) == (STD_Q, STD_V)
     assert not noisy.current.enabled()
+    assert (noisy.detection.statistic, noisy.isolation.method, noisy.isolation.gate) == (
+        "cusum", "relative", True)
     noisy.sensors, noisy.name = paper.sensors, paper.name
+    noisy.detection, noisy.isolation = paper.detection, paper.isolation
     assert noisy == paper
 
 

@@ -1,5 +1,6 @@
 """The Drake systems: ports, states, derivatives against the numpy model, events."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -199,3 +200,22 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
     np.testing.assert_allclose(
         latched.GetOutputPort("theta_nominal").Eval(latched.GetMyContextFromRoot(root)),
         3.0 * faulty)
+
+
+def test_isolator_with_persistence_equals_its_replay():
+    """The isolator system's persistence (results held back until 3 evaluations agree)
+    gives the reports `replay` computes from the logs, and holds back some."""
+    from fdi_drake.isolation_report import replay
+    from fdi_drake.run import simulate
+    from fdi_drake.summary import isolations
+
+    scenario = Scenario(duration=400.0, isolation=Isolation(method="relative", period=5.0,
+                                                            persistence=3))
+    result = simulate(scenario)
+    logged = isolations(result.logs["isolation"])
+    replayed = replay(scenario.isolation, result.logs)
+    assert [t for t, _ in replayed] == [r["time"] for r in logged]
+    assert [r.k for _, r in replayed] == [r["k"] for r in logged]
+    raw = replay(dataclasses.replace(scenario.isolation, persistence=1), result.logs)
+    held_back = [t for (t, r), (_, p) in zip(raw, replayed) if r.k is not None and p.k is None]
+    assert held_back

@@ -7,7 +7,13 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from ..detection import DETECTION_FIELDS
-from ..isolation_report import evaluate_with_history, history_length
+from ..isolation import IsolationResult
+from ..isolation_report import (
+    evaluate_with_history,
+    history_length,
+    persistence_samples,
+    persistent,
+)
 from ..parameters import NUM_PARAMETERS
 from ._events import declare_one_shot_update
 
@@ -29,7 +35,8 @@ class QsFiIsolator(LeafSystem):
     (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (36, for logging);
     ``theta_nominal`` (34; NaN until latched).
     Discrete state: the report; the nominal; the recent estimates (the gate compares with
-    them; ``average_window`` averages over them).
+    them; ``average_window`` averages over them); with ``persistence`` > 1, the recent
+    evaluations' own results (a result is reported once that many agree).
     """
 
     def __init__(self, theta_nominal, settings, latch_time=None):
@@ -49,6 +56,11 @@ class QsFiIsolator(LeafSystem):
         # averaging uses the last few): keep the last evaluations' estimates, oldest first.
         self._history = self.DeclareDiscreteState(
             np.full(history_length(settings) * NUM_PARAMETERS, math.nan))
+        # With persistence, the last evaluations' own results [k, flags] (k NaN: none yet).
+        self._recent = None
+        if persistence_samples(settings) > 1:
+            self._recent = self.DeclareDiscreteState(np.full(
+                (persistence_samples(settings) - 1) * (1 + NUM_PARAMETERS), math.nan))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=settings.period, offset_sec=settings.period, update=self._evaluate)
         if theta_nominal is None:
@@ -77,6 +89,15 @@ class QsFiIsolator(LeafSystem):
         result = evaluate_with_history(
             self.settings, t, theta_hat, context.get_discrete_state(self._nominal).CopyToVector(),
             history, self._detection.Eval(context))
+        if self._recent is not None:
+            rows = context.get_discrete_state(self._recent).CopyToVector().reshape(
+                -1, 1 + NUM_PARAMETERS)
+            previous = [IsolationResult(row[1:], None if row[0] == -1 else int(row[0]))
+                        for row in rows if not np.isnan(row[0])]
+            k_raw = -1.0 if result.k is None else float(result.k)
+            discrete_state.get_mutable_vector(self._recent).SetFromVector(
+                np.concatenate([rows[1:].ravel(), [k_raw], result.flags]))
+            result = persistent(self.settings, result, previous)
         k = -1.0 if result.k is None else float(result.k)
         discrete_state.get_mutable_vector(self._report).SetFromVector(
             np.concatenate([[t, k], result.flags]))

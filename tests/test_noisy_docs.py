@@ -1,0 +1,76 @@
+"""The committed results of the DVL-grade noise study (docs/noisy/) are current: a subset
+of each is re-made and compared with what is committed (slow: whole 3600 s runs)."""
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from fdi_drake import calibration
+from fdi_drake.detection import Statistic, replay_statistic
+from fdi_drake.montecarlo import FAULT_FREE_CASE, SCENARIO_CASE, _run_task
+from fdi_drake.scenario import load_scenario, scenario_to_yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+NOISY = ROOT / "scenarios" / "paper_3dof_noisy.yaml"
+DOCS = ROOT / "docs" / "noisy"
+#: Per-run fields that depend on the machine, not on the run.
+_WALL = ("wall_time_s", "wall_time_per_simulated_hour_s")
+
+
+def _committed_runs(folder):
+    return json.loads((DOCS / folder / "runs.json").read_text())
+
+
+def _without_wall(run):
+    return {k: v for k, v in run.items() if k not in _WALL and k != "roc"}
+
+
+def test_scenario_holds_the_committed_calibration():
+    """The noisy scenario's detection and isolation settings are the committed fragment."""
+    fragment = yaml.safe_load((DOCS / "calibration" / "calibration.yaml").read_text())
+    scenario = load_scenario(NOISY)
+    for section in ("detection", "isolation"):
+        settings = getattr(scenario, section)
+        for key, value in fragment[section].items():
+            assert getattr(settings, key) == value, f"{section}.{key}"
+
+
+@pytest.mark.slow
+def test_calibration_seed_1001_is_current():
+    """Calibration run 1 (seed 1001) re-simulated gives the armed maxima committed in
+    calibration.json, replayed with the committed noise levels (rounded to 4 digits in
+    the fragment, hence the tolerance)."""
+    numbers = json.loads((DOCS / "calibration" / "calibration.json").read_text())
+    assert numbers["seeds"][0] == 1001
+    scenario = load_scenario(NOISY)
+    run = calibration._calibration_run(scenario_to_yaml(scenario), 1001)
+    d = scenario.detection
+    statistic = dataclasses.replace(Statistic.from_settings(d, scenario.log_period),
+                                    thresholds=(math.inf, math.inf))
+    values = replay_statistic(statistic, run["times"], run["dv"], run["dv_nominal"],
+                              d.arm_time)
+    armed = np.asarray(run["times"]) >= d.arm_time
+    for j, signal in enumerate(calibration.SIGNALS):
+        assert math.isclose(values[armed, j].max(), numbers[signal]["run_maxima"][0],
+                            rel_tol=5e-3), signal
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", [SCENARIO_CASE, FAULT_FREE_CASE])
+def test_montecarlo_seed_1_is_current(case):
+    """Seed 1 of docs/noisy/montecarlo, with and without the paper's faults, re-simulated
+    gives the committed per-run metrics exactly (but wall times)."""
+    committed = [r for r in _committed_runs("montecarlo")
+                 if r["seed"] == 1 and r["fault_case"] == case and r["estimator"] == "nsaid"]
+    assert len(committed) == 1
+    scenario = load_scenario(NOISY)
+    faults = [] if case == FAULT_FREE_CASE else [dataclasses.asdict(f) for f in scenario.faults]
+    run = _run_task(scenario_to_yaml(scenario), 1, "nsaid", None, None, case,
+                    yaml.safe_dump(faults), ("relative+gate", "exhaustive"), 60.0)
+    fresh = json.loads(json.dumps(_without_wall(run)))  # as written: tuples -> lists, NaN
+    assert fresh == _without_wall(committed[0])
