@@ -66,7 +66,7 @@ calibrate-deadzone: venv
 		--out docs/noisy/deadzone/calibration
 
 montecarlo-deadzone: venv
-	$(FDI) montecarlo $(DEADZONE) --seeds 10 --estimators nsaid --fault-free \
+	$(FDI) montecarlo $(DEADZONE) --seeds 5 --estimators nsaid --fault-free \
 		--methods relative+gate exhaustive --out docs/noisy/deadzone/montecarlo
 
 isolability-noisy: venv

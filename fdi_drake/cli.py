@@ -16,6 +16,14 @@ class UsageError(Exception):
     """A mistake on the command line, reported in one line."""
 
 
+def _number(text, option):
+    """A command-line number, or a UsageError naming the option."""
+    try:
+        return float(text)
+    except ValueError:
+        raise UsageError(f"{option}: expected a number, got {text!r}") from None
+
+
 def _check_out_dir(path):
     """The output folder, checked before any simulation: it (or the nearest existing
     folder above it, where it will be created) must take a file."""
@@ -104,17 +112,11 @@ def cmd_isolability(args):
 
     from . import campaign  # no Drake systems are built in this process
 
-    def number(text, option):
-        try:
-            return float(text)
-        except ValueError:
-            raise UsageError(f"{option}: expected a number, got {text!r}") from None
-
     base = dataclasses.replace(scenario, faults=[])
     try:
         cases = campaign.campaign_cases(
-            base, args.parameters, [number(f, "--factors") for f in args.factors],
-            number(args.fault_time, "--fault-time"))
+            base, args.parameters, [_number(f, "--factors") for f in args.factors],
+            _number(args.fault_time, "--fault-time"))
         methods = campaign.check_methods(args.methods)
         workers = campaign.check_workers(args.workers)
     except campaign.CampaignError as e:
@@ -265,14 +267,8 @@ def cmd_calibrate(args):
     from . import calibration  # no Drake systems are built in this process
     from .campaign import CampaignError, check_workers
 
-    def number(text, option):
-        try:
-            return float(text)
-        except ValueError:
-            raise UsageError(f"{option}: expected a number, got {text!r}") from None
-
-    hours = number(args.hours, "--hours")
-    rate = number(args.false_alarms_per_hour, "--false-alarms-per-hour")
+    hours = _number(args.hours, "--hours")
+    rate = _number(args.false_alarms_per_hour, "--false-alarms-per-hour")
     if not 0.0 < rate < 1.0:
         raise UsageError("--false-alarms-per-hour: must be in (0, 1), got "
                          f"{args.false_alarms_per_hour}")

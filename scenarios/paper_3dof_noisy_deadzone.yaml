@@ -52,16 +52,16 @@ faults:
 # on 12 fault-free runs with the calibration seeds 1001..1012 (make calibrate-deadzone), never the
 # evaluation seeds 1..N of the Monte Carlo study: docs/noisy/deadzone/calibration/calibration.yaml.
 detection:
-  velocity_error_threshold: 93.47  # on the velocity-error CUSUM
-  nominal_error_threshold: 268.1   # on the nominal-error CUSUM (per channel)
+  velocity_error_threshold: 16.38  # on the velocity-error CUSUM
+  nominal_error_threshold: 278.6  # on the nominal-error CUSUM (per channel)
   arm_time: 600.0                  # s; detections are only reported after this
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
-  statistic: cusum                 # instantaneous | rms | cusum: what is thresholded
+  statistic: cusum  # instantaneous | rms | cusum: what is thresholded
   window: 5.0                      # s; the rms statistic's window (unused by cusum)
-  velocity_error_scale: [0.01309, 0.01338, 0.007929]  # per-channel noise levels of dv
-  nominal_error_scale: [0.008573, 0.0082, 0.00649]    # ... and of dv_nominal
-  cusum_drift: 18.0                # subtracted per sample from the normalised square
-  cusum_cap: 2.0                   # the CUSUM is held at most this x its threshold
+  velocity_error_scale: [0.01312, 0.01342, 0.01111]  # per-channel noise levels of dv
+  nominal_error_scale: [0.008572, 0.0082, 0.006491]  # ... and of dv_nominal
+  cusum_drift: 18.0  # subtracted per sample from the normalised square
+  cusum_cap: 2.0  # the CUSUM is held at most this x its threshold
 
 # QS-FI: the relative method behind the settling gate, with per-parameter tolerances
 # of 1.5 x the largest fault-free deviation seen in calibration (the smallest change of
@@ -78,16 +78,16 @@ isolation:
   zero_floor: 0.1       # relative method: bound for zero nominals not in zero_floors
   gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
-  gate_rate_tol: 0.000811  # 1/s: max rate of the estimate's direction over the window
+  gate_rate_tol: 0.000496  # 1/s: max rate of the estimate's direction over the window
   average_window: 30.0  # s; isolate the estimate averaged over this long
   persistence: 4        # report a result once 4 consecutive evaluations agree (40 s)
-  rel_tols: {m11: 0.119, m22: 0.13, m33: 0.178, d1_11: 0.213, d1_22: 0.218, d1_33: 0.179,
-    d2_11: 0.183, d2_22: 0.17, d2_33: 0.196, d3_11: 0.172, d3_22: 0.169, d3_33: 0.18,
-    net_weight: 0.342, buoy_x: 0.159, buoy_z: 0.163, a11: 0.13, a12: 0.138, a23: 0.14,
-    a31: 0.193, a32: 0.17, a33: 0.168}
-  zero_floors: {m12: 0.0214, d1_12: 0.0956, d1_13: 0.0957, d1_23: 0.0845, d2_12: 0.116,
-    d2_13: 0.134, d2_23: 0.109, d3_12: 0.167, d3_13: 0.116, d3_23: 0.129, a13: 0.136,
-    a21: 0.151, a22: 0.14}
+  rel_tols: {m11: 0.047, m22: 0.0552, m33: 0.0698, d1_11: 0.0891, d1_22: 0.0976, d1_33: 0.0908,
+    d2_11: 0.0904, d2_22: 0.0826, d2_33: 0.104, d3_11: 0.0726, d3_22: 0.0827, d3_33: 0.0772,
+    net_weight: 0.171, buoy_x: 0.0694, buoy_z: 0.0602, a11: 0.0616, a12: 0.0566,
+    a23: 0.0669, a31: 0.0741, a32: 0.0837, a33: 0.067}
+  zero_floors: {m12: 0.012, d1_12: 0.0598, d1_13: 0.0558, d1_23: 0.0645, d2_12: 0.0791, d2_13: 0.0808,
+    d2_23: 0.0855, d3_12: 0.0867, d3_13: 0.0693, d3_23: 0.0643, a13: 0.0714, a21: 0.0954,
+    a22: 0.0874}
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:

@@ -30,10 +30,13 @@ def _without_wall(run):
     return {k: v for k, v in run.items() if k not in _WALL and k != "roc"}
 
 
-def test_scenario_holds_the_committed_calibration():
-    """The noisy scenario's detection and isolation settings are the committed fragment."""
-    fragment = yaml.safe_load((DOCS / "calibration" / "calibration.yaml").read_text())
-    scenario = load_scenario(NOISY)
+@pytest.mark.parametrize("scenario_file, calibration_dir", [
+    ("paper_3dof_noisy.yaml", "calibration"),
+    ("paper_3dof_noisy_deadzone.yaml", "deadzone/calibration")])
+def test_scenario_holds_the_committed_calibration(scenario_file, calibration_dir):
+    """The noisy scenarios' detection and isolation settings are the committed fragments."""
+    fragment = yaml.safe_load((DOCS / calibration_dir / "calibration.yaml").read_text())
+    scenario = load_scenario(ROOT / "scenarios" / scenario_file)
     for section in ("detection", "isolation"):
         settings = getattr(scenario, section)
         for key, value in fragment[section].items():
