@@ -34,7 +34,7 @@ def test_short_run_writes_every_output(tmp_path):
     out = tmp_path / "out"
     result = cli("run", scenario, "--out", out)
     assert result.returncode == 0, result.stderr
-    assert "t =" in result.stderr  # progress
+    assert "30/30 s" in result.stderr  # the progress bar reached the end
     summary = json.loads((out / "summary.json").read_text())
     assert summary["parameter_names"] == list(PARAMETER_NAMES)
     assert len(summary["nominal"]) == len(summary["final_estimate"]) == 34

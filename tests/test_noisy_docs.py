@@ -77,3 +77,22 @@ def test_montecarlo_seed_1_is_current(case):
                     yaml.safe_dump(faults), ("relative+gate", "exhaustive"), 60.0)
     fresh = json.loads(json.dumps(_without_wall(run)))  # as written: tuples -> lists, NaN
     assert fresh == _without_wall(committed[0])
+
+
+@pytest.mark.slow
+def test_noisy_isolability_case_is_current():
+    """One case of docs/noisy/isolability (a33 x 0.7, the thruster 3 losing 30 %),
+    re-simulated, gives the committed rows of every method exactly (but wall times)."""
+    from fdi_drake.campaign import _run_case
+
+    document = json.loads((DOCS / "isolability" / "campaign.json").read_text())
+    settings = document["settings"]
+    committed = [r for r in document["rows"] if r["parameter"] == "a33" and r["factor"] == 0.7]
+    assert len(committed) == len(settings["methods"])
+    scenario = load_scenario(NOISY)
+    scenario.faults = []
+    fresh = _run_case(scenario_to_yaml(scenario), "a33", 0.7, settings["fault_time"],
+                      tuple(settings["methods"]))["rows"]
+    strip = [{k: v for k, v in r.items() if k != "wall_time_s"} for r in committed]
+    assert json.loads(json.dumps([{k: v for k, v in r.items() if k != "wall_time_s"}
+                                  for r in fresh])) == strip
