@@ -195,12 +195,9 @@ def cmd_montecarlo(args):
                                         current_speeds=speeds, fault_cases=cases,
                                         detection_window=window)
     if not args.quiet:
-        missing = [m for m in montecarlo.ESTIMATOR_METHODS if m not in estimators]
-        note = (f" ({', '.join(missing)} not available in this build)"
-                if args.estimators is None and missing else "")
         print(f"fdi-drake: Monte Carlo of {args.scenario}: {len(tasks)} runs of "
               f"{scenario.duration:g} s ({seeds} seeds x estimators "
-              f"{', '.join(estimators)}{note} x "
+              f"{', '.join(estimators)} x "
               f"{len(noise or [None])} noise levels x {len(speeds or [None])} current speeds "
               f"x {len(cases)} fault cases), methods {', '.join(methods)}, "
               + (f"on {args.scheduler}" if args.scheduler

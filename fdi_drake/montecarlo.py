@@ -121,25 +121,10 @@ def check_current_speeds(speeds) -> tuple[float, ...]:
     return _numbers(speeds, "current_speeds")
 
 
-def estimator_available(method: str) -> bool:
-    """Whether the diagram builds `method`'s estimator. Only NS-AID exists until the RLS
-    and EKF systems are merged: until then the diagram builds NS-AID whatever
-    ``estimator.method`` says, and a run of "rls" would silently be NS-AID's."""
-    if method == "nsaid":
-        return True
-    from .diagram import build_fdi_diagram  # Drake: only when another estimator is asked
-    from .systems import NsAidEstimator
-
-    fdi = build_fdi_diagram(dataclasses.replace(
-        Scenario(duration=1.0), estimator=dataclasses.replace(Scenario().estimator,
-                                                              method=method)))
-    return not isinstance(fdi.estimator, NsAidEstimator)
-
-
 def check_estimators(estimators=None) -> tuple[str, ...]:
-    """Estimator methods, deduplicated in order. None: every available one."""
+    """Estimator methods, deduplicated in order. None: all of them."""
     if estimators is None:
-        return tuple(m for m in ESTIMATOR_METHODS if estimator_available(m))
+        return ESTIMATOR_METHODS
     estimators = tuple(dict.fromkeys(estimators))
     if not estimators:
         raise MonteCarloError("estimators", "no estimators given")
@@ -147,10 +132,6 @@ def check_estimators(estimators=None) -> tuple[str, ...]:
         if m not in ESTIMATOR_METHODS:
             raise MonteCarloError("estimators", f"unknown estimator {m!r} (one of "
                                                 f"{', '.join(ESTIMATOR_METHODS)})")
-    for m in estimators:
-        if not estimator_available(m):
-            raise MonteCarloError("estimators", f"{m} is not available in this build "
-                                                "(the diagram has no such estimator system)")
     return estimators
 
 
@@ -626,7 +607,6 @@ __all__ = [
     "check_noise_levels",
     "check_seeds",
     "default_fault_cases",
-    "estimator_available",
     "figure_detection_delays",
     "figure_roc",
     "figure_sweep",

@@ -24,7 +24,6 @@ from fdi_drake.montecarlo import (
     check_noise_levels,
     check_seeds,
     default_fault_cases,
-    estimator_available,
     load_fault_cases,
     montecarlo_tasks,
     run_montecarlo,
@@ -188,7 +187,8 @@ def test_settings_checks():
         check_noise_levels(Scenario(), ["1"])
     with pytest.raises(MonteCarloError, match="unknown estimator 'foo'"):
         check_estimators(["foo"])
-    assert estimator_available("nsaid") and "nsaid" in check_estimators(None)
+    assert check_estimators(None) == ("nsaid", "rls", "ekf")
+    assert check_estimators(["ekf", "nsaid", "ekf"]) == ("ekf", "nsaid")
 
 
 # --------------------------------------------------------------------------- CLI
@@ -301,16 +301,6 @@ def test_cli_unreachable_scheduler_in_a_fresh_process(tmp_path):
         lines = result.stderr.strip().splitlines()
         assert len(lines) == 1 and "--scheduler: cannot reach" in lines[0], result.stderr
         assert not (tmp_path / "out").exists()
-
-
-def test_unavailable_estimator_is_refused_not_run_as_nsaid():
-    # Until the RLS and EKF systems exist, asking for one must not silently run NS-AID.
-    for method in ("rls", "ekf"):
-        if estimator_available(method):
-            continue
-        with pytest.raises(MonteCarloError, match=f"{method} is not available"):
-            check_estimators([method])
-        assert method not in check_estimators(None)
 
 
 def test_scenario_round_trip_keeps_the_sections_a_task_needs():
