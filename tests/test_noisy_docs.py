@@ -63,18 +63,34 @@ def test_calibration_seed_1001_is_current():
                             rel_tol=5e-3), signal
 
 
+#: One committed run of each Monte Carlo folder (seed 1): folder, estimator, noise level,
+#: current speed, fault case.
+CHECKED_RUNS = [
+    ("montecarlo", "nsaid", None, None, SCENARIO_CASE),
+    ("montecarlo", "nsaid", None, None, FAULT_FREE_CASE),
+    ("baselines", "rls", None, None, SCENARIO_CASE),
+    ("baselines", "ekf", None, None, FAULT_FREE_CASE),
+    ("noise_levels", "nsaid", 2.0, None, FAULT_FREE_CASE),
+    ("current_speeds", "nsaid", None, 0.1, SCENARIO_CASE),
+    ("deadzone/montecarlo", "nsaid", None, None, SCENARIO_CASE),
+]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("case", [SCENARIO_CASE, FAULT_FREE_CASE])
-def test_montecarlo_seed_1_is_current(case):
-    """Seed 1 of docs/noisy/montecarlo, with and without the paper's faults, re-simulated
-    gives the committed per-run metrics exactly (but wall times)."""
-    committed = [r for r in _committed_runs("montecarlo")
-                 if r["seed"] == 1 and r["fault_case"] == case and r["estimator"] == "nsaid"]
+@pytest.mark.parametrize("folder, estimator, noise_level, current_speed, case", CHECKED_RUNS)
+def test_montecarlo_run_is_current(folder, estimator, noise_level, current_speed, case):
+    """Seed 1 of a committed Monte Carlo table, re-simulated from the scenario file it
+    names, gives the committed per-run metrics exactly (but wall times)."""
+    settings = json.loads((DOCS / folder / "metrics.json").read_text())["settings"]
+    committed = [r for r in _committed_runs(folder)
+                 if (r["seed"], r["estimator"], r["noise_level"], r["current_speed"],
+                     r["fault_case"]) == (1, estimator, noise_level, current_speed, case)]
     assert len(committed) == 1
-    scenario = load_scenario(NOISY)
+    scenario = load_scenario(ROOT / settings["scenario_file"])
     faults = [] if case == FAULT_FREE_CASE else [dataclasses.asdict(f) for f in scenario.faults]
-    run = _run_task(scenario_to_yaml(scenario), 1, "nsaid", None, None, case,
-                    yaml.safe_dump(faults), ("relative+gate", "exhaustive"), 60.0)
+    run = _run_task(scenario_to_yaml(scenario), 1, estimator, noise_level, current_speed, case,
+                    yaml.safe_dump(faults), tuple(settings["methods"]),
+                    settings["detection_window_s"])
     fresh = json.loads(json.dumps(_without_wall(run)))  # as written: tuples -> lists, NaN
     assert fresh == _without_wall(committed[0])
 
