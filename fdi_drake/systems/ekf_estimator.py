@@ -3,17 +3,16 @@
 import math
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
 from ..ekf import ekf_update, initial_covariance
 from ..nsaid import EstimatorDiverged, observer_acceleration
-from ..parameters import NUM_PARAMETERS
-from ..rls import with_fixed
 from ..uuv3dof import acceleration
 from ._fast import continuous_state_list, input_list
+from ._fixed_scale import FixedScaleEstimator
 
 
-class EkfEstimator(LeafSystem):
+class EkfEstimator(FixedScaleEstimator):
     """Joint state-parameter EKF on [v, theta without the fixed parameters], in NS-AID's place.
 
     Input ports: ``q``, ``v``, ``xi`` (3 each).
@@ -29,31 +28,18 @@ class EkfEstimator(LeafSystem):
     def __init__(self, theta_hat0, fixed_indices, alpha, sample_period, parameter_variance,
                  process_std_v, process_std_theta, measurement_std, vhat0=(0.0, 0.0, 0.0)):
         super().__init__()
-        fixed_indices = [int(i) for i in fixed_indices]
-        self._fixed = (fixed_indices, [float(theta_hat0[i]) for i in fixed_indices])
+        fixed_indices = self._declare_inputs(theta_hat0, fixed_indices)
         self._alpha = float(alpha)
         self._noise = (float(sample_period), float(process_std_v), float(process_std_theta),
                        np.asarray(measurement_std, dtype=float))
-        n = NUM_PARAMETERS - len(fixed_indices)
-        self._n = n
-        self._q = self.DeclareVectorInputPort("q", 3)
-        self._v = self.DeclareVectorInputPort("v", 3)
-        self._xi = self.DeclareVectorInputPort("xi", 3)
+        n = self._n
         self.DeclareContinuousState(BasicVector(np.concatenate([vhat0, vhat0]).astype(float)))
         theta_free0 = np.delete(np.asarray(theta_hat0, dtype=float), fixed_indices)
         p0 = initial_covariance(n, parameter_variance, measurement_std)
         self._estimate = self.DeclareDiscreteState(np.concatenate([theta_free0, p0.ravel()]))
         self.DeclarePeriodicUnrestrictedUpdateEvent(
             period_sec=sample_period, offset_sec=sample_period, update=self._update)
-        self.DeclareVectorOutputPort("vhat", 3, self._calc_vhat,
-                                     prerequisites_of_calc={self.xc_ticket()})
-        self.DeclareVectorOutputPort("theta_hat", NUM_PARAMETERS, self._calc_theta_hat,
-                                     prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("dv", 3, self._calc_dv)
-
-    def _theta_hat(self, context):
-        theta_free = context.get_discrete_state(self._estimate).value()[:self._n]
-        return with_fixed(theta_free, *self._fixed)
+        self._declare_outputs()
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = continuous_state_list(context)
@@ -79,13 +65,3 @@ class EkfEstimator(LeafSystem):
             np.concatenate([theta, covariance.ravel()]))
         x[3:] = v_post
         state.get_mutable_continuous_state().SetFromVector(x)
-
-    def _calc_vhat(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:3])
-
-    def _calc_theta_hat(self, context, output: BasicVector):
-        output.SetFromVector(self._theta_hat(context))
-
-    def _calc_dv(self, context, output: BasicVector):
-        vhat = context.get_continuous_state_vector().CopyToVector()[:3]
-        output.SetFromVector(vhat - self._v.Eval(context))

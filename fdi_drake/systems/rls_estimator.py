@@ -3,22 +3,21 @@
 import math
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector
 
 from ..nsaid import EstimatorDiverged, observer_acceleration
-from ..parameters import NUM_PARAMETERS
 from ..rls import (
     NUM_SIGNALS,
     filter_rates,
     filtered_regressor,
     rls_update,
     split_fixed,
-    with_fixed,
 )
 from ._fast import continuous_state_list, input_list
+from ._fixed_scale import FixedScaleEstimator
 
 
-class RlsEstimator(LeafSystem):
+class RlsEstimator(FixedScaleEstimator):
     """Recursive least squares with forgetting on the filtered regressor, in NS-AID's place.
 
     Input ports: ``q``, ``v``, ``xi`` (3 each).
@@ -33,16 +32,11 @@ class RlsEstimator(LeafSystem):
     def __init__(self, theta_hat0, fixed_indices, alpha, sample_period, forgetting_factor,
                  filter_bandwidth, initial_covariance, vhat0=(0.0, 0.0, 0.0)):
         super().__init__()
-        fixed_indices = [int(i) for i in fixed_indices]
-        self._fixed = (fixed_indices, [float(theta_hat0[i]) for i in fixed_indices])
+        fixed_indices = self._declare_inputs(theta_hat0, fixed_indices)
         self._alpha = float(alpha)
         self._forgetting = float(forgetting_factor)
         self._bandwidth = float(filter_bandwidth)
-        n = NUM_PARAMETERS - len(fixed_indices)
-        self._n = n
-        self._q = self.DeclareVectorInputPort("q", 3)
-        self._v = self.DeclareVectorInputPort("v", 3)
-        self._xi = self.DeclareVectorInputPort("xi", 3)
+        n = self._n
         # v_f(0) = vhat0 = v(0) makes Y_f theta = 0 hold from t = 0 (zero-state filters).
         self.DeclareContinuousState(BasicVector(np.concatenate(
             [vhat0, vhat0, np.zeros(NUM_SIGNALS)]).astype(float)))
@@ -51,15 +45,7 @@ class RlsEstimator(LeafSystem):
             [theta_free0, (initial_covariance * np.eye(n)).ravel()]))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=sample_period, offset_sec=sample_period, update=self._update)
-        self.DeclareVectorOutputPort("vhat", 3, self._calc_vhat,
-                                     prerequisites_of_calc={self.xc_ticket()})
-        self.DeclareVectorOutputPort("theta_hat", NUM_PARAMETERS, self._calc_theta_hat,
-                                     prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("dv", 3, self._calc_dv)
-
-    def _theta_hat(self, context):
-        theta_free = context.get_discrete_state(self._estimate).value()[:self._n]
-        return with_fixed(theta_free, *self._fixed)
+        self._declare_outputs()
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = continuous_state_list(context)
@@ -83,13 +69,3 @@ class RlsEstimator(LeafSystem):
             raise EstimatorDiverged(f"RLS estimate is not finite at t = {context.get_time():.6g} s")
         discrete_state.get_mutable_vector(self._estimate).SetFromVector(
             np.concatenate([theta, covariance.ravel()]))
-
-    def _calc_vhat(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:3])
-
-    def _calc_theta_hat(self, context, output: BasicVector):
-        output.SetFromVector(self._theta_hat(context))
-
-    def _calc_dv(self, context, output: BasicVector):
-        vhat = context.get_continuous_state_vector().CopyToVector()[:3]
-        output.SetFromVector(vhat - self._v.Eval(context))
