@@ -339,7 +339,7 @@ def make_parser():
     mc.add_argument("--seeds", default="20", metavar="N",
                     help="evaluation seeds 1..N for the sensor noise and current (default 20)")
     mc.add_argument("--estimators", nargs="+", metavar="NAME",
-                    help="estimators: nsaid, rls, ekf (default: every one available)")
+                    help="estimators: nsaid, rls, ekf (default: all three)")
     mc.add_argument("--methods", nargs="+", default=list(("relative+gate", "exhaustive")),
                     metavar="METHOD", help="isolation methods, as for isolability (default: "
                                            "relative+gate exhaustive)")

@@ -9,6 +9,8 @@ from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, 
 from fdi_drake.scenario import Scenario, ScenarioError, load_scenario_text, validate
 from fdi_drake.systems import EkfEstimator, NsAidEstimator, RlsEstimator
 
+from _helpers import ports
+
 Q = np.array([1.0, -2.0, 0.4])
 V = np.array([0.3, -0.2, 0.5])
 XI = np.array([0.8, -0.5, 0.3])
@@ -19,12 +21,6 @@ def normalised_error(theta_hat, truth):
     return np.linalg.norm(theta_hat / np.linalg.norm(theta_hat) - truth / np.linalg.norm(truth))
 
 
-def ports(system):
-    inputs = {system.get_input_port(i).get_name(): system.get_input_port(i).size()
-              for i in range(system.num_input_ports())}
-    outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
-               for i in range(system.num_output_ports())}
-    return inputs, outputs
 
 
 DVL_NOISE = {"q": [0.05, 0.05, 0.002], "v": [0.005, 0.005, 0.002]}  # issue 7

@@ -34,6 +34,8 @@ from fdi_drake.diagram import LOGGED_SIGNALS
 from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
 from fdi_drake.scenario import Detection, Fault, Isolation, Scenario, load_scenario
 
+from _helpers import NOMINAL, scaled
+
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "scenarios" / "paper_3dof.yaml"
 CONVERGED = {name: float(value) for name, value in zip(PARAMETER_NAMES, PAPER_TRUE)}
@@ -48,14 +50,6 @@ def converged_scenario(duration, arm_time, **changes):
 # ----------------------------------------------------------------------- synthetic logs
 
 LOG_PERIOD = 0.1
-NOMINAL = np.array(PAPER_TRUE, dtype=float)
-
-
-def scaled(**factors):
-    theta = NOMINAL.copy()
-    for name, factor in factors.items():
-        theta[INDEX[name]] *= factor
-    return theta
 
 
 #: Estimates that the exhaustive QS-FI isolates as:

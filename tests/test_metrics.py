@@ -17,18 +17,12 @@ from fdi_drake.metrics import (
     roc_data,
     run_metrics,
 )
-from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE
+from fdi_drake.parameters import INDEX, NUM_PARAMETERS
 from fdi_drake.scenario import Detection, Fault, Scenario
 
+from _helpers import NOMINAL, scaled
+
 LOG_PERIOD = 0.1
-NOMINAL = np.array(PAPER_TRUE, dtype=float)
-
-
-def scaled(**factors):
-    theta = NOMINAL.copy()
-    for name, factor in factors.items():
-        theta[INDEX[name]] *= factor
-    return theta
 
 
 # What the exhaustive QS-FI (and the relative method) report for these estimates

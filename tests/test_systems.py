@@ -23,17 +23,13 @@ from fdi_drake.systems import (
     Uuv3DofPlant,
 )
 
+from _helpers import ports
+
 Q = np.array([1.0, -2.0, 0.4])
 V = np.array([0.3, -0.2, 0.5])
 XI = np.array([0.8, -0.5, 0.3])
 
 
-def ports(system):
-    inputs = {system.get_input_port(i).get_name(): system.get_input_port(i).size()
-              for i in range(system.num_input_ports())}
-    outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
-               for i in range(system.num_output_ports())}
-    return inputs, outputs
 
 
 def test_plant_ports_state_and_derivatives():

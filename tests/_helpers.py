@@ -1,0 +1,25 @@
+"""Helpers shared by several test modules (imported as ``_helpers``: pytest puts this
+folder on sys.path)."""
+
+import numpy as np
+
+from fdi_drake.parameters import INDEX, PAPER_TRUE
+
+NOMINAL = np.array(PAPER_TRUE, dtype=float)
+
+
+def scaled(**factors):
+    """The paper's true parameters with the named ones multiplied by their factors."""
+    theta = NOMINAL.copy()
+    for name, factor in factors.items():
+        theta[INDEX[name]] *= factor
+    return theta
+
+
+def ports(system):
+    """({input name: size}, {output name: size}) of a Drake system."""
+    inputs = {system.get_input_port(i).get_name(): system.get_input_port(i).size()
+              for i in range(system.num_input_ports())}
+    outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
+               for i in range(system.num_output_ports())}
+    return inputs, outputs
