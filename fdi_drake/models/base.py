@@ -1,0 +1,185 @@
+"""The model interface: what a vehicle model gives every layer of fdi-drake.
+
+A model is a second-order vehicle whose plant and actuator parameters enter linearly,
+W_pa(vdot, v, q, xi) theta_pa = 0 (paper eqs. (2)-(3)), of the Kirchhoff form
+
+    M vdot + C(v) v + (the rest: drag, restoring terms) = tau(xi),   C(v) v = A(v) M v,
+
+so that the regressor splits as
+
+    W_pa(vdot, v, q, xi) = [w_mass(vdot) + A(v) w_mass(v),  w_other(v, q, xi)]
+
+with theta_M = theta[blocks["M"]] the mass block (first) and w_other the columns of every
+other block (drag, restoring, and -G_a(xi) for the actuators). From this structure the
+NS-AID laws (Lyapunov function of eq. (33), notes section 1) are the same for every model:
+
+    M^ vhat_dot = (the model's force under theta_hat at the measured v) - alpha M^ dv
+    theta_M_dot = gamma_M (w_mass(v)^T A(v)^T dv + w_mass(dv)^T (vhat_dot + alpha dv))
+    theta_k_dot = +gamma_k w_other(v, q, xi)[:, block k]^T dv        (every other block)
+
+so that Vdot = -alpha dv^T M dv (M the plant's; psi2 = vhat_dot + alpha dv uses the
+symmetry of M: dv^T M(dtheta) psi2 = psi2^T M(dtheta) dv).
+
+`reference_nsaid_rates` writes them with numpy from the structure; a model's
+`nsaid_rates` is the fast (compiled) form of the same, and tests check the two agree.
+
+A new model is one folder under ``fdi_drake/models/`` with a subclass of `VehicleModel`
+filling in the attributes and methods below, registered in ``fdi_drake.models.MODELS``.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class ParameterBlock:
+    """A block of theta_pa sharing one adaptation gain, ``gamma_<name>``."""
+    name: str          # "M" for the mass block (it must be the first); e.g. "D1", "G", "a"
+    start: int
+    stop: int
+    description: str   # one line, for the scenario's comments and error messages
+
+    @property
+    def slice(self) -> slice:
+        return slice(self.start, self.stop)
+
+    @property
+    def gain_name(self) -> str:
+        return f"gamma_{self.name}"
+
+
+class VehicleModel:
+    """Base class of the vehicle models. Subclasses set the class attributes and
+    implement the methods marked `NotImplementedError`.
+
+    Attributes:
+      name: the scenario's ``model:`` key, e.g. "uuv3dof".
+      nq, nv, nu: sizes of q (configuration), v (body velocity), xi (commands).
+      parameter_names: theta_pa's entries, in order (names used by faults, overrides).
+      blocks: the ParameterBlocks, in order, covering theta_pa; blocks[0] is "M".
+      q_labels, v_labels, xi_labels: short ASCII names of each entry (CSV columns
+        "q_<label>", figure axes), e.g. ("x", "z", "pitch").
+      current_labels: world-frame current components the plant takes, e.g. ("x", "z").
+      theta_true: the published (or paper's) true parameters.
+      theta_initial_estimate: the estimator's default start.
+      default_gains: {"alpha": ..., "gamma_<block>": ...} for every block.
+      non_negative: indices of parameters >= 0 for any vehicle (projection).
+      scale_indices: indices the baselines (RLS, EKF) fix to remove W theta = 0's
+        nullspace (the scale, and any other symmetric direction of the model).
+      q0, v0: the default initial state.
+    """
+
+    name: str
+    nq: int
+    nv: int
+    nu: int
+    parameter_names: tuple[str, ...]
+    blocks: tuple[ParameterBlock, ...]
+    q_labels: tuple[str, ...]
+    v_labels: tuple[str, ...]
+    xi_labels: tuple[str, ...]
+    current_labels: tuple[str, ...]
+    theta_true: np.ndarray
+    theta_initial_estimate: np.ndarray
+    default_gains: dict
+    non_negative: tuple[int, ...] = ()
+    scale_indices: tuple[int, ...] = (0,)
+    q0: tuple[float, ...]
+    v0: tuple[float, ...]
+
+    # ---------------------------------------------------------------- derived
+
+    @property
+    def num_parameters(self) -> int:
+        return len(self.parameter_names)
+
+    @property
+    def index(self) -> dict[str, int]:
+        return {name: i for i, name in enumerate(self.parameter_names)}
+
+    def block(self, name) -> ParameterBlock:
+        return next(b for b in self.blocks if b.name == name)
+
+    @property
+    def gain_names(self) -> tuple[str, ...]:
+        """alpha, then gamma_<block> for each block: the order of `gain_vector`."""
+        return ("alpha",) + tuple(b.gain_name for b in self.blocks)
+
+    def gain_vector(self, gains: dict) -> np.ndarray:
+        """[alpha, gamma per block] as the kernels take it."""
+        return np.array([float(gains[n]) for n in self.gain_names])
+
+    def gamma_per_parameter(self, gains: dict) -> np.ndarray:
+        gamma = np.empty(self.num_parameters)
+        for b in self.blocks:
+            gamma[b.slice] = float(gains[b.gain_name])
+        return gamma
+
+    # ---------------------------------------------------------------- structure (numpy)
+
+    def w_mass(self, a) -> np.ndarray:
+        """(nv, |M block|): M a = w_mass(a) theta_M."""
+        raise NotImplementedError
+
+    def coriolis_operator(self, v) -> np.ndarray:
+        """A(v) (nv, nv) with C(v) v = A(v) M v."""
+        raise NotImplementedError
+
+    def w_other(self, v, q, xi) -> np.ndarray:
+        """(nv, p - |M block|): the columns of every block after M (actuators as -G_a)."""
+        raise NotImplementedError
+
+    def regressor(self, vdot, v, q, xi) -> np.ndarray:
+        """W_pa(vdot, v, q, xi) (nv, p) with W_pa theta_pa = 0 along the plant's motion."""
+        w_m = self.w_mass(vdot) + self.coriolis_operator(v) @ self.w_mass(v)
+        return np.hstack([w_m, self.w_other(v, q, xi)])
+
+    def mass_matrix(self, theta) -> np.ndarray:
+        """M(theta) (nv, nv), from theta_M."""
+        raise NotImplementedError
+
+    # ---------------------------------------------------------------- fast kernels
+
+    def acceleration(self, theta, q, v, xi, v_relative=None) -> np.ndarray:
+        """vdot of the plant (nv), drag on `v_relative` when given (a current)."""
+        raise NotImplementedError
+
+    def kinematics(self, q, v) -> np.ndarray:
+        """qdot (nq) from the body velocity."""
+        raise NotImplementedError
+
+    def relative_velocity(self, q, v, current) -> np.ndarray:
+        """The body velocity relative to the water for a world-frame `current`."""
+        raise NotImplementedError
+
+    def observer_acceleration(self, theta, alpha, q, v, xi, v_obs) -> np.ndarray:
+        """eq. (24) with theta held: M^-1 (force under theta at v) - alpha (v_obs - v)."""
+        return (np.asarray(self.acceleration(theta, q, v, xi))
+                - alpha * (np.asarray(v_obs, float) - np.asarray(v, float)))
+
+    def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat) -> np.ndarray:
+        """(vhat_dot, theta_hat_dot) (nv + p): the compiled form of
+        `reference_nsaid_rates`; the base class falls back to the reference."""
+        return reference_nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat)
+
+    def normalize_q(self, q) -> np.ndarray:
+        """q with any unit-norm part (a quaternion) renormalised; identity by default."""
+        return np.asarray(q, dtype=float)
+
+
+def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat):
+    """The NS-AID laws from the model's structure (module docstring), in numpy."""
+    gain_vector = np.asarray(gain_vector, dtype=float)
+    alpha = gain_vector[0]
+    v, vhat = np.asarray(v, float), np.asarray(vhat, float)
+    dv = vhat - v
+    vhat_dot = np.asarray(model.observer_acceleration(theta_hat, alpha, q, v, xi, vhat))
+    m = model.blocks[0].slice
+    theta_dot = np.empty(model.num_parameters)
+    theta_dot[m] = (model.w_mass(v).T @ (model.coriolis_operator(v).T @ dv)
+                    + model.w_mass(dv).T @ (vhat_dot + alpha * dv))
+    theta_dot[m.stop:] = model.w_other(v, q, xi).T @ dv
+    for k, b in enumerate(model.blocks):
+        theta_dot[b.slice] *= gain_vector[1 + k]
+    return np.concatenate([vhat_dot, theta_dot])
