@@ -1,4 +1,4 @@
-"""Timing of the fault isolation methods (fdi_drake.isolation).
+"""Timing of the fault isolation methods (fdi_drake.fdi.isolation).
 
     python benchmarks/bench_isolation.py [--quick] [--max-exhaustive SECONDS]
 
@@ -23,8 +23,8 @@ try:
 except ImportError:   # run from a checkout: put the repository root on the path
     sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from fdi_drake.isolation import _exhaustive_reference, isolate  # noqa: E402
-from fdi_drake.parameters import PAPER_TRUE  # noqa: E402
+from fdi_drake.fdi.isolation import _exhaustive_reference, isolate  # noqa: E402
+from fdi_drake.models.uuv3dof.parameters import PAPER_TRUE  # noqa: E402
 
 EPS = 0.05
 

@@ -3,7 +3,7 @@ folder on sys.path)."""
 
 import numpy as np
 
-from fdi_drake.parameters import INDEX, PAPER_TRUE
+from fdi_drake.models.uuv3dof.parameters import INDEX, PAPER_TRUE
 
 NOMINAL = np.array(PAPER_TRUE, dtype=float)
 

@@ -3,10 +3,15 @@
 import numpy as np
 import pytest
 
-from fdi_drake import ekf, nsaid, rls, uuv3dof
-from fdi_drake.diagram import build_fdi_diagram, make_simulator
-from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
-from fdi_drake.scenario import Scenario, ScenarioError, load_scenario_text, validate
+from fdi_drake.fdi import ekf
+from fdi_drake.fdi.nsaid import robust_rates
+from fdi_drake.models.uuv3dof import MODEL, regressor_signals
+from fdi_drake.models.uuv3dof import nsaid as laws
+from fdi_drake.fdi import rls
+from fdi_drake.models.uuv3dof import dynamics as uuv3dof
+from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
+from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
+from fdi_drake.app.scenario import Scenario, ScenarioError, load_scenario_text, validate
 from fdi_drake.systems import EkfEstimator, NsAidEstimator, RlsEstimator
 
 from _helpers import ports
@@ -48,7 +53,7 @@ def test_regressor_from_signals_is_the_regressor(trial):
     rng = np.random.default_rng(trial)
     vdot, v, q, xi = rng.normal(size=(4, 3))
     np.testing.assert_allclose(
-        rls.regressor_from_signals(vdot, rls.regressor_signals(v, q, xi)),
+        regressor_signals.regressor_from_signals(vdot, regressor_signals.regressor_signals(v, q, xi)),
         uuv3dof.regressor(vdot, v, q, xi), atol=1e-14)
 
 
@@ -56,7 +61,7 @@ def test_the_pitch_row_has_a_scale_of_its_own_in_the_paper_plant():
     # Why the baselines fix a second parameter: scaling the pitch-only block of the
     # paper's truth keeps W theta = 0, so one fixed parameter leaves a free direction.
     rng = np.random.default_rng(5)
-    pitch = [INDEX[name] for name in rls.PITCH_ONLY]
+    pitch = [INDEX[name] for name in MODEL.pitch_only]
     scaled = PAPER_TRUE.copy()
     scaled[pitch] *= 0.25
     for _ in range(5):
@@ -109,7 +114,7 @@ def test_ekf_jacobians_match_finite_differences(trial):
     rng = np.random.default_rng(50 + trial)
     theta = PAPER_INITIAL_ESTIMATE + 0.2 * rng.normal(size=NUM_PARAMETERS)
     q, v, xi = rng.normal(size=(3, 3))
-    vdot, d_v, d_theta = ekf.acceleration_jacobians(theta, q, v, xi)
+    vdot, d_v, d_theta = ekf.acceleration_jacobians(MODEL, theta, q, v, xi)
     np.testing.assert_allclose(vdot, uuv3dof.acceleration(theta, q, v, xi))
     h = 1e-6
 
@@ -130,12 +135,12 @@ def test_ekf_update_moves_nothing_without_innovation_and_corrects_with_it():
     free = np.delete(PAPER_TRUE, FIXED)
     cov = ekf.initial_covariance(len(free), 0.01, [1e-3] * 3)
     args = (Q, V, XI, FIXED, PAPER_TRUE[FIXED], 0.1, 1e-2, 1e-3, np.full(3, 1e-3))
-    v_post, theta, p = ekf.ekf_update(V, free, cov, *args)
+    v_post, theta, p = ekf.ekf_update(MODEL, V, free, cov, *args)
     np.testing.assert_allclose(v_post, V, atol=1e-15)
     np.testing.assert_allclose(theta, free, atol=1e-15)
     assert np.all(np.linalg.eigvalsh(p) > 0)
     # A prior 0.01 off: the posterior v moves most of the way to the measurement.
-    v_post, theta, _ = ekf.ekf_update(V + 0.01, free, cov, *args)
+    v_post, theta, _ = ekf.ekf_update(MODEL, V + 0.01, free, cov, *args)
     assert np.abs(v_post - V).max() < 0.002 and np.abs(theta - free).max() > 0
 
 
@@ -143,8 +148,8 @@ def test_ekf_update_moves_nothing_without_innovation_and_corrects_with_it():
 
 
 @pytest.mark.parametrize("system", [
-    RlsEstimator(PAPER_INITIAL_ESTIMATE, FIXED, 1.0, 0.1, 0.999, 1.0, 100.0),
-    EkfEstimator(PAPER_INITIAL_ESTIMATE, FIXED, 1.0, 0.1, 0.01, 1e-2, 3e-3, [1e-3] * 3),
+    RlsEstimator(MODEL, PAPER_INITIAL_ESTIMATE, FIXED, 1.0, 0.1, 0.999, 1.0, 100.0),
+    EkfEstimator(MODEL, PAPER_INITIAL_ESTIMATE, FIXED, 1.0, 0.1, 0.01, 1e-2, 3e-3, [1e-3] * 3),
 ], ids=["rls", "ekf"])
 def test_baseline_ports_state_and_feedthrough(system):
     assert ports(system) == ({"q": 3, "v": 3, "xi": 3}, {"vhat": 3, "theta_hat": 34, "dv": 3})
@@ -164,7 +169,7 @@ def test_baseline_ports_state_and_feedthrough(system):
     # vhat follows NS-AID's observer law with theta held at the estimate.
     np.testing.assert_allclose(
         system.EvalTimeDerivatives(context).CopyToVector()[:3],
-        nsaid.observer_acceleration(PAPER_INITIAL_ESTIMATE, 1.0, Q, V, XI, vhat))
+        laws.observer_acceleration(PAPER_INITIAL_ESTIMATE, 1.0, Q, V, XI, vhat))
     np.testing.assert_allclose(system.GetOutputPort("dv").Eval(context), vhat - V)
     v_port = system.GetInputPort("v").get_index()
     for port in ("vhat", "theta_hat"):
@@ -190,18 +195,19 @@ def test_robust_gains_reach_the_nsaid_system():
     est = build_fdi_diagram(scenario).estimator
     context = est.CreateDefaultContext()
     vhat, theta_hat = V + [-0.03, 0.04, 0.0], 1.5 * PAPER_TRUE
-    theta_hat[list(nsaid.NON_NEGATIVE[3:])] = 0.0  # the drag diagonals at their bound,
+    theta_hat[list(laws.NON_NEGATIVE[3:])] = 0.0  # the drag diagonals at their bound,
     # with this dv some of them pointing outwards
     context.SetContinuousState(np.concatenate([vhat, theta_hat]))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    expected = nsaid.robust_nsaid_derivatives(scenario.gains, 0.01, 0.01, PAPER_INITIAL_ESTIMATE,
-                                              Q, V, XI, vhat, theta_hat, nsaid.NON_NEGATIVE)
+    paper_laws = laws.nsaid_derivatives(scenario.nsaid_gains().vector(MODEL), Q, V, XI, vhat,
+                                        theta_hat)
+    expected = robust_rates(paper_laws, 3, 0.01, 0.01, PAPER_INITIAL_ESTIMATE, V, vhat,
+                            theta_hat, laws.NON_NEGATIVE)
     rates = est.EvalTimeDerivatives(context).CopyToVector()
     np.testing.assert_allclose(rates, expected)
-    unprojected = nsaid.robust_nsaid_derivatives(scenario.gains, 0.01, 0.01,
-                                                 PAPER_INITIAL_ESTIMATE, Q, V, XI, vhat,
-                                                 theta_hat)
+    unprojected = robust_rates(paper_laws, 3, 0.01, 0.01, PAPER_INITIAL_ESTIMATE, V, vhat,
+                               theta_hat)
     assert not np.allclose(rates, unprojected)  # the projection acted
 
 
@@ -210,7 +216,7 @@ def test_filtered_regressor_annihilates_the_truth_along_a_trajectory():
     context = fdi.estimator.GetMyContextFromRoot(simulator.get_context())
     x = context.get_continuous_state_vector().CopyToVector()
     v = fdi.estimator.GetInputPort("v").Eval(context)
-    y_f = rls.filtered_regressor(1.0, v, x[3:6], x[6:])
+    y_f = rls.filtered_regressor(MODEL, 1.0, v, x[3:6], x[6:])
     scale = np.linalg.norm(y_f) * np.linalg.norm(PAPER_TRUE)
     assert np.linalg.norm(y_f @ PAPER_TRUE) < 1e-3 * scale
     assert np.linalg.norm(y_f @ PAPER_INITIAL_ESTIMATE) > 1e-2 * scale  # not trivially zero
@@ -283,9 +289,9 @@ def test_estimator_settings_load_and_measurement_noise_defaults():
     scenario = load_scenario_text(
         "estimator: {method: ekf, pitch_fixed_parameter: '', forgetting_factor: 1.0}\n"
         "sensors: {noise_std: {v: [0.005, 0.0, 0.002]}}\n")
-    assert scenario.estimator.fixed_indices() == [INDEX["m11"]]
+    assert scenario.estimator.fixed_indices(MODEL) == [INDEX["m11"]]
     np.testing.assert_array_equal(scenario.measurement_noise_std(), [0.005, 1e-3, 0.002])
-    assert Scenario().estimator.fixed_indices() == FIXED
+    assert Scenario().estimator.fixed_indices(MODEL) == FIXED
     # NS-AID fixes nothing, so its scenarios may start the baselines' fixed parameters at 0.
     assert load_scenario_text("initial_estimate: {m11: 0.0}").estimator.method == "nsaid"
     scenario.estimator.measurement_noise_std = [0.1, 0.2, 0.3]
@@ -299,8 +305,8 @@ def test_baselines_in_the_paper_study_detect_and_isolate_both_faults(method):
     # each fault and at the end, and detections at 1200.1 s (both signals) and 2400.1 s.
     from pathlib import Path
 
-    from fdi_drake.run import simulate
-    from fdi_drake.scenario import load_scenario
+    from fdi_drake.app.run import simulate
+    from fdi_drake.app.scenario import load_scenario
 
     scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios/paper_3dof.yaml")
     scenario.estimator.method = method

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 import yaml
 
-from fdi_drake import calibration
-from fdi_drake.cli import main
-from fdi_drake.scenario import load_scenario_text
-from fdi_drake.summary import detections
+from fdi_drake.app import calibration
+from fdi_drake.app.cli import main
+from fdi_drake.app.scenario import load_scenario_text
+from fdi_drake.app.summary import detections
 
 # 300 s runs armed from 100 s: 200 s of armed time each, so the test stays short.
 SHORT = """\
@@ -80,7 +80,7 @@ def test_fragment_normalises_each_channel_and_keeps_a_margin():
 
 
 def test_calibrate_reaches_its_target_on_held_out_seeds(tmp_path, capsys):
-    from fdi_drake.run import simulate
+    from fdi_drake.app.run import simulate
 
     source = tmp_path / "short.yaml"
     source.write_text(SHORT)

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fdi_drake import isolation
-from fdi_drake.campaign import (
+from fdi_drake.fdi import isolation
+from fdi_drake.app.campaign import (
     CSV_FIELDS,
     OUTPUT_FILES,
     CampaignError,
@@ -28,11 +28,11 @@ from fdi_drake.campaign import (
     run_campaign,
     write_campaign,
 )
-from fdi_drake.cli import main
-from fdi_drake.detection import DETECTION_FIELDS
-from fdi_drake.diagram import LOGGED_SIGNALS
-from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
-from fdi_drake.scenario import Detection, Fault, Isolation, Scenario, load_scenario
+from fdi_drake.app.cli import main
+from fdi_drake.fdi.detection import DETECTION_FIELDS
+from fdi_drake.systems.diagram import LOGGED_SIGNALS
+from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
+from fdi_drake.app.scenario import Detection, Fault, Isolation, Scenario, load_scenario
 
 from _helpers import NOMINAL, scaled
 
@@ -307,7 +307,7 @@ def test_paper_campaign_every_single_fault_is_isolated_and_docs_are_current():
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "fdi_drake.cli", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "fdi_drake.app.cli", *map(str, args)],
                           capture_output=True, text=True, cwd=ROOT, check=False)
 
 
@@ -408,7 +408,7 @@ def test_cli_bad_scenario_is_one_line(tmp_path, capsys):
 
 
 def test_gated_method_label_turns_the_gate_on():
-    from fdi_drake.campaign import method_settings
+    from fdi_drake.app.campaign import method_settings
     scenario = Scenario()
     assert method_settings(scenario, "relative").gate is False
     gated = method_settings(scenario, "relative+gate")

@@ -9,16 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fdi_drake.cli import main
-from fdi_drake.figures import FIGURES
-from fdi_drake.parameters import PAPER_TRUE, PARAMETER_NAMES
+from fdi_drake.app.cli import main
+from fdi_drake.app.figures import FIGURES
+from fdi_drake.models.uuv3dof.parameters import PAPER_TRUE, PARAMETER_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def cli(*args, cwd=None):
     """Run the console entry point in a fresh interpreter, as a user would."""
-    return subprocess.run([sys.executable, "-m", "fdi_drake.cli", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "fdi_drake.app.cli", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd or ROOT)
 
 

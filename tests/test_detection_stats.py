@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from fdi_drake.detection import (
+from fdi_drake.fdi.detection import (
     DETECTION_FIELDS,
     INITIAL_DETECTION,
     Statistic,
@@ -20,8 +20,8 @@ from fdi_drake.detection import (
     statistic_values,
     update_detection,
 )
-from fdi_drake.scenario import Scenario, ScenarioError, load_scenario_text
-from fdi_drake.summary import detections
+from fdi_drake.app.scenario import Scenario, ScenarioError, load_scenario_text
+from fdi_drake.app.summary import detections
 
 ZERO = (0.0, 0.0, 0.0)
 
@@ -136,7 +136,7 @@ def noisy_scenario(statistic, **detection):
 
 
 def test_detector_adds_state_only_for_a_statistic_with_memory():
-    from fdi_drake.diagram import build_fdi_diagram
+    from fdi_drake.systems.diagram import build_fdi_diagram
 
     paper = build_fdi_diagram(Scenario())
     assert paper.detector.num_discrete_state_groups() == 1  # the alarms only
@@ -151,7 +151,7 @@ def test_detector_adds_state_only_for_a_statistic_with_memory():
 def test_logged_fault_signals_are_the_replayed_statistic(statistic):
     """The detector's fault_signals log is what replay_statistic computes from the logged
     residuals (so calibration and ROC curves can work on logs), and its alarms follow."""
-    from fdi_drake.run import simulate
+    from fdi_drake.app.run import simulate
 
     scenario = noisy_scenario(statistic, window=1.0, velocity_error_scale=[0.01, 0.01, 0.007],
                               nominal_error_scale=[0.01, 0.01, 0.007],

@@ -6,17 +6,17 @@ import math
 import numpy as np
 import pytest
 
-from fdi_drake.detection import DETECTION_FIELDS, INITIAL_DETECTION, alarm_on, update_detection
-from fdi_drake.faults import FaultSchedule, ParameterFault
-from fdi_drake.isolation import unexplained
-from fdi_drake.isolation_report import averaged_estimates, evaluate_with_history, history_length
-from fdi_drake.scenario import Isolation
-from fdi_drake.parameters import INDEX, PAPER_TRUE
-from fdi_drake.settling import direction_rate, is_settled
+from fdi_drake.fdi.detection import DETECTION_FIELDS, INITIAL_DETECTION, alarm_on, update_detection
+from fdi_drake.fdi.faults import FaultSchedule, ParameterFault
+from fdi_drake.fdi.isolation import unexplained
+from fdi_drake.fdi.isolation_report import averaged_estimates, evaluate_with_history, history_length
+from fdi_drake.app.scenario import Isolation
+from fdi_drake.models.uuv3dof.parameters import INDEX, PAPER_TRUE
+from fdi_drake.fdi.settling import direction_rate, is_settled
 
 
 def test_schedule_abrupt_ramp_and_order():
-    schedule = FaultSchedule(PAPER_TRUE, [
+    schedule = FaultSchedule(INDEX, PAPER_TRUE, [
         ParameterFault(time=20.0, offset={"a11": 1.0}),
         ParameterFault(time=10.0, scale={"a11": 0.5}, ramp=4.0),
     ])
@@ -148,9 +148,9 @@ def test_gate_with_averaging_compares_averaged_estimates():
 
 
 def test_persistence_reports_a_result_once_enough_evaluations_agree():
-    from fdi_drake.isolation import IsolationResult
-    from fdi_drake.isolation_report import persistent
-    from fdi_drake.scenario import Isolation
+    from fdi_drake.fdi.isolation import IsolationResult
+    from fdi_drake.fdi.isolation_report import persistent
+    from fdi_drake.app.scenario import Isolation
 
     settings = Isolation(persistence=3)
     fault = IsolationResult(np.array([0, 1, 0]), 1)

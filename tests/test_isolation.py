@@ -1,12 +1,12 @@
-"""Quotient-space fault isolation (fdi_drake.isolation): Algorithms 1-2 of the paper."""
+"""Quotient-space fault isolation (fdi_drake.fdi.isolation): Algorithms 1-2 of the paper."""
 
 import itertools
 
 import numpy as np
 import pytest
 
-from fdi_drake import isolation
-from fdi_drake.isolation import (
+from fdi_drake.fdi import isolation
+from fdi_drake.fdi.isolation import (
     METHODS,
     IsolationResult,
     _exhaustive_reference,
@@ -15,7 +15,7 @@ from fdi_drake.isolation import (
     undecided,
     unexplained,
 )
-from fdi_drake.parameters import (
+from fdi_drake.models.uuv3dof.parameters import (
     INDEX,
     NUM_PARAMETERS,
     PAPER_TRUE,

@@ -1,4 +1,4 @@
-"""Isolation settings calibrated on fault-free runs (fdi_drake.isolation_calibration)."""
+"""Isolation settings calibrated on fault-free runs (fdi_drake.fdi.isolation_calibration)."""
 
 import dataclasses
 import math
@@ -6,12 +6,12 @@ import math
 import numpy as np
 import pytest
 
-from fdi_drake.detection import INITIAL_DETECTION
-from fdi_drake.isolation_calibration import calibrate_isolation, estimate_spread
-from fdi_drake.isolation_report import replay
-from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
-from fdi_drake.scenario import Detection, Scenario, load_scenario_text, scenario_to_yaml
-from fdi_drake.settling import direction_rate
+from fdi_drake.fdi.detection import INITIAL_DETECTION
+from fdi_drake.fdi.isolation_calibration import calibrate_isolation, estimate_spread
+from fdi_drake.fdi.isolation_report import replay
+from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
+from fdi_drake.app.scenario import Detection, Scenario, load_scenario_text, scenario_to_yaml
+from fdi_drake.fdi.settling import direction_rate
 
 PERIOD = 10.0
 SCENARIO = Scenario(duration=300.0, detection=Detection(arm_time=100.0))

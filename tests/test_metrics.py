@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from fdi_drake.detection import DETECTION_FIELDS, INITIAL_DETECTION, update_detection
-from fdi_drake.metrics import (
+from fdi_drake.fdi.detection import DETECTION_FIELDS, INITIAL_DETECTION, update_detection
+from fdi_drake.fdi.metrics import (
     METRIC_KEYS,
     ROC_MULTIPLIERS,
     aggregate,
@@ -17,8 +17,8 @@ from fdi_drake.metrics import (
     roc_data,
     run_metrics,
 )
-from fdi_drake.parameters import INDEX, NUM_PARAMETERS
-from fdi_drake.scenario import Detection, Fault, Scenario
+from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS
+from fdi_drake.app.scenario import Detection, Fault, Scenario
 
 from _helpers import NOMINAL, scaled
 
@@ -192,7 +192,7 @@ def test_confusion_matrix_orders_no_fault_first_and_undecided_last():
 
 
 def replayed_loop(times, signal, threshold, arm_time, hold_time):
-    """Onsets of fdi_drake.detection.update_detection, one sample at a time."""
+    """Onsets of fdi_drake.fdi.detection.update_detection, one sample at a time."""
     d, onsets = list(INITIAL_DETECTION), []
     for t, x in zip(times, signal):
         was = d[DETECTION_FIELDS.index("velocity_onset_time")]

@@ -3,8 +3,11 @@
 import numpy as np
 import pytest
 
-from fdi_drake import nsaid, uuv3dof
-from fdi_drake.parameters import (
+from fdi_drake.fdi.nsaid import NsAidGains, robust_rates
+from fdi_drake.models.uuv3dof import MODEL
+from fdi_drake.models.uuv3dof import nsaid as laws
+from fdi_drake.models.uuv3dof import dynamics as uuv3dof
+from fdi_drake.models.uuv3dof.parameters import (
     INDEX,
     NUM_PARAMETERS,
     PAPER_INITIAL_ESTIMATE,
@@ -13,6 +16,21 @@ from fdi_drake.parameters import (
 )
 
 RNG = np.random.default_rng(20261212)
+
+
+def gains_for(*values, **robust):
+    """The 3-DOF's NsAidGains from the law gains (alpha, gamma_M ... gamma_a) in order."""
+    return NsAidGains.for_model(MODEL, **dict(zip(MODEL.gain_names, values)), **robust)
+
+
+def law_rates(gains, q, v, xi, vhat, theta_hat):
+    return laws.nsaid_derivatives(gains.vector(MODEL), q, v, xi, vhat, theta_hat)
+
+
+def robust_law_rates(gains, dead_zone, leakage, theta0, q, v, xi, vhat, theta_hat,
+                     non_negative=()):
+    return robust_rates(law_rates(gains, q, v, xi, vhat, theta_hat), 3, dead_zone, leakage,
+                        theta0, v, vhat, theta_hat, non_negative)
 
 
 def random_theta(rng):
@@ -79,21 +97,19 @@ def test_singular_mass_matrix_is_reported():
 
 def lyapunov_rate(gains, theta, q, v, xi, vhat, theta_hat):
     """Vdot of eq. (33) for the plant `theta` (constant) and the NS-AID state."""
-    rates = np.array(nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta_hat))
+    rates = np.array(law_rates(gains, q, v, xi, vhat, theta_hat))
     vhat_dot, theta_hat_dot = rates[:3], rates[3:]
     vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
     dv = vhat - v
     m = uuv3dof.mass_matrix(theta)
-    gamma = np.concatenate([np.full(4, gains.gamma_M), np.full(6, gains.gamma_D1),
-                            np.full(6, gains.gamma_D2), np.full(6, gains.gamma_D3),
-                            np.full(3, gains.gamma_G), np.full(9, gains.gamma_a)])
+    gamma = MODEL.gamma_per_parameter(gains.gammas)
     return dv @ m @ (vhat_dot - vdot) + (theta_hat - theta) @ (theta_hat_dot / gamma), dv @ m @ dv
 
 
 @pytest.mark.parametrize("trial", range(50))
 def test_lyapunov_rate_is_minus_alpha_dv_m_dv(trial):
     rng = np.random.default_rng(1000 + trial)
-    gains = nsaid.NsAidGains(*(0.2 + 5 * rng.random(7)))
+    gains = gains_for(*(0.2 + 5 * rng.random(7)))
     theta, theta_hat = random_theta(rng), random_theta(rng)
     q, v, xi = random_state(rng)
     vhat = v + rng.normal(size=3)
@@ -105,7 +121,7 @@ def test_lyapunov_rate_is_minus_alpha_dv_m_dv(trial):
 def test_estimator_at_rest_on_the_truth():
     rng = np.random.default_rng(7)
     q, v, xi = random_state(rng)
-    rates = nsaid.nsaid_derivatives(nsaid.NsAidGains(), q, v, xi, v, 2.5 * PAPER_TRUE)
+    rates = law_rates(gains_for(), q, v, xi, v, 2.5 * PAPER_TRUE)
     # dv = 0 and theta_hat in P: vhat follows the plant and theta_hat does not move.
     np.testing.assert_allclose(rates[:3], uuv3dof.acceleration(PAPER_TRUE, q, v, xi), atol=1e-12)
     np.testing.assert_allclose(rates[3:], 0.0, atol=1e-12)
@@ -115,38 +131,38 @@ def test_nominal_observer_is_exact_for_the_nominal_plant_and_corrects_errors():
     rng = np.random.default_rng(8)
     q, v, xi = random_state(rng)
     a = uuv3dof.acceleration(PAPER_TRUE, q, v, xi)
-    np.testing.assert_allclose(nsaid.observer_acceleration(PAPER_TRUE, 1.0, q, v, xi, v), a)
-    off = nsaid.observer_acceleration(PAPER_TRUE, 2.0, q, v, xi, v + [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(laws.observer_acceleration(PAPER_TRUE, 1.0, q, v, xi, v), a)
+    off = laws.observer_acceleration(PAPER_TRUE, 2.0, q, v, xi, v + [1.0, 0.0, 0.0])
     np.testing.assert_allclose(np.subtract(off, a), [-2.0, 0.0, 0.0], atol=1e-12)
 
 
-def test_gains_iterate_as_the_seven_gains_of_the_laws():
-    gains = nsaid.NsAidGains(dead_zone=0.01, leakage=0.1)
-    assert tuple(gains) == (1.0, 1.0, 20.0, 30.0, 40.0, 1.0, 50.0)
-    assert gains.robust() and not nsaid.NsAidGains().robust()
+def test_gain_vector_is_the_seven_gains_of_the_laws_in_order():
+    gains = gains_for(dead_zone=0.01, leakage=0.1)
+    assert gains.vector(MODEL) == (1.0, 1.0, 20.0, 30.0, 40.0, 1.0, 50.0)
+    assert gains.robust() and not gains_for().robust()
 
 
 def test_robust_laws_without_dead_zone_or_leakage_are_the_paper_laws():
     rng = np.random.default_rng(11)
     q, v, xi = random_state(rng)
     vhat, theta_hat = v + rng.normal(size=3), random_theta(rng)
-    gains = nsaid.NsAidGains()
-    assert (nsaid.robust_nsaid_derivatives(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
+    gains = gains_for()
+    assert (robust_law_rates(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
                                            q, v, xi, vhat, theta_hat)
-            == nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta_hat))
+            == law_rates(gains, q, v, xi, vhat, theta_hat))
 
 
 def test_dead_zone_stops_adaptation_inside_and_scales_it_outside():
     rng = np.random.default_rng(12)
     q, v, xi = random_state(rng)
-    theta_hat, gains = random_theta(rng), nsaid.NsAidGains()
+    theta_hat, gains = random_theta(rng), gains_for()
     dv = np.array([0.03, -0.04, 0.0])  # ||dv|| = 0.05
-    plain = np.array(nsaid.nsaid_derivatives(gains, q, v, xi, v + dv, theta_hat))
-    inside = np.array(nsaid.robust_nsaid_derivatives(gains, 0.06, 0.0, PAPER_INITIAL_ESTIMATE,
+    plain = np.array(law_rates(gains, q, v, xi, v + dv, theta_hat))
+    inside = np.array(robust_law_rates(gains, 0.06, 0.0, PAPER_INITIAL_ESTIMATE,
                                                      q, v, xi, v + dv, theta_hat))
     assert np.all(inside[3:] == 0.0) and np.abs(plain[3:]).max() > 1e-3
     np.testing.assert_array_equal(inside[:3], plain[:3])  # vhat keeps its law
-    outside = np.array(nsaid.robust_nsaid_derivatives(gains, 0.02, 0.0, PAPER_INITIAL_ESTIMATE,
+    outside = np.array(robust_law_rates(gains, 0.02, 0.0, PAPER_INITIAL_ESTIMATE,
                                                       q, v, xi, v + dv, theta_hat))
     np.testing.assert_allclose(outside[3:], (1 - 0.02 / 0.05) * plain[3:], rtol=1e-12)
 
@@ -154,14 +170,14 @@ def test_dead_zone_stops_adaptation_inside_and_scales_it_outside():
 def test_leakage_keeps_the_line_of_the_initial_estimate_and_pulls_towards_it():
     rng = np.random.default_rng(13)
     q, v, xi = random_state(rng)
-    no_adaptation = nsaid.NsAidGains(*([1.0] + [0.0] * 6))
+    no_adaptation = gains_for(*([1.0] + [0.0] * 6))
     theta0 = PAPER_INITIAL_ESTIMATE
-    on_line = nsaid.robust_nsaid_derivatives(no_adaptation, 0.0, 0.5, theta0,
+    on_line = robust_law_rates(no_adaptation, 0.0, 0.5, theta0,
                                              q, v, xi, v, 2.5 * theta0)
     np.testing.assert_allclose(on_line[3:], 0.0, atol=1e-12)  # no pull on the scale
     w = rng.normal(size=NUM_PARAMETERS)
     w -= (w @ theta0) / (theta0 @ theta0) * theta0  # orthogonal to theta0
-    off = nsaid.robust_nsaid_derivatives(no_adaptation, 0.0, 0.5, theta0,
+    off = robust_law_rates(no_adaptation, 0.0, 0.5, theta0,
                                          q, v, xi, v, 2.5 * theta0 + w)
     np.testing.assert_allclose(off[3:], -0.5 * w, atol=1e-12)
 
@@ -172,19 +188,17 @@ def test_lyapunov_rate_with_dead_zone_and_leakage_has_the_known_extra_terms(tria
     #        - leakage theta_tilde^T Gamma^-1 (theta_hat - s theta0),  f = max(0, 1 - d/||dv||)
     rng = np.random.default_rng(2000 + trial)
     dead_zone, leakage = 0.5 * rng.random(), rng.random()
-    gains = nsaid.NsAidGains(*(0.2 + 5 * rng.random(7)), dead_zone=dead_zone, leakage=leakage)
+    gains = gains_for(*(0.2 + 5 * rng.random(7)), dead_zone=dead_zone, leakage=leakage)
     theta, theta_hat, theta0 = random_theta(rng), random_theta(rng), random_theta(rng)
     q, v, xi = random_state(rng)
     vhat = v + rng.normal(size=3)
-    robust = np.array(nsaid.robust_nsaid_derivatives(gains, dead_zone, leakage, theta0,
+    robust = np.array(robust_law_rates(gains, dead_zone, leakage, theta0,
                                                      q, v, xi, vhat, theta_hat))
-    plain = np.array(nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta_hat))
+    plain = np.array(law_rates(gains, q, v, xi, vhat, theta_hat))
     vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
     dv = vhat - v
     m = uuv3dof.mass_matrix(theta)
-    gamma = np.concatenate([np.full(4, gains.gamma_M), np.full(6, gains.gamma_D1),
-                            np.full(6, gains.gamma_D2), np.full(6, gains.gamma_D3),
-                            np.full(3, gains.gamma_G), np.full(9, gains.gamma_a)])
+    gamma = MODEL.gamma_per_parameter(gains.gammas)
     tilde = theta_hat - theta
     v_dot = dv @ m @ (robust[:3] - vdot) + tilde @ (robust[3:] / gamma)
     f = max(0.0, 1.0 - dead_zone / np.linalg.norm(dv))
@@ -197,18 +211,18 @@ def test_lyapunov_rate_with_dead_zone_and_leakage_has_the_known_extra_terms(tria
 def test_projection_stops_only_outward_rates_at_zero():
     rng = np.random.default_rng(14)
     q, v, xi = random_state(rng)
-    gains = nsaid.NsAidGains(projection=True)
+    gains = gains_for(projection=True)
     theta_hat, vhat = np.abs(random_theta(rng)), v + rng.normal(size=3)  # inside the bounds
     i = INDEX["d2_22"]
     for at, sign in ((0.0, 1.0), (-0.1, 1.0), (0.0, -1.0)):
         theta = theta_hat.copy()
         theta[i] = at
         # choose dv so the unprojected rate of d2_22 has the sign we want
-        rate = nsaid.nsaid_derivatives(gains, q, v, xi, vhat, theta)[3 + i]
+        rate = law_rates(gains, q, v, xi, vhat, theta)[3 + i]
         e = vhat if np.sign(rate) == sign else 2 * v - vhat  # dv -> -dv flips this rate
-        rates = nsaid.robust_nsaid_derivatives(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
-                                               q, v, xi, e, theta, nsaid.NON_NEGATIVE)
-        unprojected = nsaid.nsaid_derivatives(gains, q, v, xi, e, theta)
+        rates = robust_law_rates(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
+                                               q, v, xi, e, theta, laws.NON_NEGATIVE)
+        unprojected = law_rates(gains, q, v, xi, e, theta)
         assert np.sign(unprojected[3 + i]) == sign
         assert rates[3 + i] == (unprojected[3 + i] if sign > 0 else 0.0)
         others = [j for j in range(NUM_PARAMETERS) if j != i]
@@ -219,21 +233,19 @@ def test_projection_stops_only_outward_rates_at_zero():
 @pytest.mark.parametrize("trial", range(20))
 def test_projection_never_raises_the_lyapunov_rate(trial):
     rng = np.random.default_rng(3000 + trial)
-    gains = nsaid.NsAidGains(*(0.2 + 5 * rng.random(7)), projection=True)
+    gains = gains_for(*(0.2 + 5 * rng.random(7)), projection=True)
     theta, theta_hat = np.abs(random_theta(rng)), random_theta(rng)  # plant: all >= 0
     # Estimates on both sides of the bounds (mass entries not 0: the observer inverts M).
-    for i in nsaid.NON_NEGATIVE:
+    for i in laws.NON_NEGATIVE:
         theta_hat[i] *= rng.choice([-1.0, 1.0] if i < 4 else [-1.0, 0.0, 1.0])
     q, v, xi = random_state(rng)
     vhat = v + rng.normal(size=3)
     plain, _ = lyapunov_rate(gains, theta, q, v, xi, vhat, theta_hat)
-    rates = np.array(nsaid.robust_nsaid_derivatives(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
+    rates = np.array(robust_law_rates(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
                                                     q, v, xi, vhat, theta_hat,
-                                                    nsaid.NON_NEGATIVE))
+                                                    laws.NON_NEGATIVE))
     vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
-    gamma = np.concatenate([np.full(4, gains.gamma_M), np.full(6, gains.gamma_D1),
-                            np.full(6, gains.gamma_D2), np.full(6, gains.gamma_D3),
-                            np.full(3, gains.gamma_G), np.full(9, gains.gamma_a)])
+    gamma = MODEL.gamma_per_parameter(gains.gammas)
     m = uuv3dof.mass_matrix(theta)
     projected = (vhat - v) @ m @ (rates[:3] - vdot) + (theta_hat - theta) @ (rates[3:] / gamma)
     assert projected <= plain + 1e-9 * (1 + abs(plain))

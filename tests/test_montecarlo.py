@@ -12,11 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fdi_drake.cli import main
-from fdi_drake.detection import DETECTION_FIELDS
-from fdi_drake.engine import EngineError, run_tasks
-from fdi_drake.metrics import METRIC_KEYS, alarm_onsets, run_metrics
-from fdi_drake.montecarlo import (
+from fdi_drake.app.cli import main
+from fdi_drake.fdi.detection import DETECTION_FIELDS
+from fdi_drake.app.engine import EngineError, run_tasks
+from fdi_drake.fdi.metrics import METRIC_KEYS, alarm_onsets, run_metrics
+from fdi_drake.app.montecarlo import (
     CALIBRATION_SEED_START,
     FAULT_FREE_CASE,
     MonteCarloError,
@@ -29,8 +29,8 @@ from fdi_drake.montecarlo import (
     run_montecarlo,
     run_scenario,
 )
-from fdi_drake.parameters import PAPER_TRUE, PARAMETER_NAMES
-from fdi_drake.scenario import (
+from fdi_drake.models.uuv3dof.parameters import PAPER_TRUE, PARAMETER_NAMES
+from fdi_drake.app.scenario import (
     Detection,
     Fault,
     Scenario,
@@ -103,7 +103,7 @@ def test_local_cluster_and_scheduler_give_the_serial_metrics():
 
 
 def test_noise_free_roc_at_the_scenario_threshold_is_the_detectors_own():
-    from fdi_drake.run import simulate
+    from fdi_drake.app.run import simulate
 
     scenario = run_scenario(SHORT, 1, "nsaid", 0.0, None, SHORT.faults)
     assert scenario.sensors.noise_std.q == [0.0] * 3
@@ -201,7 +201,7 @@ TINY = ("duration: 60\ndetection: {arm_time: 10}\n"
 
 
 def cli(*args):
-    return subprocess.run([sys.executable, "-m", "fdi_drake.cli", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "fdi_drake.app.cli", *map(str, args)],
                           capture_output=True, text=True, cwd=ROOT, check=False)
 
 
@@ -310,7 +310,7 @@ def test_scenario_round_trip_keeps_the_sections_a_task_needs():
 
 
 def test_isolability_campaign_is_the_same_serially_and_on_a_cluster():
-    from fdi_drake.campaign import campaign_cases, run_campaign
+    from fdi_drake.app.campaign import campaign_cases, run_campaign
 
     scenario = dataclasses.replace(SHORT, duration=150.0, sensors=Sensors(), faults=[])
     cases = campaign_cases(scenario, ["a11", "d2_22"], [0.5], 60.0)

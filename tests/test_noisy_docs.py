@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 import yaml
 
-from fdi_drake import calibration
-from fdi_drake.detection import Statistic, replay_statistic
-from fdi_drake.montecarlo import FAULT_FREE_CASE, SCENARIO_CASE, _run_task
-from fdi_drake.scenario import load_scenario, scenario_to_yaml
+from fdi_drake.app import calibration
+from fdi_drake.fdi.detection import Statistic, replay_statistic
+from fdi_drake.app.montecarlo import FAULT_FREE_CASE, SCENARIO_CASE, _run_task
+from fdi_drake.app.scenario import load_scenario, scenario_to_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 NOISY = ROOT / "scenarios" / "paper_3dof_noisy.yaml"
@@ -99,7 +99,7 @@ def test_montecarlo_run_is_current(folder, estimator, noise_level, current_speed
 def test_noisy_isolability_case_is_current():
     """One case of docs/noisy/isolability (a33 x 0.7, the thruster 3 losing 30 %),
     re-simulated, gives the committed rows of every method exactly (but wall times)."""
-    from fdi_drake.campaign import _run_case
+    from fdi_drake.app.campaign import _run_case
 
     document = json.loads((DOCS / "isolability" / "campaign.json").read_text())
     settings = document["settings"]

@@ -1,4 +1,4 @@
-"""Tests of fdi_drake.scenario: defaults, the shipped scenario files, and user errors."""
+"""Tests of fdi_drake.app.scenario: defaults, the shipped scenario files, and user errors."""
 
 import dataclasses
 import math
@@ -7,8 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fdi_drake import parameters
-from fdi_drake.scenario import (
+from fdi_drake.models.uuv3dof import parameters
+from fdi_drake.app.scenario import (
     ISOLATION_METHODS,
     Fault,
     Scenario,
@@ -143,7 +143,7 @@ def test_validate_python_built():
         validate(Scenario(duration=-1.0))
     with pytest.raises(ScenarioError, match=r"^x\.py: faults\[0\]\.scale: unknown parameter 'a44'"):
         validate(Scenario(faults=[Fault(scale={"a44": 1.0})]), source="x.py")
-    with pytest.raises(ScenarioError, match=r"gains: expected a NsAidGains"):
+    with pytest.raises(ScenarioError, match=r"gains: expected a Gains"):
         validate(Scenario(gains={"alpha": 1.0}))
     with pytest.raises(ScenarioError, match=r"log_period: must be a finite number"):
         validate(Scenario(log_period=math.inf))

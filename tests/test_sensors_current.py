@@ -11,13 +11,14 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
-from fdi_drake import current as current_math
-from fdi_drake import uuv3dof
-from fdi_drake.cli import main
-from fdi_drake.diagram import LOGGED_SIGNALS, build_fdi_diagram, make_simulator
-from fdi_drake.parameters import PAPER_TRUE
-from fdi_drake.scenario import Fault, Scenario, load_scenario
-from fdi_drake.systems import CurrentSource, Sensors, Uuv3DofPlant, seed_random_source
+from fdi_drake.fdi import current as current_math
+from fdi_drake.models.uuv3dof import dynamics as uuv3dof
+from fdi_drake.app.cli import main
+from fdi_drake.systems.diagram import LOGGED_SIGNALS, build_fdi_diagram, make_simulator
+from fdi_drake.models.uuv3dof.parameters import PAPER_TRUE
+from fdi_drake.app.scenario import Fault, Scenario, load_scenario
+from fdi_drake.models.uuv3dof import MODEL
+from fdi_drake.systems import CurrentSource, Sensors, VehiclePlant, seed_random_source
 
 Q = np.array([1.0, -2.0, 0.4])
 V = np.array([0.3, -0.2, 0.5])
@@ -208,8 +209,8 @@ def plant_derivatives(plant, current=None, q=Q, v=V):
 
 
 def test_plant_drag_acts_on_the_velocity_relative_to_the_water():
-    plant = Uuv3DofPlant(with_current=True)
-    still = plant_derivatives(Uuv3DofPlant())
+    plant = VehiclePlant(MODEL, with_current=True)
+    still = plant_derivatives(VehiclePlant(MODEL))
     # Zero current: today's derivatives, bit for bit.
     np.testing.assert_array_equal(plant_derivatives(plant, [0.0, 0.0]), still)
 
@@ -245,7 +246,7 @@ def test_plant_drag_acts_on_the_velocity_relative_to_the_water():
 
 
 def test_scalar_model_with_relative_velocity():
-    v_r = current_math.relative_velocity(Q, V, [0.3, -0.2])
+    v_r = uuv3dof.relative_velocity(Q, V, [0.3, -0.2])
     reference = uuv3dof.direct_form_residual(
         PAPER_TRUE, uuv3dof.acceleration(PAPER_TRUE, Q, V, XI, v_r), V, Q, XI, v_relative=v_r)
     np.testing.assert_allclose(reference, 0.0, atol=1e-12)
@@ -253,7 +254,7 @@ def test_scalar_model_with_relative_velocity():
         uuv3dof.acceleration(PAPER_TRUE, Q, V, XI)
     # world_to_body inverts the kinematics' rotation.
     world = uuv3dof.kinematics(Q, V)[:2]
-    np.testing.assert_allclose(current_math.world_to_body(Q[2], world), V[:2], atol=1e-15)
+    np.testing.assert_allclose(uuv3dof.world_to_body(Q[2], world), V[:2], atol=1e-15)
 
 
 def test_gauss_markov_coefficients_keep_the_stationary_variance():

@@ -9,18 +9,21 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
-from fdi_drake import nsaid, uuv3dof
-from fdi_drake.detection import DETECTION_FIELDS
-from fdi_drake.diagram import build_fdi_diagram, make_simulator
-from fdi_drake.faults import FaultSchedule, ParameterFault
-from fdi_drake.parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
-from fdi_drake.scenario import Fault, Isolation, Scenario
+from fdi_drake.fdi.nsaid import EstimatorDiverged, NsAidGains
+from fdi_drake.models.uuv3dof import MODEL
+from fdi_drake.models.uuv3dof import nsaid as laws
+from fdi_drake.models.uuv3dof import dynamics as uuv3dof
+from fdi_drake.fdi.detection import DETECTION_FIELDS
+from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
+from fdi_drake.fdi.faults import FaultSchedule, ParameterFault
+from fdi_drake.models.uuv3dof.parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
+from fdi_drake.app.scenario import Fault, Isolation, Scenario
 from fdi_drake.systems import (
     FaultInjector,
     NominalModelDetector,
     NsAidEstimator,
     QsFiIsolator,
-    Uuv3DofPlant,
+    VehiclePlant,
 )
 
 from _helpers import ports
@@ -33,7 +36,7 @@ XI = np.array([0.8, -0.5, 0.3])
 
 
 def test_plant_ports_state_and_derivatives():
-    plant = Uuv3DofPlant()
+    plant = VehiclePlant(MODEL)
     assert ports(plant) == ({"xi": 3, "theta_pa": 34}, {"q": 3, "v": 3})
     context = plant.CreateDefaultContext()
     assert context.num_continuous_states() == 6
@@ -54,7 +57,7 @@ def test_plant_ports_state_and_derivatives():
 
 
 def test_estimator_ports_state_and_derivatives():
-    est = NsAidEstimator(PAPER_INITIAL_ESTIMATE)
+    est = NsAidEstimator(MODEL, PAPER_INITIAL_ESTIMATE)
     assert ports(est) == ({"q": 3, "v": 3, "xi": 3}, {"vhat": 3, "theta_hat": 34, "dv": 3})
     context = est.CreateDefaultContext()
     assert context.num_continuous_states() == 37
@@ -64,7 +67,8 @@ def test_estimator_ports_state_and_derivatives():
     context.SetContinuousState(np.concatenate([vhat, PAPER_INITIAL_ESTIMATE]))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    expected = nsaid.nsaid_derivatives(nsaid.NsAidGains(), Q, V, XI, vhat, PAPER_INITIAL_ESTIMATE)
+    expected = laws.nsaid_derivatives(NsAidGains.for_model(MODEL).vector(MODEL), Q, V, XI, vhat,
+                                      PAPER_INITIAL_ESTIMATE)
     np.testing.assert_allclose(est.EvalTimeDerivatives(context).CopyToVector(), expected)
     np.testing.assert_allclose(est.GetOutputPort("dv").Eval(context), vhat - V)
     v_port = est.GetInputPort("v").get_index()
@@ -75,17 +79,17 @@ def test_estimator_ports_state_and_derivatives():
 
 
 def test_estimator_reports_a_non_finite_state():
-    est = NsAidEstimator(PAPER_INITIAL_ESTIMATE)
+    est = NsAidEstimator(MODEL, PAPER_INITIAL_ESTIMATE)
     context = est.CreateDefaultContext()
     context.SetContinuousState(np.full(37, np.nan))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    with pytest.raises(nsaid.EstimatorDiverged, match="not finite"):
+    with pytest.raises(EstimatorDiverged, match="not finite"):
         est.EvalTimeDerivatives(context)
 
 
 def test_detector_observer_is_exact_on_the_nominal_plant():
-    det = NominalModelDetector(PAPER_TRUE, alpha=1.0, velocity_error_threshold=0.02,
+    det = NominalModelDetector(MODEL, PAPER_TRUE, alpha=1.0, velocity_error_threshold=0.02,
                                nominal_error_threshold=0.05, arm_time=10.0)
     inputs, outputs = ports(det)
     assert inputs == {"q": 3, "v": 3, "xi": 3, "dv": 3}
@@ -122,15 +126,15 @@ def test_diagram_has_no_algebraic_loop():
     for name in ("control_input", "fault_injector", "plant", "estimator", "detector", "isolator"):
         assert name in graph
     builder = DiagramBuilder()
-    plant = builder.AddSystem(Uuv3DofPlant())
-    est = builder.AddSystem(NsAidEstimator(PAPER_INITIAL_ESTIMATE))
+    plant = builder.AddSystem(VehiclePlant(MODEL))
+    est = builder.AddSystem(NsAidEstimator(MODEL, PAPER_INITIAL_ESTIMATE))
     builder.Connect(est.GetOutputPort("dv"), plant.GetInputPort("xi"))
     builder.Connect(plant.GetOutputPort("v"), est.GetInputPort("v"))
     builder.Build()  # dv depends on v, but v is state-only: still no loop
 
 
 def run_injector(faults, times):
-    schedule = FaultSchedule(PAPER_TRUE, faults)
+    schedule = FaultSchedule(MODEL.index, PAPER_TRUE, faults)
     builder = DiagramBuilder()
     injector = builder.AddSystem(FaultInjector(schedule))
     diagram = builder.Build()
@@ -174,9 +178,9 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
     builder = DiagramBuilder()
     source = builder.AddSystem(ConstantVectorSource(3.0 * faulty))
     detection = builder.AddSystem(ConstantVectorSource(np.zeros(len(DETECTION_FIELDS))))
-    given = builder.AddSystem(QsFiIsolator(PAPER_TRUE, Isolation(period=10.0)))
+    given = builder.AddSystem(QsFiIsolator(MODEL, PAPER_TRUE, Isolation(period=10.0)))
     latched = builder.AddSystem(
-        QsFiIsolator(None, Isolation(period=10.0), latch_time=15.0))
+        QsFiIsolator(MODEL, None, Isolation(period=10.0), latch_time=15.0))
     for iso in (given, latched):
         builder.Connect(source.get_output_port(), iso.GetInputPort("theta_hat"))
         builder.Connect(detection.get_output_port(), iso.GetInputPort("detection"))
@@ -201,14 +205,14 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
 def test_isolator_with_persistence_equals_its_replay():
     """The isolator system's persistence (results held back until 3 evaluations agree)
     gives the reports `replay` computes from the logs, and holds back some."""
-    from fdi_drake.isolation_report import replay
-    from fdi_drake.run import simulate
-    from fdi_drake.summary import isolations
+    from fdi_drake.fdi.isolation_report import replay
+    from fdi_drake.app.run import simulate
+    from fdi_drake.app.summary import isolations
 
     scenario = Scenario(duration=400.0, isolation=Isolation(method="relative", period=5.0,
                                                             persistence=3))
     result = simulate(scenario)
-    logged = isolations(result.logs["isolation"])
+    logged = isolations(result.logs["isolation"], MODEL.parameter_names)
     replayed = replay(scenario.isolation, result.logs)
     assert [t for t, _ in replayed] == [r["time"] for r in logged]
     assert [r.k for _, r in replayed] == [r["k"] for r in logged]

@@ -46,10 +46,10 @@ import time
 import numpy as np
 import yaml
 
-from .detection import Statistic, detector_samples, replay_statistic
+from ..fdi.detection import Statistic, detector_samples, replay_statistic
 from .engine import run_tasks
-from .isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
-from .isolation_report import thin_for_replay
+from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
+from ..fdi.isolation_report import thin_for_replay
 from .output import json_text, staged_folder
 from .scenario import Scenario, load_scenario_text, scenario_to_yaml
 

@@ -55,11 +55,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import isolation
-from .isolation_report import replay
+from ..fdi import isolation
+from ..fdi.isolation_report import replay
 from .output import json_text, staged_folder
-from .parameters import INDEX, NUM_PARAMETERS, PARAMETER_NAMES
-from .scenario import Fault, Scenario, load_scenario_text, scenario_to_yaml
+from .scenario import Fault, Scenario, load_scenario_text, parameter_hint, scenario_to_yaml
 from .summary import detections
 
 DEFAULT_FACTORS: tuple[float, ...] = (0.7, 1.3)
@@ -122,7 +121,8 @@ def _unique(values):
 def default_parameters(scenario: Scenario) -> tuple[str, ...]:
     """The parameters whose nominal value is non-zero (21 of 34 for the paper)."""
     nominal = scenario.theta_nominal()
-    return tuple(name for name, value in zip(PARAMETER_NAMES, nominal) if value != 0.0)
+    names = scenario.vehicle().parameter_names
+    return tuple(name for name, value in zip(names, nominal) if value != 0.0)
 
 
 def check_parameters(scenario: Scenario, names) -> tuple[str, ...]:
@@ -131,14 +131,13 @@ def check_parameters(scenario: Scenario, names) -> tuple[str, ...]:
     names = [names] if isinstance(names, str) else list(names)
     if not names:
         raise CampaignError("parameters", "no parameters given")
-    theta = scenario.theta_true()
+    theta, model = scenario.theta_true(), scenario.vehicle()
     for name in names:
-        if name not in INDEX:
+        if name not in model.index:
             raise CampaignError("parameters", f"unknown parameter {name!r}"
-                                + (_suggestion(name, PARAMETER_NAMES)
-                                   or " (valid names: m11..m33, d1_11..d3_33, net_weight, "
-                                      "buoy_x, buoy_z, a11..a33)"))
-        if theta[INDEX[name]] == 0.0:
+                                + (_suggestion(name, model.parameter_names)
+                                   or f" ({parameter_hint(model)})"))
+        if theta[model.index[name]] == 0.0:
             raise CampaignError("parameters", f"{name} is 0 in the plant, so scaling it is "
                                               "no fault")
     return _unique(names)
@@ -251,8 +250,9 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
     if factor is None:
         factor = next((float(f.scale[parameter]) for f in scenario.faults
                        if parameter in f.scale), None)
-    index = INDEX[parameter]
-    truth_after = np.zeros(NUM_PARAMETERS, dtype=bool)
+    model = scenario.vehicle()
+    index = model.index[parameter]
+    truth_after = np.zeros(model.num_parameters, dtype=bool)
     truth_after[index] = True
     fault_time = float(fault_time)
     arm_time = float(scenario.detection.arm_time)

@@ -91,7 +91,7 @@ def cmd_run(args):
 def cmd_diagram(args):
     scenario = load_scenario(args.scenario) if args.scenario else None
     out = _check_out_dir(args.out)
-    from .diagram import build_fdi_diagram
+    from ..systems.diagram import build_fdi_diagram
     from .run import render_diagram
     from .scenario import Scenario
 
@@ -166,7 +166,8 @@ def cmd_montecarlo(args):
     out = _check_out_dir(args.out)
     import time
 
-    from . import campaign, montecarlo
+    from . import campaign
+    from . import montecarlo
 
     try:
         seeds = montecarlo.check_seeds(args.seeds)

@@ -4,13 +4,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
-from .detection import DETECTION_FIELDS
-from .isolation import UNEXPLAINED
-from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M
+from ..fdi.detection import DETECTION_FIELDS
+from ..fdi.isolation import UNEXPLAINED
 
 FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
-_BLOCKS = (("mass", SLICE_M), ("drag D1", slice(4, 10)), ("drag D2", slice(10, 16)),
-           ("drag D3", slice(16, 22)), ("gravity/buoyancy", SLICE_G), ("actuators", SLICE_A))
 
 
 def _fault_lines(ax, scenario):
@@ -23,16 +20,16 @@ def figure_velocity_errors(scenario, logs):
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, constrained_layout=True)
     t, dv = logs["dv"]
     _, dv_nom = logs["dv_nominal"]
-    labels = ("surge", "heave", "pitch rate")
+    labels = [label.replace("_", " ") for label in scenario.vehicle().v_labels]
     for ax, data, title in ((axes[0], dv, r"$\Delta v = \hat v - v$ (NS-AID)"),
                             (axes[1], dv_nom, r"$\Delta v_{\theta^*} = v_{\theta^*} - v$ "
                                               "(nominal model)")):
-        for j in range(3):
-            ax.plot(t, data[:, j], lw=0.6, label=labels[j])
+        for j, label in enumerate(labels):
+            ax.plot(t, data[:, j], lw=0.6, label=label)
         ax.set_title(title, fontsize=10)
         ax.set_ylabel("velocity error")
         _fault_lines(ax, scenario)
-    axes[0].legend(loc="upper right", fontsize=8, ncol=3)
+    axes[0].legend(loc="upper right", fontsize=8, ncol=min(len(labels), 6))
     ts, signals = logs["fault_signals"]
     d = scenario.detection
     ax = axes[2]
@@ -67,10 +64,16 @@ def figure_parameter_estimates(scenario, logs):
     # defined up to scale (eq. (4)).
     c = (theta_hat @ reference) / np.maximum(np.einsum("ij,ij->i", theta_hat, theta_hat), 1e-300)
     scaled = theta_hat * c[:, None]
-    fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True, constrained_layout=True)
-    for ax, (title, block) in zip(axes.T.ravel(), _BLOCKS):
+    model = scenario.vehicle()
+    rows = (len(model.blocks) + 1) // 2  # one panel per parameter block, in two columns
+    fig, axes = plt.subplots(rows, 2, figsize=(10, 8 * rows / 3), sharex=True,
+                             constrained_layout=True, squeeze=False)
+    for ax in axes.T.ravel()[len(model.blocks):]:
+        ax.set_visible(False)
+    for ax, block in zip(axes.T.ravel(), model.blocks):
+        title = block.description.split(" (")[0]
         for i in range(block.start, block.stop):
-            line, = ax.plot(t, scaled[:, i], lw=0.8, label=PARAMETER_NAMES[i])
+            line, = ax.plot(t, scaled[:, i], lw=0.8, label=model.parameter_names[i])
             ax.plot(t, theta_true[:, i], lw=0.8, ls="--", color=line.get_color())
         ax.set_title(title, fontsize=10)
         ax.legend(fontsize=6, ncol=3, loc="best")
@@ -89,7 +92,8 @@ def figure_isolation_flags(scenario, logs):
     report = report[keep]
     times, first = np.unique(report[:, 0], return_index=True)
     report = report[first]
-    flags = report[:, 2:].T if len(report) else np.full((len(PARAMETER_NAMES), 1), -1.0)
+    names = scenario.vehicle().parameter_names
+    flags = report[:, 2:].T if len(report) else np.full((len(names), 1), -1.0)
     k_max = max(int(scenario.isolation.k_max), 1)
     colors = ["0.8", "white"] + [plt.cm.Reds(0.35 + 0.6 * j / k_max) for j in range(1, k_max + 1)]
     cmap = ListedColormap(colors)
@@ -98,10 +102,10 @@ def figure_isolation_flags(scenario, logs):
                                    gridspec_kw={"height_ratios": [5, 1]})
     period = scenario.isolation.period
     extent = (times[0] - period / 2 if len(times) else 0, times[-1] + period / 2 if len(times)
-              else scenario.duration, len(PARAMETER_NAMES) - 0.5, -0.5)
+              else scenario.duration, len(names) - 0.5, -0.5)
     image = ax.imshow(flags, aspect="auto", interpolation="nearest", cmap=cmap, norm=norm,
                       extent=extent)
-    ax.set_yticks(range(len(PARAMETER_NAMES)), PARAMETER_NAMES, fontsize=6)
+    ax.set_yticks(range(len(names)), names, fontsize=6)
     ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided or unexplained, "
                  "white healthy, "
                  "red member of a k-parameter fault", fontsize=10)

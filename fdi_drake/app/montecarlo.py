@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from . import metrics as mx
+from ..fdi import metrics as mx
 from .campaign import check_methods
 from .output import json_text, staged_folder
 from .scenario import (

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .diagram import FdiDiagram, build_fdi_diagram, make_simulator
+from ..systems.diagram import FdiDiagram, build_fdi_diagram, make_simulator
 from .output import json_text, staged_folder
 from .scenario import Scenario, scenario_to_yaml
 from .summary import summarize

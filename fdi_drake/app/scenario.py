@@ -22,36 +22,28 @@ underscore are ignored (handy for anchors, ``_base: &base {...}``), and merge ke
 """
 
 import dataclasses
-import difflib
+import functools
 import math
-import numbers
-import types
-import typing
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import yaml
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from fdi_drake import parameters
-from fdi_drake.nsaid import NsAidGains
-from fdi_drake.rls import PITCH_ONLY
+from ..fdi.nsaid import NsAidGains
+from ..models import DEFAULT_MODEL, MODELS, get_model
+from .yamlcheck import CheckError, Failure, Walker, parse_yaml, suggest
 
 #: Mirrors ``fdi_drake.isolation.METHODS`` (hard-coded to avoid an import cycle).
 ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
 #: Choices of ``isolation.nominal``.
 NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
-#: Number of thrusters, i.e. of entries of each ``inputs`` list.
-NUM_INPUTS = 3
 #: Choices of ``estimator.method``.
 ESTIMATOR_METHODS: tuple[str, ...] = ("nsaid", "rls", "ekf")
 #: Choices of ``detection.statistic``.
 DETECTION_STATISTICS: tuple[str, ...] = ("instantaneous", "rms", "cusum")
-#: Sizes of the measured q and v (x, z, pitch; surge, heave, pitch rate).
-NUM_Q = NUM_V = 3
-#: World-frame current components (x, z).
-NUM_CURRENT = 2
+#: The model a scenario names by default (its schema is the classes below as written).
+_DEFAULT = get_model(DEFAULT_MODEL)
 
 
 # --------------------------------------------------------------------------- schema
@@ -67,19 +59,32 @@ class Fault:
     ramp: float = 0.0  # s; 0 = abrupt, > 0 = linear ramp over this duration
 
 
-#: NS-AID gains, paper Sec. V-C (the dataclass lives with the laws that use them).
-Gains = NsAidGains
+def _gains_schema(model):
+    """The ``gains`` section for `model`: alpha, gamma_<block> per parameter block (the
+    model's defaults), and the robust terms of ``fdi_drake.fdi.nsaid``."""
+    fields = [(name, float, field(default=float(model.default_gains[name])))
+              for name in model.gain_names]
+    fields += [("dead_zone", float, field(default=0.0)),  # m/s; no adaptation below it
+               ("leakage", float, field(default=0.0)),  # 1/s; towards the scaled estimate
+               ("projection", bool, field(default=False))]  # keep non_negative >= 0
+    blocks = "; ".join(f"gamma_{b.name}: {b.description}" for b in model.blocks)
+    return dataclasses.make_dataclass("Gains", fields, namespace={
+        "__doc__": f"NS-AID gains of {model.name} (alpha: the observer's; {blocks}).",
+        "is_gains_section": True})
+
+
+#: NS-AID gains of the default model (paper Sec. V-C).
+Gains = _gains_schema(_DEFAULT)
 
 
 @dataclass
 class Inputs:
     """Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j)."""
 
-    amplitude: list[float] = field(default_factory=lambda: [1.0, 1.0, 1.0])
-    frequency: list[float] = field(default_factory=lambda: [0.7, 1.1, 2.0])  # rad/s
-    phase: list[float] = field(
-        default_factory=lambda: [0.0, -math.pi / 4, -math.pi / 3]
-    )  # rad
+    # one per command (the model's nu); defaults: the model's default_inputs
+    amplitude: list[float] = field(default_factory=lambda: list(_DEFAULT.default_inputs["amplitude"]))
+    frequency: list[float] = field(default_factory=lambda: list(_DEFAULT.default_inputs["frequency"]))  # rad/s
+    phase: list[float] = field(default_factory=lambda: list(_DEFAULT.default_inputs["phase"]))  # rad
 
 
 @dataclass
@@ -92,20 +97,22 @@ class Detection:
     hold_time: float = 30.0  # s; an alarm ends once its signal stayed under threshold this long
     statistic: str = "instantaneous"  # one of DETECTION_STATISTICS: what is thresholded
     window: float = 5.0  # s; the rms statistic's window
-    # rms and cusum: per-channel noise levels (surge, heave, pitch rate) that normalise
-    # each residual, z = sum_i (r_i / s_i)^2 (fdi-drake calibrate measures them)
-    velocity_error_scale: list[float] = field(default_factory=lambda: [1.0] * NUM_V)
-    nominal_error_scale: list[float] = field(default_factory=lambda: [1.0] * NUM_V)
+    # rms and cusum: per-channel noise levels (one per v entry: for the 3-DOF surge, heave,
+    # pitch rate) that normalise each residual, z = sum_i (r_i / s_i)^2 (fdi-drake
+    # calibrate measures them)
+    velocity_error_scale: list[float] = field(default_factory=lambda: [1.0] * _DEFAULT.nv)
+    nominal_error_scale: list[float] = field(default_factory=lambda: [1.0] * _DEFAULT.nv)
     cusum_drift: float = 18.0  # subtracted from z per sample: 6 x z's mean on noise (3)
     cusum_cap: float = 2.0  # the CUSUM is held at most this x its threshold (> 1)
 
 
 @dataclass
 class SensorChannels:
-    """One number per measured channel: q = (x, z, pitch), v = (surge, heave, pitch rate)."""
+    """One number per measured channel: the model's q and v (3-DOF: q = (x, z, pitch),
+    v = (surge, heave, pitch rate))."""
 
-    q: list[float] = field(default_factory=lambda: [0.0] * NUM_Q)  # m, m, rad
-    v: list[float] = field(default_factory=lambda: [0.0] * NUM_V)  # m/s, m/s, rad/s
+    q: list[float] = field(default_factory=lambda: [0.0] * _DEFAULT.nq)  # m, rad
+    v: list[float] = field(default_factory=lambda: [0.0] * _DEFAULT.nv)  # m/s, rad/s
 
 
 @dataclass
@@ -124,11 +131,11 @@ class Sensors:
 
 @dataclass
 class Current:
-    """Ocean current in the world frame (x, z): a constant part plus a first-order
+    """Ocean current in the world frame (the model's current_labels; 3-DOF: x, z): a constant part plus a first-order
     Gauss-Markov part of stationary std `std` and correlation time `time_constant`.
     Unknown to the estimator and the nominal model. All zero (the default): still water."""
 
-    velocity: list[float] = field(default_factory=lambda: [0.0] * NUM_CURRENT)  # m/s
+    velocity: list[float] = field(default_factory=lambda: [0.0] * len(_DEFAULT.current_labels))  # m/s
     std: float = 0.0  # m/s, per component
     time_constant: float = 100.0  # s
     seed: int = 1
@@ -144,13 +151,14 @@ class Estimator:
 
     method: str = "nsaid"  # one of ESTIMATOR_METHODS
     # rls and ekf: W theta = 0 fixes theta only up to scale, so this parameter stays at its
-    # initial estimate. A mass entry is always non-zero and well excited; m11 is the
-    # surge mass, known as well as a vehicle's weight (the paper starts it at the truth).
-    fixed_parameter: str = "m11"
-    # ... and this one of the pitch row's own parameters (rls.PITCH_ONLY; "" leaves it
-    # free): with m11 = m22, m12 = 0 and no D_i 13/23 entries, as in the paper's plant, the
-    # pitch row shares no parameter with the others and has a scale of its own.
-    pitch_fixed_parameter: str = "m33"
+    # initial estimate (default: the model's first scale_indices entry). A mass entry is
+    # always non-zero and well excited; the 3-DOF's m11 is the surge mass, known as well as
+    # a vehicle's weight (the paper starts it at the truth).
+    fixed_parameter: str = field(default_factory=lambda: _scale_parameters(_DEFAULT)[0])
+    # ... and this one of the pitch row's own parameters (3-DOF: Uuv3Dof.pitch_only; ""
+    # leaves it free): with m11 = m22, m12 = 0 and no D_i 13/23 entries, as in the paper's
+    # plant, the pitch row shares no parameter with the others and has a scale of its own.
+    pitch_fixed_parameter: str = field(default_factory=lambda: _scale_parameters(_DEFAULT)[1])
     sample_period: float = 0.1  # s; the rls/ekf update period (the sensors' period)
     # rls
     initial_covariance: float = 100.0  # P(0) = this x identity on the free parameters
@@ -168,11 +176,17 @@ class Estimator:
     # m/s, rad/s per channel; empty: the sensors' noise_std.v where > 0, else 1e-3
     measurement_noise_std: list[float] = field(default_factory=list)
 
-    def fixed_indices(self) -> list[int]:
+    def fixed_indices(self, model) -> list[int]:
         """Indices of the parameters the baselines keep at their initial estimates."""
         names = [self.fixed_parameter] + ([self.pitch_fixed_parameter]
                                           if self.pitch_fixed_parameter else [])
-        return [parameters.INDEX[name] for name in names]
+        return [model.index[name] for name in names]
+
+
+def _scale_parameters(model):
+    """(fixed_parameter, pitch_fixed_parameter) defaults: the model's scale_indices."""
+    names = [model.parameter_names[i] for i in model.scale_indices]
+    return (names + [""])[:2]
 
 
 @dataclass
@@ -213,9 +227,10 @@ class Integrator:
 class Scenario:
     """One simulation study. All fields default to the paper's study."""
 
+    model: str = DEFAULT_MODEL  # a name in fdi_drake.models.MODELS
     duration: float = 3600.0  # s
-    true_parameters: dict[str, float] = field(default_factory=dict)  # on PAPER_TRUE
-    initial_estimate: dict[str, float] = field(default_factory=dict)  # on PAPER_INITIAL_ESTIMATE
+    true_parameters: dict[str, float] = field(default_factory=dict)  # on the model's theta_true
+    initial_estimate: dict[str, float] = field(default_factory=dict)  # on its initial estimate
     nominal: dict[str, float] = field(default_factory=dict)  # on the true parameters
     gains: Gains = field(default_factory=Gains)
     inputs: Inputs = field(default_factory=Inputs)
@@ -230,15 +245,27 @@ class Scenario:
     seed: int = 0  # for reproducibility of any random parts
     name: str = ""  # optional label
 
+    def vehicle(self):
+        """The VehicleModel named by `model`."""
+        return get_model(self.model)
+
     def theta_true(self) -> np.ndarray:
-        """The plant's parameters before any fault (PAPER_TRUE + true_parameters)."""
-        return parameters.from_overrides(parameters.PAPER_TRUE, self.true_parameters)
+        """The plant's parameters before any fault (the model's theta_true +
+        true_parameters)."""
+        model = self.vehicle()
+        return _with_overrides(model, model.theta_true, self.true_parameters)
 
     def theta_initial_estimate(self) -> np.ndarray:
-        """The estimator's initial parameters (PAPER_INITIAL_ESTIMATE + initial_estimate)."""
-        return parameters.from_overrides(
-            parameters.PAPER_INITIAL_ESTIMATE, self.initial_estimate
-        )
+        """The estimator's initial parameters (the model's + initial_estimate)."""
+        model = self.vehicle()
+        return _with_overrides(model, model.theta_initial_estimate, self.initial_estimate)
+
+    def nsaid_gains(self) -> NsAidGains:
+        """The `gains` section as the estimator takes it."""
+        g = self.gains
+        return NsAidGains(alpha=g.alpha,
+                          gammas={n: getattr(g, n) for n in self.vehicle().gain_names[1:]},
+                          dead_zone=g.dead_zone, leakage=g.leakage, projection=g.projection)
 
     def measurement_noise_std(self) -> np.ndarray:
         """The ekf's v measurement noise std: estimator.measurement_noise_std, else the
@@ -250,181 +277,80 @@ class Scenario:
 
     def theta_nominal(self) -> np.ndarray:
         """The fault-free reference parameters (theta_true() + nominal)."""
-        return parameters.from_overrides(self.theta_true(), self.nominal)
+        return _with_overrides(self.vehicle(), self.theta_true(), self.nominal)
+
+
+def _with_overrides(model, base, overrides):
+    """A copy of `base` with the named entries replaced."""
+    theta = np.array(base, dtype=float)
+    for name, value in overrides.items():
+        theta[model.index[name]] = value
+    return theta
+
+
+@functools.cache
+def scenario_schema(model_name=DEFAULT_MODEL):
+    """The Scenario dataclass for the model `model_name`: `Scenario` itself for the default
+    model; for another, subclasses whose list defaults are sized for it and whose
+    ``gains`` are its gains."""
+    if model_name == DEFAULT_MODEL:
+        return Scenario
+    model = get_model(model_name)
+
+    def with_defaults(base, **factories):
+        types = {f.name: f.type for f in dataclasses.fields(base)}
+        return dataclasses.make_dataclass(base.__name__, [
+            (name, types[name], field(default_factory=factory))
+            for name, factory in factories.items()], bases=(base,))
+
+    inputs = {k: functools.partial(list, model.default_inputs[k])
+              for k in ("amplitude", "frequency", "phase")}
+    ones, zeros = [1.0] * model.nv, {"q": [0.0] * model.nq, "v": [0.0] * model.nv}
+    channels = with_defaults(SensorChannels, **{k: functools.partial(list, v)
+                                                for k, v in zeros.items()})
+    fixed, pitch_fixed = _scale_parameters(model)
+    return with_defaults(
+        Scenario,
+        model=lambda: model_name,
+        gains=_gains_schema(model),
+        inputs=with_defaults(Inputs, **inputs),
+        detection=with_defaults(Detection, velocity_error_scale=functools.partial(list, ones),
+                                nominal_error_scale=functools.partial(list, ones)),
+        sensors=with_defaults(Sensors, noise_std=channels, bias=channels),
+        current=with_defaults(Current, velocity=functools.partial(
+            list, [0.0] * len(model.current_labels))),
+        estimator=with_defaults(Estimator, fixed_parameter=lambda: fixed,
+                                pitch_fixed_parameter=lambda: pitch_fixed),
+    )
+
+
+def new_scenario(model_name=DEFAULT_MODEL, **fields) -> Scenario:
+    """A Scenario for the model `model_name` with its defaults, `fields` set."""
+    return scenario_schema(model_name)(**fields)
 
 
 # --------------------------------------------------------------------------- errors
 
 
-class ScenarioError(ValueError):
-    """A user's mistake in a scenario: a one-line message naming the file and the field.
-
-    ``str(error)`` is ``"<source>: <field>: <problem>"`` (the field part is left
-    out for file-level problems). The pieces are kept as attributes ``source``,
-    ``field``, ``problem`` and ``line`` (1-based, or None).
-    """
-
-    def __init__(self, problem, *, source=None, field=None, line=None):
-        self.source = source
-        self.field = field
-        self.problem = problem
-        self.line = line
-        parts = [p for p in (source, field) if p]
-        text = str(problem)
-        if line is not None:
-            text += f" (line {line})"
-        message = ": ".join([*parts, text])
-        super().__init__(" ".join(message.split()))  # always exactly one line
-
-
-class _Failure(Exception):
-    """Internal: a problem found while walking, converted to ScenarioError by the caller."""
-
-    def __init__(self, field, problem, where=None):
-        super().__init__(problem)
-        self.field = field
-        self.problem = problem
-        self.where = where  # the path whose line to show, if different from field
-
-
-# --------------------------------------------------------------------------- YAML reading
-
-
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that rejects duplicate keys and remembers where each key/item is."""
-
-    def __init__(self, stream):
-        super().__init__(stream)
-        self.container_marks = {}  # id(container) -> {key or index: yaml Mark}
-
-
-def _construct_map(loader, node):
-    data = {}
-    yield data
-    marks = {}
-    for key_node, _ in node.value:
-        if key_node.tag == "tag:yaml.org,2002:merge":
-            continue
-        key = loader.construct_object(key_node, deep=True)
-        try:
-            hash(key)
-        except TypeError:
-            continue  # construct_mapping reports unhashable keys
-        if key in marks:
-            raise yaml.constructor.ConstructorError(
-                None, None,
-                f"duplicate key {key!r} (first at line {marks[key].line + 1})",
-                key_node.start_mark,
-            )
-        marks[key] = key_node.start_mark
-    data.update(loader.construct_mapping(node, deep=True))
-    loader.container_marks[id(data)] = marks
-
-
-def _construct_seq(loader, node):
-    data = []
-    yield data
-    data.extend(loader.construct_sequence(node, deep=True))
-    loader.container_marks[id(data)] = dict(enumerate(item.start_mark for item in node.value))
-
-
-_Loader.add_constructor("tag:yaml.org,2002:map", _construct_map)
-_Loader.add_constructor("tag:yaml.org,2002:seq", _construct_seq)
-
-
-def _parse_yaml(text, source):
-    """Returns (raw document, marks) or raises ScenarioError for invalid YAML."""
-    loader = _Loader(text)
-    try:
-        document = loader.get_single_data()
-    except yaml.MarkedYAMLError as e:
-        mark = e.problem_mark or e.context_mark
-        problem = e.problem or e.context or "invalid YAML"
-        if e.context and e.problem:
-            problem = f"{e.problem} ({e.context})"
-        where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else None
-        raise ScenarioError(f"invalid YAML: {problem}", source=source, field=where) from None
-    except yaml.YAMLError as e:
-        raise ScenarioError(f"invalid YAML: {e}", source=source) from None
-    finally:
-        loader.dispose()
-    return document, loader.container_marks
+class ScenarioError(CheckError):
+    """A user's mistake in a scenario: a one-line message naming the file and the field
+    (``fdi_drake.app.yamlcheck.CheckError``)."""
 
 
 # --------------------------------------------------------------------------- schema walk
 
 
-def _optional_inner(schema):
-    """X for Optional[X], else None."""
-    if typing.get_origin(schema) in (typing.Union, types.UnionType):
-        args = typing.get_args(schema)
-        if len(args) == 2 and args[1] is type(None):
-            return args[0]
-    return None
+def parameter_hint(model):
+    """ "valid names: ..." for error messages: the model's `parameter_hint`, else its names."""
+    names = getattr(model, "parameter_hint", None)
+    if names is None:
+        names = ", ".join(model.parameter_names)
+        names = names if len(names) <= 120 else names[:117] + "..."
+    return f"valid names: {names}"
 
 
-def _describe(value):
-    """A short, one-line rendering of a YAML value for messages."""
-    if value is None:
-        return "null (an empty value)"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, dict):
-        return "a mapping"
-    if isinstance(value, list):
-        return "a list"
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
-
-
-def _schema_name(schema):
-    if schema is float:
-        return "a number"
-    if schema is int:
-        return "an integer"
-    if schema is bool:
-        return "true or false"
-    if schema is str:
-        return "a string"
-    origin = typing.get_origin(schema)
-    if origin is list:
-        return "a list"
-    if origin is dict or dataclasses.is_dataclass(schema):
-        return "a mapping"
-    return str(schema)
-
-
-def _edit_distance(a, b):
-    """Levenshtein distance."""
-    previous = list(range(len(b) + 1))
-    for i, ca in enumerate(a, 1):
-        current = [i]
-        for j, cb in enumerate(b, 1):
-            current.append(min(previous[j] + 1, current[j - 1] + 1,
-                               previous[j - 1] + (ca != cb)))
-        previous = current
-    return previous[-1]
-
-
-def _suggest(word, choices):
-    """ " (did you mean 'x'?)", " (did you mean 'x' or 'y'?)" or ""."""
-    choices = list(choices)
-    word = str(word)
-    close = difflib.get_close_matches(word, choices, n=5, cutoff=0.6)
-    if not close:
-        return ""
-    best = min(_edit_distance(word, c) for c in close)
-    close = [c for c in choices if c in close and _edit_distance(word, c) == best][:3]
-    names = [repr(c) for c in close]
-    listed = names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
-    return f" (did you mean {listed}?)"
-
-
-_PARAMETER_HINT = "valid names: m11..m33, d1_11..d3_33, net_weight, buoy_x, buoy_z, a11..a33"
-
-
-def _unknown_parameter(key):
-    hint = _suggest(key, parameters.PARAMETER_NAMES) or f" ({_PARAMETER_HINT})"
+def unknown_parameter(model, key):
+    hint = suggest(key, model.parameter_names) or f" ({parameter_hint(model)})"
     return f"unknown parameter {key!r}{hint}"
 
 
@@ -439,134 +365,33 @@ _PARAMETER_DICTS = {
     (Isolation, "zero_floors"),
 }
 
+def _is_parameter_dict(schema, name):
+    return any(issubclass(schema, cls) and name == field_name
+               for cls, field_name in _PARAMETER_DICTS)
+
+
+def _walker(model, **settings):
+    """A yamlcheck Walker knowing the model's parameter names and gains."""
+    def key_problem(schema, name, key):
+        if not _is_parameter_dict(schema, name):
+            return None
+        return "" if key in model.index else unknown_parameter(model, key)
+
+    def unknown_field(schema, key):
+        return "unknown gain" if getattr(schema, "is_gains_section", False) else None
+
+    return Walker(key_problem=key_problem, unknown_field=unknown_field, **settings)
+
+
+def _check_model_name(name, error):
+    if not isinstance(name, str) or name not in MODELS:
+        raise error("model", f"unknown model {name!r}{suggest(name, MODELS)} "
+                             f"(choose from {', '.join(MODELS)})")
+
+
 #: Most subsets (sum over k <= k_max of C(n, k)) the exhaustive search may test per
 #: evaluation: about 0.6 s at its 29 ns per subset; k_max 8 of 34 parameters needs 2.5e7.
 EXHAUSTIVE_MAX_SUBSETS = 20_000_000
-
-
-class _Walker:
-    """Checks a raw YAML tree (or a typed Scenario) against the dataclass schema."""
-
-    def __init__(self, marks=None, raw=True):
-        self.marks = marks if marks is not None else {}
-        self.raw = raw  # raw YAML: strings are accepted as numbers, like yaml_load_typed
-        self.lines = {}  # field path -> 1-based line
-
-    def _note(self, path, container, key):
-        mark = self.marks.get(id(container), {}).get(key)
-        if mark is not None:
-            self.lines.setdefault(path, mark.line + 1)
-
-    def walk(self, value, schema, path, parameter_keys=False):
-        inner = _optional_inner(schema)
-        if inner is not None:
-            if value is None:
-                return
-            schema = inner
-
-        if dataclasses.is_dataclass(schema):
-            self._walk_dataclass(value, schema, path)
-            return
-        origin = typing.get_origin(schema)
-        if origin is list:
-            (item_schema,) = typing.get_args(schema)
-            if not isinstance(value, list):
-                raise _Failure(path, f"expected a list, got {_describe(value)}")
-            for i, item in enumerate(value):
-                item_path = f"{path}[{i}]"
-                self._note(item_path, value, i)
-                self.walk(item, item_schema, item_path)
-            return
-        if origin is dict:
-            _, item_schema = typing.get_args(schema)
-            if not isinstance(value, dict):
-                raise _Failure(path, f"expected a mapping, got {_describe(value)}")
-            for key, item in value.items():
-                item_path = f"{path}.{key}"
-                self._note(item_path, value, key)
-                if not isinstance(key, str):
-                    what = "parameter names" if parameter_keys else "string keys"
-                    raise _Failure(path, f"expected {what}, got key {_describe(key)}",
-                                   where=item_path)
-                if parameter_keys and key not in parameters.INDEX:
-                    raise _Failure(path, _unknown_parameter(key), where=item_path)
-                self.walk(item, item_schema, item_path)
-            return
-        self._check_primitive(value, schema, path)
-
-    def _walk_dataclass(self, value, schema, path):
-        fields = {f.name: f for f in dataclasses.fields(schema)}
-        if isinstance(value, schema):
-            for name in fields:
-                field_path = f"{path}.{name}" if path else name
-                self.walk(getattr(value, name), fields[name].type, field_path,
-                          parameter_keys=(schema, name) in _PARAMETER_DICTS)
-            return
-        if not self.raw:
-            raise _Failure(path or "(top level)",
-                           f"expected a {schema.__name__}, got {type(value).__name__}")
-        if not isinstance(value, dict):
-            expected = f"a mapping of {schema.__name__} fields"
-            raise _Failure(path or "(top level)", f"expected {expected}, got {_describe(value)}")
-        for key in value:
-            key_path = f"{path}.{key}" if path else str(key)
-            if key not in fields:
-                self._note(key_path, value, key)
-                hint = _suggest(key, fields) or f" (expected one of: {', '.join(fields)})"
-                raise _Failure(key_path, f"unknown field{hint}")
-        for key, item in value.items():
-            key_path = f"{path}.{key}" if path else key
-            self._note(key_path, value, key)
-            self.walk(item, fields[key].type, key_path,
-                      parameter_keys=(schema, key) in _PARAMETER_DICTS)
-
-    def _check_primitive(self, value, schema, path):
-        def fail():
-            hint = " (quote it)" if schema is str and value is not None else ""
-            raise _Failure(path, f"expected {_schema_name(schema)}, got {_describe(value)}{hint}")
-
-        if schema is bool:
-            if isinstance(value, (bool, np.bool_)):
-                return
-            if self.raw and value in ("true", "false"):
-                return
-            fail()
-        if schema is str:
-            if not isinstance(value, str):
-                fail()
-            return
-        if schema is int:
-            if isinstance(value, bool):
-                fail()
-            if isinstance(value, numbers.Integral):
-                return
-            if isinstance(value, float) and self.raw:
-                if value.is_integer():
-                    return
-                fail()
-            if isinstance(value, str) and self.raw:
-                try:
-                    int(value)
-                    return
-                except ValueError:
-                    pass
-            fail()
-        if schema is float:
-            if isinstance(value, (bool, np.bool_)):
-                fail()
-            if isinstance(value, str) and self.raw:
-                try:
-                    number = float(value)
-                except ValueError:
-                    fail()
-            elif isinstance(value, numbers.Real):
-                number = float(value)
-            else:
-                fail()
-            if not math.isfinite(number):
-                raise _Failure(path, f"must be a finite number, got {_describe(value)}")
-            return
-        raise _Failure(path, f"unsupported schema type {schema}")  # a bug in this module
 
 
 def _integration_schemes():
@@ -591,11 +416,17 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
     if not isinstance(scenario, Scenario):
         raise error(None, f"expected a Scenario, got {type(scenario).__name__}")
-    walker = _Walker(raw=False)
+    _check_model_name(scenario.model, error)
+    model = scenario.vehicle()
+    walker = _walker(model, raw=False)
     try:
-        walker.walk(scenario, Scenario, "")
-    except _Failure as f:
+        walker.walk(scenario, type(scenario), "")
+    except Failure as f:
         raise error(f.field, f.problem, f.where) from None
+    schema = scenario_schema(scenario.model)
+    if not isinstance(scenario.gains, schema.__dataclass_fields__["gains"].type):
+        raise error("gains", f"these are not {model.name}'s gains (make the scenario with "
+                             f"new_scenario({model.name!r}))")
 
     s = scenario
 
@@ -609,7 +440,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
     def one_of(path, value, choices):
         if value not in choices:
-            hint = _suggest(value, choices)
+            hint = suggest(value, choices)
             raise error(path, f"must be one of {', '.join(choices)}; got {value!r}{hint}")
 
     positive("duration", s.duration)
@@ -620,16 +451,17 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("seed", s.seed)
 
     positive("gains.alpha", s.gains.alpha)
-    for name in ("gamma_M", "gamma_D1", "gamma_D2", "gamma_D3", "gamma_G", "gamma_a",
-                 "dead_zone", "leakage"):
+    for name in (*model.gain_names[1:], "dead_zone", "leakage"):
         non_negative(f"gains.{name}", getattr(s.gains, name))
 
+    def length(path, values, expected, what):
+        if len(values) != expected:
+            raise error(path, f"expected exactly {expected} entries ({what}), got {len(values)}")
+
+    commands = f"one per command: {', '.join(model.xi_labels)}"
+    v_channels = ", ".join(model.v_labels)
     for name in ("amplitude", "frequency", "phase"):
-        values = getattr(s.inputs, name)
-        if len(values) != NUM_INPUTS:
-            raise error(f"inputs.{name}",
-                        f"expected exactly {NUM_INPUTS} entries (one per thruster), "
-                        f"got {len(values)}")
+        length(f"inputs.{name}", getattr(s.inputs, name), model.nu, commands)
 
     for i, fault in enumerate(s.faults):
         non_negative(f"faults[{i}].time", fault.time)
@@ -646,9 +478,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
                                         f"detector's sample period), got {s.detection.window!r}")
     for name in ("velocity_error_scale", "nominal_error_scale"):
         values = getattr(s.detection, name)
-        if len(values) != NUM_V:
-            raise error(f"detection.{name}", f"expected exactly {NUM_V} entries (surge, "
-                                             f"heave, pitch rate), got {len(values)}")
+        length(f"detection.{name}", values, model.nv, v_channels)
         for i, x in enumerate(values):
             positive(f"detection.{name}[{i}]", x)
     non_negative("detection.cusum_drift", s.detection.cusum_drift)
@@ -656,23 +486,20 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
         raise error("detection.cusum_cap", f"must be > 1 (a multiple of the threshold), "
                                            f"got {s.detection.cusum_cap!r}")
 
-    def length(path, values, expected, what):
-        if len(values) != expected:
-            raise error(path, f"expected exactly {expected} entries ({what}), got {len(values)}")
-
     sensors = s.sensors
     non_negative("sensors.seed", sensors.seed)
     positive("sensors.period", sensors.period)
     for section in ("noise_std", "bias"):
         channels = getattr(sensors, section)
-        length(f"sensors.{section}.q", channels.q, NUM_Q, "x, z, pitch")
-        length(f"sensors.{section}.v", channels.v, NUM_V, "surge, heave, pitch rate")
+        length(f"sensors.{section}.q", channels.q, model.nq, ", ".join(model.q_labels))
+        length(f"sensors.{section}.v", channels.v, model.nv, v_channels)
     for name, value in (("q", sensors.noise_std.q), ("v", sensors.noise_std.v)):
         for i, x in enumerate(value):
             non_negative(f"sensors.noise_std.{name}[{i}]", x)
 
     current = s.current
-    length("current.velocity", current.velocity, NUM_CURRENT, "world-frame x, z")
+    length("current.velocity", current.velocity, len(model.current_labels),
+           f"world-frame {', '.join(model.current_labels)}")
     non_negative("current.std", current.std)
     positive("current.time_constant", current.time_constant)
     non_negative("current.seed", current.seed)
@@ -683,18 +510,19 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     if est.pitch_fixed_parameter:  # "" leaves the pitch row's scale free
         fixed.append(("estimator.pitch_fixed_parameter", est.pitch_fixed_parameter))
     for path, name in fixed:
-        if name not in parameters.INDEX:
-            raise error(path, _unknown_parameter(name))
+        if name not in model.index:
+            raise error(path, unknown_parameter(model, name))
         # theta = 0 would then fit W theta = 0: the scale fix needs a non-zero value.
         # (Checked only where used, so an nsaid scenario may start m11 at 0.)
-        if est.method != "nsaid" and s.theta_initial_estimate()[parameters.INDEX[name]] == 0.0:
+        if est.method != "nsaid" and s.theta_initial_estimate()[model.index[name]] == 0.0:
             raise error(path, f"{name!r} is 0 in the initial estimate; fix a non-zero one")
-    if est.pitch_fixed_parameter:
-        if est.pitch_fixed_parameter not in PITCH_ONLY:
+    pitch_only = getattr(model, "pitch_only", None)  # a model with a second scale
+    if est.pitch_fixed_parameter and pitch_only is not None:
+        if est.pitch_fixed_parameter not in pitch_only:
             raise error("estimator.pitch_fixed_parameter",
                         f"must be one of the pitch row's own parameters "
-                        f"({', '.join(PITCH_ONLY)}) or empty; got {est.pitch_fixed_parameter!r}")
-        if est.fixed_parameter in PITCH_ONLY:
+                        f"({', '.join(pitch_only)}) or empty; got {est.pitch_fixed_parameter!r}")
+        if est.fixed_parameter in pitch_only:
             raise error("estimator.fixed_parameter",
                         f"{est.fixed_parameter!r} is in the pitch row with "
                         "pitch_fixed_parameter; fix one outside it (e.g. 'm11')")
@@ -708,8 +536,8 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("estimator.process_noise_v", est.process_noise_v)
     non_negative("estimator.process_noise_theta", est.process_noise_theta)
     if est.measurement_noise_std:
-        length("estimator.measurement_noise_std", est.measurement_noise_std, NUM_V,
-               "surge, heave, pitch rate; or empty for the sensors' noise")
+        length("estimator.measurement_noise_std", est.measurement_noise_std, model.nv,
+               f"{v_channels}; or empty for the sensors' noise")
         for i, x in enumerate(est.measurement_noise_std):
             positive(f"estimator.measurement_noise_std[{i}]", x)
 
@@ -724,7 +552,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("isolation.zero_floor", iso.zero_floor)
     positive("isolation.gate_window", iso.gate_window)
     positive("isolation.gate_rate_tol", iso.gate_rate_tol)
-    n = parameters.NUM_PARAMETERS
+    n = model.num_parameters
     if iso.k_max > n - 1:
         raise error("isolation.k_max", f"must be <= {n - 1} (the number of parameters minus "
                                        f"1: removing all leaves nothing to compare), got "
@@ -742,7 +570,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
             path = f"isolation.{section}.{name}"
             (non_negative if zero else positive)(path, tol)
             # (A latched nominal is an estimate, zero nowhere: there rel_tols is read.)
-            if iso.nominal == "given" and nonzero[parameters.INDEX[name]] == zero:
+            if iso.nominal == "given" and nonzero[model.index[name]] == zero:
                 other = "rel_tols" if zero else "zero_floors"
                 raise error(path, f"{name}'s nominal is {'non-' if zero else ''}zero: its "
                                   f"tolerance goes in isolation.{other}")
@@ -772,23 +600,32 @@ def scenario_warnings(scenario, source="<scenario>") -> list[str]:
 def load_scenario_text(text, source="<string>") -> Scenario:
     """Parses and validates a scenario from YAML text; every problem -> ScenarioError."""
     source = str(source)
-    document, marks = _parse_yaml(text, source)
+    document, marks = parse_yaml(text, source, ScenarioError)
     if document is None:  # empty file, only comments, or `null`
-        return validate(Scenario(), source)
+        return validate(Scenario(), source)  # the default model's
     if isinstance(document, dict):
         # Like yaml_load_typed: top-level keys starting with '_' are private (anchors).
         public = {k: v for k, v in document.items()
                   if not (isinstance(k, str) and k.startswith("_"))}
         marks[id(public)] = marks.get(id(document), {})
         document = public
-    walker = _Walker(marks=marks, raw=True)
+    name = document.get("model", DEFAULT_MODEL) if isinstance(document, dict) else DEFAULT_MODEL
+    line = marks.get(id(document), {}).get("model")
+
+    def model_error(field, problem):
+        return ScenarioError(problem, source=source, field=field,
+                             line=None if line is None else line.line + 1)
+
+    _check_model_name(name, model_error)
+    schema = scenario_schema(name)
+    walker = _walker(get_model(name), marks=marks, raw=True)
     try:
-        walker.walk(document, Scenario, "")
-    except _Failure as f:
+        walker.walk(document, schema, "")
+    except Failure as f:
         raise ScenarioError(f.problem, source=source, field=f.field,
                             line=walker.lines.get(f.where or f.field)) from None
     try:
-        scenario = yaml_load_typed(schema=Scenario, data=text)
+        scenario = yaml_load_typed(schema=schema, data=text)
     except Exception as e:  # noqa: BLE001 - anything left is still the user's file
         raise ScenarioError(f"cannot load scenario: {e}", source=source) from None
     return validate(scenario, source, _lines=walker.lines)
@@ -814,7 +651,7 @@ def load_scenario(path) -> Scenario:
 
 def scenario_to_yaml(scenario) -> str:
     """The (resolved) scenario as YAML text that load_scenario_text() reads back."""
-    return yaml_dump_typed(scenario, schema=Scenario)
+    return yaml_dump_typed(scenario, schema=type(scenario))
 
 
 __all__ = [
@@ -831,13 +668,14 @@ __all__ = [
     "Integrator",
     "Isolation",
     "NOMINAL_SOURCES",
-    "NUM_INPUTS",
     "Scenario",
     "ScenarioError",
     "SensorChannels",
     "Sensors",
     "load_scenario",
     "load_scenario_text",
+    "new_scenario",
+    "scenario_schema",
     "scenario_to_yaml",
     "scenario_warnings",
     "validate",

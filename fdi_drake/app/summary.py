@@ -4,9 +4,8 @@ import math
 
 import numpy as np
 
-from .detection import DETECTION_FIELDS
-from .isolation import UNEXPLAINED
-from .parameters import PARAMETER_NAMES
+from ..fdi.detection import DETECTION_FIELDS
+from ..fdi.isolation import UNEXPLAINED
 
 _SIGNALS = (("velocity_onset_time", "velocity_error"), ("nominal_onset_time", "nominal_error"))
 
@@ -28,9 +27,9 @@ def _status(k):
     return "undecided" if k < 0 else "healthy" if k == 0 else "fault"
 
 
-def isolations(isolation_log):
+def isolations(isolation_log, parameter_names):
     """Every isolator evaluation [{"time", "k", "faulty", "status"}] from the logged
-    ``report`` ([evaluation time, k, flags]); status is healthy, fault, undecided or
+    ``report`` ([evaluation time, k, flags]), faulty by `parameter_names`; status is healthy, fault, undecided or
     unexplained (a detected fault that no fault set explains); k is None for the last two."""
     _, values = isolation_log
     reports = []
@@ -45,7 +44,7 @@ def isolations(isolation_log):
         reports.append({
             "time": float(t),
             "k": None if k < 0 else k,
-            "faulty": [PARAMETER_NAMES[i] for i in np.flatnonzero(flags > 0)],
+            "faulty": [parameter_names[i] for i in np.flatnonzero(flags > 0)],
             "status": _status(k),
         })
     return reports
@@ -54,14 +53,15 @@ def isolations(isolation_log):
 def summarize(scenario, logs, wall_time_s, error=None):
     """The content of summary.json."""
     _, theta_hat = logs["theta_hat"]
+    names = scenario.vehicle().parameter_names
     summary = {
         "scenario": scenario.name,
-        "parameter_names": list(PARAMETER_NAMES),
+        "parameter_names": list(names),
         "nominal": logs["theta_nominal"][1][-1].tolist() if len(theta_hat) else [],
         "final_estimate": theta_hat[-1].tolist() if len(theta_hat) else [],
         "final_time": float(logs["theta_hat"][0][-1]) if len(theta_hat) else 0.0,
         "detections": detections(logs["detection"]),
-        "isolations": isolations(logs["isolation"]),
+        "isolations": isolations(logs["isolation"], names),
         "wall_time_s": round(float(wall_time_s), 3),
     }
     if error is not None:

@@ -9,7 +9,7 @@ Sampled every dt and held in between, its exact discretisation is
 which keeps the stationary std and the autocorrelation a^n at lags n dt exactly; x_0 is
 drawn from the stationary distribution N(0, std^2), so there is no start-up transient.
 The vehicle feels the current only through the drag of its velocity relative to the
-water (``fdi_drake.uuv3dof.generalized_force``).
+water (the model's ``relative_velocity``).
 """
 
 import math
@@ -35,18 +35,3 @@ def gauss_markov_coefficients(std, time_constant, period):
     """(a, b) of the exact discretisation x_{k+1} = a x_k + b w_k, w_k ~ N(0, 1)."""
     a = math.exp(-period / time_constant)
     return a, std * math.sqrt(1.0 - a * a)
-
-
-def world_to_body(pitch, world_xz):
-    """A world-frame (x, z) vector in the body frame: R(q) c with R = [[cos, -sin],
-    [sin, cos]] of the pitch, the inverse of ``uuv3dof.kinematics`` (world = R^T body)."""
-    s, c = math.sin(pitch), math.cos(pitch)
-    x, z = world_xz
-    return c * x - s * z, s * x + c * z
-
-
-def relative_velocity(q, v, current):
-    """v_r = v - (R(q) c, 0): the body-frame velocity relative to the water, for the
-    world-frame current `current` = (c_x, c_z); a uniform current adds no pitch rate."""
-    u, w = world_to_body(q[2], current)
-    return v[0] - u, v[1] - w, v[2]

@@ -9,7 +9,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .parameters import INDEX, NUM_PARAMETERS
 
 
 @dataclass(frozen=True)
@@ -29,20 +28,22 @@ class ParameterFault:
 
 
 class FaultSchedule:
-    """theta_pa(t) = the faults active at t applied, in order, to `theta_healthy`."""
+    """theta_pa(t) = the faults active at t applied, in order, to `theta_healthy`;
+    `index` maps the faults' parameter names to positions (a model's ``index``)."""
 
-    def __init__(self, theta_healthy, faults=()):
+    def __init__(self, index, theta_healthy, faults=()):
         self.theta_healthy = np.array(theta_healthy, dtype=float)
-        if self.theta_healthy.shape != (NUM_PARAMETERS,):
-            raise ValueError(f"theta_healthy must have {NUM_PARAMETERS} entries")
+        n = len(index)
+        if self.theta_healthy.shape != (n,):
+            raise ValueError(f"theta_healthy must have {n} entries")
         self.faults = tuple(sorted(faults, key=lambda f: f.time))
-        self._scale = np.ones((len(self.faults), NUM_PARAMETERS))
-        self._offset = np.zeros((len(self.faults), NUM_PARAMETERS))
+        self._scale = np.ones((len(self.faults), n))
+        self._offset = np.zeros((len(self.faults), n))
         for j, fault in enumerate(self.faults):
             for name, value in fault.scale.items():
-                self._scale[j, INDEX[name]] = value
+                self._scale[j, index[name]] = value
             for name, value in fault.offset.items():
-                self._offset[j, INDEX[name]] = value
+                self._offset[j, index[name]] = value
         # theta once the first j faults are complete, for j = 0..len(faults).
         self._settled = [self.theta_healthy]
         for j in range(len(self.faults)):

@@ -17,7 +17,6 @@ import numpy as np
 
 from .isolation import relative_scale
 from .isolation_report import averaged_estimates, evaluation_inputs, gate_samples, tolerances
-from .parameters import PARAMETER_NAMES
 from .settling import direction_rate
 
 __all__ = ["DEFAULT_MARGIN", "calibrate_isolation", "estimate_spread"]
@@ -59,7 +58,7 @@ def estimate_spread(scenario, runs, start_time=None):
             back = j - gate_samples(settings)
             if before is not None and back >= 0 and times[back] >= start:
                 rates.append(direction_rate(estimate, before, settings.gate_window))
-    n = len(PARAMETER_NAMES)
+    n = scenario.vehicle().num_parameters
     return np.reshape(deviations, (-1, n)), np.array(rates)
 
 
@@ -113,10 +112,11 @@ def calibrate_isolation(scenario, runs, *, start_time=None, margin=DEFAULT_MARGI
     def tol(i, floor):
         return max(float(floor), _round_up(margin * spread[i]))
 
+    names = scenario.vehicle().parameter_names
     return {
-        "rel_tols": {name: tol(i, min_rel_tol) for i, name in enumerate(PARAMETER_NAMES)
+        "rel_tols": {name: tol(i, min_rel_tol) for i, name in enumerate(names)
                      if not zero[i]},
-        "zero_floors": {name: tol(i, min_zero_floor) for i, name in enumerate(PARAMETER_NAMES)
+        "zero_floors": {name: tol(i, min_zero_floor) for i, name in enumerate(names)
                         if zero[i]},
         "gate_rate_tol": _round_up(rate_margin * np.quantile(rates, quantile)),
     }

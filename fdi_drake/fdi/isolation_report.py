@@ -17,7 +17,7 @@ import numpy as np
 
 from . import isolation
 from .detection import alarm_on, last_unsettled_time
-from .parameters import INDEX
+from ..models.uuv3dof.parameters import INDEX
 from .settling import is_settled
 
 

@@ -48,11 +48,10 @@ import statistics
 
 import numpy as np
 
-from .campaign import method_settings
+from ..app.campaign import method_settings
 from .faults import FaultSchedule, ParameterFault
 from .isolation_report import replay
-from .parameters import PARAMETER_NAMES
-from .summary import detections
+from ..app.summary import detections
 
 #: Detection signals, in the order of the ``fault_signals`` columns.
 SIGNALS: tuple[str, ...] = ("velocity_error", "nominal_error")
@@ -71,7 +70,7 @@ def _seconds(value):
 def _schedule(scenario):
     faults = [ParameterFault(time=f.time, scale=dict(f.scale), offset=dict(f.offset),
                              ramp=f.ramp) for f in scenario.faults]
-    return FaultSchedule(scenario.theta_true(), faults)
+    return FaultSchedule(scenario.vehicle().index, scenario.theta_true(), faults)
 
 
 def fault_times(scenario, end_time=math.inf) -> list[float]:
@@ -85,15 +84,16 @@ def changed_parameters(scenario, t) -> frozenset:
     schedule = _schedule(scenario)
     started = sum(1 for f in schedule.faults if f.time < t)
     theta = schedule.theta(math.inf, num_started=started)
-    return frozenset(PARAMETER_NAMES[i]
-                     for i in np.flatnonzero(theta != schedule.theta_healthy))
+    names = scenario.vehicle().parameter_names
+    return frozenset(names[i] for i in np.flatnonzero(theta != schedule.theta_healthy))
 
 
-def set_label(names) -> str:
-    """"no fault", or the names in parameter order joined by ", "; None -> "undecided"."""
+def set_label(names, parameter_names) -> str:
+    """"no fault", or the names in `parameter_names`' order joined by ", "; None ->
+    "undecided"."""
     if names is None:
         return UNDECIDED
-    ordered = [n for n in PARAMETER_NAMES if n in set(names)]
+    ordered = [n for n in parameter_names if n in set(names)]
     return ", ".join(ordered) if ordered else NO_FAULT
 
 
@@ -174,11 +174,12 @@ def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
     end = end_time(logs)
     faults = fault_times(scenario, end)
     reports = replay(method_settings(scenario, method), logs)
+    names = scenario.vehicle().parameter_names
     entries = []
     for t, result in reports:
         truth = changed_parameters(scenario, t)
         named = (None if result.k is None else
-                 frozenset(PARAMETER_NAMES[i] for i in np.flatnonzero(result.flags > 0)))
+                 frozenset(names[i] for i in np.flatnonzero(result.flags > 0)))
         correct = named is not None and result.k == len(truth) and named == truth
         after = bool(faults) and t > faults[0]
         wrong = (t >= arm and named is not None and not correct
@@ -195,8 +196,8 @@ def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
     for j, (start, stop) in enumerate(bounds):
         stretch = [e for e in counted if start < e[0] <= stop]
         if stretch:
-            confusion.append({"true": set_label(stretch[-1][1]),
-                              "reported": set_label(stretch[-1][2])})
+            confusion.append({"true": set_label(stretch[-1][1], names),
+                              "reported": set_label(stretch[-1][2], names)})
         if j == 0:
             continue
         first_of_run = None
@@ -206,7 +207,7 @@ def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
             first_of_run = e[0]
         isolated = first_of_run is not None and error is None
         per_fault.append({"time": start, "truth": set_label(changed_parameters(
-            scenario, math.nextafter(start, math.inf))),
+            scenario, math.nextafter(start, math.inf)), names),
             "isolation_delay_s": _seconds(first_of_run - start) if isolated else None})
     return {
         "reports": len(counted),
@@ -214,7 +215,7 @@ def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
         "wrong_reports": sum(1 for e in counted if e[4]),
         "first_wrong_s": _seconds(next((e[0] for e in counted if e[4]), None)),
         "correct_at_end": bool(correct_at_end),
-        "last_report": set_label(entries[-1][2]) if entries else None,
+        "last_report": set_label(entries[-1][2], names) if entries else None,
         "faults": per_fault,
         "confusion": confusion,
     }

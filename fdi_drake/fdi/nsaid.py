@@ -1,4 +1,4 @@
-"""The NS-AID update laws and the nominal-model observer, in plain Python/numpy.
+"""The NS-AID estimator's model-free parts: its gains, and the robust modification of its laws.
 
 The laws are eqs. (24)-(30) re-derived from the Lyapunov function (33) for the plant as
 written in (8) (notes, section 1), with psi2 built from the estimator's own vhat_dot
@@ -11,9 +11,11 @@ written in (8) (notes, section 1), with psi2 built from the estimator's own vhat
     th_G_dot     = +gamma_G W_pG(q)^T dv
     th_a_dot     = -gamma_a Ga(xi)^T dv
 
-with dv = vhat - v. Written with scalars: these run at every derivative evaluation.
+with dv = vhat - v. For any model, ``fdi_drake.models.base`` writes them from the
+regressor's structure; a model's `nsaid_rates` is their fast form (the 3-DOF's:
+``fdi_drake.models.uuv3dof.nsaid``).
 
-Robust adaptation (`robust_nsaid_derivatives`, off by default): a dead zone scales the
+Robust adaptation (`robust_rates`, off by default): a dead zone scales the
 theta_hat law by max(0, 1 - dead_zone / ||dv||), so adaptation stops while the velocity
 error is at the noise level (continuous in dv, unlike a hard switch, which error-controlled
 integration dislikes); leakage adds -leakage (theta_hat - s theta_hat0) with
@@ -21,22 +23,14 @@ s = theta_hat0.theta_hat / |theta_hat0|^2, i.e. towards the *scaled* initial est
 plain sigma-modification towards theta_hat0 would also pull the estimate's scale, which
 the data cannot fix (W theta = 0 holds on a whole line), while this term is zero anywhere
 on theta_hat0's line and only bounds the drift of the direction. Projection keeps the
-parameters that are positive in any physical vehicle (`NON_NEGATIVE`: the mass and drag
-diagonals) from crossing zero: at theta_hat_i <= 0 an outward rate is set to 0. Signs do
+parameters that are positive in any physical vehicle (the model's `non_negative`:
+for the 3-DOF the mass and drag diagonals) from crossing zero: at theta_hat_i <= 0 an outward rate is set to 0. Signs do
 not change with the free (positive) scale, so this bound needs no knowledge of it, and it
 only removes terms that raise V while the plant's theta_i >= 0.
 """
 
 import math
-from dataclasses import astuple, dataclass
-
-from .parameters import GRAVITY, INDEX
-from .uuv3dof import generalized_force, solve_mass
-
-
-#: Parameters that are >= 0 for any vehicle: the diagonals of M and of each D_i.
-NON_NEGATIVE = tuple(INDEX[name] for name in (
-    "m11", "m22", "m33", *(f"d{i}_{e}" for i in (1, 2, 3) for e in ("11", "22", "33"))))
+from dataclasses import dataclass, field
 
 
 class EstimatorDiverged(ArithmeticError):
@@ -45,97 +39,55 @@ class EstimatorDiverged(ArithmeticError):
 
 @dataclass
 class NsAidGains:
-    """Adaptation gains, paper Sec. V-C (also the ``gains`` section of a scenario).
-
-    Iterating gives them in the order `nsaid_derivatives` unpacks.
-    """
+    """Adaptation gains of any model (paper Sec. V-C for the 3-DOF): alpha, one gamma per
+    parameter block (``gamma_<block>``, `VehicleModel.gain_names`), and the robust terms."""
     alpha: float = 1.0
-    gamma_M: float = 1.0    # mass parameters
-    gamma_D1: float = 20.0  # drag matrix D1 (weighted by |surge|)
-    gamma_D2: float = 30.0  # drag matrix D2 (weighted by |heave|)
-    gamma_D3: float = 40.0  # drag matrix D3 (weighted by |pitch rate|)
-    gamma_G: float = 1.0    # gravity/buoyancy
-    gamma_a: float = 50.0   # actuator matrix
+    gammas: dict[str, float] = field(default_factory=dict)  # gamma_<block> -> gain
     dead_zone: float = 0.0  # m/s; theta_hat stops adapting while ||dv|| is below this
     leakage: float = 0.0    # 1/s; pull of theta_hat towards the scaled initial estimate
-    projection: bool = False  # keep the mass and drag diagonals (NON_NEGATIVE) >= 0
+    projection: bool = False  # keep the model's non_negative parameters >= 0
 
-    def __iter__(self):
-        """The 7 gains of the laws (alpha, gamma_M ... gamma_a), not the robust terms."""
-        return iter(astuple(self)[:7])
+    @classmethod
+    def for_model(cls, model, **settings):
+        """The model's default gains, with `settings` (alpha, gamma_<block>, dead_zone,
+        leakage, projection) overriding them."""
+        values = dict(model.default_gains)
+        values.update(settings)
+        robust = {k: values.pop(k) for k in ("dead_zone", "leakage", "projection")
+                  if k in values}
+        alpha = values.pop("alpha")
+        unknown = set(values) - set(model.gain_names)
+        if unknown:
+            raise ValueError(f"unknown gains for {model.name}: {', '.join(sorted(unknown))}")
+        return cls(alpha=float(alpha), gammas={k: float(v) for k, v in values.items()},
+                   **robust)
+
+    def vector(self, model) -> tuple[float, ...]:
+        """(alpha, gamma per block) in the model's order: what its `nsaid_rates` takes (a
+        plain tuple: unpacked at every evaluation)."""
+        return (float(self.alpha),) + tuple(float(self.gammas[n]) for n in model.gain_names[1:])
 
     def robust(self) -> bool:
         return self.dead_zone != 0.0 or self.leakage != 0.0 or self.projection
 
 
-def observer_acceleration(theta, alpha, q, v, xi, v_obs):
-    """d/dt of an observer velocity under parameters theta: eq. (24) with theta held fixed.
-
-    M vobs_dot = tau - C v - D v - G - alpha M (vobs - v), everything evaluated at the
-    measured v, so the observer equals v exactly while theta is the plant's.
-    """
-    a1, a2, a3 = solve_mass(theta, *generalized_force(theta, q, v, xi))
-    return (a1 - alpha * (v_obs[0] - v[0]),
-            a2 - alpha * (v_obs[1] - v[1]),
-            a3 - alpha * (v_obs[2] - v[2]))
-
-
-def nsaid_derivatives(gains, q, v, xi, vhat, theta_hat):
-    """(vhat_dot, theta_hat_dot) of the NS-AID as a list of 3 + 34 floats."""
-    alpha, g_m, g_d1, g_d2, g_d3, g_g, g_a = gains
-    v1, v2, v3 = v
-    e1, e2, e3 = vhat[0] - v1, vhat[1] - v2, vhat[2] - v3  # dv, eq. (6)
-    a1, a2, a3 = observer_acceleration(theta_hat, alpha, q, v, xi, vhat)  # eq. (24)
-
-    # Mass parameters, eq. (25) corrected: W_pM(a)^T b = [a1 b1, a2 b1 + a1 b2, a2 b2, a3 b3].
-    psi1_1, psi1_2 = -v3 * e2 + v2 * e3, v3 * e1 - v1 * e3  # ad(v)^T dv; third entry is 0
-    psi2_1, psi2_2, psi2_3 = a1 + alpha * e1, a2 + alpha * e2, a3 + alpha * e3
-    rates = [
-        a1, a2, a3,
-        g_m * (v1 * psi1_1 + e1 * psi2_1),
-        g_m * (v2 * psi1_1 + v1 * psi1_2 + e2 * psi2_1 + e1 * psi2_2),
-        g_m * (v2 * psi1_2 + e2 * psi2_2),
-        g_m * (e3 * psi2_3),
-    ]
-    # Drag, eqs. (26)-(28): (|v_i| W_sym(v))^T dv, W_sym(v)^T dv listed once.
-    w1, w2, w3 = v1 * e1, v2 * e1 + v1 * e2, v3 * e1 + v1 * e3
-    w4, w5, w6 = v2 * e2, v3 * e2 + v2 * e3, v3 * e3
-    k1, k2, k3 = g_d1 * abs(v1), g_d2 * abs(v2), g_d3 * abs(v3)
-    # Gravity/buoyancy, eq. (29) with the sign of notes section 1.
-    s, c = math.sin(q[2]), math.cos(q[2])
-    gg = g_g * GRAVITY
-    # Actuators, eq. (30): Ga(xi)^T dv = outer(dv, xi|xi|) row by row.
-    x1, x2, x3 = xi
-    s1, s2, s3 = x1 * abs(x1), x2 * abs(x2), x3 * abs(x3)
-    ka1, ka2, ka3 = -g_a * e1, -g_a * e2, -g_a * e3
-    rates += [
-        k1 * w1, k1 * w2, k1 * w3, k1 * w4, k1 * w5, k1 * w6,
-        k2 * w1, k2 * w2, k2 * w3, k2 * w4, k2 * w5, k2 * w6,
-        k3 * w1, k3 * w2, k3 * w3, k3 * w4, k3 * w5, k3 * w6,
-        gg * (c * e2 - s * e1), gg * c * e3, gg * s * e3,
-        ka1 * s1, ka1 * s2, ka1 * s3, ka2 * s1, ka2 * s2, ka2 * s3, ka3 * s1, ka3 * s2, ka3 * s3,
-    ]
-    return rates
-
-
-def robust_nsaid_derivatives(gains, dead_zone, leakage, theta_ref, q, v, xi, vhat, theta_hat,
-                             non_negative=()):
-    """`nsaid_derivatives` with a dead zone, leakage and projection onto theta_hat_i >= 0
-    for i in `non_negative` (module docstring).
+def robust_rates(rates, nv, dead_zone, leakage, theta_ref, v, vhat, theta_hat, non_negative=()):
+    """The NS-AID `rates` [vhat_dot (nv), theta_hat_dot] with a dead zone, leakage and
+    projection onto theta_hat_i >= 0 for i in `non_negative` (module docstring).
 
     vhat_dot keeps its law, so dv means the same; `theta_ref` is the initial estimate.
     """
-    rates = nsaid_derivatives(gains, q, v, xi, vhat, theta_hat)
-    dv_norm = math.sqrt(sum((vhat[i] - v[i]) ** 2 for i in range(3)))
+    rates = list(rates)
+    dv_norm = math.sqrt(sum((vhat[i] - v[i]) ** 2 for i in range(nv)))
     adapt = max(0.0, 1.0 - dead_zone / dv_norm) if dv_norm > 0.0 else 0.0 if dead_zone else 1.0
     if leakage:
         scale = (sum(r * h for r, h in zip(theta_ref, theta_hat))
                  / sum(r * r for r in theta_ref))
         theta_rates = [adapt * rate - leakage * (h - scale * r)
-                       for rate, h, r in zip(rates[3:], theta_hat, theta_ref)]
+                       for rate, h, r in zip(rates[nv:], theta_hat, theta_ref)]
     else:
-        theta_rates = [adapt * rate for rate in rates[3:]]
+        theta_rates = [adapt * rate for rate in rates[nv:]]
     for i in non_negative:
         if theta_hat[i] <= 0.0 and theta_rates[i] < 0.0:
             theta_rates[i] = 0.0
-    return rates[:3] + theta_rates
+    return rates[:nv] + theta_rates

@@ -68,6 +68,8 @@ class VehicleModel:
       scale_indices: indices the baselines (RLS, EKF) fix to remove W theta = 0's
         nullspace (the scale, and any other symmetric direction of the model).
       q0, v0: the default initial state.
+      default_inputs: {"amplitude", "frequency", "phase"}: nu values each, the scenario's
+        default sinusoidal commands xi_j = amplitude_j sin(frequency_j t + phase_j).
     """
 
     name: str
@@ -87,6 +89,7 @@ class VehicleModel:
     scale_indices: tuple[int, ...] = (0,)
     q0: tuple[float, ...]
     v0: tuple[float, ...]
+    default_inputs: dict
 
     # ---------------------------------------------------------------- derived
 
@@ -139,6 +142,24 @@ class VehicleModel:
         """M(theta) (nv, nv), from theta_M."""
         raise NotImplementedError
 
+    # ---------------------------------------------------------------- RLS signals
+
+    @property
+    def num_regressor_signals(self) -> int:
+        return self.nv * self.num_parameters
+
+    def regressor_signals(self, v, q, xi):
+        """Signals that W_pa(0, v, q, xi) is linear in (the RLS baseline filters them):
+        by default its entries; a model may give a shorter list."""
+        return self.regressor(np.zeros(self.nv), v, q, xi).ravel().tolist()
+
+    def regressor_from_signals(self, vdot, signals) -> np.ndarray:
+        """W_pa from vdot and (possibly filtered) `regressor_signals`:
+        W_pa(0, ...) + [w_mass(vdot), 0]."""
+        w = np.array(signals, dtype=float).reshape(self.nv, self.num_parameters)
+        w[:, self.blocks[0].slice] += self.w_mass(vdot)
+        return w
+
     # ---------------------------------------------------------------- fast kernels
 
     def acceleration(self, theta, q, v, xi, v_relative=None) -> np.ndarray:
@@ -162,6 +183,20 @@ class VehicleModel:
         """(vhat_dot, theta_hat_dot) (nv + p): the compiled form of
         `reference_nsaid_rates`; the base class falls back to the reference."""
         return reference_nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat)
+
+    def acceleration_jacobian_v(self, theta, q, v, xi) -> np.ndarray:
+        """d vdot / d v (nv x nv) in still water; central differences unless a model
+        writes it out (the EKF baseline's Jacobian)."""
+        v = np.asarray(v, dtype=float)
+        jacobian = np.empty((self.nv, self.nv))
+        for j in range(self.nv):
+            step = 1e-6 * max(1.0, abs(v[j]))
+            up, down = v.copy(), v.copy()
+            up[j] += step
+            down[j] -= step
+            jacobian[:, j] = (np.asarray(self.acceleration(theta, q, up, xi))
+                              - np.asarray(self.acceleration(theta, q, down, xi))) / (2 * step)
+        return jacobian
 
     def normalize_q(self, q) -> np.ndarray:
         """q with any unit-norm part (a quaternion) renormalised; identity by default."""

@@ -3,14 +3,14 @@
 from .current import CurrentSource, add_current
 from .detector import NominalModelDetector
 from .ekf_estimator import EkfEstimator
-from .estimator import NsAidEstimator
+from .estimator import NsAidEstimator, estimator_state_view
 from .fault_injector import FaultInjector
 from .isolator import QsFiIsolator
-from .plant import Uuv3DofPlant
+from .plant import VehiclePlant, plant_state_view
 from .rls_estimator import RlsEstimator
 from .sensors import Sensors, add_sensors, seed_random_source
 
 __all__ = ["CurrentSource", "EkfEstimator", "FaultInjector", "NominalModelDetector",
-           "NsAidEstimator", "QsFiIsolator", "RlsEstimator", "Sensors", "Uuv3DofPlant",
-           "add_current", "add_sensors",
+           "NsAidEstimator", "QsFiIsolator", "RlsEstimator", "Sensors", "VehiclePlant",
+           "add_current", "add_sensors", "estimator_state_view", "plant_state_view",
            "seed_random_source"]

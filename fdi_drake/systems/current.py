@@ -5,35 +5,37 @@ from pydrake.common import RandomDistribution
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import AffineSystem, ConstantVectorSource, RandomSource
 
-from ..current import gauss_markov_coefficients, sample_period
+from ..fdi.current import gauss_markov_coefficients, sample_period
 
 
 class CurrentSource(Diagram):
-    """The world-frame (x, z) current: `velocity` plus a first-order Gauss-Markov part of
+    """The world-frame current (the model's current_labels, e.g. 3-DOF (x, z)): `velocity` plus a first-order Gauss-Markov part of
     stationary std `std` and correlation time `time_constant` (``fdi_drake.current``),
     sampled every ``sample_period(time_constant)`` s and held.
 
-    Built from Drake's C++ primitives: ``noise`` (RandomSource, 2 unit Gaussians per
-    period) -> ``gauss_markov`` (discrete AffineSystem x+ = a x + b w, y = x + velocity,
+    Built from Drake's C++ primitives: ``noise`` (RandomSource, a unit Gaussian per
+    component and period) -> ``gauss_markov`` (discrete AffineSystem x+ = a x + b w, y = x + velocity,
     random initial state N(0, std^2)); with std = 0 only a ConstantVectorSource. Seed it
     with ``seed_random_source(current, diagram, root_context, seed)`` (``make_simulator``
     does): a default context starts the Gauss-Markov part at 0 and draws the default noise.
 
-    Output port: ``current`` (2, m/s). Discrete state: x (2) and the noise sample (2).
+    Output port: ``current`` (one per component, m/s). Discrete state: x and the noise
+    sample (one per component each).
     """
 
     def __init__(self, velocity, std=0.0, time_constant=100.0):
         super().__init__()
         velocity = np.asarray(velocity, dtype=float)
+        n = len(velocity)
         builder = DiagramBuilder()
         if std > 0.0:
             self.sample_period = sample_period(time_constant)
             a, b = gauss_markov_coefficients(std, time_constant, self.sample_period)
             noise = builder.AddNamedSystem("noise", RandomSource(
-                RandomDistribution.kGaussian, 2, self.sample_period))
-            eye = np.eye(2)
+                RandomDistribution.kGaussian, n, self.sample_period))
+            eye = np.eye(n)
             source = builder.AddNamedSystem("gauss_markov", AffineSystem(
-                A=a * eye, B=b * eye, f0=np.zeros(2), C=eye, D=np.zeros((2, 2)), y0=velocity,
+                A=a * eye, B=b * eye, f0=np.zeros(n), C=eye, D=np.zeros((n, n)), y0=velocity,
                 time_period=self.sample_period))
             source.configure_random_state(std * std * eye)
             builder.Connect(noise.get_output_port(0), source.get_input_port(0))

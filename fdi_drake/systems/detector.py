@@ -1,10 +1,10 @@
-"""The nominal-model detector (MB-FD) as a Drake system."""
+"""The nominal-model detector (MB-FD) as a Drake system, for any `VehicleModel`."""
 
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..detection import (
+from ..fdi.detection import (
     DETECTION_FIELDS,
     INITIAL_DETECTION,
     Statistic,
@@ -14,8 +14,7 @@ from ..detection import (
     signals_of_streams,
     update_detection,
 )
-from ..nsaid import observer_acceleration
-from ._fast import continuous_state_list, input_list
+from ._fast import continuous_state_array, input_array
 
 _ARMED = DETECTION_FIELDS.index("armed")
 
@@ -31,32 +30,35 @@ class NominalModelDetector(LeafSystem):
     `statistic` (``fdi_drake.detection.Statistic``, default instantaneous) says what is
     thresholded: the norms themselves, or their windowed RMS or CUSUM.
 
-    Input ports: ``q``, ``v``, ``xi`` (3 each), ``dv`` (3, from the estimator).
-    Output ports: ``dv_nominal`` = vnom - v (3); ``fault_signals`` = the two
+    Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu), ``dv`` (nv, from the estimator).
+    Output ports: ``dv_nominal`` = vnom - v (nv); ``fault_signals`` = the two
     thresholded values: instantaneous, [||dv||, ||dv_nominal||] now; rms and cusum, the
     statistic the last sample thresholded (state only, like ``detection``);
     ``detection`` (DETECTION_FIELDS: the latest onset times, NaN before any;
     last_*_exceed_time = last sample above the threshold); rms and cusum only:
-    ``sampled_residuals`` = [dv, dv_nominal] as the last sample read them (6, state
+    ``sampled_residuals`` = [dv, dv_nominal] as the last sample read them (2 nv, state
     only). A sensor draws its noise at the same instants as the detector samples and
     before it, so the residuals sampled differ from those logged at that instant: these
     are the ones to calibrate and replay the statistic on.
-    Continuous state: vnom (3). Discrete state: the detection vector; for rms and cusum
+    Continuous state: vnom (nv). Discrete state: the detection vector; for rms and cusum
     the statistic's memory and the last sample (residuals, signals).
     """
 
-    def __init__(self, theta_nominal, alpha, velocity_error_threshold,
+    def __init__(self, model, theta_nominal, alpha, velocity_error_threshold,
                  nominal_error_threshold, arm_time, hold_time=30.0, sample_period=0.1,
-                 v0=(0.0, 0.0, 0.0), statistic=None):
+                 v0=None, statistic=None):
         super().__init__()
-        self._theta = [float(x) for x in theta_nominal]
+        self.model = model
+        nv = model.nv
+        v0 = model.v0 if v0 is None else v0
+        self._theta = [float(x) for x in theta_nominal]  # a list: the fast path of the 3-DOF
         self._alpha = float(alpha)
         self.thresholds = (float(velocity_error_threshold), float(nominal_error_threshold))
         self.arm_time, self.hold_time = float(arm_time), float(hold_time)
-        self._q = self.DeclareVectorInputPort("q", 3)
-        self._v = self.DeclareVectorInputPort("v", 3)
-        self._xi = self.DeclareVectorInputPort("xi", 3)
-        self._dv = self.DeclareVectorInputPort("dv", 3)
+        self._q = self.DeclareVectorInputPort("q", model.nq)
+        self._v = self.DeclareVectorInputPort("v", nv)
+        self._xi = self.DeclareVectorInputPort("xi", model.nu)
+        self._dv = self.DeclareVectorInputPort("dv", nv)
         self.DeclareContinuousState(BasicVector(np.array(v0, dtype=float)))
         self._detection = self.DeclareDiscreteState(np.array(INITIAL_DETECTION))
         self.statistic = statistic if statistic is not None else Statistic()
@@ -64,10 +66,10 @@ class NominalModelDetector(LeafSystem):
         if self.statistic.kind != "instantaneous":
             self._memory = self.DeclareDiscreteState(
                 np.array(initial_statistic_state(self.statistic)))
-            self._last_sample = self.DeclareDiscreteState(np.zeros(6 + 2))
+            self._last_sample = self.DeclareDiscreteState(np.zeros(2 * nv + 2))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=sample_period, offset_sec=0.0, update=self._sample)
-        self.DeclareVectorOutputPort("dv_nominal", 3, self._calc_dv_nominal)
+        self.DeclareVectorOutputPort("dv_nominal", nv, self._calc_dv_nominal)
         if self._memory is None:
             self.DeclareVectorOutputPort("fault_signals", 2, self._calc_signals)
         else:
@@ -76,15 +78,15 @@ class NominalModelDetector(LeafSystem):
         self.DeclareVectorOutputPort("detection", len(DETECTION_FIELDS), self._calc_detection,
                                      prerequisites_of_calc={self.xd_ticket()})
         if self._memory is not None:
-            self.DeclareVectorOutputPort("sampled_residuals", 6, self._calc_sampled_residuals,
+            self.DeclareVectorOutputPort("sampled_residuals", 2 * nv, self._calc_sampled_residuals,
                                          prerequisites_of_calc={self.xd_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        v_nom = continuous_state_list(context)
-        rates = observer_acceleration(
-            self._theta, self._alpha, input_list(self._q, context),
-            input_list(self._v, context), input_list(self._xi, context), v_nom)
-        derivatives.get_mutable_vector().SetFromVector(np.array(rates))
+        rates = self.model.observer_acceleration(
+            self._theta, self._alpha, input_array(self._q, context),
+            input_array(self._v, context), input_array(self._xi, context),
+            continuous_state_array(context))
+        derivatives.get_mutable_vector().SetFromVector(np.asarray(rates, dtype=float))
 
     def _dv_nominal(self, context):
         return context.get_continuous_state_vector().CopyToVector() - self._v.Eval(context)
@@ -103,10 +105,10 @@ class NominalModelDetector(LeafSystem):
         output.SetFromVector(np.array(self._signals(context)))
 
     def _calc_sampled_signals(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[6:])
+        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[2 * self.model.nv:])
 
     def _calc_sampled_residuals(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:6])
+        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:2 * self.model.nv])
 
     def _calc_detection(self, context, output: BasicVector):
         output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())

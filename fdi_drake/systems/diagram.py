@@ -1,4 +1,8 @@
-"""The FDI diagram: control input, fault injector, plant, NS-AID, MB-FD and QS-FI."""
+"""The FDI diagram: control input, fault injector, plant, NS-AID, MB-FD and QS-FI.
+
+`add_fdi_systems` adds the model-free FDI part (estimator, detector, isolator) to any
+DiagramBuilder, wired to the caller's q, v and xi ports (the plant's, its sensors', or a
+log's): `build_fdi_diagram` puts it behind the simulated vehicle."""
 
 from dataclasses import dataclass, field
 
@@ -7,10 +11,10 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
 
-from .detection import Statistic
-from .faults import FaultSchedule, ParameterFault
-from .scenario import Scenario
-from .systems import (
+from ..fdi.detection import Statistic
+from ..fdi.faults import FaultSchedule, ParameterFault
+from ..app.scenario import Scenario
+from . import (
     CurrentSource,
     EkfEstimator,
     FaultInjector,
@@ -19,7 +23,7 @@ from .systems import (
     QsFiIsolator,
     RlsEstimator,
     Sensors,
-    Uuv3DofPlant,
+    VehiclePlant,
     add_current,
     add_sensors,
     seed_random_source,
@@ -43,12 +47,20 @@ LOGGED_SIGNALS = {
 
 
 @dataclass
+class FdiSystems:
+    """What `add_fdi_systems` added to a builder."""
+    estimator: NsAidEstimator | RlsEstimator | EkfEstimator  # as estimator.method says
+    detector: NominalModelDetector
+    isolator: QsFiIsolator
+
+
+@dataclass
 class FdiDiagram:
     """The built diagram and handles on its parts."""
     diagram: Diagram
     control_input: Sine
     fault_injector: FaultInjector
-    plant: Uuv3DofPlant
+    plant: VehiclePlant
     estimator: NsAidEstimator | RlsEstimator | EkfEstimator  # as estimator.method says
     detector: NominalModelDetector
     isolator: QsFiIsolator
@@ -74,28 +86,73 @@ class FdiDiagram:
 def fault_schedule(scenario: Scenario) -> FaultSchedule:
     faults = [ParameterFault(time=f.time, scale=dict(f.scale), offset=dict(f.offset),
                              ramp=f.ramp) for f in scenario.faults]
-    return FaultSchedule(scenario.theta_true(), faults)
+    return FaultSchedule(scenario.vehicle().index, scenario.theta_true(), faults)
 
 
 def make_estimator(scenario: Scenario):
     """The scenario's `estimator.method`: NS-AID or one of the baselines (RLS, EKF), all
     with the ports q, v, xi -> vhat, theta_hat, dv."""
+    model = scenario.vehicle()
     theta0, est = scenario.theta_initial_estimate(), scenario.estimator
     if est.method == "nsaid":
-        return NsAidEstimator(theta0, scenario.gains)
-    fixed = est.fixed_indices()
+        return NsAidEstimator(model, theta0, scenario.nsaid_gains())
+    fixed = est.fixed_indices(model)
     if est.method == "rls":
-        return RlsEstimator(theta0, fixed, scenario.gains.alpha, est.sample_period,
+        return RlsEstimator(model, theta0, fixed, scenario.gains.alpha, est.sample_period,
                             est.forgetting_factor, est.filter_bandwidth,
                             est.initial_covariance)
-    return EkfEstimator(theta0, fixed, scenario.gains.alpha, est.sample_period,
+    return EkfEstimator(model, theta0, fixed, scenario.gains.alpha, est.sample_period,
                         est.initial_parameter_variance, est.process_noise_v,
                         est.process_noise_theta,
                         scenario.measurement_noise_std())
 
 
+def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port) -> FdiSystems:
+    """Add the FDI systems of `settings` (a scenario: estimator, gains, detection,
+    isolation, log_period) for `model` to `builder` and connect them to the caller's
+    output ports `q_port`, `v_port`, `xi_port` (measured q, v and the commands).
+
+    Like ``AddIiwaDifferentialIK`` (RussTedrake/manipulation): the caller owns the builder
+    and reads the outputs of the returned systems (``estimator``: vhat, theta_hat, dv;
+    ``detector``: detection, fault_signals; ``isolator``: report, flags). Nothing here
+    needs a plant or a fault injector, so logged signals can drive it as well.
+    """
+    estimator = builder.AddNamedSystem("estimator", make_estimator(settings))
+    d = settings.detection
+    detector = builder.AddNamedSystem("detector", NominalModelDetector(
+        model, settings.theta_nominal(), settings.gains.alpha, d.velocity_error_threshold,
+        d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
+        sample_period=settings.log_period,
+        statistic=Statistic.from_settings(d, settings.log_period)))
+    iso = settings.isolation
+    latched = iso.nominal == "latched"
+    isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
+        model, None if latched else settings.theta_nominal(), iso,
+        latch_time=iso.latch_time if latched else None))
+    for system in (estimator, detector):
+        builder.Connect(q_port, system.GetInputPort("q"))
+        builder.Connect(v_port, system.GetInputPort("v"))
+        builder.Connect(xi_port, system.GetInputPort("xi"))
+    builder.Connect(estimator.GetOutputPort("dv"), detector.GetInputPort("dv"))
+    builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
+    builder.Connect(detector.GetOutputPort("detection"), isolator.GetInputPort("detection"))
+    return FdiSystems(estimator=estimator, detector=detector, isolator=isolator)
+
+
+def add_loggers(builder, parts, signals, log_period):
+    """A VectorLogSink ``log_<name>`` per signal {name: (part, output port)}: {name: sink}."""
+    loggers = {}
+    for name, (part, port) in signals.items():
+        logger = LogVectorOutput(parts[part].GetOutputPort(port), builder,
+                                 publish_period=log_period)
+        logger.set_name(f"log_{name}")
+        loggers[name] = logger
+    return loggers
+
+
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal."""
+    model = scenario.vehicle()
     builder = DiagramBuilder()
     inputs = scenario.inputs
     control_input = builder.AddNamedSystem("control_input", Sine(
@@ -104,19 +161,7 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         phases=np.array(inputs.phase, dtype=float)))
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
     with_current = scenario.current.enabled()
-    plant = builder.AddNamedSystem("plant", Uuv3DofPlant(with_current=with_current))
-    estimator = builder.AddNamedSystem("estimator", make_estimator(scenario))
-    d = scenario.detection
-    detector = builder.AddNamedSystem("detector", NominalModelDetector(
-        scenario.theta_nominal(), scenario.gains.alpha, d.velocity_error_threshold,
-        d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
-        sample_period=scenario.log_period,
-        statistic=Statistic.from_settings(d, scenario.log_period)))
-    iso = scenario.isolation
-    latched = iso.nominal == "latched"
-    isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
-        None if latched else scenario.theta_nominal(), iso,
-        latch_time=iso.latch_time if latched else None))
+    plant = builder.AddNamedSystem("plant", VehiclePlant(model, with_current=with_current))
 
     xi = control_input.get_output_port(0)
     builder.Connect(xi, plant.GetInputPort("xi"))
@@ -132,16 +177,11 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)
         random_sources.append((sensors, scenario.sensors.seed))
         measured_q, measured_v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
-    for system in (estimator, detector):
-        builder.Connect(measured_q, system.GetInputPort("q"))
-        builder.Connect(measured_v, system.GetInputPort("v"))
-        builder.Connect(xi, system.GetInputPort("xi"))
-    builder.Connect(estimator.GetOutputPort("dv"), detector.GetInputPort("dv"))
-    builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
-    builder.Connect(detector.GetOutputPort("detection"), isolator.GetInputPort("detection"))
+    fdi = add_fdi_systems(builder, model, scenario, measured_q, measured_v, xi)
+    detector = fdi.detector
 
     parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
-                 estimator=estimator, detector=detector, isolator=isolator)
+                 estimator=fdi.estimator, detector=detector, isolator=fdi.isolator)
     signals = dict(LOGGED_SIGNALS)
     if sensors is not None:
         parts["sensors"] = sensors
@@ -151,14 +191,9 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         signals["current"] = ("current", "current")
     if detector.HasOutputPort("sampled_residuals"):  # a statistic with memory
         signals["sampled_residuals"] = ("detector", "sampled_residuals")
-    loggers = {}
-    for name, (part, port) in signals.items():
-        logger = LogVectorOutput(parts[part].GetOutputPort(port), builder,
-                                 publish_period=scenario.log_period)
-        logger.set_name(f"log_{name}")
-        loggers[name] = logger
+    loggers = add_loggers(builder, parts, signals, scenario.log_period)
     diagram = builder.Build()
-    diagram.set_name("fdi_uuv3dof")
+    diagram.set_name(f"fdi_{model.name}")
     return FdiDiagram(diagram=diagram, loggers=loggers, random_sources=random_sources, **parts)
 
 

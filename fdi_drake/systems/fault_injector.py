@@ -3,13 +3,12 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..faults import FaultSchedule
-from ..parameters import NUM_PARAMETERS
+from ..fdi.faults import FaultSchedule
 from ._events import declare_one_shot_update
 
 
 class FaultInjector(LeafSystem):
-    """Outputs ``theta_pa`` (34): the healthy parameters with the scheduled faults applied.
+    """Outputs ``theta_pa`` (the schedule's p parameters): the healthy parameters with the scheduled faults applied.
 
     Each fault start (and ramp end) is a discrete event at exactly its time, so the
     integrator steps onto it rather than over it; the discrete state counts the faults
@@ -26,7 +25,7 @@ class FaultInjector(LeafSystem):
         # alone, so it is not recomputed at every derivative evaluation.
         ramps = any(f.ramp > 0.0 for f in schedule.faults)
         tickets = {self.xd_ticket()} | ({self.time_ticket()} if ramps else set())
-        self.DeclareVectorOutputPort("theta_pa", NUM_PARAMETERS, self._calc_theta,
+        self.DeclareVectorOutputPort("theta_pa", len(schedule.theta_healthy), self._calc_theta,
                                      prerequisites_of_calc=tickets)
 
     def _start_faults(self, context, discrete_state):

@@ -6,15 +6,14 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..detection import DETECTION_FIELDS
-from ..isolation import IsolationResult
-from ..isolation_report import (
+from ..fdi.detection import DETECTION_FIELDS
+from ..fdi.isolation import IsolationResult
+from ..fdi.isolation_report import (
     evaluate_with_history,
     history_length,
     persistence_samples,
     persistent,
 )
-from ..parameters import NUM_PARAMETERS
 from ._events import declare_one_shot_update
 
 
@@ -29,50 +28,52 @@ class QsFiIsolator(LeafSystem):
     estimator is settled (``fdi_drake.settling``), else it is undecided. "No fault" while a
     detection alarm is on is reported as unexplained (k = -2).
 
-    Input ports: ``theta_hat`` (34); ``detection`` (from NominalModelDetector: read by
+    Input ports: ``theta_hat`` (p, the model's parameters); ``detection`` (from NominalModelDetector: read by
     the gate and for the alarms).
-    Output ports: ``flags`` (34: -1 undecided, 0 healthy, k member of a k-fault); ``k``
-    (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (36, for logging);
-    ``theta_nominal`` (34; NaN until latched).
+    Output ports: ``flags`` (p: -1 undecided, 0 healthy, k member of a k-fault); ``k``
+    (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (2 + p, for logging);
+    ``theta_nominal`` (p; NaN until latched).
     Discrete state: the report; the nominal; the recent estimates (the gate compares with
     them; ``average_window`` averages over them); with ``persistence`` > 1, the recent
     evaluations' own results (a result is reported once that many agree).
     """
 
-    def __init__(self, theta_nominal, settings, latch_time=None):
+    def __init__(self, model, theta_nominal, settings, latch_time=None):
         super().__init__()
+        self.model = model
+        p = self._p = model.num_parameters
         if theta_nominal is None and latch_time is None:
             raise ValueError("QsFiIsolator needs theta_nominal or latch_time")
         self.settings = copy.copy(settings)  # later edits of the scenario don't reach it
-        self._theta_hat = self.DeclareVectorInputPort("theta_hat", NUM_PARAMETERS)
+        self._theta_hat = self.DeclareVectorInputPort("theta_hat", p)
         self._detection = self.DeclareVectorInputPort("detection", len(DETECTION_FIELDS))
 
-        report0 = np.concatenate([[math.nan, -1.0], np.full(NUM_PARAMETERS, -1.0)])
+        report0 = np.concatenate([[math.nan, -1.0], np.full(p, -1.0)])
         self._report = self.DeclareDiscreteState(report0)
-        nominal0 = (np.full(NUM_PARAMETERS, math.nan) if theta_nominal is None
+        nominal0 = (np.full(p, math.nan) if theta_nominal is None
                     else np.asarray(theta_nominal, dtype=float))
         self._nominal = self.DeclareDiscreteState(nominal0)
         # The gate compares theta_hat now with theta_hat one window ago (and the
         # averaging uses the last few): keep the last evaluations' estimates, oldest first.
         self._history = self.DeclareDiscreteState(
-            np.full(history_length(settings) * NUM_PARAMETERS, math.nan))
+            np.full(history_length(settings) * p, math.nan))
         # With persistence, the last evaluations' own results [k, flags] (k NaN: none yet).
         self._recent = None
         if persistence_samples(settings) > 1:
             self._recent = self.DeclareDiscreteState(np.full(
-                (persistence_samples(settings) - 1) * (1 + NUM_PARAMETERS), math.nan))
+                (persistence_samples(settings) - 1) * (1 + p), math.nan))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=settings.period, offset_sec=settings.period, update=self._evaluate)
         if theta_nominal is None:
             declare_one_shot_update(self, latch_time, self._latch)
 
         discrete = {self.xd_ticket()}
-        self.DeclareVectorOutputPort("flags", NUM_PARAMETERS, self._calc_flags,
+        self.DeclareVectorOutputPort("flags", p, self._calc_flags,
                                      prerequisites_of_calc=discrete)
         self.DeclareVectorOutputPort("k", 1, self._calc_k, prerequisites_of_calc=discrete)
-        self.DeclareVectorOutputPort("report", 2 + NUM_PARAMETERS, self._calc_report,
+        self.DeclareVectorOutputPort("report", 2 + p, self._calc_report,
                                      prerequisites_of_calc=discrete)
-        self.DeclareVectorOutputPort("theta_nominal", NUM_PARAMETERS, self._calc_nominal,
+        self.DeclareVectorOutputPort("theta_nominal", p, self._calc_nominal,
                                      prerequisites_of_calc=discrete)
 
     def _latch(self, context, discrete_state):
@@ -82,7 +83,7 @@ class QsFiIsolator(LeafSystem):
     def _evaluate(self, context, discrete_state):
         theta_hat = np.array(self._theta_hat.Eval(context))
         history = context.get_discrete_state(self._history).CopyToVector().reshape(
-            -1, NUM_PARAMETERS)
+            -1, self._p)
         discrete_state.get_mutable_vector(self._history).SetFromVector(
             np.concatenate([history[1:].ravel(), theta_hat]))
         t = context.get_time()
@@ -91,7 +92,7 @@ class QsFiIsolator(LeafSystem):
             history, self._detection.Eval(context))
         if self._recent is not None:
             rows = context.get_discrete_state(self._recent).CopyToVector().reshape(
-                -1, 1 + NUM_PARAMETERS)
+                -1, 1 + self._p)
             previous = [IsolationResult(row[1:], None if row[0] == -1 else int(row[0]))
                         for row in rows if not np.isnan(row[0])]
             k_raw = -1.0 if result.k is None else float(result.k)

@@ -1,47 +1,60 @@
-"""The 3-DOF UUV plant as a Drake system."""
+"""The vehicle plant as a Drake system, for any `VehicleModel`."""
 
 import numpy as np
+from pydrake.common.containers import namedview
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..current import relative_velocity
-from ..parameters import NUM_PARAMETERS
-from ..uuv3dof import acceleration, kinematics
-from ._fast import continuous_state_list, input_list
+from ._fast import continuous_state_array, input_array
 
 
-class Uuv3DofPlant(LeafSystem):
-    """M vdot + C(v) v + D(v) v + G(q) = tau(xi), eqs. (8)-(23).
+def plant_state_view(model):
+    """The plant's continuous state [q, v] as a namedview: ``q_<label>``, ``v_<label>``."""
+    return namedview(f"{model.name}_state", [f"q_{n}" for n in model.q_labels]
+                     + [f"v_{n}" for n in model.v_labels])
 
-    Input ports: ``xi`` (3, thruster commands), ``theta_pa`` (34, true parameters), and
-    with `with_current` ``current`` (2, world-frame (x, z) water velocity, m/s): the drag
-    then acts on the velocity relative to the water, D(v_r) v_r with v_r = v - R(q) c
-    (``fdi_drake.uuv3dof``). Without it the plant is the still-water model, at no cost.
-    Output ports: ``q`` (x, z, pitch) and ``v`` (surge, heave, pitch rate, over ground):
-    state only, so the plant has no direct feedthrough. Continuous state: [q, v].
+
+class VehiclePlant(LeafSystem):
+    """The model's plant, M vdot + C(v) v + D(v) v + G(q) = tau(xi) (for the 3-DOF,
+    eqs. (8)-(23)), qdot from its kinematics.
+
+    Input ports: ``xi`` (nu, thruster commands), ``theta_pa`` (p, true parameters), and
+    with `with_current` ``current`` (the model's current_labels, world-frame water
+    velocity, m/s): the drag then acts on the velocity relative to the water (the model's
+    `relative_velocity`). Without it the plant is the still-water model, at no cost.
+    Output ports: ``q`` (nq) and ``v`` (nv, over ground): state only, so the plant has no
+    direct feedthrough. Continuous state: [q, v] (`plant_state_view`).
     """
 
-    def __init__(self, q0=(0.0, 0.0, 0.0), v0=(0.0, 0.0, 0.0), with_current=False):
+    def __init__(self, model, q0=None, v0=None, with_current=False):
         super().__init__()
-        self._xi = self.DeclareVectorInputPort("xi", 3)
-        self._theta = self.DeclareVectorInputPort("theta_pa", NUM_PARAMETERS)
-        self._current = self.DeclareVectorInputPort("current", 2) if with_current else None
+        self.model = model
+        q0 = model.q0 if q0 is None else q0
+        v0 = model.v0 if v0 is None else v0
+        nq, nv = model.nq, model.nv
+        self._nq = nq
+        self._xi = self.DeclareVectorInputPort("xi", model.nu)
+        self._theta = self.DeclareVectorInputPort("theta_pa", model.num_parameters)
+        self._current = (self.DeclareVectorInputPort("current", len(model.current_labels))
+                         if with_current else None)
         self.DeclareContinuousState(BasicVector(np.concatenate([q0, v0]).astype(float)))
-        self.DeclareVectorOutputPort("q", 3, self._calc_q,
+        self.DeclareVectorOutputPort("q", nq, self._calc_q,
                                      prerequisites_of_calc={self.xc_ticket()})
-        self.DeclareVectorOutputPort("v", 3, self._calc_v,
+        self.DeclareVectorOutputPort("v", nv, self._calc_v,
                                      prerequisites_of_calc={self.xc_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = continuous_state_list(context)
-        q, v = x[:3], x[3:]
+        model = self.model
+        x = continuous_state_array(context)
+        q, v = x[:self._nq], x[self._nq:]
         v_relative = (None if self._current is None else
-                      relative_velocity(q, v, input_list(self._current, context)))
-        vdot = acceleration(input_list(self._theta, context), q, v,
-                            input_list(self._xi, context), v_relative)
-        derivatives.get_mutable_vector().SetFromVector(np.array(kinematics(q, v) + vdot))
+                      model.relative_velocity(q, v, input_array(self._current, context)))
+        vdot = model.acceleration(input_array(self._theta, context), q, v,
+                                  input_array(self._xi, context), v_relative)
+        derivatives.get_mutable_vector().SetFromVector(
+            np.concatenate([model.kinematics(q, v), vdot]))
 
     def _calc_q(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().value()[:3])
+        output.SetFromVector(context.get_continuous_state_vector().value()[:self._nq])
 
     def _calc_v(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().value()[3:])
+        output.SetFromVector(context.get_continuous_state_vector().value()[self._nq:])

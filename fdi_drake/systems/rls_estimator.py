@@ -5,41 +5,41 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector
 
-from ..nsaid import EstimatorDiverged, observer_acceleration
-from ..rls import (
-    NUM_SIGNALS,
+from ..fdi.nsaid import EstimatorDiverged
+from ..fdi.rls import (
     filter_rates,
     filtered_regressor,
     rls_update,
     split_fixed,
 )
-from ._fast import continuous_state_list, input_list
+from ._fast import continuous_state_array, input_array
 from ._fixed_scale import FixedScaleEstimator
 
 
 class RlsEstimator(FixedScaleEstimator):
     """Recursive least squares with forgetting on the filtered regressor, in NS-AID's place.
 
-    Input ports: ``q``, ``v``, ``xi`` (3 each).
-    Output ports: ``vhat`` (3), ``theta_hat`` (34, the fixed parameters in place) (both
-    state only), ``dv`` = vhat - v (3).
-    Continuous state: [vhat (3): NS-AID's observer (eq. 24) with theta held at the
-    estimate, v_f (3), filtered regressor signals (20)]. Discrete state: [theta without
-    the fixed parameters (32 by default), P (32 x 32) row-major], updated every
-    `sample_period` s.
+    Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu).
+    Output ports: ``vhat`` (nv), ``theta_hat`` (p, the fixed parameters in place) (both
+    state only), ``dv`` = vhat - v (nv).
+    Continuous state: [vhat (nv): NS-AID's observer (eq. 24) with theta held at the
+    estimate, v_f (nv), filtered regressor signals (the model's; 20 for the 3-DOF)].
+    Discrete state: [theta without the fixed parameters (`fixed_indices`, default the
+    model's scale_indices), P row-major], updated every `sample_period` s.
     """
 
-    def __init__(self, theta_hat0, fixed_indices, alpha, sample_period, forgetting_factor,
-                 filter_bandwidth, initial_covariance, vhat0=(0.0, 0.0, 0.0)):
+    def __init__(self, model, theta_hat0, fixed_indices, alpha, sample_period,
+                 forgetting_factor, filter_bandwidth, initial_covariance, vhat0=None):
         super().__init__()
-        fixed_indices = self._declare_inputs(theta_hat0, fixed_indices)
+        theta_hat0, fixed_indices = self._declare_inputs(model, theta_hat0, fixed_indices)
+        vhat0 = model.v0 if vhat0 is None else vhat0
         self._alpha = float(alpha)
         self._forgetting = float(forgetting_factor)
         self._bandwidth = float(filter_bandwidth)
         n = self._n
         # v_f(0) = vhat0 = v(0) makes Y_f theta = 0 hold from t = 0 (zero-state filters).
         self.DeclareContinuousState(BasicVector(np.concatenate(
-            [vhat0, vhat0, np.zeros(NUM_SIGNALS)]).astype(float)))
+            [vhat0, vhat0, np.zeros(model.num_regressor_signals)]).astype(float)))
         theta_free0 = np.delete(np.asarray(theta_hat0, dtype=float), fixed_indices)
         self._estimate = self.DeclareDiscreteState(np.concatenate(
             [theta_free0, (initial_covariance * np.eye(n)).ravel()]))
@@ -48,21 +48,25 @@ class RlsEstimator(FixedScaleEstimator):
         self._declare_outputs()
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = continuous_state_list(context)
+        x = continuous_state_array(context).tolist()
         if not math.isfinite(sum(x)):
             raise EstimatorDiverged(f"RLS state is not finite at t = {context.get_time():.6g} s")
-        q, v, xi = (input_list(self._q, context), input_list(self._v, context),
-                    input_list(self._xi, context))
-        vhat_rates = observer_acceleration(self._theta_hat(context).tolist(), self._alpha,
-                                           q, v, xi, x[:3])
-        rates = list(vhat_rates) + filter_rates(self._bandwidth, v, q, xi, x[3:6], x[6:])
+        nv, model = self._nv, self.model
+        q, v, xi = (input_array(self._q, context).tolist(), input_array(self._v, context).tolist(),
+                    input_array(self._xi, context).tolist())
+        vhat_rates = model.observer_acceleration(self._theta_hat(context).tolist(),
+                                                 self._alpha, q, v, xi, x[:nv])
+        rates = list(vhat_rates) + filter_rates(model, self._bandwidth, v, q, xi,
+                                                x[nv:2 * nv], x[2 * nv:])
         derivatives.get_mutable_vector().SetFromVector(np.array(rates))
 
     def _update(self, context, discrete_state):
         d = context.get_discrete_state(self._estimate).CopyToVector()
         n = self._n
         x = context.get_continuous_state_vector().CopyToVector()
-        regressor = filtered_regressor(self._bandwidth, self._v.Eval(context), x[3:6], x[6:])
+        nv = self._nv
+        regressor = filtered_regressor(self.model, self._bandwidth, self._v.Eval(context),
+                                       x[nv:2 * nv], x[2 * nv:])
         y, phi = split_fixed(regressor, *self._fixed)
         theta, covariance = rls_update(d[:n], d[n:].reshape(n, n), y, phi, self._forgetting)
         if not np.all(np.isfinite(theta)):

@@ -19,31 +19,33 @@ class Sensors(Diagram):
     Built from Drake's C++ primitives, since the measured signals are re-evaluated at
     every derivative evaluation: a Python LeafSystem made each evaluation of the diagram
     37 % dearer (53 instead of 39 us), these 5 % (41 us). Inside: ``noise``
-    (RandomSource, 6, only if some std > 0) -> ``error`` (affine: diag(noise_std) w +
-    bias, or a constant bias) -> ``split`` (3 + 3) -> ``add_q``, ``add_v`` (adders).
+    (RandomSource, nq + nv, only if some std > 0) -> ``error`` (affine: diag(noise_std) w
+    + bias, or a constant bias) -> ``split`` (nq + nv) -> ``add_q``, ``add_v`` (adders).
+    The sizes are those of the channel lists (a model's nq and nv).
 
-    Input ports: ``q``, ``v`` (3 each, the plant's).
-    Output ports: ``q``, ``v`` (3 each, as measured).
-    Discrete state: the held noise sample (6), if any noise.
+    Input ports: ``q`` (nq), ``v`` (nv) (the plant's).
+    Output ports: ``q``, ``v`` (as measured).
+    Discrete state: the held noise sample (nq + nv), if any noise.
     """
 
     def __init__(self, noise_std_q, noise_std_v, bias_q, bias_v, period=0.1):
         super().__init__()
         std = np.concatenate([noise_std_q, noise_std_v]).astype(float)
         bias = np.concatenate([bias_q, bias_v]).astype(float)
+        sizes = [len(noise_std_q), len(noise_std_v)]
         builder = DiagramBuilder()
         self.noise = None
         if np.any(std != 0.0):
             self.noise = builder.AddNamedSystem(
-                "noise", RandomSource(RandomDistribution.kGaussian, 6, period))
+                "noise", RandomSource(RandomDistribution.kGaussian, len(std), period))
             error = builder.AddNamedSystem("error", AffineSystem(D=np.diag(std), y0=bias))
             builder.Connect(self.noise.get_output_port(0), error.get_input_port(0))
         else:
             error = builder.AddNamedSystem("error", ConstantVectorSource(bias))
-        split = builder.AddNamedSystem("split", Demultiplexer([3, 3]))
+        split = builder.AddNamedSystem("split", Demultiplexer(sizes))
         builder.Connect(error.get_output_port(0), split.get_input_port(0))
         for i, name in enumerate(("q", "v")):
-            add = builder.AddNamedSystem(f"add_{name}", Adder(2, 3))
+            add = builder.AddNamedSystem(f"add_{name}", Adder(2, sizes[i]))
             builder.ExportInput(add.get_input_port(0), name)
             builder.Connect(split.get_output_port(i), add.get_input_port(1))
             builder.ExportOutput(add.get_output_port(0), name)

@@ -13,7 +13,7 @@ surge/heave and pitch blocks of theta are tied only weakly.)
 The regressor functions (w_*) are the readable reference; `acceleration` is the same
 model written with scalars, since it runs at every derivative evaluation.
 
-Ocean current (``fdi_drake.current``): given the velocity relative to the water v_r, the
+Ocean current (``fdi_drake.fdi.current``, `relative_velocity`): given the velocity relative to the water v_r, the
 drag becomes D(v_r) v_r while the Coriolis and inertia terms stay on v. That is an
 approximation: the paper's M lumps rigid-body and added mass (and C(v) their Coriolis
 terms), and only the added-mass part would see v_r, so they cannot be split here. The
@@ -186,3 +186,34 @@ def acceleration(theta, q, v, xi, v_relative=None):
     (v_r = `v_relative`, v when None)."""
     return solve_mass(theta, *generalized_force(theta, q, v, xi, v_relative))
 
+
+def world_to_body(pitch, world_xz):
+    """A world-frame (x, z) vector in the body frame: R(q) c with R = [[cos, -sin],
+    [sin, cos]] of the pitch, the inverse of `kinematics` (world = R^T body)."""
+    s, c = math.sin(pitch), math.cos(pitch)
+    x, z = world_xz
+    return c * x - s * z, s * x + c * z
+
+
+def relative_velocity(q, v, current):
+    """v_r = v - (R(q) c, 0): the body-frame velocity relative to the water, for the
+    world-frame current `current` = (c_x, c_z); a uniform current adds no pitch rate."""
+    u, w = world_to_body(q[2], current)
+    return v[0] - u, v[1] - w, v[2]
+
+
+def acceleration_jacobian_v(theta, q, v, xi):
+    """d vdot / d v (3 x 3) of `acceleration` (still water). With p = M v:
+    d(ad(v) p)/dv = ad(v) M + [[0, 0, p2], [0, 0, -p1], [-p2, p1, 0]] and
+    d(D(v) v)/dv = D(v) + sum_i sign(v_i) (D_i v) e_i^T, df/dv = -M^-1 (sum of both)."""
+    theta, v = np.asarray(theta, dtype=float), np.asarray(v, dtype=float)
+    m = mass_matrix(theta)
+    p = m @ v
+    d_coriolis = ad_se2(v) @ m + np.array([[0.0, 0.0, p[1]], [0.0, 0.0, -p[0]],
+                                           [-p[1], p[0], 0.0]])
+    d_drag = drag_matrix(theta, v)
+    for i in range(3):
+        d11, d12, d13, d22, d23, d33 = theta[4 + 6 * i: 10 + 6 * i]
+        d_i = np.array([[d11, d12, d13], [d12, d22, d23], [d13, d23, d33]])
+        d_drag[:, i] += np.sign(v[i]) * (d_i @ v)
+    return -np.linalg.solve(m, d_coriolis + d_drag)

@@ -1,0 +1,102 @@
+"""The paper's 3-DOF (surge, heave, pitch) UUV as a `VehicleModel`: 34 parameters in the
+blocks M, D1, D2, D3, G, a (``parameters``), the dynamics of eqs. (8)-(23) (``dynamics``)
+and the NS-AID laws written with scalars (``nsaid``)."""
+
+import math
+
+import numpy as np
+
+from ..base import ParameterBlock, VehicleModel
+from . import dynamics, nsaid, regressor_signals
+from .parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAMES
+
+
+def _floats(x):
+    """A list of floats: the scalar code below is 5-10x slower on numpy scalars."""
+    return x.tolist() if isinstance(x, np.ndarray) else x
+
+
+class Uuv3Dof(VehicleModel):
+    name = "uuv3dof"
+    nq = nv = nu = 3
+    parameter_names = PARAMETER_NAMES
+    blocks = (
+        ParameterBlock("M", 0, 4, "mass (m11, m12, m22, m33; eq. 10)"),
+        ParameterBlock("D1", 4, 10, "drag D1 (weighted by |surge|; eqs. 16-17)"),
+        ParameterBlock("D2", 10, 16, "drag D2 (weighted by |heave|)"),
+        ParameterBlock("D3", 16, 22, "drag D3 (weighted by |pitch rate|)"),
+        ParameterBlock("G", 22, 25, "gravity/buoyancy (eqs. 18-19)"),
+        ParameterBlock("a", 25, 34, "actuators (A: row body axis, column thruster; "
+                                    "eqs. 22-23)"),
+    )
+    q_labels = ("x", "z", "pitch")
+    v_labels = ("surge", "heave", "pitch_rate")
+    xi_labels = ("t1", "t2", "t3")
+    current_labels = ("x", "z")
+    theta_true = PAPER_TRUE
+    theta_initial_estimate = PAPER_INITIAL_ESTIMATE
+    # Paper Sec. V-C.
+    default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_D1": 20.0, "gamma_D2": 30.0,
+                     "gamma_D3": 40.0, "gamma_G": 1.0, "gamma_a": 50.0}
+    non_negative = nsaid.NON_NEGATIVE
+    # m11 fixes the scale; m33 the pitch row's own (``fdi_drake.fdi.rls``: the paper's
+    # plant has a 2-D nullspace of W theta = 0).
+    scale_indices = (INDEX["m11"], INDEX["m33"])
+    q0 = (0.0, 0.0, 0.0)
+    v0 = (0.0, 0.0, 0.0)
+    default_inputs = {"amplitude": [1.0, 1.0, 1.0], "frequency": [0.7, 1.1, 2.0],  # rad/s
+                      "phase": [0.0, -math.pi / 4, -math.pi / 3]}  # rad
+    #: Parameters that appear only in the pitch row of W_pa (``fdi_drake.fdi.rls``).
+    pitch_only = regressor_signals.PITCH_ONLY
+    parameter_hint = "m11..m33, d1_11..d3_33, net_weight, buoy_x, buoy_z, a11..a33"
+    num_regressor_signals = regressor_signals.NUM_SIGNALS
+
+    # ---------------------------------------------------------------- structure
+    def w_mass(self, a):
+        return dynamics.w_mass(a)
+
+    def coriolis_operator(self, v):
+        return dynamics.ad_se2(v)
+
+    def w_other(self, v, q, xi):
+        return np.hstack([dynamics.w_drag(v), dynamics.w_gravity(q), -dynamics.g_actuator(xi)])
+
+    def regressor(self, vdot, v, q, xi):
+        return dynamics.regressor(vdot, v, q, xi)
+
+    def mass_matrix(self, theta):
+        return dynamics.mass_matrix(theta)
+
+    # ---------------------------------------------------------------- fast forms
+    def acceleration(self, theta, q, v, xi, v_relative=None):
+        return dynamics.acceleration(_floats(theta), _floats(q), _floats(v), _floats(xi),
+                                     None if v_relative is None else _floats(v_relative))
+
+    def kinematics(self, q, v):
+        return dynamics.kinematics(_floats(q), _floats(v))
+
+    def relative_velocity(self, q, v, current):
+        return dynamics.relative_velocity(_floats(q), _floats(v), _floats(current))
+
+    def observer_acceleration(self, theta, alpha, q, v, xi, v_obs):
+        return nsaid.observer_acceleration(_floats(theta), alpha, _floats(q), _floats(v),
+                                           _floats(xi), _floats(v_obs))
+
+    def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
+        return nsaid.nsaid_derivatives(gain_vector, _floats(q), _floats(v), _floats(xi),
+                                       _floats(vhat), _floats(theta_hat))
+
+    def regressor_signals(self, v, q, xi):
+        return regressor_signals.regressor_signals(_floats(v), _floats(q), _floats(xi))
+
+    def regressor_from_signals(self, vdot, signals):
+        return regressor_signals.regressor_from_signals(vdot, signals)
+
+    def acceleration_jacobian_v(self, theta, q, v, xi):
+        """d vdot / d v (3 x 3), analytic (``fdi_drake.fdi.ekf``'s derivation)."""
+        return dynamics.acceleration_jacobian_v(theta, q, v, xi)
+
+
+MODEL = Uuv3Dof()
+
+__all__ = ["MODEL", "Uuv3Dof"]
