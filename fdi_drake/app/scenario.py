@@ -298,9 +298,12 @@ def scenario_schema(model_name=DEFAULT_MODEL):
     model = get_model(model_name)
 
     def with_defaults(base, **factories):
+        """A subclass of `base` with new default factories; a dataclass factory is also
+        the field's new type (the schema walked and loaded)."""
         types = {f.name: f.type for f in dataclasses.fields(base)}
         return dataclasses.make_dataclass(base.__name__, [
-            (name, types[name], field(default_factory=factory))
+            (name, factory if dataclasses.is_dataclass(factory) else types[name],
+             field(default_factory=factory))
             for name, factory in factories.items()], bases=(base,))
 
     inputs = {k: functools.partial(list, model.default_inputs[k])
@@ -321,6 +324,9 @@ def scenario_schema(model_name=DEFAULT_MODEL):
             list, [0.0] * len(model.current_labels))),
         estimator=with_defaults(Estimator, fixed_parameter=lambda: fixed,
                                 pitch_fixed_parameter=lambda: pitch_fixed),
+        # a small model may have fewer than k_max + 1 parameters
+        isolation=with_defaults(Isolation, k_max=lambda: min(Isolation.k_max,
+                                                             model.num_parameters - 1)),
     )
 
 

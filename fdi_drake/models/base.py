@@ -174,6 +174,13 @@ class VehicleModel:
         """The body velocity relative to the water for a world-frame `current`."""
         raise NotImplementedError
 
+    def plant_rates(self, theta, q, v, xi, current=None) -> np.ndarray:
+        """[qdot, vdot] of the plant (nq + nv), drag on the velocity relative to a
+        world-frame `current` when given: one call per plant derivative evaluation."""
+        v_relative = None if current is None else self.relative_velocity(q, v, current)
+        return np.concatenate([self.kinematics(q, v),
+                               self.acceleration(theta, q, v, xi, v_relative)])
+
     def observer_acceleration(self, theta, alpha, q, v, xi, v_obs) -> np.ndarray:
         """eq. (24) with theta held: M^-1 (force under theta at v) - alpha (v_obs - v)."""
         return (np.asarray(self.acceleration(theta, q, v, xi))

@@ -43,15 +43,11 @@ class VehiclePlant(LeafSystem):
                                      prerequisites_of_calc={self.xc_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        model = self.model
         x = continuous_state_array(context)
-        q, v = x[:self._nq], x[self._nq:]
-        v_relative = (None if self._current is None else
-                      model.relative_velocity(q, v, input_array(self._current, context)))
-        vdot = model.acceleration(input_array(self._theta, context), q, v,
-                                  input_array(self._xi, context), v_relative)
-        derivatives.get_mutable_vector().SetFromVector(
-            np.concatenate([model.kinematics(q, v), vdot]))
+        current = None if self._current is None else input_array(self._current, context)
+        rates = self.model.plant_rates(input_array(self._theta, context), x[:self._nq],
+                                       x[self._nq:], input_array(self._xi, context), current)
+        derivatives.get_mutable_vector().SetFromVector(np.asarray(rates, dtype=float))
 
     def _calc_q(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().value()[:self._nq])

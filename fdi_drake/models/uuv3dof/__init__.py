@@ -11,9 +11,12 @@ from . import dynamics, nsaid, regressor_signals
 from .parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAMES
 
 
+_ARRAY = np.ndarray
+
+
 def _floats(x):
     """A list of floats: the scalar code below is 5-10x slower on numpy scalars."""
-    return x.tolist() if isinstance(x, np.ndarray) else x
+    return x.tolist() if type(x) is _ARRAY else x
 
 
 class Uuv3Dof(VehicleModel):
@@ -78,13 +81,25 @@ class Uuv3Dof(VehicleModel):
     def relative_velocity(self, q, v, current):
         return dynamics.relative_velocity(_floats(q), _floats(v), _floats(current))
 
+    # The three methods below run at every derivative evaluation of the plant, the NS-AID
+    # and the nominal observer: their conversions are written out, not called, and take
+    # the arguments all as arrays (as the systems pass them) or all as sequences.
+    def plant_rates(self, theta, q, v, xi, current=None):
+        if type(q) is _ARRAY:
+            q, v, theta, xi = q.tolist(), v.tolist(), _floats(theta), xi.tolist()
+        v_relative = None if current is None else dynamics.relative_velocity(q, v, _floats(current))
+        return dynamics.kinematics(q, v) + dynamics.acceleration(theta, q, v, xi, v_relative)
+
     def observer_acceleration(self, theta, alpha, q, v, xi, v_obs):
-        return nsaid.observer_acceleration(_floats(theta), alpha, _floats(q), _floats(v),
-                                           _floats(xi), _floats(v_obs))
+        if type(q) is _ARRAY:
+            q, v, xi, v_obs = q.tolist(), v.tolist(), xi.tolist(), v_obs.tolist()
+        return nsaid.observer_acceleration(_floats(theta), alpha, q, v, xi, v_obs)
 
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
-        return nsaid.nsaid_derivatives(gain_vector, _floats(q), _floats(v), _floats(xi),
-                                       _floats(vhat), _floats(theta_hat))
+        if type(q) is _ARRAY:
+            q, v, xi, vhat, theta_hat = (q.tolist(), v.tolist(), xi.tolist(), vhat.tolist(),
+                                         theta_hat.tolist())
+        return nsaid.nsaid_derivatives(gain_vector, q, v, xi, vhat, theta_hat)
 
     def regressor_signals(self, v, q, xi):
         return regressor_signals.regressor_signals(_floats(v), _floats(q), _floats(xi))
