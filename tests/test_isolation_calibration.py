@@ -98,7 +98,7 @@ def test_calibrated_settings_paste_into_a_scenario_and_keep_fault_free_runs_heal
                                   gate=False)
     assert all(r.status == "fault" for t, r in replay(default, RUNS[0]) if t >= 100.0)
     for run in RUNS:
-        settled = [r for t, r in replay(scenario.isolation, run) if t >= 150.0]
+        settled = [r for t, r in replay(scenario.isolation, run, INDEX) if t >= 150.0]
         assert len(settled) == 16 and all(r.status == "healthy" for r in settled)
     # ... while a change of m22 beyond its tolerance is still isolated.
     changed = {k: v for k, v in RUNS[0].items()}
@@ -109,5 +109,5 @@ def test_calibrated_settings_paste_into_a_scenario_and_keep_fault_free_runs_heal
         1.0 - SPREAD["m22"])
     changed["theta_hat"] = (t, theta)
     late = [r for t, r in replay(dataclasses.replace(scenario.isolation, gate=False),
-                                 changed) if t >= 210.0]
+                                 changed, INDEX) if t >= 210.0]
     assert all([PARAMETER_NAMES[i] for i in r.faulty] == ["m22"] for r in late)

@@ -14,7 +14,7 @@ the detector reads it, so the logged ``dv`` is not what was thresholded):
    RMS of each channel over every armed sample. With them the normalised residual
    z = sum_i (r_i / s_i)^2 has mean 3 on noise alone, whatever the channel's units;
 2. the statistic (``detection.statistic``) replayed over each run exactly as the detector
-   computes it (``fdi_drake.detection.replay_statistic``);
+   computes it (``fdi_drake.fdi.detection.replay_statistic``);
 3. a threshold per signal from the maxima of the armed statistic.
 
 Why an extreme-value fit: 10 h at a target of 0.01 false alarms per hour would show 0.1
@@ -131,7 +131,7 @@ def _calibration_run(scenario_yaml, seed):
 def run_calibration(scenario: Scenario, hours, *, workers=None, scheduler=None,
                     progress=True):
     """The fault-free calibration runs of `scenario` for `hours` of armed time, on the
-    campaign engine (``fdi_drake.engine.run_tasks``: a local Dask cluster by default)."""
+    campaign engine (``fdi_drake.app.engine.run_tasks``: a local Dask cluster by default)."""
     seeds = calibration_seeds(number_of_runs(scenario, hours))
     text = scenario_to_yaml(scenario)
     return run_tasks(_calibration_run, [(text, s) for s in seeds], workers=workers,
@@ -233,7 +233,7 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
             detection["cusum_cap"] = d.cusum_cap
     fragment = {"detection": detection}
     # The isolation tolerances and the gate's rate from the same runs' estimates
-    # (fdi_drake.isolation_calibration), when the runs carry them.
+    # (fdi_drake.fdi.isolation_calibration), when the runs carry them.
     isolation_logs = [r["isolation_logs"] for r in runs if "isolation_logs" in r]
     if isolation_logs:
         fragment["isolation"] = calibrate_isolation(scenario, isolation_logs)

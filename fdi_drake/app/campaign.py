@@ -28,13 +28,13 @@ Per case and method, :func:`case_metrics` records
 ``error``              why the simulation stopped early (the case then counts as not
                        isolated, and not finally correct), else None.
 
-Used by ``fdi-drake isolability`` (``fdi_drake.cli``), and from Python::
+Used by ``fdi-drake isolability`` (``fdi_drake.app.cli``), and from Python::
 
     cases = campaign_cases(scenario, factors=(0.5,), fault_time=1200.0)
     rows = run_campaign(scenario, cases, methods=("exhaustive",), workers=4)
     write_campaign(rows, "results/isolability", scenario=scenario, cases=cases)
 
-The cases run on the campaign engine (``fdi_drake.engine``: a local Dask cluster of
+The cases run on the campaign engine (``fdi_drake.app.engine``: a local Dask cluster of
 worker processes, an existing Dask scheduler, or serially in-process). Drake's Python
 systems cannot be pickled: each task receives the base scenario as YAML text and the
 case's parameter and factor, builds and simulates its own diagram, and sends back plain
@@ -56,7 +56,7 @@ from pathlib import Path
 import numpy as np
 
 from ..fdi import isolation
-from ..fdi.isolation_report import replay
+from ..fdi.isolation_report import GATED, method_settings, replay
 from .output import json_text, staged_folder
 from .scenario import Fault, Scenario, load_scenario_text, parameter_hint, scenario_to_yaml
 from .summary import detections
@@ -168,19 +168,6 @@ def check_fault_time(scenario: Scenario, fault_time) -> float:
     return t
 
 
-GATED = "+gate"  # suffix of a method label: the method behind the settling gate
-
-
-def method_settings(scenario: Scenario, label: str):
-    """Isolator settings for a method label: ``METHOD`` runs as the scenario's isolation
-    section says, ``METHOD+gate`` with the settling gate on."""
-    method, gated, _ = label.partition(GATED)
-    overrides = {"method": method}
-    if gated:
-        overrides["gate"] = True
-    return dataclasses.replace(scenario.isolation, **overrides)
-
-
 def check_methods(methods) -> tuple[str, ...]:
     """Method labels (``isolation.METHODS``, each optionally with ``+gate``), deduplicated
     in order."""
@@ -262,7 +249,7 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
 
     rows = []
     for method in methods:
-        reports = replay(method_settings(scenario, method), logs)
+        reports = replay(method_settings(scenario, method), logs, model.index)
         first_right = first_wrong = None
         wrong = healthy_after = unexplained = 0
         last_right = False
@@ -340,7 +327,7 @@ def progress_printer(stream=None):
 
 def run_campaign(scenario: Scenario, cases, methods=DEFAULT_METHODS, workers=None,
                  progress=None, *, scheduler=None, progress_bar=False) -> list[dict]:
-    """Simulate every case on the campaign engine (``fdi_drake.engine.run_tasks``) and
+    """Simulate every case on the campaign engine (``fdi_drake.app.engine.run_tasks``) and
     return the metric rows, one per case and method, in the order of `cases` then
     `methods`.
 

@@ -13,8 +13,8 @@ A run is the base scenario with
   with ``fault_free=True`` or when the scenario has no faults), or the cases of a YAML
   file (:func:`load_fault_cases`).
 
-Each run is one task on the campaign engine (``fdi_drake.engine``); the worker simulates
-it and returns its metrics (``fdi_drake.metrics.run_metrics``: plain data, no logs).
+Each run is one task on the campaign engine (``fdi_drake.app.engine``); the worker simulates
+it and returns its metrics (``fdi_drake.fdi.metrics.run_metrics``: plain data, no logs).
 :func:`summarize` aggregates them into the document of ``metrics.json``, and
 :func:`write_montecarlo` writes ``metrics.json``, ``metrics.md``, ``runs.json`` and the
 figures. Used by ``fdi-drake montecarlo`` and from Python::
@@ -62,7 +62,7 @@ class MonteCarloError(ValueError):
 
 @dataclass(frozen=True)
 class FaultCase:
-    """A named list of faults (``fdi_drake.scenario.Fault``) replacing the scenario's."""
+    """A named list of faults (``fdi_drake.app.scenario.Fault``) replacing the scenario's."""
 
     name: str
     faults: tuple = ()

@@ -34,7 +34,7 @@ from ..fdi.nsaid import NsAidGains
 from ..models import DEFAULT_MODEL, MODELS, get_model
 from .yamlcheck import CheckError, Failure, Walker, parse_yaml, suggest
 
-#: Mirrors ``fdi_drake.isolation.METHODS`` (hard-coded to avoid an import cycle).
+#: Mirrors ``fdi_drake.fdi.isolation.METHODS`` (hard-coded to avoid an import cycle).
 ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
 #: Choices of ``isolation.nominal``.
 NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
@@ -82,9 +82,12 @@ class Inputs:
     """Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j)."""
 
     # one per command (the model's nu); defaults: the model's default_inputs
-    amplitude: list[float] = field(default_factory=lambda: list(_DEFAULT.default_inputs["amplitude"]))
-    frequency: list[float] = field(default_factory=lambda: list(_DEFAULT.default_inputs["frequency"]))  # rad/s
-    phase: list[float] = field(default_factory=lambda: list(_DEFAULT.default_inputs["phase"]))  # rad
+    amplitude: list[float] = field(
+        default_factory=lambda: list(_DEFAULT.default_inputs["amplitude"]))
+    frequency: list[float] = field(  # rad/s
+        default_factory=lambda: list(_DEFAULT.default_inputs["frequency"]))
+    phase: list[float] = field(  # rad
+        default_factory=lambda: list(_DEFAULT.default_inputs["phase"]))
 
 
 @dataclass
@@ -131,11 +134,13 @@ class Sensors:
 
 @dataclass
 class Current:
-    """Ocean current in the world frame (the model's current_labels; 3-DOF: x, z): a constant part plus a first-order
-    Gauss-Markov part of stationary std `std` and correlation time `time_constant`.
+    """Ocean current in the world frame (the model's current_labels; 3-DOF: x, z): a
+    constant part plus a first-order Gauss-Markov part of stationary std `std` and
+    correlation time `time_constant`.
     Unknown to the estimator and the nominal model. All zero (the default): still water."""
 
-    velocity: list[float] = field(default_factory=lambda: [0.0] * len(_DEFAULT.current_labels))  # m/s
+    velocity: list[float] = field(  # m/s
+        default_factory=lambda: [0.0] * len(_DEFAULT.current_labels))
     std: float = 0.0  # m/s, per component
     time_constant: float = 100.0  # s
     seed: int = 1
@@ -204,7 +209,7 @@ class Isolation:
     gate: bool = False  # report only while the estimator is settled
     gate_window: float = 50.0  # s
     gate_rate_tol: float = 5e-4  # 1/s; max rate of the estimate's direction over the window
-    # Relative method, per parameter (fdi_drake.isolation_calibration makes them): name ->
+    # Relative method, per parameter (fdi_drake.fdi.isolation_calibration makes them): name ->
     # tolerance, overriding rel_tol (non-zero nominals) and zero_floor (zero nominals).
     rel_tols: dict[str, float] = field(default_factory=dict)
     zero_floors: dict[str, float] = field(default_factory=dict)

@@ -4,22 +4,8 @@ import math
 
 import numpy as np
 
-from ..fdi.detection import DETECTION_FIELDS
+from ..fdi.detection import detections
 from ..fdi.isolation import UNEXPLAINED
-
-_SIGNALS = (("velocity_onset_time", "velocity_error"), ("nominal_onset_time", "nominal_error"))
-
-
-def detections(detection_log):
-    """Onsets [{"time", "signal"}] in time order from the logged ``detection`` output."""
-    _, values = detection_log
-    onsets = []
-    for field, signal in _SIGNALS:
-        column = values[:, DETECTION_FIELDS.index(field)]
-        for t in np.unique(column[np.isfinite(column)]):
-            onsets.append({"time": float(t), "signal": signal})
-    return sorted(onsets, key=lambda d: (d["time"], d["signal"]))
-
 
 def _status(k):
     if k == UNEXPLAINED:
@@ -29,8 +15,9 @@ def _status(k):
 
 def isolations(isolation_log, parameter_names):
     """Every isolator evaluation [{"time", "k", "faulty", "status"}] from the logged
-    ``report`` ([evaluation time, k, flags]), faulty by `parameter_names`; status is healthy, fault, undecided or
-    unexplained (a detected fault that no fault set explains); k is None for the last two."""
+    ``report`` ([evaluation time, k, flags]), faulty named by `parameter_names`; status
+    is healthy, fault, undecided or unexplained (a detected fault that no fault set
+    explains); k is None for the last two."""
     _, values = isolation_log
     reports = []
     last_time = None

@@ -78,12 +78,12 @@ def update_detection(d, t, signals, thresholds, arm_time, hold_time, nominal_cha
 # sample. Under sensor noise those exceed any useful threshold now and then, so `rms` and
 # `cusum` accumulate evidence over time, on a per-channel normalised residual
 # z = sum_i (r_i / s_i)^2 (s_i: the channel's noise level, from `fdi-drake calibrate`;
-# with s_i = the channel's noise RMS, z has mean 3 on noise alone), and for the nominal
-# error on each channel's (r_i / s_i)^2 apart (NUM_STREAMS). Normalising matters:
-# the pitch-rate channel's noise is a third of the others', so a fault showing in it
-# would drown in a plain norm.
+# with s_i = the channel's noise RMS, z has mean nv on noise alone, 3 for the 3-DOF),
+# and for the nominal error on each channel's (r_i / s_i)^2 apart (`num_streams`).
+# Normalising matters: the 3-DOF's pitch-rate channel's noise is a third of the others',
+# so a fault showing in it would drown in a plain norm.
 
-#: Choices of ``detection.statistic`` (mirrored in ``fdi_drake.scenario``).
+#: Choices of ``detection.statistic`` (mirrored in ``fdi_drake.app.scenario``).
 STATISTICS = ("instantaneous", "rms", "cusum")
 NUM_SIGNALS = 2  # velocity error (dv), nominal-model error (dv_nominal)
 
@@ -93,7 +93,8 @@ class Statistic:
     """How the two residuals become the two thresholded signals.
 
     kind: one of STATISTICS. window_samples: the rms window, in detector samples.
-    scales: per signal, the per-channel noise levels s_i (rms, cusum).
+    scales: per signal, the per-channel noise levels s_i (rms, cusum): one per entry of
+    the model's v (the default: three, the 3-DOF's).
     cusum_drift: subtracted from z at every sample (above z's mean on noise, so the
     CUSUM drains back to 0). cusum_cap: the CUSUM is held at most cusum_cap x its
     threshold, so after a long alarm (a re-converging estimator) it falls back under
@@ -109,7 +110,7 @@ class Statistic:
 
     @classmethod
     def from_settings(cls, detection, sample_period):
-        """From a scenario's detection section (``fdi_drake.scenario.Detection``)."""
+        """From a scenario's detection section (``fdi_drake.app.scenario.Detection``)."""
         return cls(
             kind=detection.statistic,
             window_samples=max(1, round(detection.window / sample_period)),
@@ -126,10 +127,12 @@ def normalised_square(residual, scale):
     return sum((r / s) * (r / s) for r, s in zip(residual, scale))
 
 
-#: The statistic runs on four streams: the velocity error's z over its three channels,
-#: and the nominal error's channels one by one (their max is the nominal signal), so that
-#: a fault in a channel the nominal alarm is not yet on for makes a new onset.
-NUM_STREAMS = 4
+def num_streams(statistic):
+    """The statistic runs on 1 + nv streams (4 for the 3-DOF): the velocity error's z over
+    its channels, and the nominal error's channels one by one (their max is the nominal
+    signal), so that a fault in a channel the nominal alarm is not yet on for makes a new
+    onset."""
+    return 1 + len(statistic.scales[1])
 
 
 def _streams(statistic, residuals):
@@ -139,25 +142,26 @@ def _streams(statistic, residuals):
 
 
 def _drifts_and_caps(statistic):
-    """Per stream: the drift (a single channel's z has a third of the mean of a sum of
-    three) and the cap."""
+    """Per stream: the drift (a single channel's z has 1 / nv of the mean of a sum of nv)
+    and the cap."""
     d, c = statistic.cusum_drift, statistic.cusum_cap
     h_v, h_n = statistic.thresholds
-    return ((d, c * h_v), (d / 3.0, c * h_n), (d / 3.0, c * h_n), (d / 3.0, c * h_n))
+    nv = len(statistic.scales[0])
+    return ((d, c * h_v), *((d / nv, c * h_n),) * len(statistic.scales[1]))
 
 
 def initial_statistic_state(statistic):
     """The statistic's memory: rms [next slot, samples seen, ring buffer per stream];
     cusum [g per stream]; instantaneous none."""
     if statistic.kind == "rms":
-        return [0.0, 0.0] + [0.0] * (NUM_STREAMS * statistic.window_samples)
+        return [0.0, 0.0] + [0.0] * (num_streams(statistic) * statistic.window_samples)
     if statistic.kind == "cusum":
-        return [0.0] * NUM_STREAMS
+        return [0.0] * num_streams(statistic)
     return []
 
 
 def stream_values(statistic, state, residuals):
-    """rms, cusum: the four stream values at a sample whose residuals are (dv,
+    """rms, cusum: the stream values (`num_streams`) at a sample whose residuals are (dv,
     dv_nominal), given the memory `state` of the samples before (not changed)."""
     z = _streams(statistic, residuals)
     if statistic.kind == "cusum":
@@ -182,7 +186,7 @@ def statistic_values(statistic, state, residuals):
     """The two signals at a sample whose residuals are (dv, dv_nominal), given the
     memory `state` of the samples before; `state` is not changed."""
     if statistic.kind == "instantaneous":
-        return tuple(math.sqrt(normalised_square(r, (1.0, 1.0, 1.0))) for r in residuals)
+        return tuple(math.sqrt(sum(x * x for x in r)) for r in residuals)
     return signals_of_streams(stream_values(statistic, state, residuals))
 
 
@@ -217,7 +221,7 @@ def restarts_at_arming(statistic):
 
 def replay_statistic(statistic, times, dv, dv_nominal, arm_time):
     """The signals over a log, as the detector computes them: `times` (one per detector
-    sample, from the start), dv and dv_nominal (samples x 3) -> (samples x 2)."""
+    sample, from the start), dv and dv_nominal (samples x nv) -> (samples x 2)."""
     state = initial_statistic_state(statistic)
     restart = restarts_at_arming(statistic)
     armed = False
@@ -238,4 +242,20 @@ def detector_samples(sampled_residuals_log):
     log period before (the first row, before any sample, is dropped)."""
     times, rows = sampled_residuals_log
     rows = np.asarray(rows)
-    return np.asarray(times)[:-1], rows[1:, :3], rows[1:, 3:]
+    nv = rows.shape[1] // 2  # [dv, dv_nominal]
+    return np.asarray(times)[:-1], rows[1:, :nv], rows[1:, nv:]
+
+
+_ONSET_SIGNALS = (("velocity_onset_time", "velocity_error"),
+                  ("nominal_onset_time", "nominal_error"))
+
+
+def detections(detection_log):
+    """Onsets [{"time", "signal"}] in time order from the logged ``detection`` output."""
+    _, values = detection_log
+    onsets = []
+    for field, signal in _ONSET_SIGNALS:
+        column = values[:, DETECTION_FIELDS.index(field)]
+        for t in np.unique(column[np.isfinite(column)]):
+            onsets.append({"time": float(t), "signal": signal})
+    return sorted(onsets, key=lambda d: (d["time"], d["signal"]))

@@ -39,8 +39,8 @@ def initial_covariance(num_free, parameter_variance, measurement_std):
                                    np.full(num_free, float(parameter_variance))]))
 
 
-def ekf_update(model, v_prior, theta_free, covariance, q, v_measured, xi, fixed_indices, fixed_values,
-               period, process_std_v, process_std_theta, measurement_std):
+def ekf_update(model, v_prior, theta_free, covariance, q, v_measured, xi, fixed_indices,
+               fixed_values, period, process_std_v, process_std_theta, measurement_std):
     """One EKF step at a sample: covariance prediction over `period`, then the update with
     the measured v. `v_prior` is the model's v propagated from the last posterior.
 

@@ -707,7 +707,7 @@ def _isolate_relative(x, h, k_max, rel_tol, zero_floor) -> IsolationResult:
        over the non-zero nominals (an estimate of an absent coupling is never exactly zero).
 
     rel_tol and zero_floor are numbers or arrays of one tolerance per parameter
-    (``fdi_drake.isolation_calibration`` derives those from fault-free runs; the smallest
+    (``fdi_drake.fdi.isolation_calibration`` derives those from fault-free runs; the smallest
     isolable relative change of a parameter is then its tolerance).
     The defaults (rel_tol 0.2, zero_floor 0.1) come from the paper study: once converged,
     the estimates of its non-zero parameters stay within 15 % of the truth (d1_33 is the

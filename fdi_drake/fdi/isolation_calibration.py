@@ -39,7 +39,7 @@ def estimate_spread(scenario, runs, start_time=None):
     """
     settings = scenario.isolation
     start = scenario.detection.arm_time if start_time is None else float(start_time)
-    rel_tol, zero_floor = tolerances(settings)
+    rel_tol, zero_floor = tolerances(settings, scenario.vehicle().index)
     deviations, rates = [], []
     for logs in runs:
         inputs = evaluation_inputs(settings, logs)

@@ -2,7 +2,7 @@
 
 Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on a run's
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
-a scenario's ``isolation`` section (``fdi_drake.scenario.Isolation``) or any object with
+a scenario's ``isolation`` section (``fdi_drake.app.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
 gate_rate_tol; rel_tols, zero_floors and average_window are optional).
 
@@ -11,13 +11,13 @@ A method's "no fault" (k = 0) while a detection alarm is on is reported as unexp
 "healthy".
 """
 
+import dataclasses
 import math
 
 import numpy as np
 
 from . import isolation
 from .detection import alarm_on, last_unsettled_time
-from ..models.uuv3dof.parameters import INDEX
 from .settling import is_settled
 
 
@@ -34,31 +34,49 @@ def average_samples(settings):
     return max(1, math.ceil(window / settings.period - 1e-9)) if window > 0 else 1
 
 
+GATED = "+gate"  # suffix of a method label: the method behind the settling gate
+
+
+def method_settings(scenario, label: str):
+    """Isolator settings for a method label: ``METHOD`` runs as the scenario's isolation
+    section says, ``METHOD+gate`` with the settling gate on."""
+    method, gated, _ = label.partition(GATED)
+    overrides = {"method": method}
+    if gated:
+        overrides["gate"] = True
+    return dataclasses.replace(scenario.isolation, **overrides)
+
+
 def history_length(settings):
     """How many past evaluations' estimates the isolator keeps: the gate looks one window
     back, at an estimate averaged like the current one."""
     return gate_samples(settings) + average_samples(settings) - 1
 
 
-def tolerances(settings, n=None):
+def tolerances(settings, index=None):
     """(rel_tol, zero_floor) for `isolation.isolate`: the scalars, or per-parameter arrays
-    where ``rel_tols`` / ``zero_floors`` name parameters (the rest keep the scalar)."""
+    where ``rel_tols`` / ``zero_floors`` name parameters (the rest keep the scalar), placed
+    by `index` (the model's name -> position; needed only then)."""
     result = []
     for scalar, per_name in (("rel_tol", "rel_tols"), ("zero_floor", "zero_floors")):
         value, names = getattr(settings, scalar), getattr(settings, per_name, None) or {}
         if names:
-            value = np.full(n or len(INDEX), float(value))
+            if index is None:
+                raise ValueError(f"isolation.{per_name} names parameters: pass the model's "
+                                 "index to place them")
+            value = np.full(len(index), float(value))
             for name, tol in names.items():
-                value[INDEX[name]] = tol
+                value[index[name]] = tol
         result.append(value)
     return tuple(result)
 
 
 def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unsettled_time,
-             *, alarm=False):
+             *, alarm=False, index=None):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
     is not settled or the nominal is not known yet (NaN), else `isolation.isolate`, made
-    unexplained if it finds no fault while `alarm` (a detection alarm) is on."""
+    unexplained if it finds no fault while `alarm` (a detection alarm) is on. `index`:
+    the model's parameter index, for per-parameter tolerances (`tolerances`)."""
     n = len(theta_hat)
     if settings.gate and not is_settled(t, last_unsettled_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
@@ -66,7 +84,7 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unset
         return isolation.undecided(n)
     if np.isnan(theta_nominal[0]):
         return isolation.undecided(n)
-    rel_tol, zero_floor = tolerances(settings, n)
+    rel_tol, zero_floor = tolerances(settings, index)
     result = isolation.isolate(theta_nominal, theta_hat, method=settings.method,
                                eps=settings.eps, k_max=settings.k_max, rel_tol=rel_tol,
                                zero_floor=zero_floor)
@@ -94,12 +112,13 @@ def averaged_estimates(settings, theta_hat, history):
     return now, before
 
 
-def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detection):
+def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detection,
+                          index=None):
     """`evaluate` from the isolator's history (the last `history_length` evaluations'
     estimates, oldest first, NaN rows where there was none yet) and the detection state."""
     now, before = averaged_estimates(settings, theta_hat, history)
     return evaluate(settings, t, now, theta_nominal, before, last_unsettled_time(detection),
-                    alarm=alarm_on(detection))
+                    alarm=alarm_on(detection), index=index)
 
 
 def persistence_samples(settings):
@@ -122,13 +141,14 @@ def persistent(settings, result, previous):
     return result
 
 
-def replay(settings, logs):
+def replay(settings, logs, index=None):
     """Re-run the isolator on logged signals: [(t, IsolationResult)] at the evaluation
     times of the logged ``isolation`` report. The estimate, the nominal and the detection
-    state are read at each evaluation time, as the isolator system read them."""
+    state are read at each evaluation time, as the isolator system read them. `index`:
+    the model's parameter index, for per-parameter tolerances."""
     results, raw = [], []
     for t, *inputs in evaluation_inputs(settings, logs):
-        result = evaluate_with_history(settings, t, *inputs)
+        result = evaluate_with_history(settings, t, *inputs, index=index)
         results.append((t, persistent(settings, result, raw)))
         raw.append(result)
     return results

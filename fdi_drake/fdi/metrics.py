@@ -7,7 +7,7 @@ values)}`` as in ``RunResult.logs``; ``detection``, ``fault_signals``, ``isolati
 
 Definitions (``T_f`` the fault times of the scenario that fall within the run, in order):
 
-detection onsets     ``fdi_drake.summary.detections`` (either signal).
+detection onsets     ``fdi_drake.fdi.detection.detections`` (either signal).
 false alarms         distinct onset times (either signal; both signals raising their
                      alarms at one sample is one false alarm) from ``detection.arm_time``
                      up to the first fault (or the end); per *armed fault-free hour*, the
@@ -21,7 +21,7 @@ truth of a report    the parameters whose value differs from the healthy one aft
 correct report       decided, k = number of true parameters and the flagged set is exactly
                      the truth ("no fault" before any fault).
 wrong report         a decided report from arming on that is not correct, except "no fault"
-                     after a fault (a miss, as in ``fdi_drake.campaign``). The *wrong report
+                     after a fault (a miss, as in ``fdi_drake.app.campaign``). The *wrong report
                      rate* is wrong reports per report from arming on (undecided included).
 correct at the end   the last report is correct (and the run did not stop early).
 isolation delay      per fault: from the fault to the first of the unbroken run of correct
@@ -33,7 +33,7 @@ parameter error      ``|| theta_hat/|theta_hat| - theta/|theta| ||`` at the end,
 confusion            per stretch of the run (from arming to the first fault, then from each
                      fault to the next or the end): the truth against the set named by the
                      stretch's last report ("undecided" when k is None).
-ROC                  per detection signal, the alarm logic of ``fdi_drake.detection``
+ROC                  per detection signal, the alarm logic of ``fdi_drake.fdi.detection``
                      (arming, hold time) replayed on the logged ``fault_signals`` for each
                      threshold of a grid (`multipliers` x the scenario's threshold): false
                      alarms (that signal's onsets) and detected yes/no per fault, as above.
@@ -48,10 +48,9 @@ import statistics
 
 import numpy as np
 
-from ..app.campaign import method_settings
+from .detection import detections
 from .faults import FaultSchedule, ParameterFault
-from .isolation_report import replay
-from ..app.summary import detections
+from .isolation_report import method_settings, replay
 
 #: Detection signals, in the order of the ``fault_signals`` columns.
 SIGNALS: tuple[str, ...] = ("velocity_error", "nominal_error")
@@ -108,7 +107,7 @@ def end_time(logs) -> float:
 
 def alarm_onsets(times, signal, thresholds, arm_time, hold_time) -> list[np.ndarray]:
     """For each threshold, the sample times of the alarm onsets that
-    ``fdi_drake.detection.update_detection`` gives on `signal` sampled at `times`.
+    ``fdi_drake.fdi.detection.update_detection`` gives on `signal` sampled at `times`.
 
     Vectorised over samples: after arming, an exceeding sample raises the alarm unless
     the previous exceeding sample was armed (so the alarm was on) and no sample between
@@ -173,7 +172,7 @@ def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
     arm = float(scenario.detection.arm_time)
     end = end_time(logs)
     faults = fault_times(scenario, end)
-    reports = replay(method_settings(scenario, method), logs)
+    reports = replay(method_settings(scenario, method), logs, scenario.vehicle().index)
     names = scenario.vehicle().parameter_names
     entries = []
     for t, result in reports:

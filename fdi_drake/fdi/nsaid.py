@@ -23,10 +23,11 @@ s = theta_hat0.theta_hat / |theta_hat0|^2, i.e. towards the *scaled* initial est
 plain sigma-modification towards theta_hat0 would also pull the estimate's scale, which
 the data cannot fix (W theta = 0 holds on a whole line), while this term is zero anywhere
 on theta_hat0's line and only bounds the drift of the direction. Projection keeps the
-parameters that are positive in any physical vehicle (the model's `non_negative`:
-for the 3-DOF the mass and drag diagonals) from crossing zero: at theta_hat_i <= 0 an outward rate is set to 0. Signs do
-not change with the free (positive) scale, so this bound needs no knowledge of it, and it
-only removes terms that raise V while the plant's theta_i >= 0.
+parameters that are positive in any physical vehicle (the model's `non_negative`: for
+the 3-DOF the mass and drag diagonals) from crossing zero: at theta_hat_i <= 0 an
+outward rate is set to 0. Signs do not change with the free (positive) scale, so this
+bound needs no knowledge of it, and it only removes terms that raise V while the plant's
+theta_i >= 0.
 """
 
 import math

@@ -9,13 +9,14 @@ from ..fdi.current import gauss_markov_coefficients, sample_period
 
 
 class CurrentSource(Diagram):
-    """The world-frame current (the model's current_labels, e.g. 3-DOF (x, z)): `velocity` plus a first-order Gauss-Markov part of
-    stationary std `std` and correlation time `time_constant` (``fdi_drake.current``),
-    sampled every ``sample_period(time_constant)`` s and held.
+    """The world-frame current (the model's current_labels, 3-DOF: x, z): `velocity` plus
+    a first-order Gauss-Markov part of stationary std `std` and correlation time
+    `time_constant` (``fdi_drake.fdi.current``), sampled every
+    ``sample_period(time_constant)`` s and held.
 
     Built from Drake's C++ primitives: ``noise`` (RandomSource, a unit Gaussian per
-    component and period) -> ``gauss_markov`` (discrete AffineSystem x+ = a x + b w, y = x + velocity,
-    random initial state N(0, std^2)); with std = 0 only a ConstantVectorSource. Seed it
+    component and period) -> ``gauss_markov`` (discrete AffineSystem x+ = a x + b w,
+    y = x + velocity, random initial state N(0, std^2)); with std = 0 only a ConstantVectorSource. Seed it
     with ``seed_random_source(current, diagram, root_context, seed)`` (``make_simulator``
     does): a default context starts the Gauss-Markov part at 0 and draws the default noise.
 
@@ -47,7 +48,7 @@ class CurrentSource(Diagram):
 
 
 def add_current(builder, current_port, settings):
-    """Add the scenario's current (``fdi_drake.scenario.Current``) and connect it to
+    """Add the scenario's current (``fdi_drake.app.scenario.Current``) and connect it to
     `current_port` (the plant's); returns the CurrentSource."""
     current = builder.AddNamedSystem("current", CurrentSource(
         settings.velocity, settings.std, settings.time_constant))

@@ -26,8 +26,8 @@ class NominalModelDetector(LeafSystem):
     parameters with the estimator's correction, M* vnom_dot = tau* - C* v - D* v - G* -
     alpha M* (vnom - v): zero while the plant is nominal, persistent under a fault.
     Every `sample_period` s the signals go through the alarm logic of
-    ``fdi_drake.detection`` (arming after `arm_time`, alarms held for `hold_time`).
-    `statistic` (``fdi_drake.detection.Statistic``, default instantaneous) says what is
+    ``fdi_drake.fdi.detection`` (arming after `arm_time`, alarms held for `hold_time`).
+    `statistic` (``fdi_drake.fdi.detection.Statistic``, default instantaneous) says what is
     thresholded: the norms themselves, or their windowed RMS or CUSUM.
 
     Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu), ``dv`` (nv, from the estimator).
@@ -105,10 +105,12 @@ class NominalModelDetector(LeafSystem):
         output.SetFromVector(np.array(self._signals(context)))
 
     def _calc_sampled_signals(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[2 * self.model.nv:])
+        residuals = 2 * self.model.nv
+        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[residuals:])
 
     def _calc_sampled_residuals(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:2 * self.model.nv])
+        residuals = 2 * self.model.nv
+        output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:residuals])
 
     def _calc_detection(self, context, output: BasicVector):
         output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())

@@ -1,4 +1,4 @@
-"""The EKF baseline estimator as a Drake system (the math is in fdi_drake.ekf)."""
+"""The EKF baseline estimator as a Drake system (the math is in fdi_drake.fdi.ekf)."""
 
 import math
 
@@ -20,8 +20,9 @@ class EkfEstimator(FixedScaleEstimator):
     Continuous state: [vhat (nv): NS-AID's observer (eq. 24) with theta held at the
     estimate, v_ekf (nv): the EKF's v, following the model between updates].
     Discrete state: [theta without the fixed parameters (`fixed_indices`, default the
-    model's scale_indices), P ((nv + free) x (nv + free)) row-major]. Every `sample_period` s an unrestricted update corrects v_ekf, theta and
-    P with the measured v.
+    model's scale_indices), P ((nv + free) x (nv + free)) row-major]. Every
+    `sample_period` s an unrestricted update corrects v_ekf, theta and P with the
+    measured v.
     """
 
     def __init__(self, model, theta_hat0, fixed_indices, alpha, sample_period,

@@ -8,7 +8,8 @@ from ._events import declare_one_shot_update
 
 
 class FaultInjector(LeafSystem):
-    """Outputs ``theta_pa`` (the schedule's p parameters): the healthy parameters with the scheduled faults applied.
+    """Outputs ``theta_pa`` (the schedule's p parameters): the healthy parameters with the
+    scheduled faults applied.
 
     Each fault start (and ramp end) is a discrete event at exactly its time, so the
     integrator steps onto it rather than over it; the discrete state counts the faults

@@ -21,18 +21,18 @@ class QsFiIsolator(LeafSystem):
     """Quotient-space fault isolation (Algorithms 1-2, corrected per the notes), run as a
     periodic discrete update on theta_hat against the nominal theta*.
 
-    `settings` is a scenario's isolation section (``fdi_drake.scenario.Isolation``:
+    `settings` is a scenario's isolation section (``fdi_drake.app.scenario.Isolation``:
     method, eps, k_max, period, gate...). The nominal is `theta_nominal` when given
     (not None), else theta_hat latched at `latch_time`
     (until then every report is undecided). With `gate`, a report is made only while the
-    estimator is settled (``fdi_drake.settling``), else it is undecided. "No fault" while a
+    estimator is settled (``fdi_drake.fdi.settling``), else it is undecided. "No fault" while a
     detection alarm is on is reported as unexplained (k = -2).
 
-    Input ports: ``theta_hat`` (p, the model's parameters); ``detection`` (from NominalModelDetector: read by
-    the gate and for the alarms).
+    Input ports: ``theta_hat`` (p, the model's parameters); ``detection`` (from
+    NominalModelDetector: read by the gate and for the alarms).
     Output ports: ``flags`` (p: -1 undecided, 0 healthy, k member of a k-fault); ``k``
-    (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (2 + p, for logging);
-    ``theta_nominal`` (p; NaN until latched).
+    (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (2 + p,
+    for logging); ``theta_nominal`` (p; NaN until latched).
     Discrete state: the report; the nominal; the recent estimates (the gate compares with
     them; ``average_window`` averages over them); with ``persistence`` > 1, the recent
     evaluations' own results (a result is reported once that many agree).
@@ -89,7 +89,7 @@ class QsFiIsolator(LeafSystem):
         t = context.get_time()
         result = evaluate_with_history(
             self.settings, t, theta_hat, context.get_discrete_state(self._nominal).CopyToVector(),
-            history, self._detection.Eval(context))
+            history, self._detection.Eval(context), self.model.index)
         if self._recent is not None:
             rows = context.get_discrete_state(self._recent).CopyToVector().reshape(
                 -1, 1 + self._p)

@@ -1,4 +1,4 @@
-"""The RLS baseline estimator as a Drake system (the math is in fdi_drake.rls)."""
+"""The RLS baseline estimator as a Drake system (the math is in fdi_drake.fdi.rls)."""
 
 import math
 

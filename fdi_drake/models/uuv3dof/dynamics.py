@@ -13,8 +13,8 @@ surge/heave and pitch blocks of theta are tied only weakly.)
 The regressor functions (w_*) are the readable reference; `acceleration` is the same
 model written with scalars, since it runs at every derivative evaluation.
 
-Ocean current (``fdi_drake.fdi.current``, `relative_velocity`): given the velocity relative to the water v_r, the
-drag becomes D(v_r) v_r while the Coriolis and inertia terms stay on v. That is an
+Ocean current (``fdi_drake.fdi.current``, `relative_velocity`): given the velocity
+relative to the water v_r, the drag becomes D(v_r) v_r while the Coriolis and inertia terms stay on v. That is an
 approximation: the paper's M lumps rigid-body and added mass (and C(v) their Coriolis
 terms), and only the added-mass part would see v_r, so they cannot be split here. The
 regressor W_pa keeps v: the estimator and the nominal model know nothing of the current.
