@@ -7,7 +7,7 @@ duration: 3600.0        # s, simulated time
 log_period: 0.1         # s, sampling period of the logs
 seed: 0                 # for reproducibility of any random parts
 
-# Parameter overrides by name (see fdi_drake.parameters.PARAMETER_NAMES):
+# Parameter overrides by name (see fdi_drake.models.uuv3dof.parameters.PARAMETER_NAMES):
 true_parameters: {}     # on parameters.PAPER_TRUE (the plant before any fault)
 initial_estimate: {}    # on parameters.PAPER_INITIAL_ESTIMATE (the estimator's start)
 nominal: {}             # on the true parameters (the fault-free reference for FDI)

@@ -1,15 +1,17 @@
 # The paper's 3-DOF UUV study, every knob written out with its default value.
-# Load with fdi_drake.scenario.load_scenario(); every field is optional, and an
+# Load with fdi_drake.app.scenario.load_scenario(); every field is optional, and an
 # empty file gives exactly this study (minus the faults below).
 
 name: paper_3dof
+model: uuv3dof          # the vehicle model (fdi_drake.models.MODELS); the default
 duration: 3600.0        # s, simulated time
 log_period: 0.1         # s, sampling period of the logs
 seed: 0                 # for reproducibility of any random parts
 
-# Parameter overrides by name (see fdi_drake.parameters.PARAMETER_NAMES):
-true_parameters: {}     # on parameters.PAPER_TRUE (the plant before any fault)
-initial_estimate: {}    # on parameters.PAPER_INITIAL_ESTIMATE (the estimator's start)
+# Parameter overrides by name (the model's parameter_names; for the 3-DOF
+# fdi_drake.models.uuv3dof.parameters.PARAMETER_NAMES):
+true_parameters: {}     # on the model's theta_true (3-DOF: PAPER_TRUE; the plant before any fault)
+initial_estimate: {}    # on its theta_initial_estimate (the estimator's start)
 nominal: {}             # on the true parameters (the fault-free reference for FDI)
 
 # NS-AID gains, paper Sec. V-C.

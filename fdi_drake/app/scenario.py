@@ -5,6 +5,12 @@ A scenario is a YAML mapping loaded into the :class:`Scenario` dataclass with
 (or ``{}``) is the paper's study without faults. See ``scenarios/paper_3dof.yaml``
 for every knob written out.
 
+``model:`` names the vehicle (``fdi_drake.models.MODELS``, default ``uuv3dof``); the
+rest is checked against it: parameter names (faults, overrides, tolerances), the gains
+(``alpha``, ``gamma_<block>`` per parameter block, the robust terms), and the lengths of
+the lists (inputs: one per command; sensor channels: its q and v; the current's
+components), whose defaults also come from the model (`scenario_schema`).
+
 Error handling is the point of this module: every mistake in a scenario raises
 :class:`ScenarioError`, whose ``str()`` is a single line of the form
 ``<file>: <field path>: <what is wrong>``, for example::

@@ -2,18 +2,16 @@
 
 The laws are eqs. (24)-(30) re-derived from the Lyapunov function (33) for the plant as
 written in (8) (notes, section 1), with psi2 built from the estimator's own vhat_dot
-(notes, section 2), so that Vdot = -alpha dv^T M dv <= 0 and no acceleration is needed:
+(notes, section 2), so that Vdot = -alpha dv^T M dv <= 0 and no acceleration is needed.
+For any model they follow from the regressor's structure, written once in
+``fdi_drake.models.base`` (module docstring, `reference_nsaid_rates`):
 
-    M^ vhat_dot  = Ga(xi) th_a - ad(v) M^ v - W_pD(v) th_D - W_pG(q) th_G - alpha M^ dv
-    th_M_dot     = gamma_M (W_pM(v)^T psi1 + W_pM(dv)^T psi2),  psi1 = ad(v)^T dv,
-                                                               psi2 = vhat_dot + alpha dv
-    th_Di_dot    = +gamma_Di (|v_i| W_sym(v))^T dv
-    th_G_dot     = +gamma_G W_pG(q)^T dv
-    th_a_dot     = -gamma_a Ga(xi)^T dv
+    M^ vhat_dot  = (the model's force under theta_hat at the measured v) - alpha M^ dv
+    th_M_dot     = gamma_M (w_mass(v)^T A(v)^T dv + w_mass(dv)^T (vhat_dot + alpha dv))
+    th_k_dot     = +gamma_k w_other(v, q, xi)[:, block k]^T dv      (every other block)
 
-with dv = vhat - v. For any model, ``fdi_drake.models.base`` writes them from the
-regressor's structure; a model's `nsaid_rates` is their fast form (the 3-DOF's:
-``fdi_drake.models.uuv3dof.nsaid``).
+with dv = vhat - v; a model's `nsaid_rates` is their fast form (the 3-DOF's, eqs. (24)-
+(30) with scalars: ``fdi_drake.models.uuv3dof.nsaid``).
 
 Robust adaptation (`robust_rates`, off by default): a dead zone scales the
 theta_hat law by max(0, 1 - dead_zone / ||dv||), so adaptation stops while the velocity
