@@ -7,8 +7,8 @@ A run is the base scenario with
 - ``estimator.method`` = one of `estimators`;
 - ``sensors.noise_std`` multiplied by a *noise level* (0: exact measurements; the
   scenario's own noise when no levels are given);
-- ``current.velocity = [speed, 0]`` for a *current speed* (the scenario's current when
-  none are given);
+- ``current.velocity = [speed, 0, ...]`` (along the model's first current component)
+  for a *current speed* (the scenario's current when none are given);
 - the faults of a *fault case*: the scenario's own (``scenario``), none (``fault-free``,
   with ``fault_free=True`` or when the scenario has no faults), or the cases of a YAML
   file (:func:`load_fault_cases`).
@@ -206,7 +206,8 @@ def run_scenario(base: Scenario, seed, estimator, noise_level, current_speed,
             std, q=[noise_level * x for x in std.q], v=[noise_level * x for x in std.v]))
     current = dataclasses.replace(base.current, seed=int(seed))
     if current_speed is not None:
-        current = dataclasses.replace(current, velocity=[float(current_speed), 0.0])
+        rest = [0.0] * (len(base.current.velocity) - 1)  # the model's other components
+        current = dataclasses.replace(current, velocity=[float(current_speed), *rest])
     return dataclasses.replace(
         base, sensors=sensors, current=current, faults=list(faults),
         estimator=dataclasses.replace(base.estimator, method=estimator))

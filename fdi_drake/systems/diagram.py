@@ -89,10 +89,10 @@ def fault_schedule(scenario: Scenario) -> FaultSchedule:
     return FaultSchedule(scenario.vehicle().index, scenario.theta_true(), faults)
 
 
-def make_estimator(scenario: Scenario):
-    """The scenario's `estimator.method`: NS-AID or one of the baselines (RLS, EKF), all
-    with the ports q, v, xi -> vhat, theta_hat, dv."""
-    model = scenario.vehicle()
+def make_estimator(scenario: Scenario, model=None):
+    """The scenario's `estimator.method` for `model` (default: the scenario's): NS-AID or
+    one of the baselines (RLS, EKF), all with the ports q, v, xi -> vhat, theta_hat, dv."""
+    model = scenario.vehicle() if model is None else model
     theta0, est = scenario.theta_initial_estimate(), scenario.estimator
     if est.method == "nsaid":
         return NsAidEstimator(model, theta0, scenario.nsaid_gains())
@@ -117,7 +117,7 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port)
     ``detector``: detection, fault_signals; ``isolator``: report, flags). Nothing here
     needs a plant or a fault injector, so logged signals can drive it as well.
     """
-    estimator = builder.AddNamedSystem("estimator", make_estimator(settings))
+    estimator = builder.AddNamedSystem("estimator", make_estimator(settings, model))
     d = settings.detection
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
         model, settings.theta_nominal(), settings.gains.alpha, d.velocity_error_threshold,
