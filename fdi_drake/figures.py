@@ -1,4 +1,5 @@
-"""Figures in the spirit of the paper's Figs. 2-4, from a run's logs."""
+"""Figures in the spirit of the paper's Figs. 2-4, from a run's logs (lines decimated to at
+most 20 000 points each, so a day-long run plots in bounded memory)."""
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -6,6 +7,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 
 from .detection import DETECTION_FIELDS
 from .isolation import UNEXPLAINED
+from .logstore import decimated, distinct_rows
 from .parameters import PARAMETER_NAMES, SLICE_A, SLICE_G, SLICE_M
 
 FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
@@ -21,8 +23,8 @@ def _fault_lines(ax, scenario):
 def figure_velocity_errors(scenario, logs):
     """Fig. 2: dv = vhat - v, dv_nominal = vnom - v, and both fault signals vs thresholds."""
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, constrained_layout=True)
-    t, dv = logs["dv"]
-    _, dv_nom = logs["dv_nominal"]
+    t, dv = decimated(logs, "dv")
+    _, dv_nom = decimated(logs, "dv_nominal")
     labels = ("surge", "heave", "pitch rate")
     for ax, data, title in ((axes[0], dv, r"$\Delta v = \hat v - v$ (NS-AID)"),
                             (axes[1], dv_nom, r"$\Delta v_{\theta^*} = v_{\theta^*} - v$ "
@@ -33,7 +35,7 @@ def figure_velocity_errors(scenario, logs):
         ax.set_ylabel("velocity error")
         _fault_lines(ax, scenario)
     axes[0].legend(loc="upper right", fontsize=8, ncol=3)
-    ts, signals = logs["fault_signals"]
+    ts, signals = decimated(logs, "fault_signals")
     d = scenario.detection
     ax = axes[2]
     labels = (r"$\|\Delta v\|$", r"$\|\Delta v_{\theta^*}\|$")
@@ -60,13 +62,17 @@ def figure_velocity_errors(scenario, logs):
 
 def figure_parameter_estimates(scenario, logs):
     """Fig. 3: theta_hat scaled onto the initial true parameters, with the truth."""
-    t, theta_hat = logs["theta_hat"]
-    _, theta_true = logs["theta_pa"]
     reference = scenario.theta_true()
-    # Least-squares scale c(t) with c theta_hat ~ theta_true(0): the estimate is only
-    # defined up to scale (eq. (4)).
-    c = (theta_hat @ reference) / np.maximum(np.einsum("ij,ij->i", theta_hat, theta_hat), 1e-300)
-    scaled = theta_hat * c[:, None]
+
+    def scaled_onto_reference(theta_hat):
+        # Least-squares scale c(t) with c theta_hat ~ theta_true(0): the estimate is only
+        # defined up to scale (eq. (4)).
+        c = (theta_hat @ reference) / np.maximum(np.einsum("ij,ij->i", theta_hat, theta_hat),
+                                                 1e-300)
+        return theta_hat * c[:, None]
+
+    t, scaled = decimated(logs, "theta_hat", transform=scaled_onto_reference)
+    _, theta_true = decimated(logs, "theta_pa")
     fig, axes = plt.subplots(3, 2, figsize=(10, 8), sharex=True, constrained_layout=True)
     for ax, (title, block) in zip(axes.T.ravel(), _BLOCKS):
         for i in range(block.start, block.stop):
@@ -84,11 +90,8 @@ def figure_parameter_estimates(scenario, logs):
 
 def figure_isolation_flags(scenario, logs):
     """Fig. 4: the isolator's flags per parameter and evaluation."""
-    _, report = logs["isolation"]
-    keep = np.isfinite(report[:, 0])
-    report = report[keep]
-    times, first = np.unique(report[:, 0], return_index=True)
-    report = report[first]
+    _, report = distinct_rows(logs, "isolation")  # one row per evaluation
+    times = report[:, 0]
     flags = report[:, 2:].T if len(report) else np.full((len(PARAMETER_NAMES), 1), -1.0)
     k_max = max(int(scenario.isolation.k_max), 1)
     colors = ["0.8", "white"] + [plt.cm.Reds(0.35 + 0.6 * j / k_max) for j in range(1, k_max + 1)]

@@ -7,9 +7,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from .diagram import FdiDiagram, build_fdi_diagram, make_simulator
+from .logstore import LogStore, write_npz
 from .output import json_text, staged_folder
 from .scenario import Scenario, scenario_to_yaml
 from .summary import summarize
@@ -24,7 +23,7 @@ SIMULATION_FAILURES = (ArithmeticError, RuntimeError)
 class RunResult:
     scenario: Scenario
     fdi: FdiDiagram
-    logs: dict          # signal -> (times, values)
+    logs: LogStore      # signal -> (times, values), on disk
     summary: dict
     error: str | None   # why the run stopped early, or None
     integrator_stats: dict  # steps taken and derivative evaluations
@@ -52,36 +51,47 @@ class Progress:
         self._bar.close()
 
 
-def simulate(scenario: Scenario, progress=None, chunk=None) -> RunResult:
+def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
+             log_directory=None) -> RunResult:
     """Simulate the scenario to its duration, or until the model diverges.
 
     `progress(t)` is called after each chunk of simulated time. A run whose estimate
     diverges (non-finite state, singular mass matrix) stops with `error` set; its logs
-    hold what was recorded up to then.
+    hold what was recorded up to then. The logs are a `LogStore` (temporary files in
+    `log_directory`): with `stream_logs` the sinks are emptied into it after every
+    chunk, so memory does not grow with the run's length; without, once at the end.
     """
     fdi = build_fdi_diagram(scenario)
     simulator = make_simulator(fdi, scenario)
+    logs = LogStore.for_loggers(fdi.loggers, log_directory)
     chunk = chunk or max(scenario.duration / 100.0, scenario.log_period)
     error = None
-    start = time.perf_counter()
-    simulator.Initialize()
-    t = 0.0
-    while t < scenario.duration and error is None:
-        t = min(t + chunk, scenario.duration)
-        try:
-            simulator.AdvanceTo(t)
-        except SIMULATION_FAILURES as e:
-            now = simulator.get_context().get_time()
-            first_sentence = str(e).strip().split(". ")[0].splitlines()[0].rstrip(".")
-            error = f"simulation stopped at t = {now:.6g} s: {first_sentence}"
-        if progress is not None and error is None:
-            progress(t)
-    wall = time.perf_counter() - start
-    logs = fdi.logs(simulator.get_context())
+    try:
+        start = time.perf_counter()
+        simulator.Initialize()
+        t = 0.0
+        while t < scenario.duration and error is None:
+            t = min(t + chunk, scenario.duration)
+            try:
+                simulator.AdvanceTo(t)
+            except SIMULATION_FAILURES as e:
+                now = simulator.get_context().get_time()
+                first_sentence = str(e).strip().split(". ")[0].splitlines()[0].rstrip(".")
+                error = f"simulation stopped at t = {now:.6g} s: {first_sentence}"
+            if stream_logs:
+                logs.drain(fdi.loggers, simulator.get_context())
+            if progress is not None and error is None:
+                progress(t)
+        wall = time.perf_counter() - start
+        logs.drain(fdi.loggers, simulator.get_context())
+        summary = summarize(scenario, logs, wall, error)
+    except BaseException:  # KeyboardInterrupt too: the temporary files go now
+        logs.close()
+        raise
     integrator = simulator.get_integrator()
     stats = {"steps": integrator.get_num_steps_taken(),
              "derivative_evaluations": integrator.get_num_derivative_evaluations()}
-    return RunResult(scenario, fdi, logs, summarize(scenario, logs, wall, error), error, stats)
+    return RunResult(scenario, fdi, logs, summary, error, stats)
 
 
 def render_diagram(diagram, out_dir: Path, stem="diagram"):
@@ -108,11 +118,7 @@ def write_outputs(result: RunResult, out_dir) -> Path:
     with staged_folder(out_dir) as folder:
         (folder / "summary.json").write_text(json_text(result.summary))
         (folder / "scenario.yaml").write_text(scenario_to_yaml(result.scenario))
-        arrays = {}
-        for name, (times, values) in result.logs.items():
-            arrays[f"{name}_t"] = times
-            arrays[name] = values
-        np.savez_compressed(folder / "logs.npz", **arrays)
+        write_npz(folder / "logs.npz", result.logs)
         save_figures(result.scenario, result.logs, folder)
         render_diagram(result.fdi.diagram, folder)
     return Path(out_dir)

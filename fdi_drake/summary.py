@@ -6,6 +6,7 @@ import numpy as np
 
 from .detection import DETECTION_FIELDS
 from .isolation import UNEXPLAINED
+from .logstore import distinct_rows
 from .parameters import PARAMETER_NAMES
 
 _SIGNALS = (("velocity_onset_time", "velocity_error"), ("nominal_onset_time", "nominal_error"))
@@ -61,7 +62,7 @@ def summarize(scenario, logs, wall_time_s, error=None):
         "final_estimate": theta_hat[-1].tolist() if len(theta_hat) else [],
         "final_time": float(logs["theta_hat"][0][-1]) if len(theta_hat) else 0.0,
         "detections": detections(logs["detection"]),
-        "isolations": isolations(logs["isolation"]),
+        "isolations": isolations(distinct_rows(logs, "isolation")),  # one row per evaluation
         "wall_time_s": round(float(wall_time_s), 3),
     }
     if error is not None:
