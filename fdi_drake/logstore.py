@@ -110,9 +110,9 @@ class LogStore(Mapping):
     def width(self, name):
         return self._signals[name].width
 
-    def blocks(self, name, rows=BLOCK_ROWS):
+    def blocks(self, name, rows=None):
         """(times, values) of `name` in blocks of `rows` rows, read from disk."""
-        signal = self._signals[name]
+        signal, rows = self._signals[name], rows or BLOCK_ROWS
         for start in range(0, signal.rows, rows):
             yield signal.read(start, min(start + rows, signal.rows))
 
@@ -131,13 +131,14 @@ class LogStore(Mapping):
         return dict, ({name: tuple(np.array(a) for a in self[name]) for name in self},)
 
 
-def row_blocks(logs, name, rows=BLOCK_ROWS):
+def row_blocks(logs, name, rows=None):
     """(times, values) of logs[name] in blocks of `rows` rows: read from disk for a
     LogStore, slices of the arrays for in-memory logs."""
     if isinstance(logs, LogStore):
         yield from logs.blocks(name, rows)
         return
     times, values = logs[name]
+    rows = rows or BLOCK_ROWS
     for start in range(0, len(times), rows):
         yield times[start:start + rows], values[start:start + rows]
 
@@ -192,11 +193,11 @@ def _npy_header(member, key):
     return shape, fortran, dtype
 
 
-def _npy_blocks(archive, key, rows=BLOCK_ROWS):
+def _npy_blocks(archive, key, rows=None):
     """The rows of member `key`.npy, `rows` at a time, as (count, width) arrays."""
     with archive.open(f"{key}.npy") as member:
         shape = _npy_header(member, key)[0]
-        width = shape[1] if len(shape) == 2 else 1
+        width, rows = (shape[1] if len(shape) == 2 else 1), rows or BLOCK_ROWS
         for start in range(0, shape[0], rows):
             count = min(rows, shape[0] - start)
             data = member.read(count * width * _DTYPE.itemsize)
@@ -234,7 +235,8 @@ def decimated(logs, name, max_points=20_000, transform=None):
         return np.array(times), np.array(transform(values))
     size = -(-n // (max_points // 2))                       # rows per bucket
     out_t, out_v = [], []
-    for times, values in row_blocks(logs, name, rows=size * max(1, BLOCK_ROWS // size)):
+    block = size * max(1, BLOCK_ROWS // size)               # whole buckets per block
+    for times, values in row_blocks(logs, name, rows=block):
         values = np.asarray(transform(values))
         full = size * (len(times) // size)  # whole buckets; a remainder only at the end
         for start, stop, b in ((0, full, size), (full, len(times), len(times) - full)):
