@@ -6,6 +6,7 @@ import numpy as np
 
 from ..fdi.detection import detections
 from ..fdi.isolation import UNEXPLAINED
+from .logstore import distinct_rows
 
 def _status(k):
     if k == UNEXPLAINED:
@@ -48,7 +49,7 @@ def summarize(scenario, logs, wall_time_s, error=None):
         "final_estimate": theta_hat[-1].tolist() if len(theta_hat) else [],
         "final_time": float(logs["theta_hat"][0][-1]) if len(theta_hat) else 0.0,
         "detections": detections(logs["detection"]),
-        "isolations": isolations(logs["isolation"], names),
+        "isolations": isolations(distinct_rows(logs, "isolation"), names),  # one row per evaluation
         "wall_time_s": round(float(wall_time_s), 3),
     }
     if error is not None:
