@@ -1,5 +1,6 @@
 """The nominal-model detector (MB-FD) as a Drake system."""
 
+import math
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -14,8 +15,7 @@ from ..detection import (
     signals_of_streams,
     update_detection,
 )
-from ..nsaid import observer_acceleration
-from ._fast import continuous_state_list, input_list
+from ..models.uuv3dof.kernels import observer_acceleration
 
 _ARMED = DETECTION_FIELDS.index("armed")
 
@@ -49,7 +49,7 @@ class NominalModelDetector(LeafSystem):
                  nominal_error_threshold, arm_time, hold_time=30.0, sample_period=0.1,
                  v0=(0.0, 0.0, 0.0), statistic=None):
         super().__init__()
-        self._theta = [float(x) for x in theta_nominal]
+        self._theta = np.array(theta_nominal, dtype=float)
         self._alpha = float(alpha)
         self.thresholds = (float(velocity_error_threshold), float(nominal_error_threshold))
         self.arm_time, self.hold_time = float(arm_time), float(hold_time)
@@ -80,24 +80,29 @@ class NominalModelDetector(LeafSystem):
                                          prerequisites_of_calc={self.xd_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        v_nom = continuous_state_list(context)
-        rates = observer_acceleration(
-            self._theta, self._alpha, input_list(self._q, context),
-            input_list(self._v, context), input_list(self._xi, context), v_nom)
-        derivatives.get_mutable_vector().SetFromVector(np.array(rates))
+        derivatives.get_mutable_vector().SetFromVector(observer_acceleration(
+            self._theta, self._alpha, self._q.EvalBasicVector(context).value(),
+            self._v.EvalBasicVector(context).value(),
+            self._xi.EvalBasicVector(context).value(),
+            context.get_continuous_state_vector().value()))
 
+    # These run at every log sample, twice (the sample and the logged fault_signals):
+    # views of the context's vectors rather than the copies Eval and CopyToVector make.
     def _dv_nominal(self, context):
-        return context.get_continuous_state_vector().CopyToVector() - self._v.Eval(context)
+        return (context.get_continuous_state_vector().value()
+                - self._v.EvalBasicVector(context).value())
 
     def _signals(self, context):
-        return (float(np.linalg.norm(self._dv.Eval(context))),
-                float(np.linalg.norm(self._dv_nominal(context))))
+        # sqrt(x . x): what np.linalg.norm computes for a vector, at a third of the cost.
+        dv, dv_nominal = self._dv.EvalBasicVector(context).value(), self._dv_nominal(context)
+        return math.sqrt(dv.dot(dv)), math.sqrt(dv_nominal.dot(dv_nominal))
 
     def _calc_dv_nominal(self, context, output: BasicVector):
         output.SetFromVector(self._dv_nominal(context))
 
     def _residuals(self, context):
-        return (self._dv.Eval(context).tolist(), self._dv_nominal(context).tolist())
+        return (self._dv.EvalBasicVector(context).value().tolist(),
+                self._dv_nominal(context).tolist())
 
     def _calc_signals(self, context, output: BasicVector):
         output.SetFromVector(np.array(self._signals(context)))
@@ -109,7 +114,7 @@ class NominalModelDetector(LeafSystem):
         output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:6])
 
     def _calc_detection(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())
+        output.SetFromVector(context.get_discrete_state(self._detection).value())
 
     def _sample(self, context, discrete_state):
         d = context.get_discrete_state(self._detection).CopyToVector()

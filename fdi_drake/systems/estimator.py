@@ -9,11 +9,9 @@ from ..nsaid import (
     NON_NEGATIVE,
     EstimatorDiverged,
     NsAidGains,
-    nsaid_derivatives,
-    robust_nsaid_derivatives,
 )
+from ..models.uuv3dof.kernels import nsaid_rates, robust_nsaid_rates
 from ..parameters import NUM_PARAMETERS
-from ._fast import continuous_state_list, input_list
 
 
 class NsAidEstimator(LeafSystem):
@@ -28,11 +26,12 @@ class NsAidEstimator(LeafSystem):
 
     def __init__(self, theta_hat0, gains=NsAidGains(), vhat0=(0.0, 0.0, 0.0)):
         super().__init__()
-        self.gains = tuple(gains)  # a plain tuple: unpacked at every evaluation
+        self.gains = tuple(gains)
+        self._gain_vector = np.array(self.gains, dtype=float)  # as the kernels take it
         # None keeps the paper's laws exactly (and their cost) when nothing robust is set.
         self._robust = ((float(gains.dead_zone), float(gains.leakage),
-                         [float(x) for x in theta_hat0]) if gains.robust() else None)
-        self._non_negative = NON_NEGATIVE if gains.projection else ()
+                         np.array(theta_hat0, dtype=float)) if gains.robust() else None)
+        self._non_negative = np.array(NON_NEGATIVE if gains.projection else (), dtype=np.int64)
         self._q = self.DeclareVectorInputPort("q", 3)
         self._v = self.DeclareVectorInputPort("v", 3)
         self._xi = self.DeclareVectorInputPort("xi", 3)
@@ -45,24 +44,25 @@ class NsAidEstimator(LeafSystem):
         self.DeclareVectorOutputPort("dv", 3, self._calc_dv)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = continuous_state_list(context)
-        if not math.isfinite(sum(x)):  # one sum: NaN and inf both survive it
+        x = context.get_continuous_state_vector().value()  # a view: no copy
+        if not math.isfinite(x.sum()):  # one sum: NaN and inf both survive it
             raise EstimatorDiverged(f"NS-AID state is not finite at t = {context.get_time():.6g} s")
-        q, v, xi = (input_list(self._q, context), input_list(self._v, context),
-                    input_list(self._xi, context))
+        q, v, xi = (self._q.EvalBasicVector(context).value(),
+                    self._v.EvalBasicVector(context).value(),
+                    self._xi.EvalBasicVector(context).value())
         if self._robust is None:
-            rates = nsaid_derivatives(self.gains, q, v, xi, x[:3], x[3:])
+            rates = nsaid_rates(self._gain_vector, q, v, xi, x[:3], x[3:])
         else:
-            rates = robust_nsaid_derivatives(self.gains, *self._robust, q, v, xi, x[:3], x[3:],
-                                             self._non_negative)
-        derivatives.get_mutable_vector().SetFromVector(np.array(rates))
+            rates = robust_nsaid_rates(self._gain_vector, *self._robust, q, v, xi, x[:3], x[3:],
+                                       self._non_negative)
+        derivatives.get_mutable_vector().SetFromVector(rates)
 
     def _calc_vhat(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:3])
+        output.SetFromVector(context.get_continuous_state_vector().value()[:3])
 
     def _calc_theta_hat(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[3:])
+        output.SetFromVector(context.get_continuous_state_vector().value()[3:])
 
     def _calc_dv(self, context, output: BasicVector):
-        vhat = context.get_continuous_state_vector().CopyToVector()[:3]
-        output.SetFromVector(vhat - self._v.Eval(context))
+        vhat = context.get_continuous_state_vector().value()[:3]
+        output.SetFromVector(vhat - self._v.EvalBasicVector(context).value())

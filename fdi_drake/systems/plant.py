@@ -3,10 +3,8 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..current import relative_velocity
+from ..models.uuv3dof.kernels import plant_rates, relative_velocity
 from ..parameters import NUM_PARAMETERS
-from ..uuv3dof import acceleration, kinematics
-from ._fast import continuous_state_list, input_list
 
 
 class Uuv3DofPlant(LeafSystem):
@@ -32,13 +30,14 @@ class Uuv3DofPlant(LeafSystem):
                                      prerequisites_of_calc={self.xc_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = continuous_state_list(context)
-        q, v = x[:3], x[3:]
-        v_relative = (None if self._current is None else
-                      relative_velocity(q, v, input_list(self._current, context)))
-        vdot = acceleration(input_list(self._theta, context), q, v,
-                            input_list(self._xi, context), v_relative)
-        derivatives.get_mutable_vector().SetFromVector(np.array(kinematics(q, v) + vdot))
+        # Compiled kernel on the context's own arrays (views, no copies); still water
+        # passes v as the velocity relative to the water.
+        x = context.get_continuous_state_vector().value()
+        v_relative = (x[3:] if self._current is None else relative_velocity(
+            x[:3], x[3:], self._current.EvalBasicVector(context).value()))
+        derivatives.get_mutable_vector().SetFromVector(plant_rates(
+            self._theta.EvalBasicVector(context).value(), x,
+            self._xi.EvalBasicVector(context).value(), v_relative))
 
     def _calc_q(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().value()[:3])
