@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
+from numba import njit
 
 __all__ = ["IsolationResult", "METHODS", "UNEXPLAINED", "isolate", "relative_scale",
            "undecided", "unexplained"]
@@ -381,8 +382,89 @@ def _combination_chunks(n: int, k: int, max_cols: int):
             yield chunk
 
 
+@njit(cache=True)
+def _exhaustive_level(W, T, cancel_h, cancel_x, eps2, h, x, k, removed):
+    """Alg. 2 on every k-subset C of range(n), in lexicographic order: the number of
+    passing subsets, and removed[i] += the number of passing subsets that remove i.
+
+    The arithmetic of `_Problem.passes` per subset, in the same order (S = W[:, c0] +
+    W[:, c1] + ..., kept sums T - S, re-summed directly in index order when they cancel),
+    so it gives the same answers; compiled and with the removed sums built incrementally
+    (one add per subset and level), it costs ~5 ns a subset where the chunked numpy form
+    costs ~50 (C(34, 5) = 278 256 subsets at k = 5, every 10 s of the paper's study).
+    """
+    n = W.shape[1]
+    idx = np.empty(k, np.int64)
+    partial = np.empty((k, 3))  # partial[j] = sum of W[:, idx[0..j]]
+    n_pass = 0
+    level = 0
+    idx[0] = -1
+    while level >= 0:
+        idx[level] += 1
+        c = idx[level]
+        if c > n - k + level:
+            level -= 1
+            continue
+        if level == 0:
+            partial[0, 0], partial[0, 1], partial[0, 2] = W[0, c], W[1, c], W[2, c]
+        else:
+            for r in range(3):
+                partial[level, r] = partial[level - 1, r] + W[r, c]
+        if level < k - 1:
+            level += 1
+            idx[level] = c
+            continue
+        hh = T[0] - partial[k - 1, 0]
+        xx = T[1] - partial[k - 1, 1]
+        hx = T[2] - partial[k - 1, 2]
+        if hh <= cancel_h or xx <= cancel_x:  # `_Problem._e2_direct`
+            hh, xx, hx = 0.0, 0.0, 0.0
+            any_h, any_x = False, False
+            j = 0
+            for i in range(n):
+                if j < k and idx[j] == i:
+                    j += 1
+                    continue
+                hh += W[0, i]
+                xx += W[1, i]
+                hx += W[2, i]
+                any_h = any_h or h[i] != 0.0
+                any_x = any_x or x[i] != 0.0
+            if not any_h and not any_x:
+                e2 = 0.0                                   # both zero: ||E|| = 0
+            elif hh > 0.0 and xx > 0.0 and any_h and any_x:
+                e2 = 1.0 - hx * hx / (xx * hh)
+            else:
+                e2 = 1.0                                   # one part zero: ||E|| = 1
+        else:
+            e2 = 1.0 - hx * hx / (xx * hh)
+        if e2 < eps2:
+            n_pass += 1
+            for j in range(k):
+                removed[idx[j]] += 1
+    return n_pass
+
+
 def _isolate_exhaustive(p: _Problem, k_max: int) -> IsolationResult:
-    """Algorithm 1 with Algorithm 2 evaluated on chunks of subsets (bounded memory)."""
+    """Algorithm 1, each level's subsets tested by the compiled `_exhaustive_level`."""
+    n = p.n
+    if p.passes_whole():
+        return _no_fault(n)
+    if n > 1:
+        W = np.ascontiguousarray(p.W)
+        x, h = np.ascontiguousarray(p.x, dtype=float), np.ascontiguousarray(p.h, dtype=float)
+    for k in range(1, min(k_max, n - 1) + 1):
+        removed = np.zeros(n, dtype=np.int64)
+        n_pass = _exhaustive_level(W, p.T, p.cancel_h, p.cancel_x, p.eps2, h, x, k, removed)
+        if n_pass:
+            # i_good = union of complements: indices not removed by every passing subset.
+            return _fault(removed < n_pass, k)
+    return undecided(n)
+
+
+def _isolate_exhaustive_chunked(p: _Problem, k_max: int) -> IsolationResult:
+    """Algorithm 1 with Algorithm 2 evaluated in numpy on chunks of subsets (bounded
+    memory): the vectorised form `_isolate_exhaustive` is tested against."""
     n = p.n
     if p.passes_whole():
         return _no_fault(n)

@@ -237,7 +237,39 @@ def test_exhaustive_chunking_and_uncached_combinations(monkeypatch):
     rng = np.random.default_rng(5)
     for _ in range(40):
         x, h, eps, k_max, _ = _random_case(rng, 6, 9, 4)
-        assert isolate(x, h, "exhaustive", eps, k_max) == _exhaustive_reference(x, h, eps, k_max)
+        assert _chunked(x, h, eps, k_max) == _exhaustive_reference(x, h, eps, k_max)
+
+
+def _chunked(x, h, eps, k_max):
+    """The numpy (chunked) form of exhaustive."""
+    x, h = np.asarray(x, float), np.asarray(h, float)
+    problem = isolation._Problem(x, h, eps, np.abs(x).max(), np.abs(h).max())
+    return isolation._isolate_exhaustive_chunked(problem, k_max)
+
+
+def test_compiled_exhaustive_equals_the_chunked_numpy_form():
+    # Same arithmetic, so the same results even on exact ties (small integers), all-zero
+    # kept parts and cancelling sums (a huge entry, re-summed directly).
+    rng = np.random.default_rng(9)
+    levels = set()
+    for trial in range(1500):
+        n = int(rng.integers(2, 11))
+        if trial % 3 == 0:
+            x = rng.integers(-2, 3, size=n).astype(float)
+            h = x * rng.choice([1.0, 1.0, 0.0, 2.0, -1.0], size=n)
+        else:
+            x = rng.normal(size=n)
+            h = 1.5 * x + rng.choice([0.0, 1e-3, 0.1]) * rng.normal(size=n)
+            if trial % 3 == 1:
+                h[rng.integers(n, size=int(rng.integers(1, 3)))] = 1e9 * rng.choice([1, -1])
+        if not np.any(x):
+            x[0] = 1.0
+        eps = float(rng.choice([0.01, 0.05, 0.2, 0.9]))
+        k_max = int(rng.integers(0, n + 1))
+        expected = _chunked(x, h, eps, k_max)
+        assert isolate(x, h, "exhaustive", eps, k_max) == expected, (x, h, eps, k_max)
+        levels.add(expected.k)
+    assert {None, 0, 1, 2, 3} <= levels
 
 
 # ------------------------------------------------------------------- fast == exhaustive
