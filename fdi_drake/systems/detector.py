@@ -69,7 +69,12 @@ class NominalModelDetector(LeafSystem):
             period_sec=sample_period, offset_sec=0.0, update=self._sample)
         self.DeclareVectorOutputPort("dv_nominal", 3, self._calc_dv_nominal)
         if self._memory is None:
-            self.DeclareVectorOutputPort("fault_signals", 2, self._calc_signals)
+            # Narrow prerequisites: the value logged at a sample instant stays cached for
+            # the sample's own update (`_sample` reads it), whatever xd did meanwhile.
+            self._fault_signals = self.DeclareVectorOutputPort(
+                "fault_signals", 2, self._calc_signals, prerequisites_of_calc={
+                    self.xc_ticket(), self.input_port_ticket(self._v.get_index()),
+                    self.input_port_ticket(self._dv.get_index())})
         else:
             self.DeclareVectorOutputPort("fault_signals", 2, self._calc_sampled_signals,
                                          prerequisites_of_calc={self.xd_ticket()})
@@ -120,7 +125,7 @@ class NominalModelDetector(LeafSystem):
         d = context.get_discrete_state(self._detection).CopyToVector()
         t = context.get_time()
         if self._memory is None:
-            signals = self._signals(context)
+            signals = self._fault_signals.Eval(context).tolist()
         else:
             memory = context.get_discrete_state(self._memory).value().tolist()
             if restarts_at_arming(self.statistic) and not d[_ARMED] and t >= self.arm_time:

@@ -1,16 +1,14 @@
 """The NS-AID estimator as a Drake system."""
 
-import math
-
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..models.uuv3dof.kernels import all_finite, nsaid_rates, robust_nsaid_rates
 from ..nsaid import (
     NON_NEGATIVE,
     EstimatorDiverged,
     NsAidGains,
 )
-from ..models.uuv3dof.kernels import nsaid_rates, robust_nsaid_rates
 from ..parameters import NUM_PARAMETERS
 
 
@@ -45,7 +43,7 @@ class NsAidEstimator(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().value()  # a view: no copy
-        if not math.isfinite(x.sum()):  # one sum: NaN and inf both survive it
+        if not all_finite(x):
             raise EstimatorDiverged(f"NS-AID state is not finite at t = {context.get_time():.6g} s")
         q, v, xi = (self._q.EvalBasicVector(context).value(),
                     self._v.EvalBasicVector(context).value(),

@@ -32,6 +32,15 @@ class SingularMassMatrixError(SingularMassMatrix):
 
 
 @njit(cache=True)
+def all_finite(x):
+    """No NaN or inf in x (half the cost of math.isfinite(x.sum()) on the NS-AID state)."""
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return False
+    return True
+
+
+@njit(cache=True)
 def _generalized_force(theta, q, v, xi, v_relative):
     """tau - C(v) v - D(v_r) v_r - G(q), eqs. (8), (13), (17), (18), (22)."""
     m11, m12, m22 = theta[0], theta[1], theta[2]
