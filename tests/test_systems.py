@@ -80,7 +80,7 @@ def test_estimator_reports_a_non_finite_state():
     context.SetContinuousState(np.full(37, np.nan))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    with pytest.raises(nsaid.EstimatorDiverged, match="not finite"):
+    with pytest.raises(nsaid.EstimatorDiverged, match="not finite at t = 0 s"):
         est.EvalTimeDerivatives(context)
 
 

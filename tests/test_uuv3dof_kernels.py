@@ -103,3 +103,26 @@ def test_singular_mass_matrix_raises_the_scalar_codes_error():
                  lambda: kernels.nsaid_rates(GAIN_VECTOR, q, v, xi, v + 0.1, theta)):
         with pytest.raises(uuv3dof.SingularMassMatrix, match="mass matrix is singular: m11="):
             call()
+
+
+def test_state_rates_equal_the_split_form_and_refuse_a_non_finite_state():
+    non_negative = np.array(nsaid.NON_NEGATIVE, dtype=np.int64)
+    for theta, q, v, xi, vhat, _ in cases(7, n=10):
+        state = np.concatenate([vhat, theta])
+        np.testing.assert_array_equal(kernels.nsaid_state_rates(GAIN_VECTOR, q, v, xi, state),
+                                      kernels.nsaid_rates(GAIN_VECTOR, q, v, xi, vhat, theta))
+        np.testing.assert_array_equal(
+            kernels.robust_nsaid_state_rates(GAIN_VECTOR, 0.1, 0.01, theta, q, v, xi, state,
+                                             non_negative),
+            kernels.robust_nsaid_rates(GAIN_VECTOR, 0.1, 0.01, theta, q, v, xi, vhat, theta,
+                                       non_negative))
+    for bad in (np.nan, np.inf, -np.inf):
+        for i in (0, 3 + INDEX["m33"], 36):  # an infinite m33 alone would give finite rates
+            state[:] = np.concatenate([vhat, theta])
+            state[i] = bad
+            assert not kernels.all_finite(state)
+            with pytest.raises(nsaid.EstimatorDiverged, match="not finite"):
+                kernels.nsaid_state_rates(GAIN_VECTOR, q, v, xi, state)
+            with pytest.raises(nsaid.EstimatorDiverged, match="not finite"):
+                kernels.robust_nsaid_state_rates(GAIN_VECTOR, 0.1, 0.0, theta, q, v, xi, state,
+                                                 non_negative)

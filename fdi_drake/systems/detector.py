@@ -85,7 +85,7 @@ class NominalModelDetector(LeafSystem):
                                          prerequisites_of_calc={self.xd_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        derivatives.get_mutable_vector().SetFromVector(observer_acceleration(
+        derivatives.SetFromVector(observer_acceleration(
             self._theta, self._alpha, self._q.EvalBasicVector(context).value(),
             self._v.EvalBasicVector(context).value(),
             self._xi.EvalBasicVector(context).value(),

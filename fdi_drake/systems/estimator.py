@@ -3,7 +3,7 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..models.uuv3dof.kernels import all_finite, nsaid_rates, robust_nsaid_rates
+from ..models.uuv3dof.kernels import nsaid_state_rates, robust_nsaid_state_rates
 from ..nsaid import (
     NON_NEGATIVE,
     EstimatorDiverged,
@@ -43,17 +43,19 @@ class NsAidEstimator(LeafSystem):
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = context.get_continuous_state_vector().value()  # a view: no copy
-        if not all_finite(x):
-            raise EstimatorDiverged(f"NS-AID state is not finite at t = {context.get_time():.6g} s")
         q, v, xi = (self._q.EvalBasicVector(context).value(),
                     self._v.EvalBasicVector(context).value(),
                     self._xi.EvalBasicVector(context).value())
-        if self._robust is None:
-            rates = nsaid_rates(self._gain_vector, q, v, xi, x[:3], x[3:])
-        else:
-            rates = robust_nsaid_rates(self._gain_vector, *self._robust, q, v, xi, x[:3], x[3:],
-                                       self._non_negative)
-        derivatives.get_mutable_vector().SetFromVector(rates)
+        try:
+            if self._robust is None:
+                rates = nsaid_state_rates(self._gain_vector, q, v, xi, x)
+            else:
+                rates = robust_nsaid_state_rates(self._gain_vector, *self._robust, q, v, xi, x,
+                                                 self._non_negative)
+        except EstimatorDiverged:
+            raise EstimatorDiverged(
+                f"NS-AID state is not finite at t = {context.get_time():.6g} s") from None
+        derivatives.SetFromVector(rates)
 
     def _calc_vhat(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().value()[:3])

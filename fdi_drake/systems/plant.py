@@ -35,7 +35,7 @@ class Uuv3DofPlant(LeafSystem):
         x = context.get_continuous_state_vector().value()
         v_relative = (x[3:] if self._current is None else relative_velocity(
             x[:3], x[3:], self._current.EvalBasicVector(context).value()))
-        derivatives.get_mutable_vector().SetFromVector(plant_rates(
+        derivatives.SetFromVector(plant_rates(
             self._theta.EvalBasicVector(context).value(), x,
             self._xi.EvalBasicVector(context).value(), v_relative))
 

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ...nsaid import EstimatorDiverged
 from ...parameters import GRAVITY
 from ...uuv3dof import SingularMassMatrix
 
@@ -227,3 +228,26 @@ def robust_nsaid_rates(gain_vector, dead_zone, leakage, theta_ref, q, v, xi, vha
         if theta_hat[i] <= 0.0 and r[3 + i] < 0.0:
             r[3 + i] = 0.0
     return r
+
+
+# ------------------------------------------------ the estimator's calls, state in one array
+# The NS-AID system's derivative passes its state [vhat, theta_hat] whole: slicing it in
+# Python and checking it apart cost 1.1 us of the ~8 us of that call.
+
+@njit(cache=True)
+def nsaid_state_rates(gain_vector, q, v, xi, state):
+    """`nsaid_rates` on state = [vhat, theta_hat]; raises EstimatorDiverged (the caller
+    adds the time) if the state is not finite, before anything else."""
+    if not all_finite(state):
+        raise EstimatorDiverged("NS-AID state is not finite")
+    return nsaid_rates(gain_vector, q, v, xi, state[:3], state[3:])
+
+
+@njit(cache=True)
+def robust_nsaid_state_rates(gain_vector, dead_zone, leakage, theta_ref, q, v, xi, state,
+                             non_negative):
+    """`robust_nsaid_rates` on state = [vhat, theta_hat], checked as `nsaid_state_rates`."""
+    if not all_finite(state):
+        raise EstimatorDiverged("NS-AID state is not finite")
+    return robust_nsaid_rates(gain_vector, dead_zone, leakage, theta_ref, q, v, xi,
+                              state[:3], state[3:], non_negative)
