@@ -5,7 +5,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Sine, VectorLogSink
 
 from .detection import Statistic
 from .faults import FaultSchedule, ParameterFault
@@ -125,8 +125,12 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     if with_current:
         current = add_current(builder, plant.GetInputPort("current"), scenario.current)
         random_sources.append((current, scenario.current.seed))
-    # What the FDI systems see: the plant's state, or with sensors its measurement.
-    measured_q, measured_v = plant.GetOutputPort("q"), plant.GetOutputPort("v")
+    # What the FDI systems see: the plant's state, or with sensors its measurement. The
+    # state is split in C++ (the plant's own q and v ports are Python calls): 2 of the 7
+    # Python calls of each derivative evaluation fewer.
+    state_split = builder.AddNamedSystem("plant_state_split", Demultiplexer([3, 3]))
+    builder.Connect(plant.GetOutputPort("x"), state_split.get_input_port(0))
+    measured_q, measured_v = state_split.get_output_port(0), state_split.get_output_port(1)
     sensors = None
     if scenario.sensors.enabled():
         sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)

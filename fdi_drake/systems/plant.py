@@ -1,7 +1,7 @@
 """The 3-DOF UUV plant as a Drake system."""
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector, ContinuousStateIndex, LeafSystem
 
 from ..models.uuv3dof.kernels import plant_rates, relative_velocity
 from ..parameters import NUM_PARAMETERS
@@ -14,8 +14,9 @@ class Uuv3DofPlant(LeafSystem):
     with `with_current` ``current`` (2, world-frame (x, z) water velocity, m/s): the drag
     then acts on the velocity relative to the water, D(v_r) v_r with v_r = v - R(q) c
     (``fdi_drake.uuv3dof``). Without it the plant is the still-water model, at no cost.
-    Output ports: ``q`` (x, z, pitch) and ``v`` (surge, heave, pitch rate, over ground):
-    state only, so the plant has no direct feedthrough. Continuous state: [q, v].
+    Output ports: ``x`` = [q, v] (6), ``q`` (x, z, pitch) and ``v`` (surge, heave, pitch
+    rate, over ground): state only, so the plant has no direct feedthrough.
+    Continuous state: [q, v].
     """
 
     def __init__(self, q0=(0.0, 0.0, 0.0), v0=(0.0, 0.0, 0.0), with_current=False):
@@ -24,6 +25,9 @@ class Uuv3DofPlant(LeafSystem):
         self._theta = self.DeclareVectorInputPort("theta_pa", NUM_PARAMETERS)
         self._current = self.DeclareVectorInputPort("current", 2) if with_current else None
         self.DeclareContinuousState(BasicVector(np.concatenate([q0, v0]).astype(float)))
+        # [q, v] straight from the state, in C++: a diagram that splits it
+        # (Demultiplexer) has no Python output call in its derivative evaluations.
+        self.DeclareStateOutputPort("x", ContinuousStateIndex(0))
         self.DeclareVectorOutputPort("q", 3, self._calc_q,
                                      prerequisites_of_calc={self.xc_ticket()})
         self.DeclareVectorOutputPort("v", 3, self._calc_v,
