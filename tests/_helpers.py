@@ -3,7 +3,7 @@ folder on sys.path)."""
 
 import numpy as np
 
-from fdi_drake.parameters import INDEX, PAPER_TRUE
+from fdi_drake.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE
 
 NOMINAL = np.array(PAPER_TRUE, dtype=float)
 
@@ -23,3 +23,13 @@ def ports(system):
     outputs = {system.get_output_port(i).get_name(): system.get_output_port(i).size()
                for i in range(system.num_output_ports())}
     return inputs, outputs
+
+
+def random_theta(rng):
+    """Random parameters with a well-conditioned, positive-definite mass matrix."""
+    theta = rng.normal(size=NUM_PARAMETERS)
+    theta[INDEX["m11"]] = 1.0 + rng.random()
+    theta[INDEX["m22"]] = 1.0 + rng.random()
+    theta[INDEX["m12"]] = 0.3 * rng.uniform(-1, 1)
+    theta[INDEX["m33"]] = 0.5 + rng.random()
+    return theta

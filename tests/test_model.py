@@ -12,17 +12,9 @@ from fdi_drake.parameters import (
     PARAMETER_NAMES,
 )
 
+from _helpers import random_theta
+
 RNG = np.random.default_rng(20261212)
-
-
-def random_theta(rng):
-    """Random parameters with a well-conditioned, positive-definite mass matrix."""
-    theta = rng.normal(size=NUM_PARAMETERS)
-    theta[INDEX["m11"]] = 1.0 + rng.random()
-    theta[INDEX["m22"]] = 1.0 + rng.random()
-    theta[INDEX["m12"]] = 0.3 * rng.uniform(-1, 1)
-    theta[INDEX["m33"]] = 0.5 + rng.random()
-    return theta
 
 
 def random_state(rng):

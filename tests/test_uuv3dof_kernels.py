@@ -8,19 +8,11 @@ from fdi_drake.current import relative_velocity
 from fdi_drake.models.uuv3dof import kernels
 from fdi_drake.parameters import INDEX, NUM_PARAMETERS
 
+from _helpers import random_theta
+
 GAINS = nsaid.NsAidGains(alpha=1.3, gamma_M=0.7, gamma_D1=20.0, gamma_D2=30.0,
                          gamma_D3=40.0, gamma_G=1.5, gamma_a=50.0)
 GAIN_VECTOR = np.array(list(GAINS), dtype=float)
-
-
-def random_theta(rng):
-    """Random parameters with a well-conditioned, positive-definite mass matrix."""
-    theta = rng.normal(size=NUM_PARAMETERS)
-    theta[INDEX["m11"]] = 1.0 + rng.random()
-    theta[INDEX["m22"]] = 1.0 + rng.random()
-    theta[INDEX["m12"]] = 0.3 * rng.uniform(-1, 1)
-    theta[INDEX["m33"]] = 0.5 + rng.random()
-    return theta
 
 
 def cases(seed, n=50):
