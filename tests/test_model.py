@@ -15,6 +15,8 @@ from fdi_drake.models.uuv3dof.parameters import (
     PARAMETER_NAMES,
 )
 
+from _helpers import random_theta
+
 RNG = np.random.default_rng(20261212)
 
 
@@ -31,16 +33,6 @@ def robust_law_rates(gains, dead_zone, leakage, theta0, q, v, xi, vhat, theta_ha
                      non_negative=()):
     return robust_rates(law_rates(gains, q, v, xi, vhat, theta_hat), 3, dead_zone, leakage,
                         theta0, v, vhat, theta_hat, non_negative)
-
-
-def random_theta(rng):
-    """Random parameters with a well-conditioned, positive-definite mass matrix."""
-    theta = rng.normal(size=NUM_PARAMETERS)
-    theta[INDEX["m11"]] = 1.0 + rng.random()
-    theta[INDEX["m22"]] = 1.0 + rng.random()
-    theta[INDEX["m12"]] = 0.3 * rng.uniform(-1, 1)
-    theta[INDEX["m33"]] = 0.5 + rng.random()
-    return theta
 
 
 def random_state(rng):

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ..base import ParameterBlock, VehicleModel
-from . import dynamics, nsaid, regressor_signals
+from . import dynamics, kernels, nsaid, regressor_signals
 from .parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAMES
 
 
@@ -15,8 +15,13 @@ _ARRAY = np.ndarray
 
 
 def _floats(x):
-    """A list of floats: the scalar code below is 5-10x slower on numpy scalars."""
+    """A list of floats: the scalar code is 5-10x slower on numpy scalars."""
     return x.tolist() if type(x) is _ARRAY else x
+
+
+def _array(x):
+    """x as the float64 array the kernels take (the systems' views pass through)."""
+    return x if type(x) is _ARRAY and x.dtype == np.float64 else np.asarray(x, dtype=float)
 
 
 class Uuv3Dof(VehicleModel):
@@ -71,35 +76,32 @@ class Uuv3Dof(VehicleModel):
         return dynamics.mass_matrix(theta)
 
     # ---------------------------------------------------------------- fast forms
+    # The compiled kernels (``kernels``: the scalar arithmetic of ``dynamics`` and ``nsaid``
+    # in the same order) run at every derivative evaluation of the plant, the NS-AID and
+    # the nominal observer; the systems pass float64 arrays (views of the context).
     def acceleration(self, theta, q, v, xi, v_relative=None):
-        return dynamics.acceleration(_floats(theta), _floats(q), _floats(v), _floats(xi),
-                                     None if v_relative is None else _floats(v_relative))
+        v = _array(v)
+        return kernels.acceleration(_array(theta), _array(q), v, _array(xi),
+                                    v if v_relative is None else _array(v_relative))
 
     def kinematics(self, q, v):
-        return dynamics.kinematics(_floats(q), _floats(v))
+        return kernels.kinematics(_array(q), _array(v))
 
     def relative_velocity(self, q, v, current):
-        return dynamics.relative_velocity(_floats(q), _floats(v), _floats(current))
+        return kernels.relative_velocity(_array(q), _array(v), _array(current))
 
-    # The three methods below run at every derivative evaluation of the plant, the NS-AID
-    # and the nominal observer: their conversions are written out, not called, and take
-    # the arguments all as arrays (as the systems pass them) or all as sequences.
     def plant_rates(self, theta, q, v, xi, current=None):
-        if type(q) is _ARRAY:
-            q, v, theta, xi = q.tolist(), v.tolist(), _floats(theta), xi.tolist()
-        v_relative = None if current is None else dynamics.relative_velocity(q, v, _floats(current))
-        return dynamics.kinematics(q, v) + dynamics.acceleration(theta, q, v, xi, v_relative)
+        q, v = _array(q), _array(v)
+        v_relative = v if current is None else kernels.relative_velocity(q, v, _array(current))
+        return kernels.plant_rates(_array(theta), q, v, _array(xi), v_relative)
 
     def observer_acceleration(self, theta, alpha, q, v, xi, v_obs):
-        if type(q) is _ARRAY:
-            q, v, xi, v_obs = q.tolist(), v.tolist(), xi.tolist(), v_obs.tolist()
-        return nsaid.observer_acceleration(_floats(theta), alpha, q, v, xi, v_obs)
+        return kernels.observer_acceleration(_array(theta), float(alpha), _array(q), _array(v),
+                                             _array(xi), _array(v_obs))
 
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
-        if type(q) is _ARRAY:
-            q, v, xi, vhat, theta_hat = (q.tolist(), v.tolist(), xi.tolist(), vhat.tolist(),
-                                         theta_hat.tolist())
-        return nsaid.nsaid_derivatives(gain_vector, q, v, xi, vhat, theta_hat)
+        return kernels.nsaid_rates(_array(gain_vector), _array(q), _array(v), _array(xi),
+                                   _array(vhat), _array(theta_hat))
 
     def regressor_signals(self, v, q, xi):
         return regressor_signals.regressor_signals(_floats(v), _floats(q), _floats(xi))
