@@ -1,0 +1,118 @@
+"""The BlueROV2 Heavy: a fully actuated 6-DOF ROV with eight thrusters (MODELS-6DOF.md).
+
+Plant (body frame, NED world, q = (p, quaternion w x y z), nu = (u, v, w, p, q, r)):
+
+    M nu_dot + A(nu) M nu + dl*nu + dq*|nu|*nu + g(R) = A f(xi)            (eq. (8)'s form)
+    A(nu) = [[S(omega), 0], [S(v_lin), S(omega)]],  g(R) = -((W - B) k, c x k),  k = R^T e_z
+
+linear in the 85 parameters: W_pa theta_pa = [w_mass(nu_dot) + A(nu) w_mass(nu), diag(nu),
+diag(|nu| nu), W_g(k), -G_a(xi)] theta_pa = 0 (eqs. (2)-(3)), W_g = [[-k, 0], [0, S(k)]],
+G_a(xi) = I_6 (x) f(xi)^T.
+
+NS-AID laws, derived from the Lyapunov function of eq. (33),
+V = 1/2 dv^T M dv + 1/2 dtheta^T Gamma^-1 dtheta, dv = vhat - nu, dtheta = theta_hat - theta
+(the plant's theta at any scale), as notes section 1 does for the 3-DOF model. The
+estimator (eq. (24)) is
+
+    M^ vhat_dot = A^ f(xi) - A(nu) M^ nu - dl^*nu - dq^*|nu|*nu - g^(R) - alpha M^ dv,
+
+so, with the plant M nu_dot = (the same forces under theta),
+M dv_dot = -alpha M dv - w_mass(psi2) dtheta_M - A(nu) w_mass(nu) dtheta_M - W_other dtheta_o,
+psi2 = vhat_dot + alpha dv (notes section 2). Using dv^T M(dtheta) psi2 = psi2^T M(dtheta) dv
+(M symmetric), Vdot = -alpha dv^T M dv exactly when
+
+    theta_M_dot  = gamma_M (w_mass(nu)^T psi1 + w_mass(dv)^T psi2),   psi1 = A(nu)^T dv
+                 = gamma_M (psi1_i nu_j + psi1_j nu_i + psi2_i dv_j + psi2_j dv_i)_(i<j)
+                   (halved terms, i.e. psi1_i nu_i + psi2_i dv_i, on the diagonal)
+    psi1         = (dv_lin x omega + dv_ang x v_lin, dv_ang x omega)
+    dl_i_dot     = +gamma_Dl nu_i dv_i
+    dq_i_dot     = +gamma_Dq |nu_i| nu_i dv_i
+    net_weight_dot = -gamma_G k . dv_lin,   c_dot = +gamma_G dv_ang x k
+    a_ij_dot     = -gamma_a f(xi_j) dv_i
+
+which is base.py's generic result with this model's blocks. The kernels (`kernels`) write
+it with scalars; `structure` is the readable regressor.
+
+Ocean current: drag acts on nu_r = nu - (R^T current, 0); Coriolis and inertia stay on nu
+(M lumps rigid-body and added mass, as the 3-DOF model's does).
+"""
+
+import numpy as np
+
+from ..base import ParameterBlock, VehicleModel
+from . import kernels, structure
+from . import parameters as P
+from .kernels import SingularMassMatrix
+
+
+def _f64(a):
+    return np.asarray(a, dtype=np.float64)
+
+
+class BlueROV2Heavy(VehicleModel):
+    name = "bluerov2_heavy"
+    nq, nv, nu = 7, 6, 8
+    parameter_names = P.PARAMETER_NAMES
+    blocks = (
+        ParameterBlock("M", 0, 21, "mass matrix, upper triangle (rigid body + added mass)"),
+        ParameterBlock("Dl", 21, 27, "linear drag, diagonal"),
+        ParameterBlock("Dq", 27, 33, "quadratic drag, diagonal"),
+        ParameterBlock("G", 33, 37, "restoring: net weight W - B and moment c = r_g W - r_b B"),
+        ParameterBlock("a", 37, 85, "actuator matrix A (6 x 8), row by row"),
+    )
+    q_labels = ("x", "y", "z", "qw", "qx", "qy", "qz")
+    v_labels = ("u", "v", "w", "p", "q", "r")
+    xi_labels = tuple(f"t{j}" for j in range(1, 9))
+    current_labels = ("x", "y", "z")
+    theta_true = P.TRUE
+    theta_initial_estimate = P.INITIAL_ESTIMATE
+    default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_Dl": 1.0, "gamma_Dq": 1.0,
+                     "gamma_G": 1.0, "gamma_a": 1.0e-3}
+    non_negative = (tuple(P.PARAMETER_NAMES.index(f"m{i}{i}") for i in range(1, 7))
+                    + tuple(range(21, 33)))
+    scale_indices = (0,)
+    q0 = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
+    v0 = (0.0,) * 6
+
+    # structure (numpy)
+    def w_mass(self, a):
+        return structure.w_mass(a)
+
+    def coriolis_operator(self, v):
+        return structure.coriolis_operator(v)
+
+    def w_other(self, v, q, xi):
+        return structure.w_other(v, q, xi)
+
+    def mass_matrix(self, theta):
+        return structure.mass_matrix(theta)
+
+    # fast kernels (numba)
+    def acceleration(self, theta, q, v, xi, v_relative=None):
+        v = _f64(v)
+        return kernels.acceleration(_f64(theta), _f64(q), v, _f64(xi),
+                                    v if v_relative is None else _f64(v_relative))
+
+    def kinematics(self, q, v):
+        return kernels.kinematics(_f64(q), _f64(v))
+
+    def relative_velocity(self, q, v, current):
+        return kernels.relative_velocity(_f64(q), _f64(v), _f64(current))
+
+    def observer_acceleration(self, theta, alpha, q, v, xi, v_obs):
+        return kernels.observer_acceleration(_f64(theta), float(alpha), _f64(q), _f64(v),
+                                             _f64(xi), _f64(v_obs))
+
+    def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
+        return kernels.nsaid_rates(_f64(gain_vector), _f64(q), _f64(v), _f64(xi), _f64(vhat),
+                                   _f64(theta_hat))
+
+    def normalize_q(self, q):
+        q = np.array(q, dtype=float)
+        q[3:7] /= np.linalg.norm(q[3:7])
+        return q
+
+
+MODEL = BlueROV2Heavy()
+
+__all__ = ["MODEL", "BlueROV2Heavy", "SingularMassMatrix"]
