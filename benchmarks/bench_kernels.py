@@ -63,7 +63,8 @@ def main(argv=None):
         start = time.perf_counter()
         raw()
         first = time.perf_counter() - start
-        ref = f"{per_call(reference, args.calls // 10) * 1e6:8.1f}us" if reference else f"{'-':>10s}"
+        ref = (f"{per_call(reference, args.calls // 10) * 1e6:8.1f}us" if reference
+               else f"{'-':>10s}")
         print(f"{name:14s} {first:10.3f}s {ref} {per_call(method, args.calls) * 1e6:8.2f}us "
               f"{per_call(raw, args.calls) * 1e6:8.2f}us")
     print("method = the VehicleModel method (with its float64 conversions); njit = the kernel")

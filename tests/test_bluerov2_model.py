@@ -45,6 +45,11 @@ def test_registered_and_sizes_consistent():
     assert sorted(names[i] for i in MODEL.non_negative) == sorted(
         [f"m{i}{i}" for i in range(1, 7)] + [f"dl{i}" for i in range(1, 7)]
         + [f"dq{i}" for i in range(1, 7)])
+    rotational = ("m44", "m45", "m14", "m66", "dl4", "dq6", "moment_x", "moment_z", "a41", "a68")
+    translational = ("m11", "m12", "m33", "dl1", "dq3", "net_weight", "a11", "a38")
+    weights = MODEL.gamma_per_parameter({n: 1.0 for n in MODEL.gain_names})
+    assert [weights[MODEL.index[n]] for n in rotational] == [0.02] * len(rotational)
+    assert [weights[MODEL.index[n]] for n in translational] == [1.0] * len(translational)
     assert len(MODEL.q0) == 7 and np.isclose(np.linalg.norm(MODEL.q0[3:]), 1.0)
     w = MODEL.w_other(np.ones(6), np.array(MODEL.q0), np.zeros(8))
     assert MODEL.w_mass(np.ones(6)).shape == (6, 21) and w.shape == (6, P - 21)

@@ -17,6 +17,9 @@ NS-AID laws (Lyapunov function of eq. (33), notes section 1) are the same for ev
     theta_M_dot = gamma_M (w_mass(v)^T A(v)^T dv + w_mass(dv)^T (vhat_dot + alpha dv))
     theta_k_dot = +gamma_k w_other(v, q, xi)[:, block k]^T dv        (every other block)
 
+(gamma times the model's fixed `gain_weights`, per parameter, when it has them: any positive
+diagonal Gamma keeps Vdot = -alpha dv^T M dv)
+
 so that Vdot = -alpha dv^T M dv (M the plant's; psi2 = vhat_dot + alpha dv uses the
 symmetry of M: dv^T M(dtheta) psi2 = psi2^T M(dtheta) dv).
 
@@ -64,6 +67,9 @@ class VehicleModel:
       theta_true: the published (or paper's) true parameters.
       theta_initial_estimate: the estimator's default start.
       default_gains: {"alpha": ..., "gamma_<block>": ...} for every block.
+      gain_weights: None, or fixed positive per-parameter factors on gamma_<block>
+        (Gamma = diag(gamma_block(i) w_i)): for blocks whose entries differ in scale,
+        e.g. the translational and rotational rows of a 6-DOF vehicle.
       non_negative: indices of parameters >= 0 for any vehicle (projection).
       scale_indices: indices the baselines (RLS, EKF) fix to remove W theta = 0's
         nullspace (the scale, and any other symmetric direction of the model).
@@ -83,6 +89,7 @@ class VehicleModel:
     theta_true: np.ndarray
     theta_initial_estimate: np.ndarray
     default_gains: dict
+    gain_weights: np.ndarray | None = None
     non_negative: tuple[int, ...] = ()
     scale_indices: tuple[int, ...] = (0,)
     q0: tuple[float, ...]
@@ -114,7 +121,7 @@ class VehicleModel:
         gamma = np.empty(self.num_parameters)
         for b in self.blocks:
             gamma[b.slice] = float(gains[b.gain_name])
-        return gamma
+        return gamma if self.gain_weights is None else gamma * self.gain_weights
 
     # ---------------------------------------------------------------- structure (numpy)
 
@@ -182,4 +189,6 @@ def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat):
     theta_dot[m.stop:] = model.w_other(v, q, xi).T @ dv
     for k, b in enumerate(model.blocks):
         theta_dot[b.slice] *= gain_vector[1 + k]
+    if model.gain_weights is not None:
+        theta_dot *= model.gain_weights
     return np.concatenate([vhat_dot, theta_dot])

@@ -30,8 +30,9 @@ psi2 = vhat_dot + alpha dv (notes section 2). Using dv^T M(dtheta) psi2 = psi2^T
     net_weight_dot = -gamma_G k . dv_lin,   c_dot = +gamma_G dv_ang x k
     a_ij_dot     = -gamma_a f(xi_j) dv_i
 
-which is base.py's generic result with this model's blocks. The kernels (`kernels`) write
-it with scalars; `structure` is the readable regressor.
+which is base.py's generic result with this model's blocks; each gamma is times the fixed
+`gain_weights` (parameters.GAIN_WEIGHTS: 0.02 for the parameters of the rotational rows).
+The kernels (`kernels`) write it with scalars; `structure` is the readable regressor.
 
 Ocean current: drag acts on nu_r = nu - (R^T current, 0); Coriolis and inertia stay on nu
 (M lumps rigid-body and added mass, as the 3-DOF model's does).
@@ -68,6 +69,7 @@ class BlueROV2Heavy(VehicleModel):
     theta_initial_estimate = P.INITIAL_ESTIMATE
     default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_Dl": 1.0, "gamma_Dq": 1.0,
                      "gamma_G": 1.0, "gamma_a": 1.0e-3}
+    gain_weights = P.GAIN_WEIGHTS
     non_negative = (tuple(P.PARAMETER_NAMES.index(f"m{i}{i}") for i in range(1, 7))
                     + tuple(range(21, 33)))
     scale_indices = (0,)
@@ -104,8 +106,8 @@ class BlueROV2Heavy(VehicleModel):
                                              _f64(xi), _f64(v_obs))
 
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
-        return kernels.nsaid_rates(_f64(gain_vector), _f64(q), _f64(v), _f64(xi), _f64(vhat),
-                                   _f64(theta_hat))
+        return kernels.nsaid_rates(_f64(gain_vector), self.gain_weights, _f64(q), _f64(v),
+                                   _f64(xi), _f64(vhat), _f64(theta_hat))
 
     def normalize_q(self, q):
         q = np.array(q, dtype=float)

@@ -194,10 +194,11 @@ def observer_acceleration(theta, alpha, q, v, xi, v_obs):
 
 
 @njit(cache=True)
-def nsaid_rates(gains, q, v, xi, vhat, theta_hat):
+def nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat):
     """(vhat_dot, theta_hat_dot) (6 + 85) of the NS-AID laws (`model` docstring).
 
-    gains = [alpha, gamma_M, gamma_Dl, gamma_Dq, gamma_G, gamma_a].
+    gains = [alpha, gamma_M, gamma_Dl, gamma_Dq, gamma_G, gamma_a]; weights (85) the fixed
+    per-parameter factors on them (parameters.GAIN_WEIGHTS).
     """
     alpha = gains[0]
     dv = vhat - v
@@ -240,4 +241,6 @@ def nsaid_rates(gains, q, v, xi, vhat, theta_hat):
     for i in range(6):
         for j in range(8):
             out[6 + _A + 8 * i + j] = -ga * dv[i] * t[j]
+    for i in range(85):
+        out[6 + i] *= weights[i]
     return out

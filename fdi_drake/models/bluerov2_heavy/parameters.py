@@ -15,7 +15,8 @@ PARAMETER_NAMES: tuple[str, ...] = (
     + tuple(f"dl{i}" for i in range(1, 7))
     + tuple(f"dq{i}" for i in range(1, 7))
     + ("net_weight", "moment_x", "moment_y", "moment_z")   # W - B, c = r_g W - r_b B
-    + tuple(f"a{r}{c}" for r in range(1, 7) for c in range(1, 9))  # row: X Y Z K M N; column: thruster
+    # A: row r = 1..6 for X Y Z K M N, column c = 1..8 for the thruster
+    + tuple(f"a{r}{c}" for r in range(1, 7) for c in range(1, 9))
 )
 
 SLICE_M = slice(0, 21)
@@ -90,3 +91,19 @@ INITIAL_ESTIMATE = theta_from(
                   [0.1, 0.2, 0.0], [0.1, -0.2, 0.0], [-0.1, 0.2, 0.0], [-0.1, -0.2, 0.0]]),
         THRUSTER_DIRECTIONS, gains=np.full(8, 0.8)),
 )
+
+#: The rotational rows (K, M, N) have inertias ~50x smaller than the translational rows'
+#: masses, so one gain per block would adapt their parameters ~50x faster (the rate of a
+#: parameter in row i scales as gamma w_i^2 / M_ii): the parameters entering a rotational
+#: row get this factor on their block's gamma (the vehicle's inertia over mass, m^2,
+#: about its radius of gyration squared; from the initial estimate).
+ROTATIONAL_GAIN_RATIO = 0.02
+
+
+def _enters_a_rotational_row():
+    rows = [{i, j} for i, j in MASS_ENTRIES] + [{i} for i in range(6)] * 2
+    rows += [{0, 1, 2}] + [{3, 4, 5}] * 3 + [{i} for i in range(6) for _ in range(8)]
+    return np.array([bool(r & {3, 4, 5}) for r in rows])
+
+
+GAIN_WEIGHTS = np.where(_enters_a_rotational_row(), ROTATIONAL_GAIN_RATIO, 1.0)

@@ -1,0 +1,193 @@
+"""Choose the inputs and gains of the BlueROV2 Heavy study (scenarios/bluerov2_heavy.yaml)
+with a plain numba simulation of plant + NS-AID (fixed-step RK4, no Drake).
+
+    python tools/explore_bluerov2_study.py [--duration 6000] [--noise 0.0] [--h 0.01]
+
+Prints, for the inputs and gains below: the normalised parameter error (best scale) over
+time, the time it first stays below 5 % / 1 %, per-block errors before each fault, the
+roll/pitch range, and how the estimate moves after each fault (the error to the faulted
+truth). `--noise` adds white noise of that std (m/s, rad/s) to the v the estimator sees,
+redrawn every 0.1 s (DVL grade: about 0.01 m/s).
+"""
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+from numba import njit
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from fdi_drake.models.bluerov2_heavy import MODEL, kernels  # noqa: E402
+
+# The candidate study (the yaml copies these).
+AMPLITUDE = np.array([0.45, 0.45, 0.45, 0.45, 0.25, 0.25, 0.25, 0.25])
+FREQUENCY = np.array([0.31, 0.47, 0.73, 1.13, 0.59, 0.89, 1.37, 1.79])   # rad/s
+PHASE = np.array([0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5])
+GAINS = {"alpha": 1.0, "gamma_M": 20.0, "gamma_Dl": 200.0, "gamma_Dq": 2000.0,
+         "gamma_G": 5.0, "gamma_a": 0.02}
+FAULT_TIMES = (2000.0, 4000.0)
+
+
+def faulted_truths():
+    """The plant's theta before and after each fault: t5 at half thrust; a payload."""
+    idx = MODEL.index
+    before = MODEL.theta_true.copy()
+    half_t5 = before.copy()
+    for i in range(1, 7):
+        half_t5[idx[f"a{i}5"]] *= 0.5
+    payload = half_t5.copy()
+    for i in range(1, 7):
+        payload[idx[f"m{i}{i}"]] *= 1.2     # mass and inertia (rigid + added) +20 %
+        payload[idx[f"dl{i}"]] *= 1.3       # drag +30 % (a larger frontal area)
+        payload[idx[f"dq{i}"]] *= 1.3
+    return np.array([before, half_t5, payload])
+
+
+@njit(cache=True)
+def _derivatives(theta, gains, weights, amp, freq, phase, t, x, v_meas):
+    q, v = x[0:7], x[7:13]
+    vhat, theta_hat = x[13:19], x[19:104]
+    xi = amp * np.sin(freq * t + phase)
+    out = np.empty(104)
+    out[0:7] = kernels.kinematics(q, v)
+    out[7:13] = kernels.acceleration(theta, q, v, xi, v)
+    out[13:104] = kernels.nsaid_rates(gains, weights, q, v_meas, xi, vhat, theta_hat)
+    return out
+
+
+@njit(cache=True)
+def simulate(truths, fault_times, gains, weights, amp, freq, phase, x0, h, duration,
+             log_period, noise_std, seed):
+    """RK4 of plant + NS-AID; the estimator sees v + noise (held for 0.1 s)."""
+    np.random.seed(seed)
+    n = int(round(duration / h))
+    every = int(round(log_period / h))
+    logs = np.empty((n // every + 1, 105))
+    x = x0.copy()
+    noise = np.zeros(6)
+    k_log = 0
+    segment = 0
+    hold = int(round(0.1 / h))
+    for k in range(n + 1):
+        t = k * h
+        while segment < fault_times.shape[0] and t >= fault_times[segment]:
+            segment += 1
+        theta = truths[segment]
+        if k % every == 0:
+            logs[k_log, 0] = t
+            logs[k_log, 1:] = x
+            k_log += 1
+        if k == n:
+            break
+        if noise_std > 0 and k % hold == 0:
+            noise = noise_std * np.random.standard_normal(6)
+        # the measured v of each stage: the stage's plant v plus the held noise
+        args = (theta, gains, weights, amp, freq, phase)
+        k1 = _derivatives(*args, t, x, x[7:13] + noise)
+        x2 = x + 0.5 * h * k1
+        k2 = _derivatives(*args, t + 0.5 * h, x2, x2[7:13] + noise)
+        x3 = x + 0.5 * h * k2
+        k3 = _derivatives(*args, t + 0.5 * h, x3, x3[7:13] + noise)
+        x4 = x + h * k3
+        k4 = _derivatives(*args, t + h, x4, x4[7:13] + noise)
+        x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        qn = math.sqrt(x[3] ** 2 + x[4] ** 2 + x[5] ** 2 + x[6] ** 2)
+        x[3:7] /= qn
+    return logs[:k_log]
+
+
+def scaled_error(theta_hat, theta):
+    """||theta_hat / s - theta|| / ||theta|| with the best scale s (least squares)."""
+    s = theta_hat @ theta / (theta @ theta)
+    return np.linalg.norm(theta_hat / s - theta) / np.linalg.norm(theta), s
+
+
+def block_errors(theta_hat, theta):
+    """Per block: max_i |theta_hat_i / s - theta_i| / ||theta_block|| (best overall s)."""
+    _, s = scaled_error(theta_hat, theta)
+    return {b.name: np.max(np.abs(theta_hat[b.slice] / s - theta[b.slice]))
+            / np.linalg.norm(theta[b.slice]) for b in MODEL.blocks}
+
+
+def roll_pitch(quaternions):
+    w, x, y, z = quaternions.T
+    roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = np.arcsin(np.clip(2 * (w * y - z * x), -1, 1))
+    return np.degrees(roll), np.degrees(pitch)
+
+
+def first_time_below(t, err, level):
+    """The first time from which err stays below level (nan if never)."""
+    above = np.nonzero(err >= level)[0]
+    if len(above) == 0:
+        return t[0]
+    return t[above[-1] + 1] if above[-1] + 1 < len(t) else math.nan
+
+
+def report(logs, truths, fault_times):
+    t = logs[:, 0]
+    theta_hat = logs[:, 20:105]
+    edges = (0.0,) + tuple(fault_times) + (t[-1] + 1e-9,)
+    for seg in range(len(edges) - 1):
+        sel = (t >= edges[seg]) & (t < edges[seg + 1])
+        ts, ths = t[sel], theta_hat[sel]
+        err = np.array([scaled_error(th, truths[seg])[0] for th in ths])
+        print(f"segment {seg} [{edges[seg]:.0f}, {min(edges[seg + 1], t[-1]):.0f}) s:")
+        for level in (0.2, 0.05, 0.01):
+            print(f"  error < {level:g} from t = {first_time_below(ts, err, level):.0f} s")
+        print(f"  error at end {err[-1]:.4f} (scale {scaled_error(ths[-1], truths[seg])[1]:.3f})")
+        print("  block max errors at end:",
+              {k: round(float(v), 4) for k, v in block_errors(ths[-1], truths[seg]).items()})
+        if seg > 0:
+            # the fault's response: the error to the new truth against the old one
+            err_old = np.array([scaled_error(th, truths[seg - 1])[0] for th in ths])
+            for dt in (50, 100, 200, 400, 800):
+                i = np.searchsorted(ts, ts[0] + dt)
+                if i < len(ts):
+                    print(f"  +{dt} s: error to new truth {err[i]:.4f}, to old {err_old[i]:.4f}")
+    roll, pitch = roll_pitch(logs[:, 4:8])
+    v = logs[:, 8:14]
+    print(f"roll [{roll.min():.1f}, {roll.max():.1f}] deg, pitch [{pitch.min():.1f}, "
+          f"{pitch.max():.1f}] deg; |v| max {np.abs(v).max(axis=0).round(3)}")
+    print(f"||dv|| at end {np.linalg.norm(logs[-1, 14:20] - logs[-1, 8:14]):.2e}")
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=6000.0)
+    parser.add_argument("--h", type=float, default=0.01)
+    parser.add_argument("--noise", type=float, default=0.0)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--no-faults", action="store_true")
+    parser.add_argument("--amplitude", type=float, nargs=8, default=AMPLITUDE)
+    parser.add_argument("--frequency", type=float, nargs=8, default=FREQUENCY)
+    parser.add_argument("--phase", type=float, nargs=8, default=PHASE)
+    parser.add_argument("--gain", nargs="*", default=[], metavar="NAME=VALUE",
+                        help="override GAINS, e.g. gamma_M=5")
+    args = parser.parse_args(argv)
+    amplitude, frequency, phase = (np.array(a, dtype=float)
+                                   for a in (args.amplitude, args.frequency, args.phase))
+    gain_dict = dict(GAINS)
+    for item in args.gain:
+        name, value = item.split("=")
+        gain_dict[name] = float(value)
+    truths = faulted_truths()
+    fault_times = np.array([] if args.no_faults else FAULT_TIMES, dtype=float)
+    x0 = np.concatenate([MODEL.q0, MODEL.v0, MODEL.v0, MODEL.theta_initial_estimate])
+    gains = MODEL.gain_vector(gain_dict)
+    inputs = (gains, MODEL.gain_weights, amplitude, frequency, phase, x0, args.h)
+    simulate(truths, fault_times, *inputs, 1.0, 0.1, args.noise, args.seed)  # compile
+    start = time.perf_counter()
+    logs = simulate(truths, fault_times, *inputs, args.duration, 1.0, args.noise, args.seed)
+    wall = time.perf_counter() - start
+    print(f"{args.duration:.0f} s simulated in {wall:.1f} s wall "
+          f"({args.duration / wall:.0f} sim s / wall s)")
+    report(logs, truths, fault_times)
+
+
+if __name__ == "__main__":
+    main()
