@@ -45,11 +45,13 @@ def test_registered_and_sizes_consistent():
     assert sorted(names[i] for i in MODEL.non_negative) == sorted(
         [f"m{i}{i}" for i in range(1, 7)] + [f"dl{i}" for i in range(1, 7)]
         + [f"dq{i}" for i in range(1, 7)])
-    rotational = ("m44", "m45", "m14", "m66", "dl4", "dq6", "moment_x", "moment_z", "a41", "a68")
-    translational = ("m11", "m12", "m33", "dl1", "dq3", "net_weight", "a11", "a38")
-    weights = MODEL.gamma_per_parameter({n: 1.0 for n in MODEL.gain_names})
-    assert [weights[MODEL.index[n]] for n in rotational] == [0.02] * len(rotational)
-    assert [weights[MODEL.index[n]] for n in translational] == [1.0] * len(translational)
+    weights = dict(zip(MODEL.parameter_names,
+                       MODEL.gamma_per_parameter({n: 1.0 for n in MODEL.gain_names})))
+    L2 = 0.15 ** 2
+    expected = {"m11": 1, "m12": 1, "m14": L2, "m44": L2 ** 2, "m66": L2 ** 2, "dl1": 1,
+                "dl4": L2 ** 2, "dq3": 1, "dq6": L2 ** 3, "net_weight": 1, "moment_x": 1,
+                "a11": 1, "a38": 1, "a41": L2, "a68": L2}
+    np.testing.assert_allclose([weights[n] for n in expected], list(expected.values()))
     assert len(MODEL.q0) == 7 and np.isclose(np.linalg.norm(MODEL.q0[3:]), 1.0)
     w = MODEL.w_other(np.ones(6), np.array(MODEL.q0), np.zeros(8))
     assert MODEL.w_mass(np.ones(6)).shape == (6, 21) and w.shape == (6, P - 21)

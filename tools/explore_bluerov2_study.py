@@ -23,12 +23,38 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from fdi_drake.models.bluerov2_heavy import MODEL, kernels  # noqa: E402
 
-# The candidate study (the yaml copies these).
-AMPLITUDE = np.array([0.45, 0.45, 0.45, 0.45, 0.25, 0.25, 0.25, 0.25])
-FREQUENCY = np.array([0.31, 0.47, 0.73, 1.13, 0.59, 0.89, 1.37, 1.79])   # rad/s
-PHASE = np.array([0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5])
-GAINS = {"alpha": 1.0, "gamma_M": 20.0, "gamma_Dl": 200.0, "gamma_Dq": 2000.0,
-         "gamma_G": 5.0, "gamma_a": 0.02}
+# Thruster commands xi_j(t) = sum_k amplitude[k, j] sin(frequency[k, j] t + phase[k, j]).
+_YAW = np.array([-1.0, 1.0, 1.0, -1.0])     # T1-T4 pattern giving a pure yaw moment
+_SURGE = np.array([1.0, 1.0, -1.0, -1.0])   # pure surge force (and 0.085 m x X in pitch)
+_SWAY = np.array([-1.0, 1.0, -1.0, 1.0])    # pure sway force (and roll)
+
+
+def _mode(horizontal=(0.0,) * 4, vertical=(0.0,) * 4):
+    return np.concatenate([horizontal, vertical])
+
+
+DESIGNS = {
+    # one sinusoid per thruster (Drake's Sine as it is): horizontals slow, verticals fast
+    # (above the roll/pitch natural frequencies, ~1.7-1.9 rad/s) so roll/pitch stay moderate
+    "single": (
+        np.array([[0.15, 0.15, 0.15, 0.15, 0.12, 0.12, 0.12, 0.12]]),
+        np.array([[0.31, 0.47, 0.73, 1.13, 2.9, 3.7, 4.3, 5.3]]),
+        np.array([[0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]])),
+    # sums of sines: modes that excite heave and yaw hard without roll/pitch moments
+    # (all verticals together; the yaw pattern of T1-T4), surge and sway moderately, plus a
+    # small fast sinusoid per thruster so that A's 48 entries are told apart
+    "modes": (
+        np.array([_mode(0.1 * _YAW, 0.22 * np.ones(4)),
+                  _mode(0.05 * _SURGE), _mode(0.05 * _SWAY),
+                  0.05 * np.ones(8)]),
+        np.array([_mode(0.23 * np.ones(4), 0.37 * np.ones(4)),
+                  0.61 * np.ones(8), 0.83 * np.ones(8),
+                  [2.9, 3.3, 3.7, 4.1, 4.3, 4.7, 5.3, 5.9]]),
+        np.array([np.zeros(8), np.zeros(8), 0.5 * np.ones(8),
+                  [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]])),
+}
+GAINS = {"alpha": 1.0, "gamma_M": 60.0, "gamma_Dl": 5400.0, "gamma_Dq": 135000.0,
+         "gamma_G": 45.0, "gamma_a": 0.005}
 FAULT_TIMES = (2000.0, 4000.0)
 
 
@@ -51,7 +77,9 @@ def faulted_truths():
 def _derivatives(theta, gains, weights, amp, freq, phase, t, x, v_meas):
     q, v = x[0:7], x[7:13]
     vhat, theta_hat = x[13:19], x[19:104]
-    xi = amp * np.sin(freq * t + phase)
+    xi = np.zeros(8)
+    for k in range(amp.shape[0]):
+        xi += amp[k] * np.sin(freq[k] * t + phase[k])
     out = np.empty(104)
     out[0:7] = kernels.kinematics(q, v)
     out[7:13] = kernels.acceleration(theta, q, v, xi, v)
@@ -113,6 +141,17 @@ def block_errors(theta_hat, theta):
             / np.linalg.norm(theta[b.slice]) for b in MODEL.blocks}
 
 
+def worst_parameters(theta_hat, theta, count=6):
+    """The `count` parameters with the largest error relative to their block's norm."""
+    _, s = scaled_error(theta_hat, theta)
+    norms = np.empty(len(theta))
+    for b in MODEL.blocks:
+        norms[b.slice] = np.linalg.norm(theta[b.slice])
+    order = np.argsort(-np.abs(theta_hat / s - theta) / norms)[:count]
+    return ", ".join(f"{MODEL.parameter_names[i]} {theta_hat[i] / s:.3g} ({theta[i]:.3g})"
+                     for i in order)
+
+
 def roll_pitch(quaternions):
     w, x, y, z = quaternions.T
     roll = np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
@@ -137,11 +176,17 @@ def report(logs, truths, fault_times):
         ts, ths = t[sel], theta_hat[sel]
         err = np.array([scaled_error(th, truths[seg])[0] for th in ths])
         print(f"segment {seg} [{edges[seg]:.0f}, {min(edges[seg + 1], t[-1]):.0f}) s:")
+        for i in range(0, len(ts), max(1, len(ts) // 8)):
+            blocks = block_errors(ths[i], truths[seg])
+            print(f"  t = {ts[i]:6.0f} s: error {err[i]:.4f}, blocks "
+                  + " ".join(f"{k} {v:.3f}" for k, v in blocks.items()))
         for level in (0.2, 0.05, 0.01):
             print(f"  error < {level:g} from t = {first_time_below(ts, err, level):.0f} s")
         print(f"  error at end {err[-1]:.4f} (scale {scaled_error(ths[-1], truths[seg])[1]:.3f})")
         print("  block max errors at end:",
               {k: round(float(v), 4) for k, v in block_errors(ths[-1], truths[seg]).items()})
+        print("  worst parameters at end (estimate / scale, truth):", worst_parameters(
+            ths[-1], truths[seg]))
         if seg > 0:
             # the fault's response: the error to the new truth against the old one
             err_old = np.array([scaled_error(th, truths[seg - 1])[0] for th in ths])
@@ -156,6 +201,42 @@ def report(logs, truths, fault_times):
     print(f"||dv|| at end {np.linalg.norm(logs[-1, 14:20] - logs[-1, 8:14]):.2e}")
 
 
+def search_gains(gains, inputs, duration, rounds=3, factors=(0.3, 3.0)):
+    """Greedy coordinate search on the gains (log steps) minimising the worst per-block
+    error at the end of each fault segment (the faulted study, noise-free); returns the
+    best gains."""
+    truths = faulted_truths()
+    fault_times = np.array(FAULT_TIMES)
+    ends = np.searchsorted(np.arange(0.0, duration + 5.0, 10.0),
+                           list(FAULT_TIMES) + [duration]) - 1
+
+    def cost(g):
+        try:
+            logs = simulate(truths, fault_times, MODEL.gain_vector(g), MODEL.gain_weights,
+                            *inputs, duration, 10.0, 0.0, 1)
+        except ArithmeticError:              # M^ went singular
+            return math.inf
+        return max(max(block_errors(logs[i, 20:105], truths[seg]).values())
+                   for seg, i in enumerate(ends))
+
+    best, best_cost = dict(gains), cost(gains)
+    print(f"start: worst block error {best_cost:.4f}")
+    for r in range(rounds):
+        improved = False
+        for name in MODEL.gain_names:
+            for f in factors:
+                trial = dict(best)
+                trial[name] *= f
+                c = cost(trial)
+                if c < best_cost:
+                    best, best_cost, improved = trial, c, True
+                    print(f"round {r}: {name} x{f:g} -> {c:.4f}")
+        if not improved:
+            break
+    print("best gains:", {k: float(f"{v:.3g}") for k, v in best.items()})
+    return best
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=6000.0)
@@ -163,14 +244,13 @@ def main(argv=None):
     parser.add_argument("--noise", type=float, default=0.0)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--no-faults", action="store_true")
-    parser.add_argument("--amplitude", type=float, nargs=8, default=AMPLITUDE)
-    parser.add_argument("--frequency", type=float, nargs=8, default=FREQUENCY)
-    parser.add_argument("--phase", type=float, nargs=8, default=PHASE)
+    parser.add_argument("--design", choices=DESIGNS, default="modes")
+    parser.add_argument("--search", action="store_true",
+                        help="first search the gains (from GAINS and --gain) on a fault-free run")
     parser.add_argument("--gain", nargs="*", default=[], metavar="NAME=VALUE",
                         help="override GAINS, e.g. gamma_M=5")
     args = parser.parse_args(argv)
-    amplitude, frequency, phase = (np.array(a, dtype=float)
-                                   for a in (args.amplitude, args.frequency, args.phase))
+    amplitude, frequency, phase = DESIGNS[args.design]
     gain_dict = dict(GAINS)
     for item in args.gain:
         name, value = item.split("=")
@@ -179,6 +259,10 @@ def main(argv=None):
     fault_times = np.array([] if args.no_faults else FAULT_TIMES, dtype=float)
     x0 = np.concatenate([MODEL.q0, MODEL.v0, MODEL.v0, MODEL.theta_initial_estimate])
     gains = MODEL.gain_vector(gain_dict)
+    if args.search:
+        gain_dict = search_gains(gain_dict, (amplitude, frequency, phase, x0, args.h),
+                                 args.duration)
+        gains = MODEL.gain_vector(gain_dict)
     inputs = (gains, MODEL.gain_weights, amplitude, frequency, phase, x0, args.h)
     simulate(truths, fault_times, *inputs, 1.0, 0.1, args.noise, args.seed)  # compile
     start = time.perf_counter()

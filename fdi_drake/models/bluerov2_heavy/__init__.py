@@ -31,7 +31,7 @@ psi2 = vhat_dot + alpha dv (notes section 2). Using dv^T M(dtheta) psi2 = psi2^T
     a_ij_dot     = -gamma_a f(xi_j) dv_i
 
 which is base.py's generic result with this model's blocks; each gamma is times the fixed
-`gain_weights` (parameters.GAIN_WEIGHTS: 0.02 for the parameters of the rotational rows).
+`gain_weights` (parameters.GAIN_WEIGHTS: L^(2 n), n the rotational order of the entry).
 The kernels (`kernels`) write it with scalars; `structure` is the readable regressor.
 
 Ocean current: drag acts on nu_r = nu - (R^T current, 0); Coriolis and inertia stay on nu

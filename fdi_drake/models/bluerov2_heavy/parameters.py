@@ -92,18 +92,24 @@ INITIAL_ESTIMATE = theta_from(
         THRUSTER_DIRECTIONS, gains=np.full(8, 0.8)),
 )
 
-#: The rotational rows (K, M, N) have inertias ~50x smaller than the translational rows'
-#: masses, so one gain per block would adapt their parameters ~50x faster (the rate of a
-#: parameter in row i scales as gamma w_i^2 / M_ii): the parameters entering a rotational
-#: row get this factor on their block's gamma (the vehicle's inertia over mass, m^2,
-#: about its radius of gyration squared; from the initial estimate).
-ROTATIONAL_GAIN_RATIO = 0.02
+#: Per-parameter factors on the block gains (base.VehicleModel.gain_weights). A rotational
+#: entry is smaller than a translational one by the vehicle's size: with a length L (m),
+#: M_ij ~ m L^n (n = the number of rotational indices i, j), dl_rot ~ dl L^2 (a moment from
+#: a velocity omega L), dq_rot ~ dq L^3, A's moment rows ~ L. Gamma_i ~ (that size)^2, i.e.
+#: L^(2 n_i), makes 1/2 dtheta' Gamma^-1 dtheta of eq. (33) a relative error, so no block's
+#: entries can swing further (relatively) than another's after a fault: with one gain per
+#: block the rotational inertias (0.4 vs 20-30 kg) were free to cross zero and leave M^
+#: singular. The restoring block is left at 1 (W - B and c are both O(1) here).
+CHARACTERISTIC_LENGTH = 0.15   # m, about the thrusters' moment arms
 
 
-def _enters_a_rotational_row():
-    rows = [{i, j} for i, j in MASS_ENTRIES] + [{i} for i in range(6)] * 2
-    rows += [{0, 1, 2}] + [{3, 4, 5}] * 3 + [{i} for i in range(6) for _ in range(8)]
-    return np.array([bool(r & {3, 4, 5}) for r in rows])
+def _rotational_order():
+    """n_i: the power of L in each parameter's size, relative to its block's largest."""
+    mass = [(i >= 3) + (j >= 3) for i, j in MASS_ENTRIES]
+    linear = [2 * (i >= 3) for i in range(6)]
+    quadratic = [3 * (i >= 3) for i in range(6)]
+    actuators = [int(i >= 3) for i in range(6) for _ in range(8)]
+    return np.array(mass + linear + quadratic + [0, 0, 0, 0] + actuators)
 
 
-GAIN_WEIGHTS = np.where(_enters_a_rotational_row(), ROTATIONAL_GAIN_RATIO, 1.0)
+GAIN_WEIGHTS = CHARACTERISTIC_LENGTH ** (2.0 * _rotational_order())
