@@ -49,7 +49,7 @@ def test_registered_and_sizes_consistent():
                        MODEL.gamma_per_parameter({n: 1.0 for n in MODEL.gain_names})))
     L2 = 0.15 ** 2
     expected = {"m11": 1, "m12": 1, "m14": L2, "m44": L2 ** 2, "m66": L2 ** 2, "dl1": 1,
-                "dl4": L2 ** 2, "dq3": 1, "dq6": L2 ** 3, "net_weight": 1, "moment_x": 1,
+                "dl4": L2 ** 2, "dq3": 1, "dq6": L2 ** 3, "net_weight": 1, "moment_x": L2,
                 "a11": 1, "a38": 1, "a41": L2, "a68": L2}
     np.testing.assert_allclose([weights[n] for n in expected], list(expected.values()))
     assert len(MODEL.q0) == 7 and np.isclose(np.linalg.norm(MODEL.q0[3:]), 1.0)

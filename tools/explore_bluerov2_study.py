@@ -6,8 +6,10 @@ with a plain numba simulation of plant + NS-AID (fixed-step RK4, no Drake).
 Prints, for the inputs and gains below: the normalised parameter error (best scale) over
 time, the time it first stays below 5 % / 1 %, per-block errors before each fault, the
 roll/pitch range, and how the estimate moves after each fault (the error to the faulted
-truth). `--noise` adds white noise of that std (m/s, rad/s) to the v the estimator sees,
-redrawn every 0.1 s (DVL grade: about 0.01 m/s).
+truth). `--noise` and `--noise-angular` add white noise of that std (m/s, rad/s) to the v the
+estimator sees, redrawn every 0.1 s (DVL grade: about 0.01 m/s; a MEMS gyro about
+0.002 rad/s). `--search` first tunes the gains (greedy, log steps) on the noise-free,
+faulted study.
 """
 
 import argparse
@@ -53,8 +55,8 @@ DESIGNS = {
         np.array([np.zeros(8), np.zeros(8), 0.5 * np.ones(8),
                   [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]])),
 }
-GAINS = {"alpha": 1.0, "gamma_M": 60.0, "gamma_Dl": 5400.0, "gamma_Dq": 135000.0,
-         "gamma_G": 45.0, "gamma_a": 0.005}
+GAINS = {"alpha": 0.27, "gamma_M": 162.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
+         "gamma_G": 13.5, "gamma_a": 0.4}
 FAULT_TIMES = (2000.0, 4000.0)
 
 
@@ -111,7 +113,7 @@ def simulate(truths, fault_times, gains, weights, amp, freq, phase, x0, h, durat
             k_log += 1
         if k == n:
             break
-        if noise_std > 0 and k % hold == 0:
+        if k % hold == 0:
             noise = noise_std * np.random.standard_normal(6)
         # the measured v of each stage: the stage's plant v plus the held noise
         args = (theta, gains, weights, amp, freq, phase)
@@ -182,12 +184,22 @@ def report(logs, truths, fault_times):
                   + " ".join(f"{k} {v:.3f}" for k, v in blocks.items()))
         for level in (0.2, 0.05, 0.01):
             print(f"  error < {level:g} from t = {first_time_below(ts, err, level):.0f} s")
+        roll, pitch = roll_pitch(logs[sel, 4:8])
+        print(f"  roll [{roll.min():.1f}, {roll.max():.1f}] deg, pitch [{pitch.min():.1f}, "
+              f"{pitch.max():.1f}] deg")
         print(f"  error at end {err[-1]:.4f} (scale {scaled_error(ths[-1], truths[seg])[1]:.3f})")
         print("  block max errors at end:",
               {k: round(float(v), 4) for k, v in block_errors(ths[-1], truths[seg]).items()})
         print("  worst parameters at end (estimate / scale, truth):", worst_parameters(
             ths[-1], truths[seg]))
         if seg > 0:
+            changed = np.nonzero(truths[seg] != truths[seg - 1])[0]
+            for dt in (0, 100, 200, 400, 800, 1600):
+                i = min(np.searchsorted(ts, ts[0] + dt), len(ts) - 1)
+                s = scaled_error(ths[i], truths[seg])[1]
+                print(f"  +{dt} s: faulted parameters (estimate / scale, old, new): " + ", ".join(
+                    f"{MODEL.parameter_names[j]} {ths[i, j] / s:.3g} ({truths[seg - 1][j]:.3g}"
+                    f", {truths[seg][j]:.3g})" for j in changed[:8]))
             # the fault's response: the error to the new truth against the old one
             err_old = np.array([scaled_error(th, truths[seg - 1])[0] for th in ths])
             for dt in (50, 100, 200, 400, 800):
@@ -213,7 +225,7 @@ def search_gains(gains, inputs, duration, rounds=3, factors=(0.3, 3.0)):
     def cost(g):
         try:
             logs = simulate(truths, fault_times, MODEL.gain_vector(g), MODEL.gain_weights,
-                            *inputs, duration, 10.0, 0.0, 1)
+                            *inputs, duration, 10.0, np.zeros(6), 1)
         except ArithmeticError:              # M^ went singular
             return math.inf
         return max(max(block_errors(logs[i, 20:105], truths[seg]).values())
@@ -241,7 +253,10 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=6000.0)
     parser.add_argument("--h", type=float, default=0.01)
-    parser.add_argument("--noise", type=float, default=0.0)
+    parser.add_argument("--noise", type=float, default=0.0,
+                        help="std of the measured linear velocity's noise (m/s)")
+    parser.add_argument("--noise-angular", type=float, default=0.0,
+                        help="std of the measured angular velocity's noise (rad/s)")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--no-faults", action="store_true")
     parser.add_argument("--design", choices=DESIGNS, default="modes")
@@ -264,9 +279,10 @@ def main(argv=None):
                                  args.duration)
         gains = MODEL.gain_vector(gain_dict)
     inputs = (gains, MODEL.gain_weights, amplitude, frequency, phase, x0, args.h)
-    simulate(truths, fault_times, *inputs, 1.0, 0.1, args.noise, args.seed)  # compile
+    noise = np.repeat([args.noise, args.noise_angular], 3)
+    simulate(truths, fault_times, *inputs, 1.0, 0.1, noise, args.seed)  # compile
     start = time.perf_counter()
-    logs = simulate(truths, fault_times, *inputs, args.duration, 1.0, args.noise, args.seed)
+    logs = simulate(truths, fault_times, *inputs, args.duration, 1.0, noise, args.seed)
     wall = time.perf_counter() - start
     print(f"{args.duration:.0f} s simulated in {wall:.1f} s wall "
           f"({args.duration / wall:.0f} sim s / wall s)")

@@ -95,11 +95,12 @@ INITIAL_ESTIMATE = theta_from(
 #: Per-parameter factors on the block gains (base.VehicleModel.gain_weights). A rotational
 #: entry is smaller than a translational one by the vehicle's size: with a length L (m),
 #: M_ij ~ m L^n (n = the number of rotational indices i, j), dl_rot ~ dl L^2 (a moment from
-#: a velocity omega L), dq_rot ~ dq L^3, A's moment rows ~ L. Gamma_i ~ (that size)^2, i.e.
+#: a velocity omega L), dq_rot ~ dq L^3, A's moment rows and the restoring moment c ~ L
+#: (a moment is a force times an arm; W - B is a force). Gamma_i ~ (that size)^2, i.e.
 #: L^(2 n_i), makes 1/2 dtheta' Gamma^-1 dtheta of eq. (33) a relative error, so no block's
 #: entries can swing further (relatively) than another's after a fault: with one gain per
 #: block the rotational inertias (0.4 vs 20-30 kg) were free to cross zero and leave M^
-#: singular. The restoring block is left at 1 (W - B and c are both O(1) here).
+#: singular.
 CHARACTERISTIC_LENGTH = 0.15   # m, about the thrusters' moment arms
 
 
@@ -109,7 +110,7 @@ def _rotational_order():
     linear = [2 * (i >= 3) for i in range(6)]
     quadratic = [3 * (i >= 3) for i in range(6)]
     actuators = [int(i >= 3) for i in range(6) for _ in range(8)]
-    return np.array(mass + linear + quadratic + [0, 0, 0, 0] + actuators)
+    return np.array(mass + linear + quadratic + [0, 1, 1, 1] + actuators)
 
 
 GAIN_WEIGHTS = CHARACTERISTIC_LENGTH ** (2.0 * _rotational_order())
