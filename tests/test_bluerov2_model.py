@@ -34,6 +34,9 @@ def test_registered_and_sizes_consistent():
         ("M", 21), ("Dl", 6), ("Dq", 6), ("G", 4), ("a", 48)]
     assert [b.start for b in MODEL.blocks[1:]] == [b.stop for b in MODEL.blocks[:-1]]
     assert MODEL.blocks[-1].stop == P
+    # the kernels' hard-coded offsets
+    assert (kernels._DL, kernels._DQ, kernels._G, kernels._A) == tuple(
+        MODEL.block(n).start for n in ("Dl", "Dq", "G", "a"))
     assert set(MODEL.default_gains) == set(MODEL.gain_names)
     for theta in (MODEL.theta_true, MODEL.theta_initial_estimate):
         assert theta.shape == (P,) and np.all(np.isfinite(theta))

@@ -55,11 +55,14 @@ class BlueROV2Heavy(VehicleModel):
     nq, nv, nu = 7, 6, 8
     parameter_names = P.PARAMETER_NAMES
     blocks = (
-        ParameterBlock("M", 0, 21, "mass matrix, upper triangle (rigid body + added mass)"),
-        ParameterBlock("Dl", 21, 27, "linear drag, diagonal"),
-        ParameterBlock("Dq", 27, 33, "quadratic drag, diagonal"),
-        ParameterBlock("G", 33, 37, "restoring: net weight W - B and moment c = r_g W - r_b B"),
-        ParameterBlock("a", 37, 85, "actuator matrix A (6 x 8), row by row"),
+        ParameterBlock("M", P.SLICE_M.start, P.SLICE_M.stop,
+                       "mass matrix, upper triangle (rigid body + added mass)"),
+        ParameterBlock("Dl", P.SLICE_DL.start, P.SLICE_DL.stop, "linear drag, diagonal"),
+        ParameterBlock("Dq", P.SLICE_DQ.start, P.SLICE_DQ.stop, "quadratic drag, diagonal"),
+        ParameterBlock("G", P.SLICE_G.start, P.SLICE_G.stop,
+                       "restoring: net weight W - B and moment c = r_g W - r_b B"),
+        ParameterBlock("a", P.SLICE_A.start, P.SLICE_A.stop,
+                       "actuator matrix A (6 x 8), row by row"),
     )
     q_labels = ("x", "y", "z", "qw", "qx", "qy", "qz")
     v_labels = ("u", "v", "w", "p", "q", "r")
@@ -67,11 +70,13 @@ class BlueROV2Heavy(VehicleModel):
     current_labels = ("x", "y", "z")
     theta_true = P.TRUE
     theta_initial_estimate = P.INITIAL_ESTIMATE
-    default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_Dl": 1.0, "gamma_Dq": 1.0,
-                     "gamma_G": 1.0, "gamma_a": 1.0e-3}
+    # scenarios/bluerov2_heavy.yaml's, from tools/explore_bluerov2_study.py --search: the
+    # drag gains are large because their regressors (v, |v| v ~ 0.01-0.3) are small
+    default_gains = {"alpha": 0.27, "gamma_M": 162.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
+                     "gamma_G": 13.5, "gamma_a": 0.4}
     gain_weights = P.GAIN_WEIGHTS
     non_negative = (tuple(P.PARAMETER_NAMES.index(f"m{i}{i}") for i in range(1, 7))
-                    + tuple(range(21, 33)))
+                    + tuple(range(P.SLICE_DL.start, P.SLICE_DQ.stop)))
     scale_indices = (0,)
     q0 = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
     v0 = (0.0,) * 6

@@ -12,9 +12,11 @@ import math
 import numpy as np
 from numba import njit
 
-# theta offsets (parameters.SLICE_*)
+from .parameters import THRUST_COEFFICIENTS as _THRUST
+
+# theta offsets (parameters.SLICE_*). numba freezes these globals at compile time, and its
+# cache is keyed on this file: clear __pycache__ if parameters.py's values ever change.
 _DL, _DQ, _G, _A = 21, 27, 33, 37
-_THRUST = (8.9, 176.0, -404.1, 389.9, -140.3)   # parameters.THRUST_COEFFICIENTS
 
 
 class SingularMassMatrix(ArithmeticError):
