@@ -22,7 +22,7 @@ nominal: {}
 # inertia, ...), which makes eq. (33)'s Lyapunov function a relative error.
 gains:
   alpha: 0.27
-  gamma_M: 162.0        # mass matrix, upper triangle (21)
+  gamma_M: 486.0        # mass matrix, upper triangle (21)
   gamma_Dl: 5400.0      # linear drag (6)
   gamma_Dq: 405000.0    # quadratic drag (6): its regressor |v| v is ~0.01-0.1
   gamma_G: 13.5         # net weight and restoring moment (4)

@@ -55,7 +55,7 @@ DESIGNS = {
         np.array([np.zeros(8), np.zeros(8), 0.5 * np.ones(8),
                   [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]])),
 }
-GAINS = {"alpha": 0.27, "gamma_M": 162.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
+GAINS = {"alpha": 0.27, "gamma_M": 486.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
          "gamma_G": 13.5, "gamma_a": 0.4}
 FAULT_TIMES = (2000.0, 4000.0)
 
@@ -194,9 +194,9 @@ def report(logs, truths, fault_times):
             ths[-1], truths[seg]))
         if seg > 0:
             changed = np.nonzero(truths[seg] != truths[seg - 1])[0]
+            s = scaled_error(ths[0], truths[seg - 1])[1]   # the scale at the fault, held
             for dt in (0, 100, 200, 400, 800, 1600):
                 i = min(np.searchsorted(ts, ts[0] + dt), len(ts) - 1)
-                s = scaled_error(ths[i], truths[seg])[1]
                 print(f"  +{dt} s: faulted parameters (estimate / scale, old, new): " + ", ".join(
                     f"{MODEL.parameter_names[j]} {ths[i, j] / s:.3g} ({truths[seg - 1][j]:.3g}"
                     f", {truths[seg][j]:.3g})" for j in changed[:8]))

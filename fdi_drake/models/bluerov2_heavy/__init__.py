@@ -72,7 +72,7 @@ class BlueROV2Heavy(VehicleModel):
     theta_initial_estimate = P.INITIAL_ESTIMATE
     # scenarios/bluerov2_heavy.yaml's, from tools/explore_bluerov2_study.py --search: the
     # drag gains are large because their regressors (v, |v| v ~ 0.01-0.3) are small
-    default_gains = {"alpha": 0.27, "gamma_M": 162.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
+    default_gains = {"alpha": 0.27, "gamma_M": 486.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
                      "gamma_G": 13.5, "gamma_a": 0.4}
     gain_weights = P.GAIN_WEIGHTS
     non_negative = (tuple(P.PARAMETER_NAMES.index(f"m{i}{i}") for i in range(1, 7))
