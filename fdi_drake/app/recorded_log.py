@@ -1,0 +1,199 @@
+"""Recorded logs for ``fdi-drake analyze``: measured q, v and commands xi over time.
+
+Two formats, both named after the model's labels (``VehicleModel.q_labels`` etc.):
+
+- CSV with a header ``t, q_<label>..., v_<label>..., xi_<label>...`` (any column order,
+  extra columns ignored), one row per sample;
+- the ``logs.npz`` of a run (``fdi-drake run``): its ``q``, ``v`` and ``xi`` signals (the
+  measured ``q_measured``/``v_measured`` when the run had sensors), on their own times.
+
+Every problem is a :class:`LogError` whose message is one line naming the file and what is
+wrong (missing columns, times not strictly increasing, NaN, too few samples, a log of
+another model), so the command can print it and exit 2 before writing anything.
+"""
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+class LogError(ValueError):
+    """A recorded log that cannot be analysed (one line: file, what is wrong)."""
+
+
+@dataclass
+class RecordedLog:
+    """Samples of the measured signals: `t` (n,), `q` (n, nq), `v` (n, nv), `xi` (n, nu)."""
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    xi: np.ndarray
+    source: str = "<log>"
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+
+def column_names(model) -> list[str]:
+    """The CSV header for `model`: t, then q_*, v_*, xi_* after its labels."""
+    return (["t"] + [f"q_{s}" for s in model.q_labels] + [f"v_{s}" for s in model.v_labels]
+            + [f"xi_{s}" for s in model.xi_labels])
+
+
+def write_csv(path, model, log: RecordedLog):
+    """Write `log` as CSV (full float precision: ``repr`` round-trips float64 exactly)."""
+    data = np.column_stack([log.t, log.q, log.v, log.xi])
+    with open(path, "w", newline="") as f:
+        f.write(", ".join(column_names(model)) + "\n")
+        for row in data:
+            f.write(",".join(repr(float(x)) for x in row) + "\n")
+
+
+def _check(log: RecordedLog, model) -> RecordedLog:
+    src = log.source
+    t = log.t
+    for name, values, width in (("q", log.q, model.nq), ("v", log.v, model.nv),
+                                ("xi", log.xi, model.nu)):
+        if values.ndim != 2 or values.shape != (len(t), width):
+            raise LogError(f"{src}: {name} has shape {values.shape}, expected ({len(t)}, {width}) "
+                           f"for model {model.name}")
+    if len(t) < 2:
+        raise LogError(f"{src}: {len(t)} sample(s); at least 2 are needed")
+    for name, values in (("t", t), ("q", log.q), ("v", log.v), ("xi", log.xi)):
+        bad = ~np.isfinite(values.reshape(len(t), -1)).all(axis=1)
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            when = "" if name == "t" else f" (t = {t[row]:.6g} s)"
+            raise LogError(f"{src}: {name} is not finite (NaN or inf) at sample {row}{when}")
+    steps = np.diff(t)
+    if (steps <= 0).any():
+        i = int(np.flatnonzero(steps <= 0)[0])
+        what = "repeated" if steps[i] == 0 else "goes backwards"
+        raise LogError(f"{src}: time {what} at sample {i + 1} (t = {t[i]:.6g} s, then "
+                       f"{t[i + 1]:.6g} s); times must be strictly increasing")
+    return log
+
+
+def read_csv(path, model) -> RecordedLog:
+    path = Path(path)
+    src = str(path)
+    try:
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            header = [h.strip() for h in next(reader, [])]
+            rows = list(reader)
+    except (OSError, UnicodeDecodeError) as e:
+        raise LogError(f"{src}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+    if not header:
+        raise LogError(f"{src}: empty file (expected a header: {', '.join(column_names(model))})")
+    duplicates = sorted({h for h in header if header.count(h) > 1})
+    if duplicates:
+        raise LogError(f"{src}: repeated column(s) {', '.join(duplicates)}")
+    wanted = column_names(model)
+    missing = [c for c in wanted if c not in header]
+    if missing:
+        other = _other_model(header, model)
+        hint = f" (it looks like a log of model {other})" if other else ""
+        shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
+        raise LogError(f"{src}: missing column(s) {shown} for model {model.name}{hint}")
+    columns = [header.index(c) for c in wanted]
+    data = np.empty((len(rows), len(wanted)))
+    for r, row in enumerate(rows):
+        if len(row) != len(header):
+            raise LogError(f"{src}: line {r + 2} has {len(row)} fields, the header {len(header)}")
+        try:
+            data[r] = [float(row[c]) for c in columns]
+        except ValueError:
+            bad = next(row[c] for c in columns if not _is_float(row[c]))
+            raise LogError(f"{src}: line {r + 2}: {bad.strip()!r} is not a number") from None
+    nq, nv = model.nq, model.nv
+    return _check(RecordedLog(data[:, 0], data[:, 1:1 + nq], data[:, 1 + nq:1 + nq + nv],
+                              data[:, 1 + nq + nv:], src), model)
+
+
+def _is_float(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def _other_model(header, model):
+    """The name of a registered model whose columns `header` has, if not `model`."""
+    from fdi_drake.models import MODELS, get_model
+    for name in MODELS:
+        if name == model.name:
+            continue
+        try:
+            other = get_model(name)
+        except Exception:  # a model that fails to import is no hint
+            continue
+        if all(c in header for c in column_names(other)):
+            return name
+    return None
+
+
+def read_npz(path, model) -> RecordedLog:
+    """The measured signals of a run's logs.npz (the sensors' outputs when it had any)."""
+    src = str(path)
+    try:
+        with np.load(path) as npz:
+            keys = set(npz.files)
+            q_key = "q_measured" if "q_measured" in keys else "q"
+            v_key = "v_measured" if "v_measured" in keys else "v"
+            missing = [k for k in (q_key, v_key, "xi") if k not in keys or f"{k}_t" not in keys]
+            if missing:
+                raise LogError(f"{src}: missing signal(s) {', '.join(missing)} "
+                               "(a logs.npz written by fdi-drake run has q, v and xi)")
+            t = np.array(npz["xi_t"], dtype=float)
+            for k in (q_key, v_key):
+                if npz[f"{k}_t"].shape != t.shape or not np.array_equal(npz[f"{k}_t"], t):
+                    raise LogError(f"{src}: {k} and xi are not sampled at the same times")
+            q, v, xi = (np.array(npz[k], dtype=float) for k in (q_key, v_key, "xi"))
+    except (OSError, ValueError) as e:
+        if isinstance(e, LogError):
+            raise
+        raise LogError(f"{src}: not a readable .npz file ({e})") from None
+    for name, values, width in (("q", q, model.nq), ("v", v, model.nv), ("xi", xi, model.nu)):
+        if values.ndim != 2 or values.shape[1] != width:
+            raise LogError(f"{src}: {name} has {values.shape[-1] if values.ndim else 0} "
+                           f"columns, model {model.name} has {width}")
+    return _check(RecordedLog(t, q, v, xi, src), model)
+
+
+def read_log(path, model) -> RecordedLog:
+    """A CSV or logs.npz log, checked against `model` (LogError otherwise)."""
+    path = Path(path)
+    if not path.is_file():
+        raise LogError(f"{path}: no such file")
+    if path.suffix.lower() == ".npz":
+        return read_npz(path, model)
+    if path.suffix.lower() in (".csv", ".txt"):
+        return read_csv(path, model)
+    raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")
+
+
+def cubic_hermite(t_samples, values, t):
+    """values at time t, interpolated by a cubic Hermite spline with finite-difference
+    (Catmull-Rom) slopes: error O(dt^3) for smooth signals (1.3e-4 for the paper's fastest
+    command, sin(2 t), sampled at 0.1 s), where a linear hold would be off by
+    (omega dt)^2 / 8 = 0.5 %, which biases the thrust estimates. Held at the ends outside the samples."""
+    n = len(t_samples)
+    if t <= t_samples[0]:
+        return values[0]
+    if t >= t_samples[-1]:
+        return values[-1]
+    k = int(np.searchsorted(t_samples, t, side="right")) - 1
+    t0, t1 = t_samples[k], t_samples[k + 1]
+    h = t1 - t0
+    y0, y1 = values[k], values[k + 1]
+    m0 = (y1 - values[k - 1]) / (t1 - t_samples[k - 1]) if k > 0 else (y1 - y0) / h
+    m1 = (values[k + 2] - y0) / (t_samples[k + 2] - t0) if k + 2 < n else (y1 - y0) / h
+    s = (t - t0) / h
+    s2, s3 = s * s, s * s * s
+    return ((2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * h * m0
+            + (-2 * s3 + 3 * s2) * y1 + (s3 - s2) * h * m1)
