@@ -7,10 +7,10 @@ from fdi_drake.app.recorded_log import (
     LogError,
     RecordedLog,
     column_names,
-    cubic_hermite,
     read_log,
     write_csv,
 )
+from fdi_drake.fdi.interpolation import HermiteSpline, node_slopes
 from fdi_drake.models import get_model
 
 MODEL = get_model("uuv3dof")
@@ -60,7 +60,7 @@ def _csv_with(tmp_path, edit):
 
 @pytest.mark.parametrize("edit, message", [
     (lambda ls: [ls[0].replace("v_", "w_", 1)] + ls[1:], "missing column(s) v_"),
-    (lambda ls: ls[:3] + [ls[2]] + ls[4:], "time repeated at sample 3"),
+    (lambda ls: ls[:3] + [ls[2]] + ls[4:], "time repeated at sample 2"),
     (lambda ls: ls[:2] + [ls[3], ls[2]] + ls[4:], "time goes backwards at sample 2"),
     (lambda ls: ls[:2] + [ls[2].rsplit(",", 1)[0] + ",nan"] + ls[3:],
      "xi is not finite (NaN or inf) at sample 1"),
@@ -104,16 +104,26 @@ def test_npz_round_trip_and_missing_signal(tmp_path):
         read_log(tmp_path / "log.parquet", MODEL)
 
 
-def test_cubic_hermite_interpolates_a_sine_to_order_dt3():
-    """Halving dt cuts the error about 8-fold (a linear hold would cut it 4-fold)."""
+def test_hermite_spline_interpolates_a_sine_to_order_dt4():
+    """Halving dt cuts the error about 16-fold (a linear hold would cut it 4-fold)."""
     errors = []
     for dt in (0.1, 0.05):
         ts = np.arange(0.0, 20.0 + dt / 2, dt)
-        values = np.sin(2.0 * ts)[:, None]
+        values = np.column_stack([np.sin(2.0 * ts), np.cos(0.7 * ts)])
+        spline = HermiteSpline(ts, values)
         probe = np.linspace(1.0, 19.0, 777)
-        approx = np.array([cubic_hermite(ts, values, t)[0] for t in probe])
-        errors.append(np.max(np.abs(approx - np.sin(2.0 * probe))))
-        # exact at the samples
-        assert cubic_hermite(ts, values, ts[37])[0] == values[37, 0]
-    assert errors[0] < 2e-4  # a linear hold: (omega dt)^2 / 8 = 5e-3
-    assert 6.5 < errors[0] / errors[1] < 10.0
+        approx = np.array([spline(t) for t in probe])
+        exact = np.column_stack([np.sin(2.0 * probe), np.cos(0.7 * probe)])
+        errors.append(np.max(np.abs(approx - exact)))
+        np.testing.assert_array_equal(spline(ts[37]), values[37])  # exact at the samples
+    assert errors[0] < 6e-6  # a linear hold: (omega dt)^2 / 8 = 5e-3
+    assert 12.0 < errors[0] / errors[1] < 20.0
+
+
+def test_vectorised_slopes_equal_the_lagrange_derivative_on_uneven_times():
+    rng = np.random.default_rng(3)
+    ts = np.cumsum(rng.uniform(0.05, 0.15, size=40))
+    values = np.column_stack([np.sin(ts), ts ** 4])  # a quartic: 5-point slopes exact
+    spline = HermiteSpline(ts, values)
+    np.testing.assert_allclose(spline.slopes, node_slopes(ts, values), rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(spline.slopes[:, 1], 4 * ts ** 3, rtol=1e-8)

@@ -72,19 +72,69 @@ def cmd_run(args):
               file=sys.stderr)
         return EXIT_FAILED
     if not args.quiet:
-        s = result.summary
-        onsets = ", ".join(f"{d['signal']} at {d['time']:.1f} s" for d in s["detections"])
-        last = s["isolations"][-1] if s["isolations"] else None
-        print(f"fdi-drake: detections: {onsets or 'none'}", file=sys.stderr)
-        if last:
-            found = {"fault": f"k = {last['k']}, faulty = {last['faulty']}",
-                     "healthy": "k = 0 (healthy)", "undecided": "undecided",
-                     "unexplained": "unexplained (a fault is detected, but no fault set "
-                                    "explains it)"}[last["status"]]
-            print(f"fdi-drake: last isolation at {last['time']:.0f} s: {found}",
-                  file=sys.stderr)
-        print(f"fdi-drake: {scenario.duration / s['wall_time_s']:.0f} simulated s per wall s; "
-              f"wrote {out}", file=sys.stderr)
+        _print_findings(result.summary, scenario.duration, out)
+    return 0
+
+
+def _print_findings(summary, duration, out):
+    onsets = ", ".join(f"{d['signal']} at {d['time']:.1f} s" for d in summary["detections"])
+    last = summary["isolations"][-1] if summary["isolations"] else None
+    print(f"fdi-drake: detections: {onsets or 'none'}", file=sys.stderr)
+    if last:
+        found = {"fault": f"k = {last['k']}, faulty = {last['faulty']}",
+                 "healthy": "k = 0 (healthy)", "undecided": "undecided",
+                 "unexplained": "unexplained (a fault is detected, but no fault set "
+                                "explains it)"}[last["status"]]
+        print(f"fdi-drake: last isolation at {last['time']:.0f} s: {found}", file=sys.stderr)
+    print(f"fdi-drake: {duration / max(summary['wall_time_s'], 1e-9):.0f} simulated s per "
+          f"wall s; wrote {out}", file=sys.stderr)
+
+
+def _read_log(path, scenario):
+    from .recorded_log import LogError, read_log
+    try:
+        return read_log(path, scenario.vehicle())
+    except LogError as e:
+        raise UsageError(str(e)) from None
+
+
+def cmd_analyze(args):
+    scenario = load_scenario(args.scenario)
+    out = _check_out_dir(args.out)
+    log = _read_log(args.log, scenario)
+    from .analyze import analyze  # Drake loads here, after the checks
+    from .run import Progress, write_outputs
+
+    if not args.quiet:
+        print(f"fdi-drake: analysing {args.log} ({len(log.t)} samples, {log.duration:g} s) "
+              f"with {args.scenario}", file=sys.stderr)
+    progress = None if args.quiet else Progress(log.duration)
+    try:
+        result = analyze(scenario, log, progress=progress)
+    finally:
+        if progress is not None:
+            progress.close()
+    write_outputs(result, out)
+    if result.error is not None:
+        print(f"fdi-drake: error: {result.error}; wrote what was logged to {out}",
+              file=sys.stderr)
+        return EXIT_FAILED
+    if not args.quiet:
+        _print_findings(result.summary, log.duration, out)
+    return 0
+
+
+def cmd_export(args):
+    scenario = load_scenario(args.scenario)
+    if Path(args.log).suffix.lower() != ".npz":
+        raise UsageError(f"{args.log}: expected a run's logs.npz")
+    out = Path(args.out)
+    if out.is_dir() or not out.parent.resolve().is_dir():
+        raise UsageError(f"--out: {out} must be a file in an existing folder")
+    log = _read_log(args.log, scenario)
+    from .recorded_log import write_csv
+    write_csv(out, scenario.vehicle(), log)
+    print(f"fdi-drake: wrote {out} ({len(log.t)} samples)", file=sys.stderr)
     return 0
 
 
@@ -311,6 +361,21 @@ def make_parser():
     run.add_argument("--out", required=True, help="output folder")
     run.add_argument("--quiet", action="store_true", help="no progress on stderr")
     run.set_defaults(func=cmd_run)
+    analyze = sub.add_parser("analyze", help="FDI on a recorded log of q, v and commands "
+                                             "(CSV or a run's logs.npz)")
+    analyze.add_argument("log", help="CSV with a header t, q_*, v_*, xi_* (the model's "
+                                     "labels), or a run's logs.npz")
+    analyze.add_argument("--scenario", required=True,
+                         help="scenario YAML: the model, estimator, detection and isolation "
+                              "settings and nominal parameters")
+    analyze.add_argument("--out", required=True, help="output folder")
+    analyze.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    analyze.set_defaults(func=cmd_analyze)
+    export = sub.add_parser("export", help="a run's logs.npz as a CSV log for analyze")
+    export.add_argument("log", help="a run's logs.npz")
+    export.add_argument("--scenario", required=True, help="the scenario of the run (its model)")
+    export.add_argument("--out", required=True, help="CSV file to write")
+    export.set_defaults(func=cmd_export)
     diagram = sub.add_parser("diagram", help="render the FDI diagram (Graphviz source and SVG)")
     diagram.add_argument("scenario", nargs="?", help="scenario YAML (default: the paper's)")
     diagram.add_argument("--out", default="diagrams", help="output folder (default: diagrams)")

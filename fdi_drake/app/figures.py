@@ -58,8 +58,10 @@ def figure_velocity_errors(scenario, logs):
 
 
 def figure_parameter_estimates(scenario, logs):
-    """Fig. 3: theta_hat scaled onto the initial true parameters, with the truth."""
-    reference = scenario.theta_true()
+    """Fig. 3: theta_hat scaled onto the initial true parameters, with the truth (for a
+    recorded log, which has no truth: scaled onto the nominal, with the nominal)."""
+    recorded = "theta_pa" not in logs
+    reference = scenario.theta_nominal() if recorded else scenario.theta_true()
 
     def scaled_onto_reference(theta_hat):
         # Least-squares scale c(t) with c theta_hat ~ theta_true(0): the estimate is only
@@ -69,7 +71,10 @@ def figure_parameter_estimates(scenario, logs):
         return theta_hat * c[:, None]
 
     t, scaled = decimated(logs, "theta_hat", transform=scaled_onto_reference)
-    _, theta_true = decimated(logs, "theta_pa")
+    if recorded:
+        theta_true = np.broadcast_to(reference, (len(t), len(reference)))
+    else:
+        _, theta_true = decimated(logs, "theta_pa")
     model = scenario.vehicle()
     rows = (len(model.blocks) + 1) // 2  # one panel per parameter block, in two columns
     fig, axes = plt.subplots(rows, 2, figsize=(10, 8 * rows / 3), sharex=True,
@@ -86,8 +91,8 @@ def figure_parameter_estimates(scenario, logs):
         _fault_lines(ax, scenario)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")
-    fig.suptitle("normalised parameter estimates (solid) and true parameters (dashed)",
-                 fontsize=11)
+    fig.suptitle("normalised parameter estimates (solid) and "
+                 f"{'nominal' if recorded else 'true'} parameters (dashed)", fontsize=11)
     return fig
 
 

@@ -44,12 +44,19 @@ def column_names(model) -> list[str]:
 
 
 def write_csv(path, model, log: RecordedLog):
-    """Write `log` as CSV (full float precision: ``repr`` round-trips float64 exactly)."""
+    """Write `log` as CSV (``repr`` of each float64, which reads back exactly), through a
+    temporary file beside `path`, so an interrupted write leaves no half-written log."""
+    path = Path(path)
+    partial = path.with_name(f".{path.name}.partial")
     data = np.column_stack([log.t, log.q, log.v, log.xi])
-    with open(path, "w", newline="") as f:
-        f.write(", ".join(column_names(model)) + "\n")
-        for row in data:
-            f.write(",".join(repr(float(x)) for x in row) + "\n")
+    try:
+        with open(partial, "w", newline="") as f:
+            f.write(", ".join(column_names(model)) + "\n")
+            for row in data:
+                f.write(",".join(repr(float(x)) for x in row) + "\n")
+        partial.replace(path)
+    finally:
+        partial.unlink(missing_ok=True)
 
 
 def _check(log: RecordedLog, model) -> RecordedLog:
@@ -82,9 +89,7 @@ def read_csv(path, model) -> RecordedLog:
     src = str(path)
     try:
         with open(path, newline="") as f:
-            reader = csv.reader(f)
-            header = [h.strip() for h in next(reader, [])]
-            rows = list(reader)
+            header = [h.strip() for h in next(csv.reader(f), [])]
     except (OSError, UnicodeDecodeError) as e:
         raise LogError(f"{src}: cannot read: {getattr(e, 'strerror', None) or e}") from None
     if not header:
@@ -100,18 +105,42 @@ def read_csv(path, model) -> RecordedLog:
         shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
         raise LogError(f"{src}: missing column(s) {shown} for model {model.name}{hint}")
     columns = [header.index(c) for c in wanted]
-    data = np.empty((len(rows), len(wanted)))
-    for r, row in enumerate(rows):
-        if len(row) != len(header):
-            raise LogError(f"{src}: line {r + 2} has {len(row)} fields, the header {len(header)}")
-        try:
-            data[r] = [float(row[c]) for c in columns]
-        except ValueError:
-            bad = next(row[c] for c in columns if not _is_float(row[c]))
-            raise LogError(f"{src}: line {r + 2}: {bad.strip()!r} is not a number") from None
+    try:  # numpy's C parser: a day-long log (10^6 rows) in bounded memory
+        data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=columns, ndmin=2,
+                          dtype=float)
+        widths_ok = True
+    except ValueError:
+        data, widths_ok = None, False
+    if not widths_ok or not _rows_have_width(path, len(header)):
+        _raise_first_bad_row(path, src, header, columns)
     nq, nv = model.nq, model.nv
     return _check(RecordedLog(data[:, 0], data[:, 1:1 + nq], data[:, 1 + nq:1 + nq + nv],
                               data[:, 1 + nq + nv:], src), model)
+
+
+def _rows_have_width(path, width):
+    """Every data line has `width` fields (np.loadtxt with usecols would not notice an
+    extra one)."""
+    with open(path) as f:
+        next(f)
+        return all(line.count(",") == width - 1 for line in f if line.strip())
+
+
+def _raise_first_bad_row(path, src, header, columns):
+    """The precise one-line error for the first malformed data line (slow path)."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        next(reader)
+        for r, row in enumerate(reader):
+            if not row:
+                continue
+            if len(row) != len(header):
+                raise LogError(f"{src}: line {r + 2} has {len(row)} fields, the header "
+                               f"{len(header)}")
+            for c in columns:
+                if not _is_float(row[c]):
+                    raise LogError(f"{src}: line {r + 2}: {row[c].strip()!r} is not a number")
+    raise LogError(f"{src}: not a CSV log of numbers")
 
 
 def _is_float(text):
@@ -175,25 +204,3 @@ def read_log(path, model) -> RecordedLog:
     if path.suffix.lower() in (".csv", ".txt"):
         return read_csv(path, model)
     raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")
-
-
-def cubic_hermite(t_samples, values, t):
-    """values at time t, interpolated by a cubic Hermite spline with finite-difference
-    (Catmull-Rom) slopes: error O(dt^3) for smooth signals (1.3e-4 for the paper's fastest
-    command, sin(2 t), sampled at 0.1 s), where a linear hold would be off by
-    (omega dt)^2 / 8 = 0.5 %, which biases the thrust estimates. Held at the ends outside the samples."""
-    n = len(t_samples)
-    if t <= t_samples[0]:
-        return values[0]
-    if t >= t_samples[-1]:
-        return values[-1]
-    k = int(np.searchsorted(t_samples, t, side="right")) - 1
-    t0, t1 = t_samples[k], t_samples[k + 1]
-    h = t1 - t0
-    y0, y1 = values[k], values[k + 1]
-    m0 = (y1 - values[k - 1]) / (t1 - t_samples[k - 1]) if k > 0 else (y1 - y0) / h
-    m1 = (values[k + 2] - y0) / (t_samples[k + 2] - t0) if k + 2 < n else (y1 - y0) / h
-    s = (t - t0) / h
-    s2, s3 = s * s, s * s * s
-    return ((2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * h * m0
-            + (-2 * s3 + 3 * s2) * y1 + (s3 - s2) * h * m1)

@@ -52,7 +52,7 @@ class Progress:
 
 
 def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
-             log_directory=None) -> RunResult:
+             log_directory=None, fdi=None) -> RunResult:
     """Simulate the scenario to its duration, or until the model diverges.
 
     `progress(t)` is called after each chunk of simulated time. A run whose estimate
@@ -60,8 +60,10 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
     hold what was recorded up to then. The logs are a `LogStore` (temporary files in
     `log_directory`): with `stream_logs` the sinks are emptied into it after every
     chunk, so memory does not grow with the run's length; without, once at the end.
+    `fdi` is the diagram to run (default: the scenario's `build_fdi_diagram`;
+    ``fdi-drake analyze`` passes a `build_replay_diagram` of a recorded log).
     """
-    fdi = build_fdi_diagram(scenario)
+    fdi = build_fdi_diagram(scenario) if fdi is None else fdi
     simulator = make_simulator(fdi, scenario)
     logs = LogStore.for_loggers(fdi.loggers, log_directory)
     chunk = chunk or max(scenario.duration / 100.0, scenario.log_period)

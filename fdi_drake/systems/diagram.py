@@ -28,6 +28,7 @@ from . import (
     add_sensors,
     seed_random_source,
 )
+from .log_playback import LogPlayback
 
 #: Logged signals: name -> (system attribute of FdiDiagram, output port name).
 LOGGED_SIGNALS = {
@@ -195,6 +196,48 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     diagram = builder.Build()
     diagram.set_name(f"fdi_{model.name}")
     return FdiDiagram(diagram=diagram, loggers=loggers, random_sources=random_sources, **parts)
+
+
+@dataclass
+class ReplayDiagram:
+    """A recorded log played through the FDI systems (`build_replay_diagram`)."""
+    diagram: Diagram
+    playback: LogPlayback
+    estimator: NsAidEstimator | RlsEstimator | EkfEstimator
+    detector: NominalModelDetector
+    isolator: QsFiIsolator
+    loggers: dict[str, VectorLogSink]
+    random_sources: list = field(default_factory=list)  # none: a log has its own noise
+
+    def seed_random_sources(self, root_context):
+        pass
+
+
+#: What a replay logs: the log's signals and everything the FDI systems output.
+REPLAYED_SIGNALS = {
+    "xi": ("playback", "xi"), "q": ("playback", "q"), "v": ("playback", "v"),
+    **{name: where for name, where in LOGGED_SIGNALS.items()
+       if where[0] in ("estimator", "detector", "isolator")},
+}
+
+
+def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
+    """The FDI systems of `scenario` (`add_fdi_systems`, as in the simulated study) fed
+    by a RecordedLog's q, v and xi (``LogPlayback``), with a VectorLogSink per signal."""
+    model = scenario.vehicle()
+    builder = DiagramBuilder()
+    playback = builder.AddNamedSystem("log_playback", LogPlayback(log))
+    fdi = add_fdi_systems(builder, model, scenario, playback.GetOutputPort("q"),
+                          playback.GetOutputPort("v"), playback.GetOutputPort("xi"))
+    parts = dict(playback=playback, estimator=fdi.estimator, detector=fdi.detector,
+                 isolator=fdi.isolator)
+    signals = dict(REPLAYED_SIGNALS)
+    if fdi.detector.HasOutputPort("sampled_residuals"):
+        signals["sampled_residuals"] = ("detector", "sampled_residuals")
+    loggers = add_loggers(builder, parts, signals, scenario.log_period)
+    diagram = builder.Build()
+    diagram.set_name(f"fdi_{model.name}_replay")
+    return ReplayDiagram(diagram=diagram, loggers=loggers, **parts)
 
 
 def make_simulator(fdi: FdiDiagram, scenario: Scenario) -> Simulator:

@@ -3,29 +3,29 @@
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..app.recorded_log import RecordedLog, cubic_hermite
+from ..fdi.interpolation import HermiteSpline
 
 
 class LogPlayback(LeafSystem):
-    """Outputs ``q`` (nq), ``v`` (nv) and ``xi`` (nu): a RecordedLog's samples,
-    interpolated in time by a cubic Hermite spline (``recorded_log.cubic_hermite``) and
-    held outside the log. Outputs depend on time only; no state, no inputs.
+    """Outputs ``q`` (nq), ``v`` (nv) and ``xi`` (nu): a recorded log's samples (`log`
+    has `t` (n,) and `q`, `v`, `xi` (n, width)), interpolated in time by a cubic Hermite
+    spline (``fdi.interpolation.HermiteSpline``) and held outside the log. The log plays
+    from t = 0 at its first sample (`start_time` is that sample's time stamp). Outputs
+    depend on time only; no state, no inputs.
     """
 
-    def __init__(self, log: RecordedLog):
+    def __init__(self, log):
         super().__init__()
-        self._t = np.ascontiguousarray(log.t, dtype=float)
-        # Shift to the log's start, so a log that starts at t0 != 0 plays from t = 0.
-        self.start_time = float(self._t[0])
-        self._t = self._t - self.start_time
-        self._signals = {name: np.ascontiguousarray(getattr(log, name), dtype=float)
-                         for name in ("q", "v", "xi")}
-        for name, values in self._signals.items():
-            self.DeclareVectorOutputPort(
-                name, values.shape[1], self._make_calc(values),
-                prerequisites_of_calc={self.time_ticket()})
+        t = np.ascontiguousarray(log.t, dtype=float)
+        self.start_time = float(t[0])
+        self._t = t - self.start_time
+        for name in ("q", "v", "xi"):
+            spline = HermiteSpline(self._t, getattr(log, name))
+            self.DeclareVectorOutputPort(name, spline.values.shape[1], self._make_calc(spline),
+                                         prerequisites_of_calc={self.time_ticket()})
 
-    def _make_calc(self, values):
+    @staticmethod
+    def _make_calc(spline):
         def calc(context, output: BasicVector):
-            output.SetFromVector(cubic_hermite(self._t, values, context.get_time()))
+            output.SetFromVector(spline(context.get_time()))
         return calc

@@ -1,0 +1,45 @@
+"""FDI on recorded data: ``fdi-drake analyze LOG --scenario SCENARIO.yaml --out DIR``.
+
+The log's measured q, v and commands xi (``recorded_log``) drive the same FDI systems as
+the simulated study (``systems.diagram.build_replay_diagram``, which uses
+`add_fdi_systems`), with the scenario's estimator, detection and isolation settings and
+its nominal parameters; the scenario's plant, faults, sensors and current are not used
+(the log is the vehicle). The outputs are a run's (summary.json, logs.npz, figures,
+diagram, scenario.yaml), without the true parameters.
+"""
+
+import dataclasses
+
+from .recorded_log import RecordedLog, read_log, write_csv
+from .scenario import Scenario
+
+
+def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:
+    """The scenario as the analysis runs it: the log's duration, no faults, sensors or
+    current (those are the simulated vehicle's, and the log already has them)."""
+    return dataclasses.replace(scenario, duration=log.duration, faults=[],
+                               sensors=type(scenario.sensors)(),
+                               current=type(scenario.current)())
+
+
+def analyze(scenario: Scenario, log: RecordedLog, progress=None):
+    """Replay `log` through the FDI systems of `scenario`: a RunResult (``app.run``)
+    whose summary also names the log and the time stamp it started at."""
+    from ..systems.diagram import build_replay_diagram
+    from .run import simulate
+
+    scenario = analysis_scenario(scenario, log)
+    fdi = build_replay_diagram(scenario, log)
+    result = simulate(scenario, progress=progress, fdi=fdi)
+    result.summary["log"] = log.source
+    result.summary["log_start_time"] = fdi.playback.start_time
+    return result
+
+
+def export_csv(logs_npz, scenario: Scenario, out_csv) -> RecordedLog:
+    """A run's logs.npz as a CSV log (the measured q, v when it had sensors), the form a
+    vehicle's own logger would write: what ``fdi-drake analyze`` reads."""
+    model = scenario.vehicle()
+    log = read_log(logs_npz, model)
+    write_csv(out_csv, model, log)
+    return log
