@@ -1,6 +1,7 @@
 """Interpolation of sampled signals (a recorded log played back in continuous time)."""
 
 import numpy as np
+from numba import njit
 
 
 def node_slopes(t, values, half_width=2):
@@ -42,18 +43,25 @@ class HermiteSpline:
         self.slopes = _fast_slopes(self.t, self.values)
 
     def __call__(self, time):
-        t = self.t
-        if time <= t[0]:
-            return self.values[0]
-        if time >= t[-1]:
-            return self.values[-1]
-        k = int(np.searchsorted(t, time, side="right")) - 1
-        h = t[k + 1] - t[k]
-        s = (time - t[k]) / h
-        s2 = s * s
-        s3 = s2 * s
-        return ((2 * s3 - 3 * s2 + 1) * self.values[k] + (s3 - 2 * s2 + s) * h * self.slopes[k]
-                + (-2 * s3 + 3 * s2) * self.values[k + 1] + (s3 - s2) * h * self.slopes[k + 1])
+        return _hermite_at(self.t, self.values, self.slopes, float(time))
+
+
+@njit(cache=True)
+def _hermite_at(t, values, slopes, time):
+    """The spline at `time` (compiled: a replay evaluates it at every derivative
+    evaluation)."""
+    n = t.shape[0]
+    if time <= t[0]:
+        return values[0].copy()
+    if time >= t[n - 1]:
+        return values[n - 1].copy()
+    k = np.searchsorted(t, time, side="right") - 1
+    h = t[k + 1] - t[k]
+    s = (time - t[k]) / h
+    s2 = s * s
+    s3 = s2 * s
+    return ((2 * s3 - 3 * s2 + 1) * values[k] + (s3 - 2 * s2 + s) * h * slopes[k]
+            + (-2 * s3 + 3 * s2) * values[k + 1] + (s3 - s2) * h * slopes[k + 1])
 
 
 def _fast_slopes(t, values):

@@ -19,13 +19,23 @@ class LogPlayback(LeafSystem):
         t = np.ascontiguousarray(log.t, dtype=float)
         self.start_time = float(t[0])
         self._t = t - self.start_time
+        # One spline over [q, v, xi]: the three ports are read at the same times, so the
+        # last evaluation is kept (the outputs depend on time alone).
+        self._spline = HermiteSpline(self._t, np.column_stack([log.q, log.v, log.xi]))
+        self._last = (None, None)
+        start = 0
         for name in ("q", "v", "xi"):
-            spline = HermiteSpline(self._t, getattr(log, name))
-            self.DeclareVectorOutputPort(name, spline.values.shape[1], self._make_calc(spline),
+            width = np.shape(getattr(log, name))[1]
+            self.DeclareVectorOutputPort(name, width, self._make_calc(start, start + width),
                                          prerequisites_of_calc={self.time_ticket()})
+            start += width
 
-    @staticmethod
-    def _make_calc(spline):
+    def _at(self, time):
+        if self._last[0] != time:
+            self._last = (time, self._spline(time))
+        return self._last[1]
+
+    def _make_calc(self, start, stop):
         def calc(context, output: BasicVector):
-            output.SetFromVector(spline(context.get_time()))
+            output.SetFromVector(self._at(context.get_time())[start:stop])
         return calc
