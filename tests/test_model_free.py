@@ -181,3 +181,13 @@ def test_a_scenario_takes_the_model_defaults_and_gains(mass_damper):
     three_dof.model = "mass_damper"
     with pytest.raises(ScenarioError, match=r"gains: these are not mass_damper's gains"):
         validate(three_dof)
+
+
+@pytest.mark.parametrize("name", ["uuv3dof", "bluerov2_heavy"])
+def test_warm_up_calls_every_fast_form_of_the_model(name):
+    """`warm_up` (run and analyze call it before timing the simulation) goes through the
+    model's fast forms with its own sizes and gains."""
+    from fdi_drake.models import get_model
+
+    seconds = get_model(name).warm_up()
+    assert isinstance(seconds, float) and seconds >= 0.0

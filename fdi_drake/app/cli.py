@@ -60,6 +60,7 @@ def cmd_run(args):
     if not args.quiet:
         print(f"fdi-drake: running {args.scenario} ({scenario.duration:g} s simulated)",
               file=sys.stderr)
+    _warm_up(scenario, args.quiet)
     progress = None if args.quiet else Progress(scenario.duration)
     try:
         result = simulate(scenario, progress=progress)
@@ -90,6 +91,15 @@ def _print_findings(summary, duration, out):
           f"wall s; wrote {out}", file=sys.stderr)
 
 
+def _warm_up(scenario, quiet):
+    """Compile (or load from numba's cache) the model's kernels, saying so when it takes
+    a while: the first run on a machine compiles, later ones load the cache."""
+    seconds = scenario.vehicle().warm_up()
+    if not quiet and seconds > 0.5:
+        print(f"fdi-drake: compiled the {scenario.model} kernels in {seconds:.1f} s "
+              "(numba; cached for later runs)", file=sys.stderr)
+
+
 def _read_log(path, scenario):
     from .recorded_log import LogError, read_log
     try:
@@ -108,6 +118,7 @@ def cmd_analyze(args):
     if not args.quiet:
         print(f"fdi-drake: analysing {args.log} ({len(log.t)} samples, {log.duration:g} s) "
               f"with {args.scenario}", file=sys.stderr)
+    _warm_up(scenario, args.quiet)
     progress = None if args.quiet else Progress(log.duration)
     try:
         result = analyze(scenario, log, progress=progress)

@@ -63,6 +63,7 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
     `fdi` is the diagram to run (default: the scenario's `build_fdi_diagram`;
     ``fdi-drake analyze`` passes a `build_replay_diagram` of a recorded log).
     """
+    compile_time = scenario.vehicle().warm_up()  # numba: compiled once, cached on disk
     fdi = build_fdi_diagram(scenario) if fdi is None else fdi
     simulator = make_simulator(fdi, scenario)
     logs = LogStore.for_loggers(fdi.loggers, log_directory)
@@ -93,6 +94,7 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
     integrator = simulator.get_integrator()
     stats = {"steps": integrator.get_num_steps_taken(),
              "derivative_evaluations": integrator.get_num_derivative_evaluations()}
+    stats["kernel_warm_up_s"] = compile_time
     return RunResult(scenario, fdi, logs, summary, error, stats)
 
 

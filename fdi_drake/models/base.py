@@ -212,6 +212,23 @@ class VehicleModel:
                               - np.asarray(self.acceleration(theta, q, down, xi))) / (2 * step)
         return jacobian
 
+    def warm_up(self) -> float:
+        """Call every fast form once (numba compiles, or loads its cache, on the first
+        call), so a run's timing starts after it; the seconds it took."""
+        import time
+        start = time.perf_counter()
+        theta = np.asarray(self.theta_true, dtype=float)
+        q, v = np.asarray(self.q0, dtype=float), np.asarray(self.v0, dtype=float) + 0.1
+        xi = np.full(self.nu, 0.1)
+        current = np.zeros(len(self.current_labels))
+        gains = np.array([float(self.default_gains[n]) for n in self.gain_names])
+        self.plant_rates(theta, q, v, xi)
+        self.plant_rates(theta, q, v, xi, current)
+        self.acceleration(theta, q, v, xi, v)
+        self.observer_acceleration(theta, float(gains[0]), q, v, xi, v)
+        self.nsaid_rates(gains, q, v, xi, v, theta)
+        return time.perf_counter() - start
+
     def normalize_q(self, q) -> np.ndarray:
         """q with any unit-norm part (a quaternion) renormalised; identity by default."""
         return np.asarray(q, dtype=float)
