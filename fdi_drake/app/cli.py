@@ -51,19 +51,24 @@ def cmd_run(args):
     out = _check_out_dir(args.out)
     for note in scenario_warnings(scenario, args.scenario):
         print(f"fdi-drake: warning: {note}", file=sys.stderr)
-    from .run import (  # Drake loads here, after the checks
-        Progress,
-        simulate,
-        write_outputs,
-    )
+    from .run import simulate  # Drake loads here, after the checks
 
     if not args.quiet:
         print(f"fdi-drake: running {args.scenario} ({scenario.duration:g} s simulated)",
               file=sys.stderr)
-    _warm_up(scenario, args.quiet)
-    progress = None if args.quiet else Progress(scenario.duration)
+    return _simulate_and_write(scenario, scenario.duration, out, args.quiet,
+                               lambda progress: simulate(scenario, progress=progress))
+
+
+def _simulate_and_write(scenario, duration, out, quiet, simulate):
+    """`simulate(progress)` with a progress bar, its outputs written to `out`, and what it
+    found on stderr: the exit status of run and analyze."""
+    from .run import Progress, write_outputs
+
+    _warm_up(scenario, quiet)
+    progress = None if quiet else Progress(duration)
     try:
-        result = simulate(scenario, progress=progress)
+        result = simulate(progress)
     finally:
         if progress is not None:
             progress.close()
@@ -72,8 +77,8 @@ def cmd_run(args):
         print(f"fdi-drake: error: {result.error}; wrote what was logged to {out}",
               file=sys.stderr)
         return EXIT_FAILED
-    if not args.quiet:
-        _print_findings(result.summary, scenario.duration, out)
+    if not quiet:
+        _print_findings(result.summary, duration, out)
     return 0
 
 
@@ -113,26 +118,12 @@ def cmd_analyze(args):
     out = _check_out_dir(args.out)
     log = _read_log(args.log, scenario)
     from .analyze import analyze  # Drake loads here, after the checks
-    from .run import Progress, write_outputs
 
     if not args.quiet:
         print(f"fdi-drake: analysing {args.log} ({len(log.t)} samples, {log.duration:g} s) "
               f"with {args.scenario}", file=sys.stderr)
-    _warm_up(scenario, args.quiet)
-    progress = None if args.quiet else Progress(log.duration)
-    try:
-        result = analyze(scenario, log, progress=progress)
-    finally:
-        if progress is not None:
-            progress.close()
-    write_outputs(result, out)
-    if result.error is not None:
-        print(f"fdi-drake: error: {result.error}; wrote what was logged to {out}",
-              file=sys.stderr)
-        return EXIT_FAILED
-    if not args.quiet:
-        _print_findings(result.summary, log.duration, out)
-    return 0
+    return _simulate_and_write(scenario, log.duration, out, args.quiet,
+                               lambda progress: analyze(scenario, log, progress=progress))
 
 
 def cmd_export(args):
