@@ -132,7 +132,8 @@ def system_names(fdi):
 
 def test_off_by_default_no_extra_systems_or_ports():
     base = build_fdi_diagram(Scenario())
-    core = ["control_input", "detector", "estimator", "fault_injector", "isolator", "plant"]
+    core = ["control_input", "detector", "estimator", "fault_injector", "isolator", "plant",
+            "plant_state_split"]
     assert system_names(base) == sorted(core + [f"log_{name}" for name in LOGGED_SIGNALS])
     assert base.sensors is None and base.current is None and base.random_sources == []
     assert base.plant.num_input_ports() == 2  # xi, theta_pa: no current port

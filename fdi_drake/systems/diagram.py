@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, Sine, VectorLogSink
 
 from ..fdi.detection import Statistic
 from ..fdi.faults import FaultSchedule, ParameterFault
@@ -170,8 +170,12 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     if with_current:
         current = add_current(builder, plant.GetInputPort("current"), scenario.current)
         random_sources.append((current, scenario.current.seed))
-    # What the FDI systems see: the plant's state, or with sensors its measurement.
-    measured_q, measured_v = plant.GetOutputPort("q"), plant.GetOutputPort("v")
+    # What the FDI systems see: the plant's state, or with sensors its measurement. The
+    # state reaches them through the plant's C++ state port and a C++ Demultiplexer, so
+    # the ~50 derivative evaluations per simulated second make no Python output calls.
+    split = builder.AddNamedSystem("plant_state_split", Demultiplexer([model.nq, model.nv]))
+    builder.Connect(plant.GetOutputPort("x"), split.get_input_port(0))
+    measured_q, measured_v = split.get_output_port(0), split.get_output_port(1)
     sensors = None
     if scenario.sensors.enabled():
         sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)

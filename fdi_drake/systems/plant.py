@@ -22,7 +22,9 @@ class VehiclePlant(LeafSystem):
     velocity, m/s): the drag then acts on the velocity relative to the water (the model's
     `relative_velocity`). Without it the plant is the still-water model, at no cost.
     Output ports: ``q`` (nq) and ``v`` (nv, over ground): state only, so the plant has no
-    direct feedthrough. Continuous state: [q, v] (`plant_state_view`).
+    direct feedthrough; ``x`` = [q, v] (nq + nv), the state itself, computed in C++ (no
+    Python call per evaluation: what the FDI systems read, through a Demultiplexer).
+    Continuous state: [q, v] (`plant_state_view`).
     """
 
     def __init__(self, model, q0=None, v0=None, with_current=False):
@@ -36,7 +38,8 @@ class VehiclePlant(LeafSystem):
         self._theta = self.DeclareVectorInputPort("theta_pa", model.num_parameters)
         self._current = (self.DeclareVectorInputPort("current", len(model.current_labels))
                          if with_current else None)
-        self.DeclareContinuousState(BasicVector(np.concatenate([q0, v0]).astype(float)))
+        state = self.DeclareContinuousState(BasicVector(np.concatenate([q0, v0]).astype(float)))
+        self.DeclareStateOutputPort("x", state)
         self.DeclareVectorOutputPort("q", nq, self._calc_q,
                                      prerequisites_of_calc={self.xc_ticket()})
         self.DeclareVectorOutputPort("v", nv, self._calc_v,
