@@ -16,7 +16,7 @@ from fdi_drake.app.scenario import (
 )
 from fdi_drake.fdi import ekf
 from fdi_drake.fdi.detection import DETECTION_FIELDS
-from fdi_drake.fdi.nsaid import NsAidGains
+from fdi_drake.fdi.nsaid import EstimatorDiverged, NsAidGains
 from fdi_drake.models import reference_nsaid_rates
 from fdi_drake.models.uuv3dof import MODEL as UUV3DOF
 from fdi_drake.systems import (
@@ -42,7 +42,7 @@ def model(request, mass_damper):
 def test_systems_are_sized_by_the_model(model):
     nq, nv, nu, p = model.nq, model.nv, model.nu, model.num_parameters
     plant = VehiclePlant(model)
-    assert ports(plant) == ({"xi": nu, "theta_pa": p}, {"q": nq, "v": nv})
+    assert ports(plant) == ({"xi": nu, "theta_pa": p}, {"q": nq, "v": nv, "x": nq + nv})
     assert plant.CreateDefaultContext().num_continuous_states() == nq + nv
     with_current = VehiclePlant(model, with_current=True)
     assert ports(with_current)[0]["current"] == len(model.current_labels)
@@ -91,6 +91,26 @@ def test_model_rates_are_the_reference_laws(model, trial):
     np.testing.assert_allclose(model.nsaid_rates(gains, q, v, xi, vhat, theta_hat),
                                reference_nsaid_rates(model, gains, q, v, xi, vhat, theta_hat),
                                rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_state_rates_are_the_rates_and_refuse_a_non_finite_state(model, bad):
+    # The estimator's one call per evaluation (3-DOF: compiled with its check; the fake
+    # model: the base class) gives nsaid_rates on [vhat, theta_hat], and diverges on
+    # any non-finite entry of either part.
+    rng = np.random.default_rng(3)
+    theta_hat = np.abs(model.theta_initial_estimate + 0.1 * rng.normal(size=model.num_parameters))
+    q, v = rng.normal(size=model.nq), rng.normal(size=model.nv)
+    xi, vhat = rng.normal(size=model.nu), v + 0.1 * rng.normal(size=model.nv)
+    gains = model.gain_vector(model.default_gains)
+    state = np.concatenate([vhat, theta_hat])
+    np.testing.assert_array_equal(model.nsaid_state_rates(gains, q, v, xi, state),
+                                  model.nsaid_rates(gains, q, v, xi, vhat, theta_hat))
+    for i in (0, model.nv, len(state) - 1):
+        broken = state.copy()
+        broken[i] = bad
+        with pytest.raises(EstimatorDiverged, match="not finite"):
+            model.nsaid_state_rates(gains, q, v, xi, broken)
 
 
 def test_generic_rls_signals_and_ekf_jacobians_for_the_fake_model(mass_damper):

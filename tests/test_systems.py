@@ -37,7 +37,7 @@ XI = np.array([0.8, -0.5, 0.3])
 
 def test_plant_ports_state_and_derivatives():
     plant = VehiclePlant(MODEL)
-    assert ports(plant) == ({"xi": 3, "theta_pa": 34}, {"q": 3, "v": 3})
+    assert ports(plant) == ({"xi": 3, "theta_pa": 34}, {"q": 3, "v": 3, "x": 6})
     context = plant.CreateDefaultContext()
     assert context.num_continuous_states() == 6
     np.testing.assert_array_equal(context.get_continuous_state_vector().CopyToVector(), 0.0)
@@ -50,10 +50,13 @@ def test_plant_ports_state_and_derivatives():
     np.testing.assert_allclose(xdot[:3], [c * V[0] + s * V[1], -s * V[0] + c * V[1], V[2]])
     residual = uuv3dof.direct_form_residual(PAPER_TRUE, xdot[3:], V, Q, XI)
     np.testing.assert_allclose(residual, 0.0, atol=1e-12)
+    np.testing.assert_array_equal(plant.GetOutputPort("q").Eval(context), Q)
+    np.testing.assert_array_equal(plant.GetOutputPort("v").Eval(context), V)
+    np.testing.assert_array_equal(plant.GetOutputPort("x").Eval(context), np.concatenate([Q, V]))
     # Output ports read the state only: no direct feedthrough.
     for i in range(2):
-        assert not plant.HasDirectFeedthrough(input_port=i, output_port=0)
-        assert not plant.HasDirectFeedthrough(input_port=i, output_port=1)
+        for j in range(3):
+            assert not plant.HasDirectFeedthrough(input_port=i, output_port=j)
 
 
 def test_estimator_ports_state_and_derivatives():

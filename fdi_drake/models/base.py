@@ -30,9 +30,12 @@ A new model is one folder under ``fdi_drake/models/`` with a subclass of `Vehicl
 filling in the attributes and methods below, registered in ``fdi_drake.models.MODELS``.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from ..fdi.nsaid import EstimatorDiverged
 
 
 @dataclass(frozen=True)
@@ -197,6 +200,16 @@ class VehicleModel:
         """(vhat_dot, theta_hat_dot) (nv + p): the compiled form of
         `reference_nsaid_rates`; the base class falls back to the reference."""
         return reference_nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat)
+
+    def nsaid_state_rates(self, gain_vector, q, v, xi, state) -> np.ndarray:
+        """`nsaid_rates` on the estimator's whole state [vhat, theta_hat] (float64 arrays,
+        as the NsAidEstimator passes them), raising EstimatorDiverged if it is not finite:
+        one call per derivative evaluation, so a model may compile the check with the laws."""
+        state = np.asarray(state, dtype=float)
+        if not math.isfinite(state.sum()):  # one sum: NaN and inf both survive it
+            raise EstimatorDiverged("NS-AID state is not finite")
+        return np.asarray(self.nsaid_rates(gain_vector, q, v, xi, state[:self.nv],
+                                           state[self.nv:]), dtype=float)
 
     def acceleration_jacobian_v(self, theta, q, v, xi) -> np.ndarray:
         """d vdot / d v (nv x nv) in still water; central differences unless a model

@@ -1,7 +1,5 @@
 """The NS-AID estimator as a Drake system, for any `VehicleModel`."""
 
-import math
-
 import numpy as np
 from pydrake.common.containers import namedview
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -36,7 +34,7 @@ class NsAidEstimator(LeafSystem):
         gains = NsAidGains.for_model(model) if gains is None else gains
         vhat0 = model.v0 if vhat0 is None else vhat0
         nv = self._nv = model.nv
-        self.gains = gains.vector(model)
+        self.gains = np.array(gains.vector(model), dtype=float)  # the kernels' type
         # None keeps the paper's laws exactly (and their cost) when nothing robust is set.
         self._robust = ((float(gains.dead_zone), float(gains.leakage),
                          [float(x) for x in theta_hat0]) if gains.robust() else None)
@@ -50,27 +48,31 @@ class NsAidEstimator(LeafSystem):
         self.DeclareVectorOutputPort("vhat", nv, self._calc_vhat, prerequisites_of_calc=state_only)
         self.DeclareVectorOutputPort("theta_hat", model.num_parameters, self._calc_theta_hat,
                                      prerequisites_of_calc=state_only)
-        self.DeclareVectorOutputPort("dv", nv, self._calc_dv)
+        self.DeclareVectorOutputPort("dv", nv, self._calc_dv, prerequisites_of_calc={
+            self.xc_ticket(), self.input_port_ticket(self._v.get_index())})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = continuous_state_array(context)
-        if not math.isfinite(x.sum()):  # one sum: NaN and inf both survive it
-            raise EstimatorDiverged(f"NS-AID state is not finite at t = {context.get_time():.6g} s")
-        nv = self._nv
-        q, v, xi = (input_array(self._q, context), input_array(self._v, context),
-                    input_array(self._xi, context))
-        rates = self.model.nsaid_rates(self.gains, q, v, xi, x[:nv], x[nv:])
+        v = input_array(self._v, context)
+        try:  # the model checks the state is finite in the same (compiled) call
+            rates = self.model.nsaid_state_rates(self.gains, input_array(self._q, context), v,
+                                                 input_array(self._xi, context), x)
+        except EstimatorDiverged:
+            raise EstimatorDiverged(
+                f"NS-AID state is not finite at t = {context.get_time():.6g} s") from None
         if self._robust is not None:
-            rates = robust_rates(rates, nv, *self._robust, v.tolist(), x[:nv].tolist(),
-                                 x[nv:].tolist(), self._non_negative)
-        derivatives.get_mutable_vector().SetFromVector(np.asarray(rates, dtype=float))
+            nv = self._nv
+            rates = np.array(robust_rates(rates, nv, *self._robust, v.tolist(),
+                                          x[:nv].tolist(), x[nv:].tolist(),
+                                          self._non_negative))
+        derivatives.SetFromVector(rates)
 
     def _calc_vhat(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[:self._nv])
+        output.SetFromVector(continuous_state_array(context)[:self._nv])
 
     def _calc_theta_hat(self, context, output: BasicVector):
-        output.SetFromVector(context.get_continuous_state_vector().CopyToVector()[self._nv:])
+        output.SetFromVector(continuous_state_array(context)[self._nv:])
 
     def _calc_dv(self, context, output: BasicVector):
-        vhat = context.get_continuous_state_vector().CopyToVector()[:self._nv]
-        output.SetFromVector(vhat - self._v.Eval(context))
+        output.SetFromVector(continuous_state_array(context)[:self._nv]
+                             - input_array(self._v, context))

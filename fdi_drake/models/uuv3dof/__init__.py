@@ -103,6 +103,10 @@ class Uuv3Dof(VehicleModel):
         return kernels.nsaid_rates(_array(gain_vector), _array(q), _array(v), _array(xi),
                                    _array(vhat), _array(theta_hat))
 
+    def nsaid_state_rates(self, gain_vector, q, v, xi, state):
+        # The estimator's hot path passes float64 arrays: straight to the kernel.
+        return kernels.nsaid_state_rates(gain_vector, q, v, xi, state)
+
     def regressor_signals(self, v, q, xi):
         return regressor_signals.regressor_signals(_floats(v), _floats(q), _floats(xi))
 

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ...fdi.nsaid import EstimatorDiverged
 from .dynamics import SingularMassMatrix
 from .parameters import GRAVITY
 
@@ -184,3 +185,12 @@ def nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat):
     r[31], r[32], r[33] = ka2 * s1, ka2 * s2, ka2 * s3
     r[34], r[35], r[36] = ka3 * s1, ka3 * s2, ka3 * s3
     return r
+
+
+@njit(cache=True)
+def nsaid_state_rates(gain_vector, q, v, xi, state):
+    """`nsaid_rates` on the NS-AID state [vhat, theta_hat] (3 + 34), after checking it is
+    finite (a NaN theta_hat would otherwise surface as a singular mass matrix)."""
+    if not math.isfinite(state.sum()):
+        raise EstimatorDiverged("NS-AID state is not finite")
+    return nsaid_rates(gain_vector, q, v, xi, state[:3], state[3:])
