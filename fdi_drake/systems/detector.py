@@ -1,5 +1,6 @@
 """The nominal-model detector (MB-FD) as a Drake system, for any `VehicleModel`."""
 
+import math
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
@@ -51,7 +52,7 @@ class NominalModelDetector(LeafSystem):
         self.model = model
         nv = model.nv
         v0 = model.v0 if v0 is None else v0
-        self._theta = [float(x) for x in theta_nominal]  # a list: the fast path of the 3-DOF
+        self._theta = np.array(theta_nominal, dtype=float)  # the kernels' type
         self._alpha = float(alpha)
         self.thresholds = (float(velocity_error_threshold), float(nominal_error_threshold))
         self.arm_time, self.hold_time = float(arm_time), float(hold_time)
@@ -69,9 +70,15 @@ class NominalModelDetector(LeafSystem):
             self._last_sample = self.DeclareDiscreteState(np.zeros(2 * nv + 2))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=sample_period, offset_sec=0.0, update=self._sample)
-        self.DeclareVectorOutputPort("dv_nominal", nv, self._calc_dv_nominal)
+        # Narrow prerequisites: the signals are cached between the logger's publish and
+        # the sample at the same instant, so `_sample` reads them instead of recomputing.
+        v_and_state = {self.xc_ticket(), self.input_port_ticket(self._v.get_index())}
+        self.DeclareVectorOutputPort("dv_nominal", nv, self._calc_dv_nominal,
+                                     prerequisites_of_calc=v_and_state)
         if self._memory is None:
-            self.DeclareVectorOutputPort("fault_signals", 2, self._calc_signals)
+            self._fault_signals = self.DeclareVectorOutputPort(
+                "fault_signals", 2, self._calc_signals, prerequisites_of_calc=v_and_state
+                | {self.input_port_ticket(self._dv.get_index())})
         else:
             self.DeclareVectorOutputPort("fault_signals", 2, self._calc_sampled_signals,
                                          prerequisites_of_calc={self.xd_ticket()})
@@ -82,27 +89,25 @@ class NominalModelDetector(LeafSystem):
                                          prerequisites_of_calc={self.xd_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        rates = self.model.observer_acceleration(
+        derivatives.SetFromVector(self.model.observer_acceleration(
             self._theta, self._alpha, input_array(self._q, context),
             input_array(self._v, context), input_array(self._xi, context),
-            continuous_state_array(context))
-        derivatives.get_mutable_vector().SetFromVector(np.asarray(rates, dtype=float))
+            continuous_state_array(context)))
 
     def _dv_nominal(self, context):
-        return context.get_continuous_state_vector().CopyToVector() - self._v.Eval(context)
-
-    def _signals(self, context):
-        return (float(np.linalg.norm(self._dv.Eval(context))),
-                float(np.linalg.norm(self._dv_nominal(context))))
+        return continuous_state_array(context) - input_array(self._v, context)
 
     def _calc_dv_nominal(self, context, output: BasicVector):
         output.SetFromVector(self._dv_nominal(context))
 
     def _residuals(self, context):
-        return (self._dv.Eval(context).tolist(), self._dv_nominal(context).tolist())
+        return (input_array(self._dv, context).tolist(), self._dv_nominal(context).tolist())
 
     def _calc_signals(self, context, output: BasicVector):
-        output.SetFromVector(np.array(self._signals(context)))
+        # sqrt(x . x): what np.linalg.norm computes for a vector, without its overhead.
+        dv, dv_nominal = input_array(self._dv, context), self._dv_nominal(context)
+        output.SetFromVector(np.array([math.sqrt(dv.dot(dv)),
+                                       math.sqrt(dv_nominal.dot(dv_nominal))]))
 
     def _calc_sampled_signals(self, context, output: BasicVector):
         residuals = 2 * self.model.nv
@@ -119,7 +124,7 @@ class NominalModelDetector(LeafSystem):
         d = context.get_discrete_state(self._detection).CopyToVector()
         t = context.get_time()
         if self._memory is None:
-            signals = self._signals(context)
+            signals = self._fault_signals.Eval(context).tolist()
         else:
             memory = context.get_discrete_state(self._memory).value().tolist()
             if restarts_at_arming(self.statistic) and not d[_ARMED] and t >= self.arm_time:
