@@ -82,8 +82,7 @@ class NominalModelDetector(LeafSystem):
         else:
             self.DeclareVectorOutputPort("fault_signals", 2, self._calc_sampled_signals,
                                          prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("detection", len(DETECTION_FIELDS), self._calc_detection,
-                                     prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareStateOutputPort("detection", self._detection)  # in C++: logged each sample
         if self._memory is not None:
             self.DeclareVectorOutputPort("sampled_residuals", 2 * nv, self._calc_sampled_residuals,
                                          prerequisites_of_calc={self.xd_ticket()})
@@ -116,9 +115,6 @@ class NominalModelDetector(LeafSystem):
     def _calc_sampled_residuals(self, context, output: BasicVector):
         residuals = 2 * self.model.nv
         output.SetFromVector(context.get_discrete_state(self._last_sample).value()[:residuals])
-
-    def _calc_detection(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._detection).CopyToVector())
 
     def _sample(self, context, discrete_state):
         d = context.get_discrete_state(self._detection).CopyToVector()

@@ -71,10 +71,9 @@ class QsFiIsolator(LeafSystem):
         self.DeclareVectorOutputPort("flags", p, self._calc_flags,
                                      prerequisites_of_calc=discrete)
         self.DeclareVectorOutputPort("k", 1, self._calc_k, prerequisites_of_calc=discrete)
-        self.DeclareVectorOutputPort("report", 2 + p, self._calc_report,
-                                     prerequisites_of_calc=discrete)
-        self.DeclareVectorOutputPort("theta_nominal", p, self._calc_nominal,
-                                     prerequisites_of_calc=discrete)
+        # The logged ports are the discrete state itself, computed in C++.
+        self.DeclareStateOutputPort("report", self._report)
+        self.DeclareStateOutputPort("theta_nominal", self._nominal)
 
     def _latch(self, context, discrete_state):
         discrete_state.get_mutable_vector(self._nominal).SetFromVector(
@@ -108,9 +107,3 @@ class QsFiIsolator(LeafSystem):
 
     def _calc_k(self, context, output: BasicVector):
         output.SetFromVector(context.get_discrete_state(self._report).CopyToVector()[1:2])
-
-    def _calc_report(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._report).CopyToVector())
-
-    def _calc_nominal(self, context, output: BasicVector):
-        output.SetFromVector(context.get_discrete_state(self._nominal).CopyToVector())
