@@ -33,8 +33,8 @@ from . import (
 LOGGED_SIGNALS = {
     "xi": ("control_input", "y0"),
     "theta_pa": ("fault_injector", "theta_pa"),
-    "q": ("plant", "q"),
-    "v": ("plant", "v"),
+    "q": ("plant_state_split", "y0"),  # the plant's q and v, split from its state in C++
+    "v": ("plant_state_split", "y1"),
     "vhat": ("estimator", "vhat"),
     "theta_hat": ("estimator", "theta_hat"),
     "dv": ("estimator", "dv"),
@@ -195,7 +195,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         signals["current"] = ("current", "current")
     if detector.HasOutputPort("sampled_residuals"):  # a statistic with memory
         signals["sampled_residuals"] = ("detector", "sampled_residuals")
-    loggers = add_loggers(builder, parts, signals, scenario.log_period)
+    loggers = add_loggers(builder, dict(parts, plant_state_split=split), signals,
+                          scenario.log_period)
     diagram = builder.Build()
     diagram.set_name(f"fdi_{model.name}")
     return FdiDiagram(diagram=diagram, loggers=loggers, random_sources=random_sources, **parts)

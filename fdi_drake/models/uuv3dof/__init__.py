@@ -12,6 +12,7 @@ from .parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAM
 
 
 _ARRAY = np.ndarray
+_FLOAT64 = np.dtype(np.float64)  # the builtin dtypes are singletons: `is` is the cheap test
 
 
 def _floats(x):
@@ -21,7 +22,7 @@ def _floats(x):
 
 def _array(x):
     """x as the float64 array the kernels take (the systems' views pass through)."""
-    return x if type(x) is _ARRAY and x.dtype == np.float64 else np.asarray(x, dtype=float)
+    return x if type(x) is _ARRAY and x.dtype is _FLOAT64 else np.asarray(x, dtype=float)
 
 
 class Uuv3Dof(VehicleModel):
