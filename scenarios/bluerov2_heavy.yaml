@@ -91,7 +91,7 @@ detection:
 
 # QS-FI (thresholds to calibrate for this vehicle).
 isolation:
-  method: exhaustive
+  method: relative
   eps: 0.05
   k_max: 5
   period: 10.0

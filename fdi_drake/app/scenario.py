@@ -85,7 +85,12 @@ Gains = _gains_schema(_DEFAULT)
 
 @dataclass
 class Inputs:
-    """Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j)."""
+    """Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j).
+
+    Each field is one list of nu numbers (one sinusoid per command) or, for sums of
+    sinusoids, a list of K rows of nu numbers each (all three fields then have K rows):
+    xi_j(t) = sum_k amplitude[k][j] sin(frequency[k][j] t + phase[k][j]). A file with rows
+    loads into `scenario_schema(model, summed_inputs=True)`, whose fields are typed so."""
 
     # one per command (the model's nu); defaults: the model's default_inputs
     amplitude: list[float] = field(
@@ -94,6 +99,29 @@ class Inputs:
         default_factory=lambda: list(_DEFAULT.default_inputs["frequency"]))
     phase: list[float] = field(  # rad
         default_factory=lambda: list(_DEFAULT.default_inputs["phase"]))
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(amplitude, frequency, phase) as (K, nu) arrays: K = 1 for one sinusoid each."""
+        return tuple(np.atleast_2d(np.array(getattr(self, name), dtype=float))
+                     for name in INPUT_FIELDS)
+
+
+#: The fields of `Inputs`, each one list (nu) or rows (K x nu).
+INPUT_FIELDS = ("amplitude", "frequency", "phase")
+
+
+def _summed_inputs_schema(inputs_schema):
+    """`inputs_schema` with rows of sinusoids (list[list[float]]); defaults: one row."""
+    defaults = inputs_schema()
+    return dataclasses.make_dataclass(inputs_schema.__name__, [
+        (name, list[list[float]],
+         field(default_factory=functools.partial(lambda v: [list(v)], getattr(defaults, name))))
+        for name in INPUT_FIELDS], bases=(inputs_schema,))
+
+
+def _is_rows(values) -> bool:
+    """Whether an `inputs` field's raw value is rows (sums of sinusoids)."""
+    return isinstance(values, list) and any(isinstance(v, list) for v in values)
 
 
 @dataclass
@@ -300,10 +328,16 @@ def _with_overrides(model, base, overrides):
 
 
 @functools.cache
-def scenario_schema(model_name=DEFAULT_MODEL):
+def scenario_schema(model_name=DEFAULT_MODEL, summed_inputs=False):
     """The Scenario dataclass for the model `model_name`: `Scenario` itself for the default
     model; for another, subclasses whose list defaults are sized for it and whose
-    ``gains`` are its gains."""
+    ``gains`` are its gains. `summed_inputs`: a subclass of that whose `inputs` are rows of
+    sinusoids (`Inputs`)."""
+    if summed_inputs:
+        base = scenario_schema(model_name)
+        inputs = _summed_inputs_schema(base.__dataclass_fields__["inputs"].default_factory)
+        return dataclasses.make_dataclass(base.__name__, [
+            ("inputs", inputs, field(default_factory=inputs))], bases=(base,))
     if model_name == DEFAULT_MODEL:
         return Scenario
     model = get_model(model_name)
@@ -341,9 +375,10 @@ def scenario_schema(model_name=DEFAULT_MODEL):
     )
 
 
-def new_scenario(model_name=DEFAULT_MODEL, **fields) -> Scenario:
-    """A Scenario for the model `model_name` with its defaults, `fields` set."""
-    return scenario_schema(model_name)(**fields)
+def new_scenario(model_name=DEFAULT_MODEL, summed_inputs=False, **fields) -> Scenario:
+    """A Scenario for the model `model_name` with its defaults, `fields` set
+    (`summed_inputs`: its inputs are rows of sinusoids)."""
+    return scenario_schema(model_name, summed_inputs)(**fields)
 
 
 # --------------------------------------------------------------------------- errors
@@ -477,8 +512,28 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
     commands = f"one per command: {', '.join(model.xi_labels)}"
     v_channels = ", ".join(model.v_labels)
-    for name in ("amplitude", "frequency", "phase"):
-        length(f"inputs.{name}", getattr(s.inputs, name), model.nu, commands)
+    row_counts = {}  # field -> its number of rows (sums of sinusoids)
+    for name in INPUT_FIELDS:
+        values = getattr(s.inputs, name)
+        if not _is_rows(values):
+            length(f"inputs.{name}", values, model.nu, commands)
+            continue
+        for k, row in enumerate(values):
+            if not isinstance(row, list):  # a Python-built mix of numbers and rows
+                raise error(f"inputs.{name}[{k}]", f"expected a row of {model.nu} numbers "
+                                                   f"(the other entries are rows), got {row!r}")
+            length(f"inputs.{name}[{k}]", row, model.nu, commands)
+        row_counts[name] = len(values)
+    if row_counts and (len(row_counts) < len(INPUT_FIELDS)
+                       or len(set(row_counts.values())) > 1):
+        first, count = next(iter(row_counts.items()))
+        for name in INPUT_FIELDS:
+            if row_counts.get(name) != count:
+                got = (f"{row_counts[name]} rows" if name in row_counts
+                       else "one list (a single sinusoid per command)")
+                raise error(f"inputs.{name}", f"expected {count} rows of {model.nu} numbers, "
+                                              f"as inputs.{first} (a sum of sinusoids), got "
+                                              f"{got}")
 
     for i, fault in enumerate(s.faults):
         non_negative(f"faults[{i}].time", fault.time)
@@ -634,7 +689,21 @@ def load_scenario_text(text, source="<string>") -> Scenario:
                              line=None if line is None else line.line + 1)
 
     _check_model_name(name, model_error)
-    schema = scenario_schema(name)
+    raw_inputs = document.get("inputs") if isinstance(document, dict) else None
+    summed = isinstance(raw_inputs, dict) and any(
+        _is_rows(raw_inputs.get(k)) for k in INPUT_FIELDS)
+    if summed:  # every field given must then be rows (a clear message, not the walker's)
+        for k in INPUT_FIELDS:
+            values = raw_inputs.get(k)
+            if isinstance(values, list) and not all(isinstance(v, list) for v in values):
+                mark = marks.get(id(raw_inputs), {}).get(k)
+                raise ScenarioError(
+                    "mixes rows and numbers: give one list of numbers (one sinusoid per "
+                    "command) or only rows (a sum of sinusoids)" if _is_rows(values) else
+                    "expected rows of numbers as the other inputs fields (a sum of "
+                    "sinusoids), got one list", source=source, field=f"inputs.{k}",
+                    line=None if mark is None else mark.line + 1)
+    schema = scenario_schema(name, summed)
     walker = _walker(get_model(name), marks=marks, raw=True)
     try:
         walker.walk(document, schema, "")
@@ -680,6 +749,7 @@ __all__ = [
     "Estimator",
     "Fault",
     "Gains",
+    "INPUT_FIELDS",
     "ISOLATION_METHODS",
     "Inputs",
     "Integrator",

@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, Sine, VectorLogSink
+from pydrake.systems.primitives import LogVectorOutput, MatrixGain, Sine, VectorLogSink
 
 from ..fdi.detection import Statistic
 from ..fdi.faults import FaultSchedule, ParameterFault
@@ -58,7 +58,7 @@ class FdiSystems:
 class FdiDiagram:
     """The built diagram and handles on its parts."""
     diagram: Diagram
-    control_input: Sine
+    control_input: Sine | MatrixGain  # its output is xi (a MatrixGain: sums of sinusoids)
     fault_injector: FaultInjector
     plant: VehiclePlant
     estimator: NsAidEstimator | RlsEstimator | EkfEstimator  # as estimator.method says
@@ -69,6 +69,8 @@ class FdiDiagram:
     current: CurrentSource | None = None  # None: still water (the plant has no current input)
     #: (random system, seed) pairs: `seed_random_sources` gives each its seed's noise.
     random_sources: list = field(default_factory=list)
+    #: with sums of sinusoids: the Sine of all K x nu terms that control_input sums
+    input_sinusoids: Sine | None = None
 
     def seed_random_sources(self, root_context):
         for source, seed in self.random_sources:
@@ -150,15 +152,30 @@ def add_loggers(builder, parts, signals, log_period):
     return loggers
 
 
+def add_control_input(builder, inputs, nu):
+    """The commands xi of the scenario's `inputs`: (control_input, input_sinusoids).
+
+    One sinusoid per command: a Sine (input_sinusoids None). K rows (sums of sinusoids):
+    one Sine of all K nu terms ("input_sinusoids", row by row) and a MatrixGain
+    [I I ... I] ("control_input") summing the rows: one system evaluation per step
+    instead of K Sines and an Adder."""
+    amplitude, frequency, phase = inputs.rows()
+    terms = Sine(amplitudes=amplitude.ravel(), frequencies=frequency.ravel(),
+                 phases=phase.ravel())
+    if amplitude.shape[0] == 1:
+        return builder.AddNamedSystem("control_input", terms), None
+    terms = builder.AddNamedSystem("input_sinusoids", terms)
+    total = builder.AddNamedSystem("control_input",
+                                   MatrixGain(np.tile(np.eye(nu), amplitude.shape[0])))
+    builder.Connect(terms.get_output_port(0), total.get_input_port())
+    return total, terms
+
+
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal."""
     model = scenario.vehicle()
     builder = DiagramBuilder()
-    inputs = scenario.inputs
-    control_input = builder.AddNamedSystem("control_input", Sine(
-        amplitudes=np.array(inputs.amplitude, dtype=float),
-        frequencies=np.array(inputs.frequency, dtype=float),
-        phases=np.array(inputs.phase, dtype=float)))
+    control_input, input_sinusoids = add_control_input(builder, scenario.inputs, model.nu)
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
     with_current = scenario.current.enabled()
     plant = builder.AddNamedSystem("plant", VehiclePlant(model, with_current=with_current))
@@ -182,6 +199,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
 
     parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
                  estimator=fdi.estimator, detector=detector, isolator=fdi.isolator)
+    if input_sinusoids is not None:
+        parts["input_sinusoids"] = input_sinusoids
     signals = dict(LOGGED_SIGNALS)
     if sensors is not None:
         parts["sensors"] = sensors

@@ -80,6 +80,13 @@ class BlueROV2Heavy(VehicleModel):
     scale_indices = (0,)
     q0 = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
     v0 = (0.0,) * 6
+    # One sinusoid per thruster (tools/explore_bluerov2_study.py's "single" design):
+    # horizontals slow, verticals above the roll/pitch natural frequencies (~1.7-1.9 rad/s)
+    # so roll and pitch stay moderate. The study (scenarios/bluerov2_heavy.yaml) uses sums
+    # of sinusoids, which excite heave and yaw harder.
+    default_inputs = {"amplitude": [0.15, 0.15, 0.15, 0.15, 0.12, 0.12, 0.12, 0.12],
+                      "frequency": [0.31, 0.47, 0.73, 1.13, 2.9, 3.7, 4.3, 5.3],  # rad/s
+                      "phase": [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]}  # rad
 
     # structure (numpy)
     def w_mass(self, a):
