@@ -327,14 +327,18 @@ def _with_overrides(model, base, overrides):
     return theta
 
 
-@functools.cache
 def scenario_schema(model_name=DEFAULT_MODEL, summed_inputs=False):
     """The Scenario dataclass for the model `model_name`: `Scenario` itself for the default
     model; for another, subclasses whose list defaults are sized for it and whose
     ``gains`` are its gains. `summed_inputs`: a subclass of that whose `inputs` are rows of
-    sinusoids (`Inputs`)."""
+    sinusoids (`Inputs`). One class per (model, summed_inputs), however it is called."""
+    return _scenario_schema(model_name, bool(summed_inputs))
+
+
+@functools.cache
+def _scenario_schema(model_name, summed_inputs):
     if summed_inputs:
-        base = scenario_schema(model_name)
+        base = _scenario_schema(model_name, False)
         inputs = _summed_inputs_schema(base.__dataclass_fields__["inputs"].default_factory)
         return dataclasses.make_dataclass(base.__name__, [
             ("inputs", inputs, field(default_factory=inputs))], bases=(base,))
