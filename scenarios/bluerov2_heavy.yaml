@@ -1,9 +1,8 @@
-# DRAFT: the 6-DOF BlueROV2 Heavy study (fdi_drake/models/bluerov2_heavy, MODELS-6DOF.md).
+# The 6-DOF BlueROV2 Heavy study (fdi_drake/models/bluerov2_heavy, MODELS-6DOF.md).
 # Inputs and gains chosen with tools/explore_bluerov2_study.py (a numba RK4 simulation of
 # plant + NS-AID, no Drake): `python tools/explore_bluerov2_study.py` re-measures them,
 # `--search` re-tunes the gains, `--noise 0.01 --noise-angular 0.002` adds DVL/gyro noise.
-# The detection and isolation thresholds below are the 3-DOF study's, NOT yet calibrated
-# for this vehicle.
+# Detection and isolation settings: calibrated on a fault-free run (see their sections).
 
 name: bluerov2_heavy
 model: bluerov2_heavy
@@ -76,10 +75,19 @@ faults:
     offset: {}
     ramp: 0.0
 
-# MB-FD (thresholds to calibrate for this vehicle).
+# MB-FD. Thresholds from `fdi-drake calibrate scenarios/bluerov2_heavy.yaml --hours 1.25`
+# (one fault-free run of 6000 s, armed from 1500 s; noise-free, so one run is all runs):
+# the velocity-error statistic peaks at 0.1011 after arming (the estimate is still
+# converging: 0.146 after 1000 s, 0.068 after 1900 s) and its threshold is the calibration's
+# 0.1603 (1.59 x that peak). The nominal-model residual is exactly 0 without a fault (plant
+# and nominal model are the same equations, integrated alike), so 1.5 x its peak is 0: its
+# threshold is a floor of 1 mm/s instead (any positive value detects noise-free; this
+# one is far below the vehicle's speeds, ~0.1-0.3 m/s, and above rounding).
+# arm_time 1500 s: the normalised parameter error is 0.041 there (0.118 at 500 s, 0.055 at
+# 1000 s, 0.013 at 2000 s).
 detection:
-  velocity_error_threshold: 0.02
-  nominal_error_threshold: 0.05
+  velocity_error_threshold: 0.1603
+  nominal_error_threshold: 0.001
   arm_time: 1500.0
   hold_time: 30.0
   statistic: instantaneous
@@ -89,29 +97,60 @@ detection:
   cusum_drift: 18.0
   cusum_cap: 2.0
 
-# QS-FI (thresholds to calibrate for this vehicle).
+# QS-FI: the relative method (the exhaustive search over k <= 5 of 85 parameters is 3.5e7
+# subsets per evaluation; the payload fault changes 15 parameters, so k_max 20), with the
+# settling gate. gate_rate_tol: the largest direction rate of the fault-free run after
+# arming (`fdi-drake calibrate`, as above). The per-parameter tolerances are from
+# `python tools/calibrate_bluerov2_isolation.py` (docs/bluerov2/isolation_calibration/):
+# 1.5 x each parameter's largest deviation from the scaled nominal, where the gate's rate
+# test passes after arming and the parameter had not changed, over calibration runs with
+# OTHER faults than the study's: none; T6, T7, T8 each at half thrust (2000 s); T6's run
+# then a payload of mass +10 %, drag +50 % (4000 s). (From the fault-free run alone the
+# tolerances are 2-5x tighter and, while the estimate re-converges after the T5 fault,
+# T7's column, driven alike, leaves them: reports name a37, a47, a57 for ~1500 s.)
+# The smallest isolable relative change of a parameter is its tolerance: 0.2-0.38 for the
+# T5 column (a35, a45, a55: the fault is -0.5); for the payload's +20 % mass / +30 % drag
+# only m11, m22 (0.14, 0.17) and dq2 (0.15) are below; dq4 / dq5 (roll and pitch
+# quadratic drag, barely excited at moderate roll and pitch rates) need 0.64 / 1.04.
 isolation:
   method: relative
   eps: 0.05
-  k_max: 5
+  k_max: 20
   period: 10.0
   nominal: given
   latch_time: 1900.0
   rel_tol: 0.2
   zero_floor: 0.1
-  gate: false
+  gate: true
   gate_window: 50.0
-  gate_rate_tol: 0.0005
-  rel_tols: {}
-  zero_floors: {}
+  gate_rate_tol: 0.0012
+  rel_tols: {m11: 0.139, m22: 0.174, m33: 0.229, m44: 0.254, m55: 0.339, m66: 0.225, dl1: 0.586,
+    dl3: 0.486, dl5: 0.359, dq1: 0.433, dq2: 0.154, dq3: 0.468, dq4: 0.637, dq5: 1.04,
+    dq6: 0.299, net_weight: 1.15, moment_z: 0.167, a11: 0.116, a12: 0.139, a13: 0.0756,
+    a14: 0.111, a21: 0.0943, a22: 0.0875, a23: 0.125, a24: 0.0923, a35: 0.198,
+    a36: 0.185, a37: 0.168, a38: 0.165, a41: 0.241, a42: 0.292, a43: 0.213, a44: 0.326,
+    a45: 0.366, a46: 0.345, a47: 0.157, a48: 0.311, a51: 0.215, a52: 0.145, a53: 0.22,
+    a54: 0.267, a55: 0.377, a56: 0.39, a57: 0.359, a58: 0.393, a61: 0.22, a62: 0.242,
+    a63: 0.26, a64: 0.245}
+  zero_floors: {m12: 3.82, m13: 2.8, m14: 0.581, m15: 0.637, m16: 0.349, m23: 3.62, m24: 0.641,
+    m25: 0.663, m26: 0.388, m34: 1.31, m35: 1.26, m36: 0.62, m45: 0.128, m46: 0.103,
+    m56: 0.154, dl2: 13.7, dl4: 0.489, dl6: 0.528, moment_x: 0.201, moment_y: 0.179,
+    a15: 0.124, a16: 0.173, a17: 0.0513, a18: 0.108, a25: 0.161, a26: 0.163,
+    a27: 0.153, a28: 0.162, a31: 0.0956, a32: 0.0585, a33: 0.109, a34: 0.0721,
+    a65: 0.0138, a66: 0.0151, a67: 0.0268, a68: 0.0206}
   average_window: 0.0
   persistence: 1
 
+# Fixed-step RK3 at 0.1 s (the log period; ~10 steps per period of the fastest input,
+# 5.9 rad/s, and ~35 of the roll/pitch oscillation): checked against error-controlled
+# RK3 at accuracy 1e-3 on the first 2000 s: normalised parameter error at 500/1000/2000 s
+# 0.1181/0.0552/0.0121 here, 0.1176/0.0549/0.0120 there, estimates within 0.2 %; 3x
+# fewer derivative evaluations than error control at 1e-2 (same errors).
 integrator:
   scheme: runge_kutta3
   accuracy: 0.01
   max_step_size: 0.1
-  use_error_control: true
+  use_error_control: false
   min_step_size: 1.0e-6
 
 estimator:
