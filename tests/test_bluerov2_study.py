@@ -88,3 +88,19 @@ def test_study_isolates_the_thruster_and_no_wrong_parameter(study):
     final = set(reports(result, 5900.0, 6001.0)[-1]["faulty"])
     assert T5_CHANGED < final and len(final - T5_CHANGED) >= 2, final
     assert all(name in index for name in final)
+
+
+def test_parameter_figure_splits_only_large_blocks():
+    from fdi_drake.app.figures import MAX_PER_PANEL, _parameter_panels
+    from fdi_drake.models import get_model
+
+    for name in ("uuv3dof", "bluerov2_heavy"):
+        model = get_model(name)
+        panels = _parameter_panels(model)
+        covered = [i for _, indices, _ in panels for i in indices]
+        assert covered == list(range(model.num_parameters))  # each once, in order
+        assert all(len(indices) <= MAX_PER_PANEL for _, indices, _ in panels)
+        small = all(b.stop - b.start <= MAX_PER_PANEL for b in model.blocks)
+        assert (len(panels) == len(model.blocks)) == small
+    # the 6-DOF: M (21) in 2 parts, A (48) in 4, the other three blocks whole
+    assert len(_parameter_panels(get_model("bluerov2_heavy"))) == 9

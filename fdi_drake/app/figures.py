@@ -57,6 +57,29 @@ def figure_velocity_errors(scenario, logs):
     return fig
 
 
+#: Blocks with more parameters than this are drawn in parts (a 6-DOF model's mass matrix,
+#: 21 entries, and actuator matrix, 48): one legend of 48 entries hides its panel.
+MAX_PER_PANEL = 12
+
+
+def _parameter_panels(model):
+    """[(title, parameter indices, split)]: each block, or its parts of at most
+    MAX_PER_PANEL consecutive parameters (split True) when it is larger."""
+    panels = []
+    for block in model.blocks:
+        title = block.description.split(" (")[0]
+        size = block.stop - block.start
+        if size <= MAX_PER_PANEL:
+            panels.append((title, range(block.start, block.stop), False))
+            continue
+        parts = -(-size // MAX_PER_PANEL)
+        bounds = np.linspace(block.start, block.stop, parts + 1).round().astype(int)
+        for lo, hi in zip(bounds[:-1], bounds[1:]):
+            names = model.parameter_names
+            panels.append((f"{title}: {names[lo]}-{names[hi - 1]}", range(lo, hi), True))
+    return panels
+
+
 def figure_parameter_estimates(scenario, logs):
     """Fig. 3: theta_hat scaled onto the initial true parameters, with the truth."""
     reference = scenario.theta_true()
@@ -71,18 +94,22 @@ def figure_parameter_estimates(scenario, logs):
     t, scaled = decimated(logs, "theta_hat", transform=scaled_onto_reference)
     _, theta_true = decimated(logs, "theta_pa")
     model = scenario.vehicle()
-    rows = (len(model.blocks) + 1) // 2  # one panel per parameter block, in two columns
+    panels = _parameter_panels(model)
+    rows = (len(panels) + 1) // 2  # one panel per parameter block (or part), two columns
     fig, axes = plt.subplots(rows, 2, figsize=(10, 8 * rows / 3), sharex=True,
                              constrained_layout=True, squeeze=False)
-    for ax in axes.T.ravel()[len(model.blocks):]:
+    for ax in axes.T.ravel()[len(panels):]:
         ax.set_visible(False)
-    for ax, block in zip(axes.T.ravel(), model.blocks):
-        title = block.description.split(" (")[0]
-        for i in range(block.start, block.stop):
+    for ax, (title, indices, split) in zip(axes.T.ravel(), panels):
+        for i in indices:
+            if split and reference[i] == 0.0:  # a part of a large block: zeros in grey
+                ax.plot(t, scaled[:, i], lw=0.5, color="0.6")
+                continue
             line, = ax.plot(t, scaled[:, i], lw=0.8, label=model.parameter_names[i])
             ax.plot(t, theta_true[:, i], lw=0.8, ls="--", color=line.get_color())
-        ax.set_title(title, fontsize=10)
-        ax.legend(fontsize=6, ncol=3, loc="best")
+        ax.set_title(title + (" (grey: entries whose truth is 0)" if split else ""),
+                     fontsize=10 if not split else 9)
+        ax.legend(fontsize=6, ncol=3 if not split else 4, loc="best")
         _fault_lines(ax, scenario)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")

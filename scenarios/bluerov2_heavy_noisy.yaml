@@ -1,0 +1,143 @@
+# The 6-DOF BlueROV2 Heavy study (scenarios/bluerov2_heavy.yaml: same inputs, gains and
+# faults) measured by DVL-grade sensors: zero-order-held Gaussian noise on q and v (see
+# `sensors`). Detection and isolation are re-calibrated for this noise (below).
+
+name: bluerov2_heavy_noisy
+model: bluerov2_heavy
+duration: 6000.0        # s: convergence until 2000 s, then two faults 2000 s apart
+log_period: 0.1
+seed: 0
+
+# Parameter overrides by name (the model's 85 parameter names).
+true_parameters: {}     # on the published values (von Benzon et al. 2022)
+initial_estimate: {}    # on the model's generic guess (rigid-body mass only, generic drag,
+                        # neutral buoyancy, a rounded thruster layout at 80 % thrust)
+nominal: {}
+
+# NS-AID gains. Each gamma is times the model's fixed per-parameter weight L^(2n)
+# (L = 0.15 m, n the entry's rotational order: 1 for a moment row of A, 2 for an
+# inertia, ...), which makes eq. (33)'s Lyapunov function a relative error.
+gains:
+  alpha: 0.27
+  gamma_M: 486.0        # mass matrix, upper triangle (21)
+  gamma_Dl: 5400.0      # linear drag (6)
+  gamma_Dq: 405000.0    # quadratic drag (6): its regressor |v| v is ~0.01-0.1
+  gamma_G: 13.5         # net weight and restoring moment (4)
+  gamma_a: 0.4          # actuator matrix (48): its regressor f(xi) is ~1-10 N
+  dead_zone: 0.0
+  leakage: 0.0
+  projection: false
+
+# Thruster commands: a SUM of sinusoids per thruster (one Drake Sine per row, added):
+#   xi_j(t) = sum_k amplitude[k][j] sin(frequency[k][j] t + phase[k][j]),  j = t1..t8.
+# The weak restoring moment (1.3 N m/rad; roll/pitch natural frequencies ~1.7-1.9 rad/s)
+# tips the vehicle over under one independent sinusoid per thruster at any useful
+# amplitude. So: row 1 drives the pure-yaw pattern of T1-T4 (-1, 1, 1, -1) and all four
+# vertical thrusters together (pure heave): neither makes a roll or pitch moment, so they
+# can be large and slow; rows 2-3 add surge (1, 1, -1, -1) and sway (-1, 1, -1, 1), small
+# (their thrust line is 0.085 m above the centre of gravity); row 4 is a small fast
+# sinusoid per thruster, distinct incommensurate frequencies above the roll/pitch
+# resonance, so that the 8 thrust signals (and A's 48 entries) are told apart.
+# Measured (numpy): roll within [-24.5, 19.2] deg, pitch [-23.0, 20.4] deg before the
+# first fault; up to 37 / 32 deg after T5 loses half its thrust (the heave pattern then
+# pitches and rolls the vehicle).
+inputs:
+  amplitude:
+    - [-0.1, 0.1, 0.1, -0.1, 0.22, 0.22, 0.22, 0.22]
+    - [0.05, 0.05, -0.05, -0.05, 0.0, 0.0, 0.0, 0.0]
+    - [-0.05, 0.05, -0.05, 0.05, 0.0, 0.0, 0.0, 0.0]
+    - [0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05]
+  frequency:            # rad/s
+    - [0.23, 0.23, 0.23, 0.23, 0.37, 0.37, 0.37, 0.37]
+    - [0.61, 0.61, 0.61, 0.61, 0.61, 0.61, 0.61, 0.61]
+    - [0.83, 0.83, 0.83, 0.83, 0.83, 0.83, 0.83, 0.83]
+    - [2.9, 3.3, 3.7, 4.1, 4.3, 4.7, 5.3, 5.9]
+  phase:                # rad
+    - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    - [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
+    - [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]
+
+faults:
+  # T5 loses half its thrust: column 5 of A (non-zero: Z, K, M).
+  - time: 2000.0
+    scale: {a15: 0.5, a25: 0.5, a35: 0.5, a45: 0.5, a55: 0.5, a65: 0.5}
+    offset: {}
+    ramp: 0.0
+  # A payload trimmed neutral (W - B and c unchanged): mass and inertia +20 %, drag +30 %
+  # (a larger frontal area).
+  - time: 4000.0
+    scale: {m11: 1.2, m22: 1.2, m33: 1.2, m44: 1.2, m55: 1.2, m66: 1.2,
+            dl1: 1.3, dl2: 1.3, dl3: 1.3, dl4: 1.3, dl5: 1.3, dl6: 1.3,
+            dq1: 1.3, dq2: 1.3, dq3: 1.3, dq4: 1.3, dq5: 1.3, dq6: 1.3}
+    offset: {}
+    ramp: 0.0
+
+# MB-FD on CUSUMs of the normalised residuals z = sum_i (r_i / s_i)^2 (mean 6 on noise
+# alone over the 6 channels; drift 36 = 6 x that, as the 3-DOF noisy study's 18 = 6 x 3).
+# Thresholds, per-channel scales, the isolation tolerances and the gate's rate from
+#   fdi-drake calibrate scenarios/bluerov2_heavy_noisy.yaml --hours 2.5 --out \
+#       docs/bluerov2/noisy/calibration            (make calibrate-bluerov2)
+# on fault-free runs with the calibration seeds 1001.. (never the evaluation seed 1).
+detection:
+  velocity_error_threshold: 1.0   # CALIBRATE
+  nominal_error_threshold: 1.0    # CALIBRATE
+  arm_time: 1500.0
+  hold_time: 30.0
+  statistic: cusum
+  window: 5.0
+  velocity_error_scale: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  nominal_error_scale: [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+  cusum_drift: 36.0
+  cusum_cap: 2.0
+
+# QS-FI: relative method behind the settling gate, as the noise-free study; the estimate
+# averaged over 30 s and a result reported once 4 evaluations agree (the 3-DOF noisy
+# study's choices, taken as they are).
+isolation:
+  method: relative
+  eps: 0.05
+  k_max: 20
+  period: 10.0
+  nominal: given
+  latch_time: 1900.0
+  rel_tol: 0.2
+  zero_floor: 0.1
+  gate: true
+  gate_window: 50.0
+  gate_rate_tol: 0.0012
+  rel_tols: {}
+  zero_floors: {}
+  average_window: 30.0
+  persistence: 4
+
+# Fixed-step RK3 at 0.1 s (the log period; ~10 steps per period of the fastest input,
+# 5.9 rad/s, and ~35 of the roll/pitch oscillation): checked against error-controlled
+# RK3 at accuracy 1e-3 on the first 2000 s: normalised parameter error at 500/1000/2000 s
+# 0.1181/0.0552/0.0121 here, 0.1176/0.0549/0.0120 there, estimates within 0.2 %; 3x
+# fewer derivative evaluations than error control at 1e-2 (same errors).
+integrator:
+  scheme: runge_kutta3
+  accuracy: 0.01
+  max_step_size: 0.1
+  use_error_control: false
+  min_step_size: 1.0e-6
+
+estimator:
+  method: nsaid
+
+# DVL grade: velocity 0.01 m/s (DVL), angular rates 0.002 rad/s (gyro); position 0.02 m
+# (USBL / depth sensor), attitude quaternion components 0.001 (~2 mrad, an AHRS).
+sensors:
+  seed: 1
+  period: 0.1
+  noise_std:
+    q: [0.02, 0.02, 0.02, 0.001, 0.001, 0.001, 0.001]
+    v: [0.01, 0.01, 0.01, 0.002, 0.002, 0.002]
+  bias: {q: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], v: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]}
+
+current:
+  velocity: [0.0, 0.0, 0.0]   # m/s, world x, y, z (NED)
+  std: 0.0
+  time_constant: 100.0
+  seed: 1
