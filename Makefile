@@ -7,7 +7,8 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 
 .PHONY: venv run test test-fast diagram isolability bench clean calibrate montecarlo baselines \
-	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone
+	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
+	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy
 
 venv: $(STAMP)
 
@@ -81,3 +82,37 @@ bench: venv
 
 clean:
 	rm -rf $(VENV) results
+
+# The 6-DOF BlueROV2 Heavy study (docs/bluerov2/README-section.md). run-bluerov2 writes
+# results/bluerov2 and copies its figures and diagram to docs/bluerov2/.
+ROV := scenarios/bluerov2_heavy.yaml
+ROV_NOISY := scenarios/bluerov2_heavy_noisy.yaml
+
+run-bluerov2: venv
+	$(FDI) run $(ROV) --out results/bluerov2
+	cp results/bluerov2/velocity_errors.png results/bluerov2/parameter_estimates.png \
+		results/bluerov2/isolation_flags.png results/bluerov2/diagram.svg docs/bluerov2/
+
+run-bluerov2-noisy: venv
+	$(FDI) run $(ROV_NOISY) --out results/bluerov2_noisy
+	cp results/bluerov2_noisy/velocity_errors.png results/bluerov2_noisy/parameter_estimates.png \
+		results/bluerov2_noisy/isolation_flags.png docs/bluerov2/noisy/
+
+# The calibrations behind the two scenarios' detection and isolation settings (paste the
+# fragments into them): noise-free, one fault-free run and the other-fault runs of
+# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise, 2.5 h of fault-free runs.
+calibrate-bluerov2: venv
+	$(FDI) calibrate $(ROV) --hours 1.25 --workers 1 --out docs/bluerov2/calibration
+	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
+	$(FDI) calibrate $(ROV_NOISY) --hours 2.5 --out docs/bluerov2/noisy/calibration
+
+# Isolability of single-parameter faults (every parameter with a non-zero nominal halved
+# at 2000 s; zero nominals cannot be scaled) on the study shortened to 4000 s.
+isolability-bluerov2: venv
+	mkdir -p results
+	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
+	scenario_to_yaml; s = load_scenario('$(ROV)'); \
+	sys.stdout.write(scenario_to_yaml(dataclasses.replace(s, duration=4000.0)))" \
+		> results/bluerov2_isolability.yaml
+	$(FDI) isolability results/bluerov2_isolability.yaml --out docs/isolability_bluerov2 \
+		--factors 0.5 --fault-time 2000 --methods relative+gate relative

@@ -75,7 +75,8 @@ faults:
     offset: {}
     ramp: 0.0
 
-# MB-FD. Thresholds from `fdi-drake calibrate scenarios/bluerov2_heavy.yaml --hours 1.25`
+# MB-FD. Thresholds from `fdi-drake calibrate scenarios/bluerov2_heavy.yaml --hours 1.25
+# --out docs/bluerov2/calibration` (in `make calibrate-bluerov2`)
 # (one fault-free run of 6000 s, armed from 1500 s; noise-free, so one run is all runs):
 # the velocity-error statistic peaks at 0.1011 after arming (the estimate is still
 # converging: 0.146 after 1000 s, 0.068 after 1900 s) and its threshold is the calibration's
