@@ -28,7 +28,8 @@ gains:
   leakage: 0.0
   projection: false
 
-# Thruster commands: a SUM of sinusoids per thruster (one Drake Sine per row, added):
+# Thruster commands: a SUM of sinusoids per thruster (one Drake Sine of all 32 terms and a
+# MatrixGain summing the rows):
 #   xi_j(t) = sum_k amplitude[k][j] sin(frequency[k][j] t + phase[k][j]),  j = t1..t8.
 # The weak restoring moment (1.3 N m/rad; roll/pitch natural frequencies ~1.7-1.9 rad/s)
 # tips the vehicle over under one independent sinusoid per thruster at any useful

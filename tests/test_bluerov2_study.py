@@ -104,3 +104,13 @@ def test_parameter_figure_splits_only_large_blocks():
         assert (len(panels) == len(model.blocks)) == small
     # the 6-DOF: M (21) in 2 parts, A (48) in 4, the other three blocks whole
     assert len(_parameter_panels(get_model("bluerov2_heavy"))) == 9
+
+
+def test_noisy_study_differs_from_the_study_only_in_sensing_and_fdi_settings():
+    study = load_scenario(STUDY)
+    noisy = load_scenario(STUDY.with_name("bluerov2_heavy_noisy.yaml"))
+    assert noisy.sensors.enabled() and not study.sensors.enabled()
+    assert noisy.sensors.noise_std.v == [0.01] * 3 + [0.002] * 3
+    for name in ("inputs", "faults", "gains", "duration", "integrator", "current"):
+        assert getattr(noisy, name) == getattr(study, name), name
+    assert noisy.detection.statistic == "cusum"
