@@ -147,7 +147,9 @@ isolation:
 # 5.9 rad/s, and ~35 of the roll/pitch oscillation): checked against error-controlled
 # RK3 at accuracy 1e-3 on the first 2000 s: normalised parameter error at 500/1000/2000 s
 # 0.1181/0.0552/0.0121 here, 0.1176/0.0549/0.0120 there, estimates within 0.2 %; 3x
-# fewer derivative evaluations than error control at 1e-2 (same errors).
+# fewer derivative evaluations than error control at 1e-2 (same errors). The whole study
+# at accuracy 1e-3 (3.5x slower): the same detection onsets, 440 of the 450 armed
+# reports the same; the other 10 flip parameters at their tolerance (a17, a47, m22).
 integrator:
   scheme: runge_kutta3
   accuracy: 0.01
