@@ -93,3 +93,18 @@ def test_bad_rows_are_one_line_errors(text, expected):
     assert "\n" not in message and message.startswith("bad.yaml: ")
     for piece in expected:
         assert piece in message, message
+
+
+def test_python_built_rows_are_validated():
+    from fdi_drake.app.scenario import new_scenario, scenario_schema, validate
+
+    inputs = scenario_schema("uuv3dof", summed_inputs=True).__dataclass_fields__["inputs"].type
+    good = new_scenario(summed_inputs=True, inputs=inputs(
+        amplitude=[[1.0, 1.0, 1.0], [0.5, 0.5, 0.5]], frequency=[[1.0, 2.0, 3.0]] * 2,
+        phase=[[0.0, 0.0, 0.0]] * 2))
+    assert validate(good) is good
+    bad = new_scenario(summed_inputs=True, inputs=inputs(
+        amplitude=[[1.0, 1.0, 1.0], [0.5, 0.5, 0.5]], frequency=[[1.0, 2.0, 3.0]],
+        phase=[[0.0, 0.0, 0.0]] * 2))
+    with pytest.raises(ScenarioError, match=r"inputs.frequency: expected 2 rows"):
+        validate(bad)
