@@ -83,7 +83,7 @@ bench: venv
 clean:
 	rm -rf $(VENV) results
 
-# The 6-DOF BlueROV2 Heavy study (docs/bluerov2/README-section.md). run-bluerov2 writes
+# The 6-DOF BlueROV2 Heavy study (README, "The 6-DOF study"). run-bluerov2 writes
 # results/bluerov2 and copies its figures and diagram to docs/bluerov2/.
 ROV := scenarios/bluerov2_heavy.yaml
 ROV_NOISY := scenarios/bluerov2_heavy_noisy.yaml
