@@ -8,7 +8,8 @@ time, the time it first stays below 5 % / 1 %, per-block errors before each faul
 roll/pitch range, and how the estimate moves after each fault (the error to the faulted
 truth). `--noise` and `--noise-angular` add white noise of that std (m/s, rad/s) to the v the
 estimator sees, redrawn every 0.1 s (DVL grade: about 0.01 m/s; a MEMS gyro about
-0.002 rad/s). `--search` first tunes the gains (greedy, log steps) on the noise-free,
+0.002 rad/s); `--latch T` then reports the estimate's deviations from theta_hat(T), the
+nominal of `isolation.nominal: latched`, and `--gain-scale` scales every gamma. `--search` first tunes the gains (greedy, log steps) on the noise-free,
 faulted study.
 """
 
@@ -29,6 +30,11 @@ from fdi_drake.models.bluerov2_heavy import MODEL, kernels  # noqa: E402
 _YAW = np.array([-1.0, 1.0, 1.0, -1.0])     # T1-T4 pattern giving a pure yaw moment
 _SURGE = np.array([1.0, 1.0, -1.0, -1.0])   # pure surge force (and 0.085 m x X in pitch)
 _SWAY = np.array([-1.0, 1.0, -1.0, 1.0])    # pure sway force (and roll)
+# T5-T8 pattern in the null space of A's vertical columns (Z, K, M rows): the healthy
+# vehicle barely moves under it, but it drives each vertical thruster's column apart from
+# the others (the heave pattern drives all four alike), and any fault in one of them turns
+# it into a roll/pitch moment.
+_VERTICAL_NULL = np.array([1.0, -1.0, -1.0, 1.0])
 
 
 def _mode(horizontal=(0.0,) * 4, vertical=(0.0,) * 4):
@@ -55,6 +61,11 @@ DESIGNS = {
         np.array([np.zeros(8), np.zeros(8), 0.5 * np.ones(8),
                   [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]])),
 }
+# "modes" plus a slow vertical null-pattern row (tried for the noisy study: under noise the
+# estimate of A's vertical columns smears a T5 fault over a45-a48 without it)
+DESIGNS["modes+null"] = tuple(np.vstack([a, row]) for a, row in zip(
+    DESIGNS["modes"], (_mode(vertical=0.1 * _VERTICAL_NULL),
+                       _mode(0.29 * np.ones(4), 0.43 * np.ones(4)), np.zeros(8))))
 GAINS = {"alpha": 0.27, "gamma_M": 486.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
          "gamma_G": 13.5, "gamma_a": 0.4}
 FAULT_TIMES = (2000.0, 4000.0)
@@ -213,6 +224,37 @@ def report(logs, truths, fault_times):
     print(f"||dv|| at end {np.linalg.norm(logs[-1, 14:20] - logs[-1, 8:14]):.2e}")
 
 
+def latched_deviations(logs, latch_time, names):
+    """Per parameter in `names`: theta_hat(t) / (s theta_hat(latch_time)) - 1 at each logged
+    t after latch_time, s the median ratio (the relative method's first fit, against the
+    nominal `isolation.nominal: latched`). Under noise the estimate is biased, so a latched
+    nominal is compared with rather than the truth."""
+    t, theta_hat = logs[:, 0], logs[:, 20:105]
+    i0 = np.searchsorted(t, latch_time)
+    ref = theta_hat[i0]
+    clear = np.abs(ref) > 1e-3 * np.abs(ref).max()
+    cols = [MODEL.index[n] for n in names]
+    out = []
+    for h in theta_hat[i0:]:
+        s = np.median(h[clear] / ref[clear])
+        out.append(h[cols] / (s * ref[cols]) - 1.0)
+    return t[i0:], np.array(out)
+
+
+def report_latched(logs, latch_time, fault_times, names=("a35", "a45", "a55", "a36", "a46",
+                                                           "a47", "a48", "m11", "dq2")):
+    t, dev = latched_deviations(logs, latch_time, names)
+    end = fault_times[0] if len(fault_times) else math.inf
+    before = dev[t < end]
+    print(f"max |deviation| from theta_hat({latch_time:.0f} s) before the first fault: "
+          + ", ".join(f"{n} {v:.3f}" for n, v in zip(names, np.abs(before).max(axis=0))))
+    if len(fault_times):
+        for dt in (200, 500, 1000, 1900):
+            i = min(np.searchsorted(t, fault_times[0] + dt), len(t) - 1)
+            print(f"  first fault +{dt} s: " + ", ".join(
+                f"{n} {v:+.3f}" for n, v in zip(names, dev[i])))
+
+
 def search_gains(gains, inputs, duration, rounds=3, factors=(0.3, 3.0)):
     """Greedy coordinate search on the gains (log steps) minimising the worst per-block
     error at the end of each fault segment (the faulted study, noise-free); returns the
@@ -262,6 +304,10 @@ def main(argv=None):
     parser.add_argument("--design", choices=DESIGNS, default="modes")
     parser.add_argument("--search", action="store_true",
                         help="first search the gains (from GAINS and --gain) on a fault-free run")
+    parser.add_argument("--gain-scale", type=float, default=1.0,
+                        help="multiply every gamma (not alpha) by this")
+    parser.add_argument("--latch", type=float, default=None, metavar="T",
+                        help="also report deviations from theta_hat(T) (a latched nominal)")
     parser.add_argument("--gain", nargs="*", default=[], metavar="NAME=VALUE",
                         help="override GAINS, e.g. gamma_M=5")
     args = parser.parse_args(argv)
@@ -270,6 +316,9 @@ def main(argv=None):
     for item in args.gain:
         name, value = item.split("=")
         gain_dict[name] = float(value)
+    for name in gain_dict:
+        if name != "alpha":
+            gain_dict[name] *= args.gain_scale
     truths = faulted_truths()
     fault_times = np.array([] if args.no_faults else FAULT_TIMES, dtype=float)
     x0 = np.concatenate([MODEL.q0, MODEL.v0, MODEL.v0, MODEL.theta_initial_estimate])
@@ -287,6 +336,8 @@ def main(argv=None):
     print(f"{args.duration:.0f} s simulated in {wall:.1f} s wall "
           f"({args.duration / wall:.0f} sim s / wall s)")
     report(logs, truths, fault_times)
+    if args.latch is not None:
+        report_latched(logs, args.latch, fault_times)
 
 
 if __name__ == "__main__":
