@@ -5,8 +5,8 @@ import pytest
 
 from fdi_drake.fdi import ekf
 from fdi_drake.fdi.nsaid import robust_rates
+from fdi_drake.models import reference_nsaid_rates
 from fdi_drake.models.uuv3dof import MODEL, regressor_signals
-from fdi_drake.models.uuv3dof import nsaid as laws
 from fdi_drake.fdi import rls
 from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
@@ -169,7 +169,7 @@ def test_baseline_ports_state_and_feedthrough(system):
     # vhat follows NS-AID's observer law with theta held at the estimate.
     np.testing.assert_allclose(
         system.EvalTimeDerivatives(context).CopyToVector()[:3],
-        laws.observer_acceleration(PAPER_INITIAL_ESTIMATE, 1.0, Q, V, XI, vhat))
+        uuv3dof.acceleration(PAPER_INITIAL_ESTIMATE, Q, V, XI) - (vhat - V))  # alpha = 1
     np.testing.assert_allclose(system.GetOutputPort("dv").Eval(context), vhat - V)
     v_port = system.GetInputPort("v").get_index()
     for port in ("vhat", "theta_hat"):
@@ -195,15 +195,15 @@ def test_robust_gains_reach_the_nsaid_system():
     est = build_fdi_diagram(scenario).estimator
     context = est.CreateDefaultContext()
     vhat, theta_hat = V + [-0.03, 0.04, 0.0], 1.5 * PAPER_TRUE
-    theta_hat[list(laws.NON_NEGATIVE[3:])] = 0.0  # the drag diagonals at their bound,
+    theta_hat[list(MODEL.non_negative[3:])] = 0.0  # the drag diagonals at their bound,
     # with this dv some of them pointing outwards
     context.SetContinuousState(np.concatenate([vhat, theta_hat]))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    paper_laws = laws.nsaid_derivatives(scenario.nsaid_gains().vector(MODEL), Q, V, XI, vhat,
-                                        theta_hat)
+    paper_laws = reference_nsaid_rates(MODEL, scenario.nsaid_gains().vector(MODEL), Q, V, XI,
+                                       vhat, theta_hat)
     expected = robust_rates(paper_laws, 3, 0.01, 0.01, PAPER_INITIAL_ESTIMATE, V, vhat,
-                            theta_hat, laws.NON_NEGATIVE)
+                            theta_hat, MODEL.non_negative)
     rates = est.EvalTimeDerivatives(context).CopyToVector()
     np.testing.assert_allclose(rates, expected)
     unprojected = robust_rates(paper_laws, 3, 0.01, 0.01, PAPER_INITIAL_ESTIMATE, V, vhat,

@@ -5,10 +5,10 @@ import pytest
 
 from fdi_drake.fdi.nsaid import NsAidGains, robust_rates
 from fdi_drake.models.uuv3dof import MODEL
-from fdi_drake.models.uuv3dof import nsaid as laws
 from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.models.uuv3dof.parameters import (
     INDEX,
+    NON_NEGATIVE,
     NUM_PARAMETERS,
     PAPER_INITIAL_ESTIMATE,
     PAPER_TRUE,
@@ -26,7 +26,8 @@ def gains_for(*values, **robust):
 
 
 def law_rates(gains, q, v, xi, vhat, theta_hat):
-    return laws.nsaid_derivatives(gains.vector(MODEL), q, v, xi, vhat, theta_hat)
+    """The laws as the estimator runs them (the model's compiled `nsaid_rates`)."""
+    return MODEL.nsaid_rates(gains.vector(MODEL), q, v, xi, vhat, theta_hat).tolist()
 
 
 def robust_law_rates(gains, dead_zone, leakage, theta0, q, v, xi, vhat, theta_hat,
@@ -64,12 +65,9 @@ def test_acceleration_is_in_the_nullspace_of_the_regressor(trial):
     rng = np.random.default_rng(100 + trial)
     theta = random_theta(rng)
     q, v, xi = random_state(rng)
-    vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
-    np.testing.assert_allclose(uuv3dof.regressor(vdot, v, q, xi) @ theta, 0.0, atol=1e-11)
-    # ... and the scalar generalized force agrees with the matrix form at vdot = 0.
-    np.testing.assert_allclose(uuv3dof.generalized_force(theta, q, v, xi),
-                               -uuv3dof.direct_form_residual(theta, np.zeros(3), v, q, xi),
-                               atol=1e-12)
+    # The matrix form and the compiled one the plant runs.
+    for vdot in (uuv3dof.acceleration(theta, q, v, xi), MODEL.acceleration(theta, q, v, xi)):
+        np.testing.assert_allclose(uuv3dof.regressor(vdot, v, q, xi) @ theta, 0.0, atol=1e-11)
 
 
 def test_gravity_hand_values():
@@ -123,14 +121,14 @@ def test_nominal_observer_is_exact_for_the_nominal_plant_and_corrects_errors():
     rng = np.random.default_rng(8)
     q, v, xi = random_state(rng)
     a = uuv3dof.acceleration(PAPER_TRUE, q, v, xi)
-    np.testing.assert_allclose(laws.observer_acceleration(PAPER_TRUE, 1.0, q, v, xi, v), a)
-    off = laws.observer_acceleration(PAPER_TRUE, 2.0, q, v, xi, v + [1.0, 0.0, 0.0])
+    np.testing.assert_allclose(MODEL.observer_acceleration(PAPER_TRUE, 1.0, q, v, xi, v), a)
+    off = MODEL.observer_acceleration(PAPER_TRUE, 2.0, q, v, xi, v + [1.0, 0.0, 0.0])
     np.testing.assert_allclose(np.subtract(off, a), [-2.0, 0.0, 0.0], atol=1e-12)
 
 
 def test_gain_vector_is_the_seven_gains_of_the_laws_in_order():
     gains = gains_for(dead_zone=0.01, leakage=0.1)
-    assert gains.vector(MODEL) == (1.0, 1.0, 20.0, 30.0, 40.0, 1.0, 50.0)
+    assert tuple(gains.vector(MODEL)) == (1.0, 1.0, 20.0, 30.0, 40.0, 1.0, 50.0)
     assert gains.robust() and not gains_for().robust()
 
 
@@ -213,7 +211,7 @@ def test_projection_stops_only_outward_rates_at_zero():
         rate = law_rates(gains, q, v, xi, vhat, theta)[3 + i]
         e = vhat if np.sign(rate) == sign else 2 * v - vhat  # dv -> -dv flips this rate
         rates = robust_law_rates(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
-                                               q, v, xi, e, theta, laws.NON_NEGATIVE)
+                                               q, v, xi, e, theta, NON_NEGATIVE)
         unprojected = law_rates(gains, q, v, xi, e, theta)
         assert np.sign(unprojected[3 + i]) == sign
         assert rates[3 + i] == (unprojected[3 + i] if sign > 0 else 0.0)
@@ -228,14 +226,14 @@ def test_projection_never_raises_the_lyapunov_rate(trial):
     gains = gains_for(*(0.2 + 5 * rng.random(7)), projection=True)
     theta, theta_hat = np.abs(random_theta(rng)), random_theta(rng)  # plant: all >= 0
     # Estimates on both sides of the bounds (mass entries not 0: the observer inverts M).
-    for i in laws.NON_NEGATIVE:
+    for i in NON_NEGATIVE:
         theta_hat[i] *= rng.choice([-1.0, 1.0] if i < 4 else [-1.0, 0.0, 1.0])
     q, v, xi = random_state(rng)
     vhat = v + rng.normal(size=3)
     plain, _ = lyapunov_rate(gains, theta, q, v, xi, vhat, theta_hat)
     rates = np.array(robust_law_rates(gains, 0.0, 0.0, PAPER_INITIAL_ESTIMATE,
                                                     q, v, xi, vhat, theta_hat,
-                                                    laws.NON_NEGATIVE))
+                                                    NON_NEGATIVE))
     vdot = np.array(uuv3dof.acceleration(theta, q, v, xi))
     gamma = MODEL.gamma_per_parameter(gains.gammas)
     m = uuv3dof.mass_matrix(theta)

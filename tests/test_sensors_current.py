@@ -251,8 +251,8 @@ def test_scalar_model_with_relative_velocity():
     reference = uuv3dof.direct_form_residual(
         PAPER_TRUE, uuv3dof.acceleration(PAPER_TRUE, Q, V, XI, v_r), V, Q, XI, v_relative=v_r)
     np.testing.assert_allclose(reference, 0.0, atol=1e-12)
-    assert uuv3dof.acceleration(PAPER_TRUE, Q, V, XI, tuple(V)) == \
-        uuv3dof.acceleration(PAPER_TRUE, Q, V, XI)
+    np.testing.assert_array_equal(uuv3dof.acceleration(PAPER_TRUE, Q, V, XI, tuple(V)),
+                                  uuv3dof.acceleration(PAPER_TRUE, Q, V, XI))
     # world_to_body inverts the kinematics' rotation.
     world = uuv3dof.kinematics(Q, V)[:2]
     np.testing.assert_allclose(uuv3dof.world_to_body(Q[2], world), V[:2], atol=1e-15)

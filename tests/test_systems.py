@@ -10,8 +10,8 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from fdi_drake.fdi.nsaid import EstimatorDiverged, NsAidGains
+from fdi_drake.models import reference_nsaid_rates
 from fdi_drake.models.uuv3dof import MODEL
-from fdi_drake.models.uuv3dof import nsaid as laws
 from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.fdi.detection import DETECTION_FIELDS
 from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
@@ -70,8 +70,8 @@ def test_estimator_ports_state_and_derivatives():
     context.SetContinuousState(np.concatenate([vhat, PAPER_INITIAL_ESTIMATE]))
     for name, value in (("q", Q), ("v", V), ("xi", XI)):
         est.GetInputPort(name).FixValue(context, value)
-    expected = laws.nsaid_derivatives(NsAidGains.for_model(MODEL).vector(MODEL), Q, V, XI, vhat,
-                                      PAPER_INITIAL_ESTIMATE)
+    expected = reference_nsaid_rates(MODEL, NsAidGains.for_model(MODEL).vector(MODEL), Q, V,
+                                     XI, vhat, PAPER_INITIAL_ESTIMATE)
     np.testing.assert_allclose(est.EvalTimeDerivatives(context).CopyToVector(), expected)
     np.testing.assert_allclose(est.GetOutputPort("dv").Eval(context), vhat - V)
     v_port = est.GetInputPort("v").get_index()

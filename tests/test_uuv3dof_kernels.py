@@ -1,4 +1,5 @@
-"""The compiled 3-DOF kernels against the plain Python model and laws (no Drake)."""
+"""The compiled 3-DOF kernels against the plain numpy model (the matrices of eq. (8), the
+regressor) and the NS-AID laws from its structure (no Drake)."""
 
 import numpy as np
 import pytest
@@ -6,7 +7,7 @@ import pytest
 from fdi_drake.fdi.nsaid import NsAidGains
 from fdi_drake.models.uuv3dof import MODEL, kernels
 from fdi_drake.models.uuv3dof import dynamics as uuv3dof
-from fdi_drake.models.uuv3dof import nsaid
+from fdi_drake.models import reference_nsaid_rates
 from fdi_drake.models.uuv3dof.dynamics import relative_velocity
 from fdi_drake.models.uuv3dof.parameters import INDEX
 
@@ -24,7 +25,7 @@ def cases(seed, n=50):
                rng.normal(size=3), rng.normal(size=2))  # theta, q, v, xi, vhat, current
 
 
-def test_acceleration_equals_scalar_code_and_solves_the_regressor():
+def test_acceleration_equals_the_plain_model_and_solves_the_regressor():
     for theta, q, v, xi, _, current in cases(1):
         vdot = kernels.acceleration(theta, q, v, xi, v)  # still water: v_r = v
         np.testing.assert_allclose(vdot, uuv3dof.acceleration(theta, q, v, xi),
@@ -43,26 +44,26 @@ def test_acceleration_equals_scalar_code_and_solves_the_regressor():
                                          v, q, xi, v_r), 0.0, atol=1e-11)
 
 
-def test_kinematics_and_plant_rates_equal_scalar_code():
+def test_kinematics_and_plant_rates_equal_the_plain_model():
     for theta, q, v, xi, _, current in cases(2):
         np.testing.assert_allclose(kernels.kinematics(q, v), uuv3dof.kinematics(q, v),
                                    atol=1e-15)
         v_r = kernels.relative_velocity(q, v, current)
         rates = kernels.plant_rates(theta, q, v, xi, v_r)
-        expected = (uuv3dof.kinematics(q, v)
-                    + uuv3dof.acceleration(theta, q, v, xi, tuple(v_r)))
+        expected = np.concatenate([uuv3dof.kinematics(q, v),
+                                   uuv3dof.acceleration(theta, q, v, xi, tuple(v_r))])
         np.testing.assert_allclose(rates, expected, rtol=1e-13, atol=1e-13)
 
 
-def test_observer_and_nsaid_rates_equal_scalar_code():
+def test_observer_and_nsaid_rates_equal_the_plain_model_and_laws():
     for theta, q, v, xi, vhat, _ in cases(3):
         np.testing.assert_allclose(
             kernels.observer_acceleration(theta, GAINS.alpha, q, v, xi, vhat),
-            nsaid.observer_acceleration(theta, GAINS.alpha, q, v, xi, vhat),
+            uuv3dof.acceleration(theta, q, v, xi) - GAINS.alpha * (vhat - v),
             rtol=1e-13, atol=1e-13)
         np.testing.assert_allclose(
             kernels.nsaid_rates(GAIN_VECTOR, q, v, xi, vhat, theta),
-            nsaid.nsaid_derivatives(GAINS.vector(MODEL), q, v, xi, vhat, theta),
+            reference_nsaid_rates(MODEL, GAIN_VECTOR, q, v, xi, vhat, theta),
             rtol=1e-13, atol=1e-12)
 
 
@@ -83,7 +84,7 @@ def test_model_methods_are_the_kernels_for_arrays_and_sequences():
                 kernels.nsaid_rates(GAIN_VECTOR, q, v, xi, vhat, theta))
 
 
-def test_singular_mass_matrix_raises_the_scalar_codes_error():
+def test_singular_mass_matrix_raises_the_plain_models_error():
     theta, q, v, xi = next(cases(6))[:4]
     theta[INDEX["m12"]] = np.sqrt(theta[INDEX["m11"]] * theta[INDEX["m22"]])  # det = 0
     for call in (lambda: kernels.acceleration(theta, q, v, xi, v),

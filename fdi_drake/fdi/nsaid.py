@@ -11,7 +11,7 @@ For any model they follow from the regressor's structure, written once in
     th_k_dot     = +gamma_k w_other(v, q, xi)[:, block k]^T dv      (every other block)
 
 with dv = vhat - v; a model's `nsaid_rates` is their fast form (the 3-DOF's, eqs. (24)-
-(30) with scalars: ``fdi_drake.models.uuv3dof.nsaid``).
+(30) with scalars, compiled: ``fdi_drake.models.uuv3dof.kernels``).
 
 Robust adaptation (`robust_rates`, off by default): a dead zone scales the
 theta_hat law by max(0, 1 - dead_zone / ||dv||), so adaptation stops while the velocity
@@ -61,10 +61,9 @@ class NsAidGains:
         return cls(alpha=float(alpha), gammas={k: float(v) for k, v in values.items()},
                    **robust)
 
-    def vector(self, model) -> tuple[float, ...]:
-        """(alpha, gamma per block) in the model's order: what its `nsaid_rates` takes (a
-        plain tuple: unpacked at every evaluation)."""
-        return (float(self.alpha),) + tuple(float(self.gammas[n]) for n in model.gain_names[1:])
+    def vector(self, model):
+        """[alpha, gamma per block] in the model's order: what its `nsaid_rates` takes."""
+        return model.gain_vector({"alpha": self.alpha, **self.gammas})
 
     def robust(self) -> bool:
         return self.dead_zone != 0.0 or self.leakage != 0.0 or self.projection

@@ -234,7 +234,7 @@ class VehicleModel:
         q, v = np.asarray(self.q0, dtype=float), np.asarray(self.v0, dtype=float) + 0.1
         xi = np.full(self.nu, 0.1)
         current = np.zeros(len(self.current_labels))
-        gains = np.array([float(self.default_gains[n]) for n in self.gain_names])
+        gains = self.gain_vector(self.default_gains)
         self.plant_rates(theta, q, v, xi)
         self.plant_rates(theta, q, v, xi, current)
         self.acceleration(theta, q, v, xi, v)

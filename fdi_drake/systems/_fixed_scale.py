@@ -1,10 +1,14 @@
 """What the RLS and EKF systems share: NS-AID's ports, and the scale fixed by parameters
 held at their initial estimates."""
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..fdi.nsaid import EstimatorDiverged
 from ..fdi.rls import with_fixed
+from ._fast import continuous_state_array, input_array
 
 
 class FixedScaleEstimator(LeafSystem):
@@ -36,6 +40,17 @@ class FixedScaleEstimator(LeafSystem):
                                      self._calc_theta_hat,
                                      prerequisites_of_calc={self.xd_ticket()})
         self.DeclareVectorOutputPort("dv", self._nv, self._calc_dv)
+
+    def _state_and_inputs(self, context, name):
+        """(continuous state, q, v, xi) as lists of floats (the baselines' Python
+        arithmetic is faster on them than on numpy scalars), raising EstimatorDiverged
+        (`name` says whose) if the state is not finite."""
+        x = continuous_state_array(context).tolist()
+        if not math.isfinite(sum(x)):  # one sum: NaN and inf both survive it
+            raise EstimatorDiverged(
+                f"{name} state is not finite at t = {context.get_time():.6g} s")
+        return (x, input_array(self._q, context).tolist(), input_array(self._v, context).tolist(),
+                input_array(self._xi, context).tolist())
 
     def _theta_hat(self, context):
         theta_free = context.get_discrete_state(self._estimate).value()[:self._n]

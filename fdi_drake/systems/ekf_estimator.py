@@ -1,13 +1,10 @@
 """The EKF baseline estimator as a Drake system (the math is in fdi_drake.fdi.ekf)."""
 
-import math
-
 import numpy as np
 from pydrake.systems.framework import BasicVector
 
 from ..fdi.ekf import ekf_update, initial_covariance
 from ..fdi.nsaid import EstimatorDiverged
-from ._fast import continuous_state_array, input_array
 from ._fixed_scale import FixedScaleEstimator
 
 
@@ -44,12 +41,8 @@ class EkfEstimator(FixedScaleEstimator):
         self._declare_outputs()
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = continuous_state_array(context).tolist()
-        if not math.isfinite(sum(x)):
-            raise EstimatorDiverged(f"EKF state is not finite at t = {context.get_time():.6g} s")
+        x, q, v, xi = self._state_and_inputs(context, "EKF")
         nv, model = self._nv, self.model
-        q, v, xi = (input_array(self._q, context).tolist(), input_array(self._v, context).tolist(),
-                    input_array(self._xi, context).tolist())
         theta = self._theta_hat(context).tolist()
         rates = (list(model.observer_acceleration(theta, self._alpha, q, v, xi, x[:nv]))
                  + list(model.acceleration(theta, q, x[nv:], xi)))

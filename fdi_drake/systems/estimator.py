@@ -34,7 +34,7 @@ class NsAidEstimator(LeafSystem):
         gains = NsAidGains.for_model(model) if gains is None else gains
         vhat0 = model.v0 if vhat0 is None else vhat0
         nv = self._nv = model.nv
-        self.gains = np.array(gains.vector(model), dtype=float)  # the kernels' type
+        self.gains = gains.vector(model)  # a float64 array: the kernels' type
         # None keeps the paper's laws exactly (and their cost) when nothing robust is set.
         self._robust = ((float(gains.dead_zone), float(gains.leakage),
                          [float(x) for x in theta_hat0]) if gains.robust() else None)

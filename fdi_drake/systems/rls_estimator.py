@@ -1,7 +1,5 @@
 """The RLS baseline estimator as a Drake system (the math is in fdi_drake.fdi.rls)."""
 
-import math
-
 import numpy as np
 from pydrake.systems.framework import BasicVector
 
@@ -12,7 +10,6 @@ from ..fdi.rls import (
     rls_update,
     split_fixed,
 )
-from ._fast import continuous_state_array, input_array
 from ._fixed_scale import FixedScaleEstimator
 
 
@@ -48,12 +45,8 @@ class RlsEstimator(FixedScaleEstimator):
         self._declare_outputs()
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        x = continuous_state_array(context).tolist()
-        if not math.isfinite(sum(x)):
-            raise EstimatorDiverged(f"RLS state is not finite at t = {context.get_time():.6g} s")
+        x, q, v, xi = self._state_and_inputs(context, "RLS")
         nv, model = self._nv, self.model
-        q, v, xi = (input_array(self._q, context).tolist(), input_array(self._v, context).tolist(),
-                    input_array(self._xi, context).tolist())
         vhat_rates = model.observer_acceleration(self._theta_hat(context).tolist(),
                                                  self._alpha, q, v, xi, x[:nv])
         rates = list(vhat_rates) + filter_rates(model, self._bandwidth, v, q, xi,

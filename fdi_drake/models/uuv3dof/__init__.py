@@ -1,14 +1,20 @@
 """The paper's 3-DOF (surge, heave, pitch) UUV as a `VehicleModel`: 34 parameters in the
-blocks M, D1, D2, D3, G, a (``parameters``), the dynamics of eqs. (8)-(23) (``dynamics``)
-and the NS-AID laws written with scalars (``nsaid``)."""
+blocks M, D1, D2, D3, G, a (``parameters``), the dynamics of eqs. (8)-(23) (``dynamics``,
+plain numpy) and the same with its NS-AID laws compiled (``kernels``)."""
 
 import math
 
 import numpy as np
 
 from ..base import ParameterBlock, VehicleModel
-from . import dynamics, kernels, nsaid, regressor_signals
-from .parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE, PARAMETER_NAMES
+from . import dynamics, kernels, regressor_signals
+from .parameters import (
+    INDEX,
+    NON_NEGATIVE,
+    PAPER_INITIAL_ESTIMATE,
+    PAPER_TRUE,
+    PARAMETER_NAMES,
+)
 
 
 _ARRAY = np.ndarray
@@ -47,7 +53,7 @@ class Uuv3Dof(VehicleModel):
     # Paper Sec. V-C.
     default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_D1": 20.0, "gamma_D2": 30.0,
                      "gamma_D3": 40.0, "gamma_G": 1.0, "gamma_a": 50.0}
-    non_negative = nsaid.NON_NEGATIVE
+    non_negative = NON_NEGATIVE
     # m11 fixes the scale; m33 the pitch row's own (``fdi_drake.fdi.rls``: the paper's
     # plant has a 2-D nullspace of W theta = 0).
     scale_indices = (INDEX["m11"], INDEX["m33"])

@@ -10,11 +10,13 @@ section 4). G(q) is eq. (18) as printed. (This R reproduces the convergence the 
 report, section 5; its transpose leaves the estimate 3 % off the truth at 1200 s: the
 surge/heave and pitch blocks of theta are tied only weakly.)
 
-The regressor functions (w_*) are the readable reference; `acceleration` is the same
-model written with scalars, since it runs at every derivative evaluation.
+The regressor functions (w_*) and the matrices of eq. (8) are the readable reference; the
+same model runs at every derivative evaluation compiled, written with scalars
+(``kernels``), and the tests check the two agree.
 
 Ocean current (``fdi_drake.fdi.current``, `relative_velocity`): given the velocity
-relative to the water v_r, the drag becomes D(v_r) v_r while the Coriolis and inertia terms stay on v. That is an
+relative to the water v_r, the drag becomes D(v_r) v_r while the Coriolis and inertia
+terms stay on v. That is an
 approximation: the paper's M lumps rigid-body and added mass (and C(v) their Coriolis
 terms), and only the added-mass part would see v_r, so they cannot be split here. The
 regressor W_pa keeps v: the estimator and the nominal model know nothing of the current.
@@ -121,70 +123,19 @@ class SingularMassMatrix(ArithmeticError):
     """The (estimated) mass matrix has no inverse."""
 
 
-def generalized_force(theta, q, v, xi, v_relative=None):
-    """tau - C(v) v - D(v_r) v_r - G(q) as three floats (the right-hand side of M vdot = ...),
-    with v_r = `v_relative` (the velocity relative to the water), v when None (still water).
-
-    Scalar code: this runs at every derivative evaluation of the plant, the estimator and
-    the nominal observer. `theta` is any sequence of 34 floats.
-    """
-    (m11, m12, m22, m33,
-     d1_11, d1_12, d1_13, d1_22, d1_23, d1_33,
-     d2_11, d2_12, d2_13, d2_22, d2_23, d2_33,
-     d3_11, d3_12, d3_13, d3_22, d3_23, d3_33,
-     gw, gx, gz,
-     t11, t12, t13, t21, t22, t23, t31, t32, t33) = theta
-    v1, v2, v3 = v
-    x1, x2, x3 = xi
-    s1, s2, s3 = x1 * abs(x1), x2 * abs(x2), x3 * abs(x3)
-    # tau = A (xi |xi|), eq. (22)
-    f1 = t11 * s1 + t12 * s2 + t13 * s3
-    f2 = t21 * s1 + t22 * s2 + t23 * s3
-    f3 = t31 * s1 + t32 * s2 + t33 * s3
-    # C(v) v = ad(v) M v, eq. (13)
-    p1 = m11 * v1 + m12 * v2
-    p2 = m12 * v1 + m22 * v2
-    f1 -= v3 * p2
-    f2 += v3 * p1
-    f3 -= v2 * p1 - v1 * p2
-    # D(v) v = sum_i |v_i| D_i v, eq. (17): the three D_i combined into one matrix.
-    # In a current, on the velocity relative to the water.
-    if v_relative is not None:
-        v1, v2, v3 = v_relative
-    w1, w2, w3 = abs(v1), abs(v2), abs(v3)
-    e11 = w1 * d1_11 + w2 * d2_11 + w3 * d3_11
-    e12 = w1 * d1_12 + w2 * d2_12 + w3 * d3_12
-    e13 = w1 * d1_13 + w2 * d2_13 + w3 * d3_13
-    e22 = w1 * d1_22 + w2 * d2_22 + w3 * d3_22
-    e23 = w1 * d1_23 + w2 * d2_23 + w3 * d3_23
-    e33 = w1 * d1_33 + w2 * d2_33 + w3 * d3_33
-    f1 -= e11 * v1 + e12 * v2 + e13 * v3
-    f2 -= e12 * v1 + e22 * v2 + e23 * v3
-    f3 -= e13 * v1 + e23 * v2 + e33 * v3
-    # G(q), eq. (18)
-    s, c = math.sin(q[2]), math.cos(q[2])
-    g = GRAVITY
-    f1 += g * s * gw
-    f2 -= g * c * gw
-    f3 -= g * (c * gx + s * gz)
-    return f1, f2, f3
-
-
-def solve_mass(theta, f1, f2, f3):
-    """M^-1 f for the block-diagonal M of eq. (10); raises SingularMassMatrix."""
-    m11, m12, m22, m33 = theta[0], theta[1], theta[2], theta[3]
+def acceleration(theta, q, v, xi, v_relative=None):
+    """vdot = M^-1 (tau - C(v) v - D(v_r) v_r - G), eq. (8), written with the matrices of
+    `direct_form_residual` (v_r = `v_relative`, v when None): the plain form the compiled
+    ``kernels`` are tested against. Raises SingularMassMatrix."""
+    theta = np.asarray(theta, dtype=float)
+    m11, m12, m22, m33 = theta[0:4]
     det = m11 * m22 - m12 * m12
-    scale = abs(m11 * m22) + m12 * m12
-    if not (abs(det) > 1e-12 * scale and abs(m33) > 1e-12 * (abs(m11) + abs(m22))):
+    if not (abs(det) > 1e-12 * (abs(m11 * m22) + m12 * m12)
+            and abs(m33) > 1e-12 * (abs(m11) + abs(m22))):
         raise SingularMassMatrix(
             f"mass matrix is singular: m11={m11:.6g}, m12={m12:.6g}, m22={m22:.6g}, m33={m33:.6g}")
-    return ((m22 * f1 - m12 * f2) / det, (m11 * f2 - m12 * f1) / det, f3 / m33)
-
-
-def acceleration(theta, q, v, xi, v_relative=None):
-    """vdot = M^-1 (tau - C(v) v - D(v_r) v_r - G), eq. (8), as a tuple of three floats
-    (v_r = `v_relative`, v when None)."""
-    return solve_mass(theta, *generalized_force(theta, q, v, xi, v_relative))
+    force = -direct_form_residual(theta, np.zeros(3), v, q, xi, v_relative)
+    return np.linalg.solve(mass_matrix(theta), force)
 
 
 def world_to_body(pitch, world_xz):

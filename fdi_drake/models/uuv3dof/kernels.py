@@ -1,10 +1,17 @@
-"""Compiled (numba) kernels of the 3-DOF UUV model and its NS-AID laws.
+"""Compiled (numba) kernels of the 3-DOF UUV model and its NS-AID laws, written with
+scalars: they run at every derivative evaluation. The laws are eqs. (24)-(30) re-derived
+from the Lyapunov function (33) (notes, section 1; ``fdi_drake.fdi.nsaid``):
 
-The same arithmetic, in the same order, as the scalar code of ``dynamics``
-(`generalized_force`, `solve_mass`, `kinematics`) and ``nsaid``
-(`observer_acceleration`, `nsaid_derivatives`), so a run gives
-the same numbers to round-off; these run at every derivative evaluation, where the plain
-Python versions cost ~10 us each. Arguments are float64 numpy arrays (e.g. the views
+    M^ vhat_dot  = Ga(xi) th_a - ad(v) M^ v - W_pD(v) th_D - W_pG(q) th_G - alpha M^ dv
+    th_M_dot     = gamma_M (W_pM(v)^T psi1 + W_pM(dv)^T psi2),  psi1 = ad(v)^T dv,
+                                                               psi2 = vhat_dot + alpha dv
+    th_Di_dot    = +gamma_Di (|v_i| W_sym(v))^T dv
+    th_G_dot     = +gamma_G W_pG(q)^T dv
+    th_a_dot     = -gamma_a Ga(xi)^T dv
+
+with dv = vhat - v. The tests check them against the plain forms: ``dynamics``'
+matrices of eq. (8) and the regressor, and `fdi_drake.models.base.reference_nsaid_rates`.
+Arguments are float64 numpy arrays (e.g. the views
 ``port.EvalBasicVector(context).value()``); results are new float64 arrays.
 
 ``cache=True`` keeps the machine code in ``__pycache__``: only the first process on a
@@ -23,7 +30,7 @@ from .parameters import GRAVITY
 
 class SingularMassMatrixError(SingularMassMatrix):
     """SingularMassMatrix raised from compiled code with (m11, m12, m22, m33) as its
-    args (numba cannot format the message); the message is the scalar code's."""
+    args (numba cannot format the message); the message is `dynamics.acceleration`'s."""
 
     def __str__(self):
         if len(self.args) != 4:
@@ -147,7 +154,7 @@ def observer_acceleration(theta, alpha, q, v, xi, v_obs):
 
 @njit(cache=True)
 def nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat):
-    """(vhat_dot, theta_hat_dot) (3 + 34) of the NS-AID, ``nsaid.nsaid_derivatives``;
+    """(vhat_dot, theta_hat_dot) (3 + 34) of the NS-AID laws (module docstring);
     gain_vector = [alpha, gamma_M, gamma_D1, gamma_D2, gamma_D3, gamma_G, gamma_a]."""
     alpha, g_m = gain_vector[0], gain_vector[1]
     g_d1, g_d2, g_d3 = gain_vector[2], gain_vector[3], gain_vector[4]

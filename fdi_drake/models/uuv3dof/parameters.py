@@ -17,6 +17,10 @@ PARAMETER_NAMES: tuple[str, ...] = (
 NUM_PARAMETERS = len(PARAMETER_NAMES)
 INDEX = {name: i for i, name in enumerate(PARAMETER_NAMES)}
 
+#: Parameters that are >= 0 for any vehicle: the diagonals of M and of each D_i.
+NON_NEGATIVE = tuple(INDEX[name] for name in (
+    "m11", "m22", "m33", *(f"d{i}_{e}" for i in (1, 2, 3) for e in ("11", "22", "33"))))
+
 # Slices of theta_pa by block.
 SLICE_M = slice(0, 4)
 SLICE_D = slice(4, 22)
