@@ -200,6 +200,10 @@ ERROR_CASES = [
     ("method_unknown", "isolation: {method: fsat}\n",
      ["isolation.method", "exhaustive, fast, relative", "did you mean 'fast'"]),
     ("nominal_unknown", "isolation: {nominal: latch}\n", ["isolation.nominal", "given, latched"]),
+    ("noise_std_length", "gains: {velocity_noise_std: [0.01, 0.01]}\n",
+     ["gains.velocity_noise_std", "expected exactly 3 entries", "surge, heave, pitch_rate"]),
+    ("noise_std_negative", "gains: {velocity_noise_std: [0.01, -0.01, 0.0]}\n",
+     ["gains.velocity_noise_std[1]", "must be >= 0"]),
     ("period_zero", "isolation: {period: 0}\n", ["isolation.period", "must be > 0"]),
     ("eps_negative", "isolation: {eps: -0.1}\n", ["isolation.eps", "must be > 0"]),
     ("k_max_negative", "isolation: {k_max: -1}\n", ["isolation.k_max", "must be >= 0"]),
@@ -244,13 +248,15 @@ def test_largest_searches_that_are_allowed():
     assert load_scenario_text("isolation: {k_max: 33, method: fast}\n").isolation.k_max == 33
     assert load_scenario_text("isolation: {k_max: 7}\n").isolation.k_max == 7
     assert load_scenario_text("duration: 100\nlog_period: 100\n").log_period == 100
-    # Per-parameter tolerances where they belong; a latched nominal is an estimate (zero
-    # nowhere), so there any parameter takes a rel_tol.
+    # Per-parameter tolerances where they belong; a latched nominal keeps the given one's
+    # zeros, so there too a zero parameter takes a zero_floor.
     iso = load_scenario_text("isolation: {rel_tols: {a11: 0.1}, zero_floors: {m12: 0.05},"
                              " average_window: 50}\n").isolation
     assert (iso.rel_tols, iso.zero_floors, iso.average_window) == (
         {"a11": 0.1}, {"m12": 0.05}, 50.0)
-    assert load_scenario_text("isolation: {nominal: latched, rel_tols: {m12: 0.1}}\n")
+    assert load_scenario_text("isolation: {nominal: latched, zero_floors: {m12: 0.1}}\n")
+    with pytest.raises(ScenarioError, match="m12's nominal is zero"):
+        load_scenario_text("isolation: {nominal: latched, rel_tols: {m12: 0.1}}\n")
 
 
 def test_fault_at_or_after_the_end_is_a_warning_not_an_error():

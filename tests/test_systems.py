@@ -184,7 +184,12 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
     given = builder.AddSystem(QsFiIsolator(MODEL, PAPER_TRUE, Isolation(period=10.0)))
     latched = builder.AddSystem(
         QsFiIsolator(MODEL, None, Isolation(period=10.0), latch_time=15.0))
-    for iso in (given, latched):
+    # Latched with a nominal: its zeros are structural and stay 0 in the latched nominal.
+    nominal = PAPER_TRUE.copy()
+    nominal[INDEX["a21"]] = 0.0
+    latched_zeros = builder.AddSystem(
+        QsFiIsolator(MODEL, nominal, Isolation(period=10.0), latch_time=15.0))
+    for iso in (given, latched, latched_zeros):
         builder.Connect(source.get_output_port(), iso.GetInputPort("theta_hat"))
         builder.Connect(detection.get_output_port(), iso.GetInputPort("detection"))
     diagram = builder.Build()
@@ -203,6 +208,10 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
     np.testing.assert_allclose(
         latched.GetOutputPort("theta_nominal").Eval(latched.GetMyContextFromRoot(root)),
         3.0 * faulty)
+    expected = 3.0 * faulty
+    expected[INDEX["a21"]] = 0.0
+    np.testing.assert_array_equal(latched_zeros.GetOutputPort("theta_nominal").Eval(
+        latched_zeros.GetMyContextFromRoot(root)), expected)
 
 
 def test_isolator_with_persistence_equals_its_replay():

@@ -72,7 +72,10 @@ def _gains_schema(model):
               for name in model.gain_names]
     fields += [("dead_zone", float, field(default=0.0)),  # m/s; no adaptation below it
                ("leakage", float, field(default=0.0)),  # 1/s; towards the scaled estimate
-               ("projection", bool, field(default=False))]  # keep non_negative >= 0
+               ("projection", bool, field(default=False)),  # keep non_negative >= 0
+               # std of the measured v's noise per v channel (m/s, rad/s) that the laws
+               # are compensated for (fdi_drake.fdi.nsaid); empty: not compensated
+               ("velocity_noise_std", list[float], field(default_factory=list))]
     blocks = "; ".join(f"gamma_{b.name}: {b.description}" for b in model.blocks)
     return dataclasses.make_dataclass("Gains", fields, namespace={
         "__doc__": f"NS-AID gains of {model.name} (alpha: the observer's; {blocks}).",
@@ -237,7 +240,8 @@ class Isolation:
     k_max: int = 5
     period: float = 10.0  # s; evaluations at t = period, 2 period, ...
     nominal: str = "given"  # "given" (the scenario's nominal) or "latched"
-    latch_time: float = 1000.0  # s; with nominal: latched, theta_hat(latch_time)
+    latch_time: float = 1000.0  # s; with nominal: latched, theta_hat(latch_time) (the
+    # nominal's zeros kept: structural, e.g. a thruster's missing force components)
     rel_tol: float = 0.2  # relative method: tolerance on |theta_hat_i - s theta*_i| / |s theta*_i|
     zero_floor: float = 0.1  # relative method: bound on zero nominals' estimates, x typical size
     gate: bool = False  # report only while the estimator is settled
@@ -304,7 +308,8 @@ class Scenario:
         g = self.gains
         return NsAidGains(alpha=g.alpha,
                           gammas={n: getattr(g, n) for n in self.vehicle().gain_names[1:]},
-                          dead_zone=g.dead_zone, leakage=g.leakage, projection=g.projection)
+                          dead_zone=g.dead_zone, leakage=g.leakage, projection=g.projection,
+                          velocity_noise_std=tuple(g.velocity_noise_std))
 
     def measurement_noise_std(self) -> np.ndarray:
         """The ekf's v measurement noise std: estimator.measurement_noise_std, else the
@@ -514,6 +519,12 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
         if len(values) != expected:
             raise error(path, f"expected exactly {expected} entries ({what}), got {len(values)}")
 
+    if s.gains.velocity_noise_std:
+        length("gains.velocity_noise_std", s.gains.velocity_noise_std, model.nv,
+               f"one per v channel: {', '.join(model.v_labels)}")
+        for i, x in enumerate(s.gains.velocity_noise_std):
+            non_negative(f"gains.velocity_noise_std[{i}]", x)
+
     commands = f"one per command: {', '.join(model.xi_labels)}"
     v_channels = ", ".join(model.v_labels)
     row_counts = {}  # field -> its number of rows (sums of sinusoids)
@@ -645,8 +656,8 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
         for name, tol in getattr(iso, section).items():
             path = f"isolation.{section}.{name}"
             (non_negative if zero else positive)(path, tol)
-            # (A latched nominal is an estimate, zero nowhere: there rel_tols is read.)
-            if iso.nominal == "given" and nonzero[model.index[name]] == zero:
+            # (A latched nominal keeps the given nominal's zeros.)
+            if nonzero[model.index[name]] == zero:
                 other = "rel_tols" if zero else "zero_floors"
                 raise error(path, f"{name}'s nominal is {'non-' if zero else ''}zero: its "
                                   f"tolerance goes in isolation.{other}")

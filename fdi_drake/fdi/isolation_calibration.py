@@ -106,8 +106,7 @@ def calibrate_isolation(scenario, runs, *, start_time=None, margin=DEFAULT_MARGI
                          "(runs too short, or start_time too late)")
     spread = np.quantile(deviation, quantile, axis=0)
     nominal = scenario.theta_nominal()
-    zero = nominal == 0.0 if scenario.isolation.nominal == "given" else np.zeros_like(
-        nominal, dtype=bool)
+    zero = nominal == 0.0  # also under a latched nominal, which keeps these zeros
 
     def tol(i, floor):
         return max(float(floor), _round_up(margin * spread[i]))

@@ -26,10 +26,30 @@ the 3-DOF the mass and drag diagonals) from crossing zero: at theta_hat_i <= 0 a
 outward rate is set to 0. Signs do not change with the free (positive) scale, so this
 bound needs no knowledge of it, and it only removes terms that raise V while the plant's
 theta_i >= 0.
+
+Noise compensation (`noise_compensated_rates`, off by default): with a measured
+v_m = v + n, n zero-mean with independent channels of std sigma_i, the laws are biased.
+They hold products of v_m with dv = vhat - v_m (w_other(v_m)^T dv: its linear-drag
+column has E[v_m,i dv_i] = E[v_i dv_i] - sigma_i^2) and of dv with itself
+(w_mass(dv)^T alpha dv): terms of second order in n whose mean does not vanish. On the
+BlueROV2 at DVL-grade noise (0.01 m/s) they bias the estimate to a normalised error of
+0.4-0.65 with the study's gains (0.013 noise-free). For a rate f(v_m) (vhat held: it
+follows n only through alpha over a sample period, a few per cent),
+E[f(v + n)] = f(v) + 1/2 sum_i sigma_i^2 d2f/dv_i^2 + O(sigma^4), and the second
+difference of f at v_m +- sigma_i e_i is that term exactly for f of degree <= 3 in v_i.
+So the compensated law
+
+    f_c(v_m) = f(v_m) - 1/2 sum_i [f(v_m + sigma_i e_i) + f(v_m - sigma_i e_i) - 2 f(v_m)]
+
+has E[f_c(v + n)] = f(v) to that order (errors-in-variables bias compensation, as in
+bias-compensated least squares): the laws' mean is the noise-free law, along which the
+Lyapunov function (33) decreases. It costs 2 nv more evaluations of the laws.
 """
 
 import math
 from dataclasses import dataclass, field
+
+import numpy as np
 
 
 class EstimatorDiverged(ArithmeticError):
@@ -45,6 +65,8 @@ class NsAidGains:
     dead_zone: float = 0.0  # m/s; theta_hat stops adapting while ||dv|| is below this
     leakage: float = 0.0    # 1/s; pull of theta_hat towards the scaled initial estimate
     projection: bool = False  # keep the model's non_negative parameters >= 0
+    # std of the measured v's noise per channel the laws are compensated for (empty: off)
+    velocity_noise_std: tuple[float, ...] = ()
 
     @classmethod
     def for_model(cls, model, **settings):
@@ -52,8 +74,10 @@ class NsAidGains:
         leakage, projection) overriding them."""
         values = dict(model.default_gains)
         values.update(settings)
-        robust = {k: values.pop(k) for k in ("dead_zone", "leakage", "projection")
-                  if k in values}
+        robust = {k: values.pop(k) for k in ("dead_zone", "leakage", "projection",
+                                             "velocity_noise_std") if k in values}
+        if "velocity_noise_std" in robust:
+            robust["velocity_noise_std"] = tuple(float(x) for x in robust["velocity_noise_std"])
         alpha = values.pop("alpha")
         unknown = set(values) - set(model.gain_names)
         if unknown:
@@ -67,6 +91,24 @@ class NsAidGains:
 
     def robust(self) -> bool:
         return self.dead_zone != 0.0 or self.leakage != 0.0 or self.projection
+
+    def compensates_noise(self) -> bool:
+        return any(sigma > 0.0 for sigma in self.velocity_noise_std)
+
+
+def noise_compensated_rates(rates_at, v, noise_std):
+    """The laws `rates_at(v)` (an array) at the measured `v`, with their mean bias under
+    zero-mean noise of std `noise_std` (one per channel of v) removed (module docstring)."""
+    v = np.asarray(v, dtype=float)
+    rates = np.asarray(rates_at(v), dtype=float)
+    correction = np.zeros_like(rates)
+    for i, sigma in enumerate(noise_std):
+        if sigma > 0.0:
+            step = np.zeros_like(v)
+            step[i] = sigma
+            correction += (np.asarray(rates_at(v + step)) + np.asarray(rates_at(v - step))
+                           - 2.0 * rates)
+    return rates - 0.5 * correction
 
 
 def robust_rates(rates, nv, dead_zone, leakage, theta_ref, v, vhat, theta_hat, non_negative=()):

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..fdi.nsaid import EstimatorDiverged
+from ..fdi.nsaid import EstimatorDiverged, noise_compensated_rates
 
 
 @dataclass(frozen=True)
@@ -210,6 +210,14 @@ class VehicleModel:
             raise EstimatorDiverged("NS-AID state is not finite")
         return np.asarray(self.nsaid_rates(gain_vector, q, v, xi, state[:self.nv],
                                            state[self.nv:]), dtype=float)
+
+    def nsaid_compensated_state_rates(self, gain_vector, q, v, xi, state,
+                                      noise_std) -> np.ndarray:
+        """`nsaid_state_rates` compensated for the mean bias of noise of std `noise_std`
+        (nv) in the measured v (``fdi_drake.fdi.nsaid.noise_compensated_rates``): 2 nv + 1
+        evaluations of the laws, so a model may compile the loop with them."""
+        return noise_compensated_rates(
+            lambda v_m: self.nsaid_state_rates(gain_vector, q, v_m, xi, state), v, noise_std)
 
     def acceleration_jacobian_v(self, theta, q, v, xi) -> np.ndarray:
         """d vdot / d v (nv x nv) in still water; central differences unless a model

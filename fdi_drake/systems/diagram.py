@@ -136,7 +136,7 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port)
     iso = settings.isolation
     latched = iso.nominal == "latched"
     isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
-        model, None if latched else settings.theta_nominal(), iso,
+        model, settings.theta_nominal(), iso,
         latch_time=iso.latch_time if latched else None))
     for system in (estimator, detector):
         builder.Connect(q_port, system.GetInputPort("q"))

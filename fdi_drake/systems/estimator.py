@@ -24,6 +24,9 @@ class NsAidEstimator(LeafSystem):
     Continuous state: [vhat, theta_hat] (`estimator_state_view`); vhat(0) should equal
     v(0) (paper Sec. V-B). With `gains.dead_zone`, `gains.leakage` or `gains.projection`
     set, theta_hat adapts by ``robust_rates`` (leaking towards the scaled `theta_hat0`).
+    With `gains.velocity_noise_std`, the laws are the model's
+    `nsaid_compensated_state_rates` (their mean bias under that noise in the measured v
+    removed: ``fdi_drake.fdi.nsaid.noise_compensated_rates``).
     `gains` defaults to the model's.
     """
 
@@ -39,6 +42,8 @@ class NsAidEstimator(LeafSystem):
         self._robust = ((float(gains.dead_zone), float(gains.leakage),
                          [float(x) for x in theta_hat0]) if gains.robust() else None)
         self._non_negative = model.non_negative if gains.projection else ()
+        self._noise_std = (np.asarray(gains.velocity_noise_std, dtype=float)
+                           if gains.compensates_noise() else None)
         self._q = self.DeclareVectorInputPort("q", model.nq)
         self._v = self.DeclareVectorInputPort("v", nv)
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
@@ -54,9 +59,13 @@ class NsAidEstimator(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = continuous_state_array(context)
         v = input_array(self._v, context)
+        q, xi = input_array(self._q, context), input_array(self._xi, context)
         try:  # the model checks the state is finite in the same (compiled) call
-            rates = self.model.nsaid_state_rates(self.gains, input_array(self._q, context), v,
-                                                 input_array(self._xi, context), x)
+            if self._noise_std is None:
+                rates = self.model.nsaid_state_rates(self.gains, q, v, xi, x)
+            else:
+                rates = self.model.nsaid_compensated_state_rates(self.gains, q, v, xi, x,
+                                                                 self._noise_std)
         except EstimatorDiverged:
             raise EstimatorDiverged(
                 f"NS-AID state is not finite at t = {context.get_time():.6g} s") from None

@@ -22,9 +22,11 @@ class QsFiIsolator(LeafSystem):
     periodic discrete update on theta_hat against the nominal theta*.
 
     `settings` is a scenario's isolation section (``fdi_drake.app.scenario.Isolation``:
-    method, eps, k_max, period, gate...). The nominal is `theta_nominal` when given
-    (not None), else theta_hat latched at `latch_time`
-    (until then every report is undecided). With `gate`, a report is made only while the
+    method, eps, k_max, period, gate...). The nominal is `theta_nominal`, or with
+    `latch_time` theta_hat latched then (until then every report is undecided) except
+    where `theta_nominal` (if given) is 0: those are structural zeros (a thruster that
+    makes no sideways force), kept at 0 and judged by their absolute floors, not tiny
+    estimated values judged relatively. With `gate`, a report is made only while the
     estimator is settled (``fdi_drake.fdi.settling``), else it is undecided. "No fault" while a
     detection alarm is on is reported as unexplained (k = -2).
 
@@ -50,7 +52,9 @@ class QsFiIsolator(LeafSystem):
 
         report0 = np.concatenate([[math.nan, -1.0], np.full(p, -1.0)])
         self._report = self.DeclareDiscreteState(report0)
-        nominal0 = (np.full(p, math.nan) if theta_nominal is None
+        self._structural = (np.ones(p) if theta_nominal is None
+                            else (np.asarray(theta_nominal, dtype=float) != 0.0) * 1.0)
+        nominal0 = (np.full(p, math.nan) if latch_time is not None
                     else np.asarray(theta_nominal, dtype=float))
         self._nominal = self.DeclareDiscreteState(nominal0)
         # The gate compares theta_hat now with theta_hat one window ago (and the
@@ -64,7 +68,7 @@ class QsFiIsolator(LeafSystem):
                 (persistence_samples(settings) - 1) * (1 + p), math.nan))
         self.DeclarePeriodicDiscreteUpdateEvent(
             period_sec=settings.period, offset_sec=settings.period, update=self._evaluate)
-        if theta_nominal is None:
+        if latch_time is not None:
             declare_one_shot_update(self, latch_time, self._latch)
 
         discrete = {self.xd_ticket()}
@@ -77,7 +81,7 @@ class QsFiIsolator(LeafSystem):
 
     def _latch(self, context, discrete_state):
         discrete_state.get_mutable_vector(self._nominal).SetFromVector(
-            self._theta_hat.Eval(context))
+            self._structural * self._theta_hat.Eval(context))
 
     def _evaluate(self, context, discrete_state):
         theta_hat = np.array(self._theta_hat.Eval(context))

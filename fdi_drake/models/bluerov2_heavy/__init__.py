@@ -38,8 +38,11 @@ Ocean current: drag acts on nu_r = nu - (R^T current, 0); Coriolis and inertia s
 (M lumps rigid-body and added mass, as the 3-DOF model's does).
 """
 
+import math
+
 import numpy as np
 
+from ...fdi.nsaid import EstimatorDiverged
 from ..base import ParameterBlock, VehicleModel
 from . import kernels, structure
 from . import parameters as P
@@ -120,6 +123,14 @@ class BlueROV2Heavy(VehicleModel):
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
         return kernels.nsaid_rates(_f64(gain_vector), self.gain_weights, _f64(q), _f64(v),
                                    _f64(xi), _f64(vhat), _f64(theta_hat))
+
+    def nsaid_compensated_state_rates(self, gain_vector, q, v, xi, state, noise_std):
+        state = _f64(state)
+        if not math.isfinite(state.sum()):
+            raise EstimatorDiverged("NS-AID state is not finite")
+        return kernels.nsaid_compensated_rates(
+            _f64(gain_vector), self.gain_weights, _f64(q), _f64(v), _f64(xi), state[:6],
+            state[6:], _f64(noise_std))
 
     def normalize_q(self, q):
         q = np.array(q, dtype=float)

@@ -196,6 +196,23 @@ def observer_acceleration(theta, alpha, q, v, xi, v_obs):
 
 
 @njit(cache=True)
+def nsaid_compensated_rates(gains, weights, q, v, xi, vhat, theta_hat, noise_std):
+    """`nsaid_rates` less their mean bias under noise of std `noise_std` (6) in the
+    measured v: fdi_drake.fdi.nsaid.noise_compensated_rates, compiled."""
+    rates = nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat)
+    correction = np.zeros_like(rates)   # summed in the generic form's order
+    for i in range(6):
+        if noise_std[i] > 0.0:
+            up, down = v.copy(), v.copy()
+            up[i] += noise_std[i]
+            down[i] -= noise_std[i]
+            correction += (nsaid_rates(gains, weights, q, up, xi, vhat, theta_hat)
+                           + nsaid_rates(gains, weights, q, down, xi, vhat, theta_hat)
+                           - 2.0 * rates)
+    return rates - 0.5 * correction
+
+
+@njit(cache=True)
 def nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat):
     """(vhat_dot, theta_hat_dot) (6 + 85) of the NS-AID laws (`model` docstring).
 
