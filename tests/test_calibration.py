@@ -126,3 +126,21 @@ def test_bad_arguments_are_one_line_and_write_nothing(tmp_path, capsys, args, me
     err = capsys.readouterr().err
     assert err.startswith("fdi-drake: error: ") and message in err and err.count("\n") == 1
     assert not out.exists() and list(tmp_path.iterdir()) == [source]
+
+
+def test_a_cusum_never_above_zero_gets_its_drift_as_threshold():
+    """z of small noise never reaches the drift: the CUSUM stays 0 on every calibration
+    sample, and the threshold is the drift (positive: a valid scenario), not 0."""
+    scenario = load_scenario_text(SHORT.replace("statistic: cusum",
+                                                "statistic: cusum, cusum_drift: 60.0"))
+    runs = synthetic_runs(np.array([0.005, 0.005, 0.002]), np.array([0.01, 0.02, 0.001]))
+    fragment, numbers = calibration.calibration_fragment(scenario, runs, 0.05)
+    assert numbers["velocity_error"]["largest"] == 0.0
+    assert fragment["detection"]["velocity_error_threshold"] == 60.0
+    assert numbers["velocity_error"]["from"].startswith("cusum_drift")
+    load_scenario_text(yaml.safe_dump(fragment))               # a valid fragment
+    exact = [dict(r, dv=np.zeros_like(r["dv"])) for r in runs]
+    rms = load_scenario_text(SHORT.replace("statistic: cusum", "statistic: rms"))
+    with pytest.raises(calibration.CalibrationError, match="velocity_error_threshold: the "
+                                                           "statistic was 0"):
+        calibration.calibration_fragment(rms, exact, 0.05)

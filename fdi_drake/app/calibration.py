@@ -171,6 +171,20 @@ def noise_scales(scenario, runs):
     return scales
 
 
+def never_above_zero_threshold(detection, signal):
+    """(threshold, its source) for a statistic that was 0 at every armed sample of the
+    calibration runs, where neither a fit nor a margin gives a level. A CUSUM whose drift
+    the noise never reaches (the 6-DOF's z of 6 channels has mean 6: P(z > 36) ~ 3e-6 per
+    sample) is 0 on noise: its threshold is then the drift, so an alarm needs a sample at
+    twice the drift or a run of smaller excesses. Any other statistic is 0 only on exact
+    data, which cannot set a level."""
+    if detection.statistic == "cusum":
+        return float(detection.cusum_drift), "cusum_drift (never above 0)"
+    raise CalibrationError(f"detection.{signal}_threshold",
+                           "the statistic was 0 at every armed sample of the calibration "
+                           "runs (no noise?): set it by hand")
+
+
 def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     """From fault-free runs (dicts with times, dv, dv_nominal, seed: `_calibration_run`),
     the scenario fragment ``{"detection": {...}}`` and the numbers behind it."""
@@ -215,11 +229,13 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         mu, beta = gumbel_fit(maxima[signal])
         fitted = rate_threshold(maxima[signal], block, false_alarms_per_hour)
         thresholds[signal] = max(fitted, MARGIN * largest)
+        source = "gumbel fit" if fitted >= MARGIN * largest else f"{MARGIN:g} x largest"
+        if thresholds[signal] <= 0.0:
+            thresholds[signal], source = never_above_zero_threshold(d, signal)
         numbers[signal] = {"largest": largest, "run_maxima": run_maxima[signal],
                            "gumbel_mu": mu, "gumbel_beta": beta,
                            "fitted_threshold": fitted, "threshold": thresholds[signal],
-                           "from": "gumbel fit" if fitted >= MARGIN * largest
-                           else f"{MARGIN:g} x largest"}
+                           "from": source}
     detection = {"statistic": d.statistic,
                  "velocity_error_threshold": _round(thresholds["velocity_error"]),
                  "nominal_error_threshold": _round(thresholds["nominal_error"])}
