@@ -100,11 +100,11 @@ run-bluerov2-noisy: venv
 
 # The calibrations behind the two scenarios' detection and isolation settings (paste the
 # fragments into them): noise-free, one fault-free run and the other-fault runs of
-# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise, 2.5 h of fault-free runs.
+# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise, 5 h of fault-free runs.
 calibrate-bluerov2: venv
 	$(FDI) calibrate $(ROV) --hours 1.25 --workers 1 --out docs/bluerov2/calibration
 	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
-	$(FDI) calibrate $(ROV_NOISY) --hours 2.5 --out docs/bluerov2/noisy/calibration
+	$(FDI) calibrate $(ROV_NOISY) --hours 5 --out docs/bluerov2/noisy/calibration
 
 # Isolability of single-parameter faults (every parameter with a non-zero nominal halved
 # at 2000 s; zero nominals cannot be scaled) on the study shortened to 4000 s.

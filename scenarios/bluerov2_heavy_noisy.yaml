@@ -1,6 +1,8 @@
-# The 6-DOF BlueROV2 Heavy study (scenarios/bluerov2_heavy.yaml: same inputs, gains and
-# faults) measured by DVL-grade sensors: zero-order-held Gaussian noise on q and v (see
-# `sensors`). Detection and isolation are re-calibrated for this noise (below).
+# The 6-DOF BlueROV2 Heavy study (scenarios/bluerov2_heavy.yaml: same faults, duration
+# and integrator) measured by DVL-grade sensors: zero-order-held Gaussian noise on q and v
+# (see `sensors`). For this noise NS-AID's laws are compensated for the noise's bias,
+# with gains x0.3 and three more input rows (below); detection and isolation are
+# re-calibrated for it.
 
 name: bluerov2_heavy_noisy
 model: bluerov2_heavy
@@ -14,21 +16,31 @@ initial_estimate: {}    # on the model's generic guess (rigid-body mass only, ge
                         # neutral buoyancy, a rounded thruster layout at 80 % thrust)
 nominal: {}
 
-# NS-AID gains. Each gamma is times the model's fixed per-parameter weight L^(2n)
-# (L = 0.15 m, n the entry's rotational order: 1 for a moment row of A, 2 for an
-# inertia, ...), which makes eq. (33)'s Lyapunov function a relative error.
+# NS-AID gains: the noise-free study's alpha, and its gammas x0.3. Each gamma is times
+# the model's fixed per-parameter weight L^(2n) (L = 0.15 m, n the entry's rotational
+# order), which makes eq. (33)'s Lyapunov function a relative error.
+# velocity_noise_std: the laws are compensated for the mean bias of this noise in the
+# measured v (fdi_drake.fdi.nsaid, `noise_compensated_rates`): the sensors' std. Without
+# it the noise biases the estimate (products of the noisy v with dv and of dv with
+# itself): normalised error 0.65 at 2000 s on the evaluation seed, 0.013 noise-free, and
+# neither fault isolable. How the rest was chosen (tools/explore_bluerov2_study.py, plant
+# and NS-AID in numba, noise of these stds, calibration seeds 1001-1002 only): with the
+# compensation and the study's gains the estimate still wanders (error 0.04-0.3, one
+# seed diverged in scale); gains x0.3 keep it within 0.03-0.11 from 2000 s; x0.15 is
+# slower without being better at the fault.
 gains:
   alpha: 0.27
-  gamma_M: 486.0        # mass matrix, upper triangle (21)
-  gamma_Dl: 5400.0      # linear drag (6)
-  gamma_Dq: 405000.0    # quadratic drag (6): its regressor |v| v is ~0.01-0.1
-  gamma_G: 13.5         # net weight and restoring moment (4)
-  gamma_a: 0.4          # actuator matrix (48): its regressor f(xi) is ~1-10 N
+  gamma_M: 145.8        # mass matrix, upper triangle (21)
+  gamma_Dl: 1620.0      # linear drag (6)
+  gamma_Dq: 121500.0    # quadratic drag (6): its regressor |v| v is ~0.01-0.1
+  gamma_G: 4.05         # net weight and restoring moment (4)
+  gamma_a: 0.12         # actuator matrix (48): its regressor f(xi) is ~1-10 N
   dead_zone: 0.0
   leakage: 0.0
   projection: false
+  velocity_noise_std: [0.01, 0.01, 0.01, 0.002, 0.002, 0.002]   # = sensors.noise_std.v
 
-# Thruster commands: a SUM of sinusoids per thruster (one Drake Sine of all 32 terms and a
+# Thruster commands: a SUM of sinusoids per thruster (one Drake Sine of all 56 terms and a
 # MatrixGain summing the rows):
 #   xi_j(t) = sum_k amplitude[k][j] sin(frequency[k][j] t + phase[k][j]),  j = t1..t8.
 # The weak restoring moment (1.3 N m/rad; roll/pitch natural frequencies ~1.7-1.9 rad/s)
@@ -39,25 +51,42 @@ gains:
 # (their thrust line is 0.085 m above the centre of gravity); row 4 is a small fast
 # sinusoid per thruster, distinct incommensurate frequencies above the roll/pitch
 # resonance, so that the 8 thrust signals (and A's 48 entries) are told apart.
-# Measured (numpy): roll within [-24.5, 19.2] deg, pitch [-23.0, 20.4] deg before the
-# first fault; up to 37 / 32 deg after T5 loses half its thrust (the heave pattern then
-# pitches and rolls the vehicle).
+# Rows 1-4 are the noise-free study's. At this noise row 4 alone no longer tells the four
+# vertical thrusters' columns apart (a T5 fault moved the estimates of T8's a38 and a48
+# by 0.2-0.3 as well), so rows 5-7 drive the vertical thrusters' other three patterns:
+# row 5 the one in the null space of their Z, K and M (1, -1, -1, 1), slow; rows 6-7 the
+# roll and pitch patterns (1, -1, 1, -1) and (1, 1, -1, -1), small and fast (3.9 and
+# 4.5 rad/s, well above the roll/pitch resonance: at 2.5-3.1 rad/s roll reached 44 deg).
+# Explorer, calibration seed 1002: 1000 s after T5's fault a35, a45, a55 are -0.47 to
+# -0.52 from the latched nominal, every other entry of A within 0.06.
+# Roll within [-33, 30] deg, pitch [-29, 23] deg before the first fault; up to 55 / 45
+# deg after T5 loses half its thrust (the heave pattern then rolls and pitches the
+# vehicle).
 inputs:
   amplitude:
     - [-0.1, 0.1, 0.1, -0.1, 0.22, 0.22, 0.22, 0.22]
     - [0.05, 0.05, -0.05, -0.05, 0.0, 0.0, 0.0, 0.0]
     - [-0.05, 0.05, -0.05, 0.05, 0.0, 0.0, 0.0, 0.0]
     - [0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05]
+    - [0.0, 0.0, 0.0, 0.0, 0.1, -0.1, -0.1, 0.1]
+    - [0.0, 0.0, 0.0, 0.0, 0.08, -0.08, 0.08, -0.08]
+    - [0.0, 0.0, 0.0, 0.0, 0.08, 0.08, -0.08, -0.08]
   frequency:            # rad/s
     - [0.23, 0.23, 0.23, 0.23, 0.37, 0.37, 0.37, 0.37]
     - [0.61, 0.61, 0.61, 0.61, 0.61, 0.61, 0.61, 0.61]
     - [0.83, 0.83, 0.83, 0.83, 0.83, 0.83, 0.83, 0.83]
     - [2.9, 3.3, 3.7, 4.1, 4.3, 4.7, 5.3, 5.9]
+    - [0.29, 0.29, 0.29, 0.29, 0.43, 0.43, 0.43, 0.43]
+    - [3.9, 3.9, 3.9, 3.9, 3.9, 3.9, 3.9, 3.9]
+    - [4.5, 4.5, 4.5, 4.5, 4.5, 4.5, 4.5, 4.5]
   phase:                # rad
     - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     - [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]
     - [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]
+    - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    - [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 faults:
   # T5 loses half its thrust: column 5 of A (non-zero: Z, K, M).
@@ -77,57 +106,59 @@ faults:
 # MB-FD on CUSUMs of the normalised residuals z = sum_i (r_i / s_i)^2 (mean 6 on noise
 # alone over the 6 channels; drift 36 = 6 x that, as the 3-DOF noisy study's 18 = 6 x 3).
 # Thresholds, per-channel scales, the isolation tolerances and the gate's rate from
-#   fdi-drake calibrate scenarios/bluerov2_heavy_noisy.yaml --hours 2.5 --out \
+#   fdi-drake calibrate scenarios/bluerov2_heavy_noisy.yaml --hours 5 --out \
 #       docs/bluerov2/noisy/calibration            (in make calibrate-bluerov2)
-# on fault-free runs with the calibration seeds 1001.. (never the evaluation seed 1).
+# on fault-free runs with the calibration seeds 1001-1004 (never the evaluation seeds 1,
+# 2). The velocity CUSUM never left 0 on them (its z of 6 channels has mean 6 on noise:
+# P(z > 36) ~ 3e-6), so its threshold is the drift (fdi_drake.app.calibration).
 detection:
-  velocity_error_threshold: 7.524
-  nominal_error_threshold: 654.4
+  velocity_error_threshold: 36.0
+  nominal_error_threshold: 581.2
   arm_time: 1500.0
   hold_time: 30.0
   statistic: cusum
   window: 5.0
-  velocity_error_scale: [0.01808, 0.01836, 0.02186, 0.07661, 0.0765, 0.04317]
-  nominal_error_scale: [0.01141, 0.01122, 0.01436, 0.01702, 0.02222, 0.00315]
+  velocity_error_scale: [0.01494, 0.01538, 0.01591, 0.06869, 0.07608, 0.04133]
+  nominal_error_scale: [0.01184, 0.01253, 0.01527, 0.02046, 0.02573, 0.00317]
   cusum_drift: 36.0
   cusum_cap: 2.0
 
 # QS-FI: relative method behind the settling gate, as the noise-free study; the estimate
 # averaged over 30 s and a result reported once 4 evaluations agree (the 3-DOF noisy
-# study's choices, taken as they are). Tolerances and gate rate: the same calibration
-# (1.5 x the largest fault-free deviation). At this noise they are 0.3-2.5 for most
-# non-zero parameters (a35: 1.07, a55: 0.57, m11: 0.77, dq1: 2.5): NS-AID's estimate is
-# biased by the noise in the measured v its regressor is built from (products such as
-# |v| v and the Coriolis terms; the normalised parameter error is 0.65 at 2000 s on the
-# evaluation seed, 0.013 noise-free), so neither fault is isolable here; detection works
-# (docs/bluerov2/README-section.md). A dead zone (gains.dead_zone 0.02 or 0.04 m/s, tried
-# on calibration seed 1001, fault-free) leaves the error at 0.38 / 0.31 at 2000 s: not used.
+# study's choices, taken as they are). The nominal is NS-AID's own estimate latched at
+# 1900 s, where the given nominal is non-zero (its zeros are structural: a thruster's
+# missing force components, judged by their zero_floors): the estimate converges only to
+# within the noise's spread of the truth, so it is compared with itself before the fault.
+# Tolerances and gate rate: the same calibration (1.5 x the largest fault-free deviation
+# from the latched nominal), run with rel_tols and zero_floors empty (the relative
+# method's scale fit reads them: empty them again before re-calibrating).
 isolation:
   method: relative
   eps: 0.05
   k_max: 20
   period: 10.0
-  nominal: given
+  nominal: latched
   latch_time: 1900.0
   rel_tol: 0.2
   zero_floor: 0.1
   gate: true
   gate_window: 50.0
-  gate_rate_tol: 0.0337
-  rel_tols: {m11: 0.771, m22: 0.772, m33: 0.686, m44: 0.45, m55: 0.667, m66: 0.283, dl1: 1.27,
-    dl3: 1.32, dl5: 0.648, dq1: 2.52, dq2: 1.85, dq3: 2.17, dq4: 0.645, dq5: 1.52,
-    dq6: 0.272, net_weight: 1.59, moment_z: 0.518, a11: 0.833, a12: 0.94, a13: 0.969,
-    a14: 0.963, a21: 1.03, a22: 0.915, a23: 0.926, a24: 0.994, a35: 1.07, a36: 0.94,
-    a37: 0.903, a38: 0.905, a41: 0.563, a42: 0.844, a43: 0.526, a44: 0.618, a45: 0.152,
-    a46: 0.192, a47: 0.26, a48: 0.294, a51: 0.612, a52: 0.633, a53: 0.469, a54: 0.609,
-    a55: 0.571, a56: 0.537, a57: 0.505, a58: 0.605, a61: 0.144, a62: 0.157, a63: 0.225,
-    a64: 0.183}
-  zero_floors: {m12: 5.82, m13: 5.89, m14: 0.993, m15: 1.25, m16: 1.39, m23: 7.64, m24: 1.46,
-    m25: 1.17, m26: 1.06, m34: 1.33, m35: 1.22, m36: 1.25, m45: 0.164, m46: 0.164,
-    m56: 0.157, dl2: 27.1, dl4: 0.612, dl6: 0.289, moment_x: 0.138, moment_y: 0.136,
-    a15: 0.371, a16: 0.238, a17: 0.348, a18: 0.307, a25: 0.245, a26: 0.234, a27: 0.2,
-    a28: 0.18, a31: 0.358, a32: 0.291, a33: 0.541, a34: 0.565, a65: 0.0457,
-    a66: 0.0439, a67: 0.0491, a68: 0.0569}
+  gate_rate_tol: 0.00456
+  rel_tols: {m11: 0.326, m22: 0.423, m33: 0.154, m44: 0.157, m55: 0.185, m66: 0.193,
+    dl1: 0.744, dl3: 0.564, dl5: 0.235, dq1: 0.81, dq2: 0.591, dq3: 0.937,
+    dq4: 0.276, dq5: 0.677, dq6: 0.179, net_weight: 1.21, moment_z: 0.113, a11: 0.134,
+    a12: 0.158, a13: 0.132, a14: 0.154, a21: 0.212, a22: 0.198, a23: 0.14,
+    a24: 0.171, a35: 0.145, a36: 0.133, a37: 0.158, a38: 0.125, a41: 0.223,
+    a42: 0.235, a43: 0.207, a44: 0.254, a45: 0.108, a46: 0.109, a47: 0.105,
+    a48: 0.0873, a51: 0.199, a52: 0.28, a53: 0.282, a54: 0.269, a55: 0.141,
+    a56: 0.17, a57: 0.17, a58: 0.142, a61: 0.188, a62: 0.168, a63: 0.193,
+    a64: 0.192}
+  zero_floors: {m12: 5.65, m13: 4.7, m14: 0.638, m15: 0.652, m16: 0.583, m23: 4.91,
+    m24: 0.695, m25: 0.567, m26: 0.678, m34: 0.768, m35: 0.759, m36: 0.713,
+    m45: 0.0583, m46: 0.0727, m56: 0.0946, dl2: 17.1, dl4: 0.266, dl6: 0.233,
+    moment_x: 0.087, moment_y: 0.086, a15: 0.144, a16: 0.14, a17: 0.166, a18: 0.177,
+    a25: 0.165, a26: 0.14, a27: 0.146, a28: 0.183, a31: 0.162, a32: 0.197,
+    a33: 0.141, a34: 0.203, a65: 0.0162, a66: 0.0134, a67: 0.0139, a68: 0.0152}
   average_window: 30.0
   persistence: 4
 

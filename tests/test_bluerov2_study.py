@@ -1,5 +1,5 @@
 """The 6-DOF BlueROV2 Heavy study (scenarios/bluerov2_heavy.yaml): the file, its diagram,
-and (slow, ~20 s) the whole noise-free run's detection and isolation."""
+and (slow, ~20 s and ~60 s) the whole noise-free and noisy runs' detection and isolation."""
 
 from pathlib import Path
 
@@ -12,6 +12,7 @@ from fdi_drake.fdi.metrics import changed_parameters, run_metrics
 from fdi_drake.systems.diagram import build_fdi_diagram
 
 STUDY = Path(__file__).resolve().parents[1] / "scenarios" / "bluerov2_heavy.yaml"
+NOISY = STUDY.with_name("bluerov2_heavy_noisy.yaml")
 T5_CHANGED = {"a35", "a45", "a55"}  # a15, a25, a65 are 0: halving them changes nothing
 
 
@@ -33,12 +34,16 @@ def test_study_loads_and_its_diagram_has_the_model_sizes():
     assert len(changed_parameters(scenario, 4000.5) - T5_CHANGED) == 15
 
 
-@pytest.fixture(scope="module")
-def study():
-    scenario = load_scenario(STUDY)
+def run_study(path):
+    scenario = load_scenario(path)
     result = simulate(scenario)
     assert result.error is None
     return scenario, result
+
+
+@pytest.fixture(scope="module")
+def study():
+    return run_study(STUDY)
 
 
 def reports(result, start, end):
@@ -108,9 +113,60 @@ def test_parameter_figure_splits_only_large_blocks():
 
 def test_noisy_study_differs_from_the_study_only_in_sensing_and_fdi_settings():
     study = load_scenario(STUDY)
-    noisy = load_scenario(STUDY.with_name("bluerov2_heavy_noisy.yaml"))
+    noisy = load_scenario(NOISY)
     assert noisy.sensors.enabled() and not study.sensors.enabled()
     assert noisy.sensors.noise_std.v == [0.01] * 3 + [0.002] * 3
-    for name in ("inputs", "faults", "gains", "duration", "integrator", "current"):
+    for name in ("faults", "duration", "integrator", "current"):
         assert getattr(noisy, name) == getattr(study, name), name
+    # NS-AID: compensated for the sensors' noise, the study's gammas x0.3
+    assert noisy.gains.velocity_noise_std == noisy.sensors.noise_std.v
+    assert noisy.gains.alpha == study.gains.alpha
+    for name in study.vehicle().gain_names[1:]:
+        assert getattr(noisy.gains, name) == pytest.approx(0.3 * getattr(study.gains, name))
+    # the study's four input rows, and three more on the vertical thrusters only
+    rows, study_rows = noisy.inputs.rows(), study.inputs.rows()
+    for mine, theirs in zip(rows, study_rows):
+        np.testing.assert_array_equal(mine[:4], theirs)
+    assert rows[0].shape == (7, 8) and not rows[0][4:, :4].any()
     assert noisy.detection.statistic == "cusum"
+    assert noisy.isolation.nominal == "latched"
+
+
+@pytest.fixture(scope="module")
+def noisy_study():
+    return run_study(NOISY)
+
+
+@pytest.mark.slow
+def test_noisy_study_detects_and_isolates_the_thruster(noisy_study):
+    """At DVL-grade noise, evaluation seed 1 (the settings are from seeds 1001-1004):
+    both faults detected, T5 isolated exactly, the payload by changed parameters only."""
+    scenario, result = noisy_study
+    metrics = run_metrics(scenario, result.logs)
+    assert metrics["false_alarm_times"] == []
+    t5, payload = metrics["detection"]
+    assert t5["detected"] and t5["delay_s"] <= 1.0            # 0.4 s measured
+    assert payload["detected"] and payload["delay_s"] <= 1.0  # 0.6 s measured
+    times, theta_hat = result.logs["theta_hat"]
+    before = np.asarray(theta_hat)[np.searchsorted(times, 1999.0)]
+    truth = scenario.theta_true()
+    # compensated: normalised error 0.10 measured (0.65 uncompensated, 0.013 noise-free)
+    error = np.linalg.norm(before / np.linalg.norm(before) - truth / np.linalg.norm(truth))
+    assert error < 0.15
+    for r in reports(result, scenario.detection.arm_time, 2000.0):
+        assert r["faulty"] == [], r
+    after_t5 = [r for r in reports(result, 2000.0, 4000.0) if r["status"] == "fault"]
+    exact = [r for r in after_t5 if set(r["faulty"]) == T5_CHANGED]
+    # 160 of the 161 decided reports exactly T5's entries (from 2360 s), one more with
+    # them (dl4, a38 at 2250 s), as measured
+    assert len(exact) >= 150 and exact[0]["time"] <= 2500.0
+    assert len(after_t5) - len(exact) <= 1
+    last = reports(result, 3800.0, 4000.0)
+    assert last and all(set(r["faulty"]) == T5_CHANGED for r in last), last
+    payload_truth = changed_parameters(scenario, 4000.5)
+    after_payload = [r for r in reports(result, 4000.0, 6001.0) if r["status"] == "fault"]
+    assert len(after_payload) >= 50
+    for r in after_payload:
+        assert set(r["faulty"]) <= payload_truth, r  # no parameter that did not change
+    final = set(after_payload[-1]["faulty"])
+    assert T5_CHANGED < final and len(final - T5_CHANGED) >= 4, final

@@ -8,7 +8,8 @@ time, the time it first stays below 5 % / 1 %, per-block errors before each faul
 roll/pitch range, and how the estimate moves after each fault (the error to the faulted
 truth). `--noise` and `--noise-angular` add white noise of that std (m/s, rad/s) to the v the
 estimator sees, redrawn every 0.1 s (DVL grade: about 0.01 m/s; a MEMS gyro about
-0.002 rad/s); `--latch T` then reports the estimate's deviations from theta_hat(T), the
+0.002 rad/s); `--compensate` compensates NS-AID's laws for that noise's bias
+(`gains.velocity_noise_std`, fdi_drake.fdi.nsaid); `--latch T` then reports the estimate's deviations from theta_hat(T), the
 nominal of `isolation.nominal: latched`, and `--gain-scale` scales every gamma. `--search` first tunes the gains (greedy, log steps) on the noise-free,
 faulted study.
 """
@@ -66,6 +67,14 @@ DESIGNS = {
 DESIGNS["modes+null"] = tuple(np.vstack([a, row]) for a, row in zip(
     DESIGNS["modes"], (_mode(vertical=0.1 * _VERTICAL_NULL),
                        _mode(0.29 * np.ones(4), 0.43 * np.ones(4)), np.zeros(8))))
+# "modes+null" plus the vertical thrusters' roll and pitch patterns, small and fast (well
+# above the roll/pitch resonance): scenarios/bluerov2_heavy_noisy.yaml's inputs
+_ROLL = np.array([1.0, -1.0, 1.0, -1.0])
+_PITCH = np.array([1.0, 1.0, -1.0, -1.0])
+DESIGNS["noisy"] = tuple(np.vstack([a, rows]) for a, rows in zip(
+    DESIGNS["modes+null"], (np.array([_mode(vertical=0.08 * _ROLL),
+                                      _mode(vertical=0.08 * _PITCH)]),
+                            np.array([3.9 * np.ones(8), 4.5 * np.ones(8)]), np.zeros((2, 8)))))
 GAINS = {"alpha": 0.27, "gamma_M": 486.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
          "gamma_G": 13.5, "gamma_a": 0.4}
 FAULT_TIMES = (2000.0, 4000.0)
@@ -87,7 +96,7 @@ def faulted_truths():
 
 
 @njit(cache=True)
-def _derivatives(theta, gains, weights, amp, freq, phase, t, x, v_meas):
+def _derivatives(theta, gains, weights, amp, freq, phase, t, x, v_meas, compensate):
     q, v = x[0:7], x[7:13]
     vhat, theta_hat = x[13:19], x[19:104]
     xi = np.zeros(8)
@@ -96,14 +105,24 @@ def _derivatives(theta, gains, weights, amp, freq, phase, t, x, v_meas):
     out = np.empty(104)
     out[0:7] = kernels.kinematics(q, v)
     out[7:13] = kernels.acceleration(theta, q, v, xi, v)
-    out[13:104] = kernels.nsaid_rates(gains, weights, q, v_meas, xi, vhat, theta_hat)
+    rates = kernels.nsaid_rates(gains, weights, q, v_meas, xi, vhat, theta_hat)
+    out[13:104] = rates
+    for i in range(6):  # fdi_drake.fdi.nsaid.noise_compensated_rates
+        if compensate[i] > 0.0:
+            up, down = v_meas.copy(), v_meas.copy()
+            up[i] += compensate[i]
+            down[i] -= compensate[i]
+            out[13:104] -= 0.5 * (kernels.nsaid_rates(gains, weights, q, up, xi, vhat, theta_hat)
+                                  + kernels.nsaid_rates(gains, weights, q, down, xi, vhat,
+                                                        theta_hat) - 2.0 * rates)
     return out
 
 
 @njit(cache=True)
 def simulate(truths, fault_times, gains, weights, amp, freq, phase, x0, h, duration,
-             log_period, noise_std, seed):
-    """RK4 of plant + NS-AID; the estimator sees v + noise (held for 0.1 s)."""
+             log_period, noise_std, seed, compensate):
+    """RK4 of plant + NS-AID; the estimator sees v + noise (held for 0.1 s), its laws
+    compensated for noise of std `compensate` (zeros: not)."""
     np.random.seed(seed)
     n = int(round(duration / h))
     every = int(round(log_period / h))
@@ -128,13 +147,13 @@ def simulate(truths, fault_times, gains, weights, amp, freq, phase, x0, h, durat
             noise = noise_std * np.random.standard_normal(6)
         # the measured v of each stage: the stage's plant v plus the held noise
         args = (theta, gains, weights, amp, freq, phase)
-        k1 = _derivatives(*args, t, x, x[7:13] + noise)
+        k1 = _derivatives(*args, t, x, x[7:13] + noise, compensate)
         x2 = x + 0.5 * h * k1
-        k2 = _derivatives(*args, t + 0.5 * h, x2, x2[7:13] + noise)
+        k2 = _derivatives(*args, t + 0.5 * h, x2, x2[7:13] + noise, compensate)
         x3 = x + 0.5 * h * k2
-        k3 = _derivatives(*args, t + 0.5 * h, x3, x3[7:13] + noise)
+        k3 = _derivatives(*args, t + 0.5 * h, x3, x3[7:13] + noise, compensate)
         x4 = x + h * k3
-        k4 = _derivatives(*args, t + h, x4, x4[7:13] + noise)
+        k4 = _derivatives(*args, t + h, x4, x4[7:13] + noise, compensate)
         x = x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         qn = math.sqrt(x[3] ** 2 + x[4] ** 2 + x[5] ** 2 + x[6] ** 2)
         x[3:7] /= qn
@@ -241,8 +260,9 @@ def latched_deviations(logs, latch_time, names):
     return t[i0:], np.array(out)
 
 
-def report_latched(logs, latch_time, fault_times, names=("a35", "a45", "a55", "a36", "a46",
-                                                           "a47", "a48", "m11", "dq2")):
+def report_latched(logs, latch_time, fault_times, names=("a35", "a45", "a55", "a38", "a48",
+                                                           "a58", "a46", "a47", "m11", "dq2",
+                                                           "dq4")):
     t, dev = latched_deviations(logs, latch_time, names)
     end = fault_times[0] if len(fault_times) else math.inf
     before = dev[t < end]
@@ -267,7 +287,7 @@ def search_gains(gains, inputs, duration, rounds=3, factors=(0.3, 3.0)):
     def cost(g):
         try:
             logs = simulate(truths, fault_times, MODEL.gain_vector(g), MODEL.gain_weights,
-                            *inputs, duration, 10.0, np.zeros(6), 1)
+                            *inputs, duration, 10.0, np.zeros(6), 1, np.zeros(6))
         except ArithmeticError:              # M^ went singular
             return math.inf
         return max(max(block_errors(logs[i, 20:105], truths[seg]).values())
@@ -300,6 +320,8 @@ def main(argv=None):
     parser.add_argument("--noise-angular", type=float, default=0.0,
                         help="std of the measured angular velocity's noise (rad/s)")
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--compensate", action="store_true",
+                        help="compensate NS-AID's laws for the noise's bias")
     parser.add_argument("--no-faults", action="store_true")
     parser.add_argument("--design", choices=DESIGNS, default="modes")
     parser.add_argument("--search", action="store_true",
@@ -329,9 +351,11 @@ def main(argv=None):
         gains = MODEL.gain_vector(gain_dict)
     inputs = (gains, MODEL.gain_weights, amplitude, frequency, phase, x0, args.h)
     noise = np.repeat([args.noise, args.noise_angular], 3)
-    simulate(truths, fault_times, *inputs, 1.0, 0.1, noise, args.seed)  # compile
+    compensate = noise if args.compensate else np.zeros(6)
+    simulate(truths, fault_times, *inputs, 1.0, 0.1, noise, args.seed, compensate)  # compile
     start = time.perf_counter()
-    logs = simulate(truths, fault_times, *inputs, args.duration, 1.0, noise, args.seed)
+    logs = simulate(truths, fault_times, *inputs, args.duration, 1.0, noise, args.seed,
+                    compensate)
     wall = time.perf_counter() - start
     print(f"{args.duration:.0f} s simulated in {wall:.1f} s wall "
           f"({args.duration / wall:.0f} sim s / wall s)")
