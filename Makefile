@@ -106,8 +106,9 @@ calibrate-bluerov2: venv
 	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
 	$(FDI) calibrate $(ROV_NOISY) --hours 2.5 --out docs/bluerov2/noisy/calibration
 
-# Isolability of single-parameter faults (every parameter with a non-zero nominal halved
-# at 2000 s; zero nominals cannot be scaled) on the study shortened to 4000 s.
+# Isolability of single-parameter faults at 2000 s on the study shortened to 4000 s: every
+# parameter non-zero in the plant x0.5 and x1.5, every zero one offset by +-0.2 of its
+# natural scale (campaign.offset_scales); 170 cases, ~20 min on 2 workers.
 isolability-bluerov2: venv
 	mkdir -p results
 	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
@@ -115,4 +116,5 @@ isolability-bluerov2: venv
 	sys.stdout.write(scenario_to_yaml(dataclasses.replace(s, duration=4000.0)))" \
 		> results/bluerov2_isolability.yaml
 	$(FDI) isolability results/bluerov2_isolability.yaml --out docs/isolability_bluerov2 \
-		--factors 0.5 --fault-time 2000 --methods relative+gate relative
+		--factors 0.5 1.5 --offsets 0.2 -0.2 --fault-time 2000 --methods relative+gate \
+		--workers 2

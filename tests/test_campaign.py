@@ -246,6 +246,105 @@ def test_bad_methods_and_workers():
     assert check_workers(None) >= 1
 
 
+# ----------------------------------------------------------------------- offsets
+
+
+def fake_scenario(**changes):
+    """The 1-DOF fake model's scenario with its linear drag d1 = 0 in the plant."""
+    return Scenario(model="mass_damper", duration=200.0, true_parameters={"d1": 0.0},
+                    **changes)
+
+
+def test_offset_scales_are_the_blocks_size_in_each_entrys_dimension(mass_damper):
+    theta = np.array([2.0, 0.0, 0.3, 4.0])
+    from fdi_drake.app.campaign import offset_scales
+    # Without weights: the RMS of the block's non-zero entries (D: d2 alone).
+    np.testing.assert_allclose(offset_scales(mass_damper, theta), [2.0, 0.3, 0.3, 4.0])
+    # With weights (a size squared per entry): d2 is twice d1's size, so d1's scale is half
+    # of d2's value.
+    weighted = type("Weighted", (type(mass_damper),),
+                    {"gain_weights": np.array([1.0, 1.0, 4.0, 1.0])})()
+    np.testing.assert_allclose(offset_scales(weighted, theta), [2.0, 0.15, 0.3, 4.0])
+    # A block with no non-zero entry has no scale.
+    assert np.isnan(offset_scales(mass_damper, np.array([2.0, 0.0, 0.0, 4.0]))[1:3]).all()
+
+
+def test_bluerov2_offset_scales_have_each_entrys_dimension():
+    from fdi_drake.app.campaign import offset_scales
+    from fdi_drake.models.bluerov2_heavy import parameters as P
+    scenario = load_scenario(ROOT / "scenarios" / "bluerov2_heavy.yaml")
+    model, theta = scenario.vehicle(), scenario.theta_true()
+    scale = dict(zip(model.parameter_names, offset_scales(model, theta)))
+    mass = np.diag(P.RIGID_BODY_MASS + P.ADDED_MASS)
+    # m12 (a mass coupling) is mass-sized, m45 (a product of inertia) inertia-sized, m14
+    # (a mass times an arm) in between.
+    assert mass[:3].min() <= scale["m12"] <= mass[:3].max()
+    assert mass[3:].min() <= scale["m45"] <= mass[3:].max()
+    assert scale["m45"] < scale["m14"] < scale["m12"]
+    # a15 (T5's X force per unit thrust) sized like A's force rows (0.71-1), a65 (its yaw
+    # moment) like the moment rows (arms of 0.1-0.2 m).
+    a = P.actuator_matrix(P.THRUSTER_POSITIONS, P.THRUSTER_DIRECTIONS)
+    assert 0.7 <= scale["a15"] <= 1.0
+    assert np.abs(a[3:][a[3:] != 0]).min() <= scale["a65"] <= np.abs(a[3:]).max()
+
+
+def test_offset_cases_for_the_zero_parameters(mass_damper):
+    scenario = fake_scenario()
+    # Without offsets d1 is skipped (a factor cannot move it) and refused when named.
+    assert [c.parameter for c in campaign_cases(scenario, factors=[0.5], fault_time=100.0)] \
+        == ["m", "d2", "a"]
+    with pytest.raises(CampaignError, match="d1 is 0 in the plant"):
+        campaign_cases(scenario, ["d1"], [0.5], 100.0)
+    cases = campaign_cases(scenario, factors=[0.5, 1.5], fault_time=100.0, offsets=[0.2, -0.2])
+    assert [c.label for c in cases] == [
+        "m x0.5", "m x1.5", "d1 +0.06 (+0.2 scale)", "d1 -0.06 (-0.2 scale)",
+        "d2 x0.5", "d2 x1.5", "a x0.5", "a x1.5"]
+    assert cases[2] == Case("d1", None, 100.0, offset=0.06, offset_units=0.2)
+    assert case_scenario(scenario, cases[3]).faults == [Fault(time=100.0, offset={"d1": -0.06})]
+    assert [c.parameter for c in campaign_cases(scenario, ["d1"], [0.5], 100.0, [1.0])] == ["d1"]
+    # No non-zero entry in d1's block: nothing to size the offset from.
+    with pytest.raises(CampaignError, match="d1: no non-zero parameter in its block"):
+        campaign_cases(Scenario(model="mass_damper", true_parameters={"d1": 0.0, "d2": 0.0}),
+                       ["d1"], [0.5], 1.0, [0.2])
+
+
+@pytest.mark.parametrize("offsets, detail", [
+    ([0.0], "0 is not a fault"), ([math.nan], "nan is not a valid offset"),
+    ([math.inf], "inf is not a valid offset"), (["half"], "expected a number"),
+])
+def test_bad_offsets(offsets, detail):
+    with pytest.raises(CampaignError) as e:
+        campaign_cases(load_scenario(PAPER), offsets=offsets)
+    assert e.value.setting == "offsets" and detail in str(e.value)
+
+
+def test_offset_rows_in_the_table_csv_and_summaries(tmp_path):
+    logs = fake_logs(200.0, piecewise((135, 1e9, RIGHT)), {"velocity_onset_time": [100.2]})
+    rows = (case_metrics(SYNTHETIC, logs, "a11", 100.0, ("relative",), factor=0.5)
+            + case_metrics(SYNTHETIC, fake_logs(200.0, piecewise(), {}), "a11", 100.0,
+                           ("relative",), offset=-0.123, offset_units=-0.2))
+    assert rows[1]["factor"] is None and rows[1]["offset"] == -0.123
+    assert "offset" not in rows[0]
+    text = markdown_table(rows)
+    assert "| parameter | fault | detected after | relative |" in text
+    assert "| `a11` | 0.5 | 0.2 s | isolated after 40 s | 0 |" in text
+    assert "| `a11` | -0.123 (-0.2 scale) | not detected | missed | 0 |" in text
+    assert "  - scaled (non-zero in the plant): 1/1 isolated" in text
+    assert "  - offset (zero in the plant): 0/1 isolated" in text
+    case = Case("a11", None, 100.0, offset=-0.123, offset_units=-0.2)
+    out = write_campaign(rows, tmp_path / "out", scenario=SYNTHETIC,
+                         cases=[Case("a11", 0.5, 100.0), case])
+    with open(out / "isolability.csv", newline="") as f:
+        written = list(csv.DictReader(f))
+    assert [(r["factor"], r["offset_units"], r["offset"]) for r in written] == [
+        ("0.5", "", ""), ("", "-0.2", "-0.123")]
+    document = json.loads((out / "campaign.json").read_text())
+    assert document["settings"]["factors"] == [0.5]
+    assert document["settings"]["offsets"] == [-0.2]
+    assert document["settings"]["offset_scales"] == {"a11": 0.615}
+    assert document["summary_by_kind"]["relative"]["offset"]["isolated"] == 0
+
+
 # ----------------------------------------------------------------------- a real campaign
 
 
@@ -343,6 +442,29 @@ def test_cli_tiny_campaign_writes_every_output(tmp_path):
     assert len(document["rows"]) == 2
 
 
+def test_cli_offset_campaign_on_the_fake_model(mass_damper, tmp_path, capsys):
+    # d1 = 0 in the plant: the campaign adds +-0.5 x its scale (d2's 0.3) at 100 s. In
+    # process (one worker), where the fake model is registered.
+    path = tmp_path / "fake.yaml"
+    path.write_text("model: mass_damper\nduration: 200\ntrue_parameters: {d1: 0.0}\n"
+                    "initial_estimate: {m: 2.0, d1: 0.0, d2: 0.3, a: 4.0}\n"
+                    "detection: {arm_time: 10}\n")
+    out = tmp_path / "iso"
+    assert main(["isolability", str(path), "--out", str(out), "--parameters", "d1", "a",
+                 "--factors", "0.5", "--offsets", "0.5", "-0.5", "--fault-time", "100",
+                 "--methods", "relative", "--workers", "1"]) == 0
+    err = capsys.readouterr().err
+    assert "3 cases (1 parameters x 1 factors, 1 zero parameters x 2 offsets" in err
+    assert "d1 +0.15 (+0.5 scale) done in" in err
+    document = json.loads((out / "campaign.json").read_text())
+    rows = document["rows"]
+    assert [(r["parameter"], r["factor"], r.get("offset")) for r in rows] == [
+        ("d1", None, 0.15), ("d1", None, -0.15), ("a", 0.5, None)]
+    for row in rows:  # every fault reaches the plant: detected, without a diverged run
+        assert row["error"] is None and row["detected_delay_s"] is not None, row
+    assert document["settings"]["offset_scales"] == {"d1": 0.3}
+
+
 def test_cli_quiet_campaign_prints_nothing(tmp_path, capsys):
     path = tmp_path / "tiny.yaml"
     path.write_text(TINY.replace("duration: 60", "duration: 15"))
@@ -360,6 +482,9 @@ BAD_ARGUMENTS = [
     (["--fault-time", "60"], "--fault-time: 60 s is not before the end"),
 ]
 MORE_BAD_ARGUMENTS = [
+    (["--offsets", "0"], "--offsets: 0 is not a fault"),
+    (["--offsets", "0.2", "inf"], "--offsets: inf is not a valid offset"),
+    (["--offsets", "big"], "--offsets: expected a number"),
     (["--factors", "0.5", "-2"], "--factors: -2 is not a valid factor"),
     (["--factors", "nan"], "--factors: nan"),
     (["--factors", "half"], "--factors: expected a number"),

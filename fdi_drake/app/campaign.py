@@ -2,7 +2,11 @@
 
 For every parameter (by default those with a non-zero nominal) and every factor, one
 case: the scenario with its own faults replaced by a single abrupt fault
-``Fault(time=fault_time, scale={parameter: factor})``. Each case is simulated once, in a
+``Fault(time=fault_time, scale={parameter: factor})``. A factor cannot move a parameter
+whose plant value is 0 (an off-diagonal mass, a thruster's misalignment): given `offsets`
+(D, in units of the parameter's natural scale, `offset_scales`), each such parameter gets
+instead, per D, ``Fault(time=fault_time, offset={parameter: D * scale})``, and the default
+parameters are all of them. Each case is simulated once, in a
 worker process; the isolator is then replayed on its logs with each method
 (``isolation_report.replay``), so one simulation serves all methods.
 
@@ -27,6 +31,9 @@ Per case and method, :func:`case_metrics` records
                        no fault set explains (neither right nor wrong);
 ``error``              why the simulation stopped early (the case then counts as not
                        isolated, and not finally correct), else None.
+
+An offset case's rows have ``factor`` None and two more entries, ``offset_units`` (D) and
+``offset`` (the absolute offset added); a factor case's rows have neither.
 
 Used by ``fdi-drake isolability`` (``fdi_drake.app.cli``), and from Python::
 
@@ -69,6 +76,8 @@ DEFAULT_METHODS: tuple[str, ...] = ("exhaustive", "relative+gate")  # the paper'
 CSV_FIELDS = ("parameter", "factor", "method", "detected_delay_s", "isolated",
               "isolation_delay_s", "final_correct", "wrong_reports", "first_wrong_s",
               "healthy_reports_after_fault", "unexplained_reports", "error")
+#: The columns of an offset case, after `factor` (only in a campaign that has such cases).
+OFFSET_FIELDS = ("offset_units", "offset")
 OUTPUT_FILES = ("isolability.csv", "isolability.md", "isolability.png", "campaign.json")
 
 _ROUND = 6  # decimals kept for times (s): 100.10000000000001 - 100 -> 0.1
@@ -86,15 +95,20 @@ class CampaignError(ValueError):
 
 @dataclass(frozen=True)
 class Case:
-    """One campaign case: `parameter` multiplied by `factor` at `fault_time`."""
+    """One campaign case: `parameter` multiplied by `factor` at `fault_time`, or (factor
+    None) `offset` added to it, `offset_units` (D) times its natural scale."""
 
     parameter: str
-    factor: float
+    factor: float | None
     fault_time: float
+    offset: float | None = None
+    offset_units: float | None = None
 
     @property
     def label(self):
-        return f"{self.parameter} x{self.factor:g}"
+        if self.factor is not None:
+            return f"{self.parameter} x{self.factor:g}"
+        return f"{self.parameter} {self.offset:+.3g} ({self.offset_units:+g} scale)"
 
 
 # --------------------------------------------------------------------------- settings
@@ -125,9 +139,10 @@ def default_parameters(scenario: Scenario) -> tuple[str, ...]:
     return tuple(name for name, value in zip(names, nominal) if value != 0.0)
 
 
-def check_parameters(scenario: Scenario, names) -> tuple[str, ...]:
+def check_parameters(scenario: Scenario, names, allow_zero=False) -> tuple[str, ...]:
     """Known parameter names, deduplicated in order. A parameter whose true value is 0 is
-    refused: scaling it changes nothing, so there would be no fault to isolate."""
+    refused unless `allow_zero` (the campaign has offsets): scaling it changes nothing, so
+    there would be no fault to isolate."""
     names = [names] if isinstance(names, str) else list(names)
     if not names:
         raise CampaignError("parameters", "no parameters given")
@@ -137,9 +152,9 @@ def check_parameters(scenario: Scenario, names) -> tuple[str, ...]:
             raise CampaignError("parameters", f"unknown parameter {name!r}"
                                 + (_suggestion(name, model.parameter_names)
                                    or f" ({parameter_hint(model)})"))
-        if theta[model.index[name]] == 0.0:
+        if theta[model.index[name]] == 0.0 and not allow_zero:
             raise CampaignError("parameters", f"{name} is 0 in the plant, so scaling it is "
-                                              "no fault")
+                                              "no fault (offsets can move it)")
     return _unique(names)
 
 
@@ -155,6 +170,43 @@ def check_factors(factors) -> tuple[float, ...]:
         if f == 1.0:
             raise CampaignError("factors", "1 is not a fault (the parameter is unchanged)")
     return _unique(factors)
+
+
+def check_offsets(offsets) -> tuple[float, ...]:
+    """Finite non-zero offsets D (in natural-scale units, either sign), deduplicated in
+    order; None or empty: no offsets."""
+    if offsets is None:
+        return ()
+    offsets = [_number(d, "offsets") for d in ([offsets] if np.isscalar(offsets) else offsets)]
+    for d in offsets:
+        if not math.isfinite(d):
+            raise CampaignError("offsets", f"{d:g} is not a valid offset (must be finite)")
+        if d == 0.0:
+            raise CampaignError("offsets", "0 is not a fault (the parameter is unchanged)")
+    return _unique(offsets)
+
+
+def offset_scales(model, theta) -> np.ndarray:
+    """The natural scale of each parameter, the size an offset D = 1 has: per block,
+
+        s_i = sqrt(w_i) RMS_j(|theta_j| / sqrt(w_j))   over the block's non-zero theta_j,
+
+    w the model's `gain_weights` (1 without). The weights are a size squared per entry
+    (BlueROV2: L^(2 n), n the rotational order), so theta_j / sqrt(w_j) brings every entry
+    of a block to one size (a mass, 20-32 kg for M's diagonal with the inertias divided by
+    L^2) and sqrt(w_i) gives it back the entry's own dimension: m12 gets a mass, m45 an
+    inertia (x L^2), a15 a force per unit thrust, a65 a moment arm. NaN for a block with
+    no non-zero entry (nothing to size an offset from)."""
+    theta = np.asarray(theta, dtype=float)
+    size = (np.ones(theta.size) if model.gain_weights is None
+            else np.sqrt(np.asarray(model.gain_weights, dtype=float)))
+    scales = np.full(theta.size, np.nan)
+    for block in model.blocks:
+        reduced = theta[block.slice] / size[block.slice]
+        reduced = reduced[reduced != 0.0]
+        if reduced.size:
+            scales[block.slice] = size[block.slice] * math.sqrt(np.mean(reduced ** 2))
+    return scales
 
 
 def check_fault_time(scenario: Scenario, fault_time) -> float:
@@ -200,19 +252,41 @@ def check_workers(workers) -> int:
 
 
 def campaign_cases(scenario: Scenario, parameters=None, factors=DEFAULT_FACTORS,
-                   fault_time=DEFAULT_FAULT_TIME) -> list[Case]:
-    """The cases, parameter-major: for each parameter (default: `default_parameters`),
-    each factor. Raises CampaignError on a bad setting."""
-    names = default_parameters(scenario) if parameters is None else check_parameters(
-        scenario, parameters)
+                   fault_time=DEFAULT_FAULT_TIME, offsets=None) -> list[Case]:
+    """The cases, parameter-major: for each parameter (default: `default_parameters`, or
+    every parameter when there are `offsets`), each factor if its plant value is non-zero,
+    else each offset D (the parameter + D x its `offset_scales` entry). Raises
+    CampaignError on a bad setting."""
+    offsets = check_offsets(offsets)
+    model = scenario.vehicle()
+    if parameters is not None:
+        names = check_parameters(scenario, parameters, allow_zero=bool(offsets))
+    else:
+        names = model.parameter_names if offsets else default_parameters(scenario)
     factors = check_factors(factors)
     t = check_fault_time(scenario, fault_time)
-    return [Case(name, f, t) for name in names for f in factors]
+    theta = scenario.theta_true()
+    scales = offset_scales(model, theta)
+    cases = []
+    for name in names:
+        i = model.index[name]
+        if theta[i] != 0.0:
+            cases += [Case(name, f, t) for f in factors]
+            continue
+        if not math.isfinite(scales[i]):
+            raise CampaignError("offsets", f"{name}: no non-zero parameter in its block to "
+                                           "size an offset from")
+        cases += [Case(name, None, t, offset=round(d * float(scales[i]), _ROUND),
+                       offset_units=d) for d in offsets]
+    return cases
 
 
 def case_scenario(scenario: Scenario, case: Case) -> Scenario:
     """The scenario with its faults replaced by the case's single abrupt fault."""
-    fault = Fault(time=float(case.fault_time), scale={case.parameter: float(case.factor)})
+    if case.factor is None:
+        fault = Fault(time=float(case.fault_time), offset={case.parameter: float(case.offset)})
+    else:
+        fault = Fault(time=float(case.fault_time), scale={case.parameter: float(case.factor)})
     name = f"{scenario.name or 'scenario'}: {case.label} at {case.fault_time:g} s"
     return dataclasses.replace(scenario, faults=[fault], name=name)
 
@@ -225,16 +299,17 @@ def _seconds(value):
 
 
 def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAULT_METHODS,
-                 *, factor=None, error=None) -> list[dict]:
+                 *, factor=None, offset=None, offset_units=None, error=None) -> list[dict]:
     """The metrics of one case (see the module docstring), one row per method, from the
     case's logs (``{signal: (times, values)}`` as in ``RunResult.logs``; only
     ``detection``, ``isolation``, ``theta_hat`` and ``theta_nominal`` are read).
 
     `scenario` supplies the isolator settings and ``detection.arm_time``; `factor` (only
-    copied into the rows) defaults to the scale of `parameter` in the scenario's faults.
+    copied into the rows) defaults to the scale of `parameter` in the scenario's faults;
+    `offset` and `offset_units` (D), given for an offset case, are copied into its rows.
     `error`: why the run stopped early, if it did (the case is then not isolated).
     """
-    if factor is None:
+    if factor is None and offset is None:
         factor = next((float(f.scale[parameter]) for f in scenario.faults
                        if parameter in f.scale), None)
     model = scenario.vehicle()
@@ -270,9 +345,12 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
                         first_wrong = t
             last_right = right
         isolated = first_right is not None and error is None
+        magnitude = {"factor": None if factor is None else float(factor)}
+        if offset is not None:
+            magnitude.update(offset_units=float(offset_units), offset=float(offset))
         rows.append({
             "parameter": parameter,
-            "factor": None if factor is None else float(factor),
+            **magnitude,
             "method": method,
             "detected_delay_s": detected_delay,
             "isolated": isolated,
@@ -291,17 +369,20 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
 # --------------------------------------------------------------------------- running
 
 
-def _run_case(scenario_yaml, parameter, factor, fault_time, methods):
+def _run_case(scenario_yaml, parameter, factor, fault_time, methods, offset=None,
+              offset_units=None):
     """Worker: simulate one case and return its metrics (plain data, picklable)."""
     from .run import simulate  # Drake's systems: built here, in the worker
 
     base = load_scenario_text(scenario_yaml, "<campaign scenario>")
-    case = Case(parameter, float(factor), float(fault_time))
+    case = Case(parameter, None if factor is None else float(factor), float(fault_time),
+                offset=offset, offset_units=offset_units)
     scenario = case_scenario(base, case)
     start = time.perf_counter()
     result = simulate(scenario)
     rows = case_metrics(scenario, result.logs, parameter, fault_time, methods,
-                        factor=factor, error=result.error)
+                        factor=factor, offset=offset, offset_units=offset_units,
+                        error=result.error)
     wall = round(time.perf_counter() - start, 3)
     for row in rows:
         row["wall_time_s"] = wall
@@ -345,7 +426,8 @@ def run_campaign(scenario: Scenario, cases, methods=DEFAULT_METHODS, workers=Non
     if not cases:
         return []
     text = scenario_to_yaml(scenario)
-    tasks = [(text, c.parameter, c.factor, c.fault_time, methods) for c in cases]
+    tasks = [(text, c.parameter, c.factor, c.fault_time, methods, c.offset, c.offset_units)
+             for c in cases]
     done = 0
 
     def on_result(i, result):
@@ -363,13 +445,26 @@ def run_campaign(scenario: Scenario, cases, methods=DEFAULT_METHODS, workers=Non
 # --------------------------------------------------------------------------- outputs
 
 
+def _has_offsets(rows):
+    return any(row.get("offset_units") is not None for row in rows)
+
+
+def _csv_fields(rows):
+    """CSV_FIELDS, with OFFSET_FIELDS after `factor` if some case is an offset."""
+    if not _has_offsets(rows):
+        return CSV_FIELDS
+    after = CSV_FIELDS.index("factor") + 1
+    return CSV_FIELDS[:after] + OFFSET_FIELDS + CSV_FIELDS[after:]
+
+
 def _csv_text(rows):
+    fields = _csv_fields(rows)
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore",
+    writer = csv.DictWriter(buffer, fieldnames=fields, extrasaction="ignore",
                             lineterminator="\n")
     writer.writeheader()
     for row in rows:
-        writer.writerow({k: "" if row.get(k) is None else row[k] for k in CSV_FIELDS})
+        writer.writerow({k: "" if row.get(k) is None else row[k] for k in fields})
     return buffer.getvalue()
 
 
@@ -377,13 +472,30 @@ def _methods_of(rows):
     return _unique(row["method"] for row in rows)
 
 
+def _magnitude(row):
+    """A case's fault size: ("x", factor) or ("+", D)."""
+    return ("x", row["factor"]) if row.get("offset_units") is None else (
+        "+", row["offset_units"])
+
+
+def _magnitude_label(magnitude):
+    kind, value = magnitude
+    return f"\u00d7{value:g}" if kind == "x" else f"{value:+g} scale"
+
+
 def _cases_of(rows):
-    """[(parameter, factor)] in row order."""
-    return list(_unique((row["parameter"], row["factor"]) for row in rows))
+    """[(parameter, magnitude)] in row order."""
+    return list(_unique((row["parameter"], _magnitude(row)) for row in rows))
 
 
 def _by_key(rows):
-    return {(row["parameter"], row["factor"], row["method"]): row for row in rows}
+    return {(row["parameter"], _magnitude(row), row["method"]): row for row in rows}
+
+
+def _fault_cell(row):
+    if row.get("offset_units") is None:
+        return f"{row['factor']:g}"
+    return f"{row['offset']:+.3g} ({row['offset_units']:+g} scale)"
 
 
 def _fmt_s(value):
@@ -410,7 +522,8 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
     methods = _methods_of(rows)
     table = _by_key(rows)
     any_error = any(r["error"] for r in rows)
-    header = ["parameter", "factor", "detected after"]
+    offsets = _has_offsets(rows)
+    header = ["parameter", "fault" if offsets else "factor", "detected after"]
     for m in methods:
         header += [m, f"{m} wrong reports"]
     if any_error:
@@ -418,7 +531,10 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
     lines = [f"# {title}", ""]
     if fault_time is not None:
         lines += [(f"Single abrupt fault at t = {fault_time:g} s: the parameter is multiplied "
-                   "by the factor. Delays are counted from the fault. Wrong reports: decided "
+                   "by the factor" + (" (a number), or, if it is 0 in the plant, the offset is "
+                                      "added to it (D times its natural scale, in brackets)"
+                                      if offsets else "")
+                   + ". Delays are counted from the fault. Wrong reports: decided "
                    "isolator reports after arming that name a wrong fault (any before the "
                    "fault, another set than exactly the parameter after it); reports of "
                    "\"no fault\" after the fault are misses, and \"unexplained\" reports (a "
@@ -426,13 +542,13 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
     lines += ["| " + " | ".join(header) + " |",
               "|" + "|".join(["---"] * 2 + ["---:"] + ["---", "---:"] * len(methods)
                              + (["---"] if any_error else [])) + "|"]
-    for parameter, factor in _cases_of(rows):
-        first = table[(parameter, factor, methods[0])]
+    for parameter, magnitude in _cases_of(rows):
+        first = table[(parameter, magnitude, methods[0])]
         delay = first["detected_delay_s"]
-        cells = [f"`{parameter}`", f"{factor:g}",
+        cells = [f"`{parameter}`", _fault_cell(first),
                  "not detected" if delay is None else _fmt_s(delay)]
         for m in methods:
-            row = table[(parameter, factor, m)]
+            row = table[(parameter, magnitude, m)]
             cells.append(f"isolated after {_fmt_s(row['isolation_delay_s'])}"
                          if row["isolated"] else "missed")
             cells.append(str(row["wrong_reports"]))
@@ -441,17 +557,34 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
     for m in methods:
-        s = method_summary(rows, m)
-        median = ("-" if s["median_isolation_delay_s"] is None
-                  else _fmt_s(s["median_isolation_delay_s"]))
-        wrong = s["with_wrong_reports"]
-        line = (f"- **{m}**: {s['isolated']}/{s['cases']} isolated, median isolation delay "
-                f"{median}, {wrong} case{'' if wrong == 1 else 's'} with wrong reports, "
-                f"{s['final_correct']}/{s['cases']} correct at the end")
-        if s["diverged"]:
-            line += f", {s['diverged']} diverged"
-        lines.append(line)
+        lines.append(_summary_line(f"**{m}**", method_summary(rows, m)))
+        if offsets:
+            for kind, summary in kind_summaries(rows, m).items():
+                lines.append("  " + _summary_line(KINDS[kind], summary))
     return "\n".join(lines) + "\n"
+
+
+def _summary_line(name, s):
+    median = ("-" if s["median_isolation_delay_s"] is None
+              else _fmt_s(s["median_isolation_delay_s"]))
+    wrong = s["with_wrong_reports"]
+    line = (f"- {name}: {s['isolated']}/{s['cases']} isolated, median isolation delay "
+            f"{median}, {wrong} case{'' if wrong == 1 else 's'} with wrong reports, "
+            f"{s['final_correct']}/{s['cases']} correct at the end")
+    if s["diverged"]:
+        line += f", {s['diverged']} diverged"
+    return line
+
+
+#: The two kinds of case in a campaign with offsets, for the summaries.
+KINDS = {"scaled": "scaled (non-zero in the plant)", "offset": "offset (zero in the plant)"}
+
+
+def kind_summaries(rows, method) -> dict:
+    """{"scaled": method_summary of the factor cases, "offset": of the offset cases}."""
+    offset = [r for r in rows if r.get("offset_units") is not None]
+    scaled = [r for r in rows if r.get("offset_units") is None]
+    return {"scaled": method_summary(scaled, method), "offset": method_summary(offset, method)}
 
 
 def figure_isolability(rows, title="Isolability of single-parameter faults"):
@@ -466,8 +599,8 @@ def figure_isolability(rows, title="Isolability of single-parameter faults"):
     cases = _cases_of(rows)
     table = _by_key(rows)
     parameters = list(_unique(p for p, _ in cases))
-    factors = list(_unique(f for _, f in cases))
-    lines_ = [(f, m) for f in factors for m in methods]
+    magnitudes = sorted(_unique(f for _, f in cases), key=lambda k: k[0] != "x")  # x first
+    lines_ = [(f, m) for f in magnitudes for m in methods]
     delay = np.full((len(lines_), len(parameters)), np.nan)
     state = np.zeros_like(delay)  # 0 no case, 1 isolated, 2 missed, 3 diverged
     wrong = np.zeros_like(delay)
@@ -509,15 +642,17 @@ def figure_isolability(rows, title="Isolability of single-parameter faults"):
     ax.scatter(jj + 0.3, ii - 0.28, marker="v", s=22, c="#d62728", edgecolors="white",
                linewidths=0.5, zorder=3)
     ax.set_xticks(range(len(parameters)), parameters, rotation=60, ha="right", fontsize=8)
-    ax.set_yticks(range(len(lines_)), [f"\u00d7{f:g}  {m}" for f, m in lines_], fontsize=8)
+    ax.set_yticks(range(len(lines_)), [f"{_magnitude_label(f)}  {m}" for f, m in lines_],
+                  fontsize=8)
     ax.set_xticks(np.arange(len(parameters) + 1) - 0.5, minor=True)
     ax.set_yticks(np.arange(len(lines_) + 1) - 0.5, minor=True)
     ax.grid(which="minor", color="white", lw=1.0)
     ax.tick_params(which="minor", length=0)
-    for k in range(1, len(factors)):
+    for k in range(1, len(magnitudes)):
         ax.axhline(k * len(methods) - 0.5, color="k", lw=1.2)
     ax.set_xlabel("faulty parameter")
-    ax.set_ylabel("fault factor, isolation method")
+    ax.set_ylabel("fault factor" + (" or offset" if _has_offsets(rows) else "")
+                  + ", isolation method")
     ax.set_title(title, fontsize=11, loc="left")
     handles = [Patch(facecolor="0.86", edgecolor="0.6", label="missed"),
                Line2D([], [], marker="v", ls="", color="#d62728", markeredgecolor="white",
@@ -550,12 +685,20 @@ def write_campaign(rows, out_dir, *, scenario=None, cases=None, methods=None, se
         everything.setdefault("scenario_yaml", scenario_to_yaml(scenario))
     if cases is not None:
         everything.setdefault("parameters", list(_unique(c.parameter for c in cases)))
-        everything.setdefault("factors", list(_unique(c.factor for c in cases)))
+        everything.setdefault("factors", list(_unique(c.factor for c in cases
+                                                      if c.factor is not None)))
+        offset_cases = [c for c in cases if c.factor is None]
+        if offset_cases:
+            everything.setdefault("offsets", list(_unique(c.offset_units for c in offset_cases)))
+            everything.setdefault("offset_scales", {
+                c.parameter: round(c.offset / c.offset_units, _ROUND) for c in offset_cases})
         everything.setdefault("fault_time", fault_time)
     everything.setdefault("methods", list(methods))
     document = {"settings": everything,
                 "summary": {m: method_summary(rows, m) for m in methods},
                 "rows": rows}
+    if _has_offsets(rows):
+        document["summary_by_kind"] = {m: kind_summaries(rows, m) for m in methods}
 
     import matplotlib.pyplot as plt
 
@@ -576,6 +719,8 @@ __all__ = [
     "DEFAULT_FAULT_TIME",
     "DEFAULT_METHODS",
     "OUTPUT_FILES",
+    "KINDS",
+    "OFFSET_FIELDS",
     "CampaignError",
     "Case",
     "campaign_cases",
@@ -584,12 +729,15 @@ __all__ = [
     "check_factors",
     "check_fault_time",
     "check_methods",
+    "check_offsets",
     "check_parameters",
     "check_workers",
     "default_parameters",
     "figure_isolability",
+    "kind_summaries",
     "markdown_table",
     "method_summary",
+    "offset_scales",
     "progress_printer",
     "run_campaign",
     "write_campaign",

@@ -168,7 +168,8 @@ def cmd_isolability(args):
     try:
         cases = campaign.campaign_cases(
             base, args.parameters, [_number(f, "--factors") for f in args.factors],
-            _number(args.fault_time, "--fault-time"))
+            _number(args.fault_time, "--fault-time"),
+            offsets=[_number(d, "--offsets") for d in args.offsets or ()])
         methods = campaign.check_methods(args.methods)
         workers = campaign.check_workers(args.workers)
     except campaign.CampaignError as e:
@@ -182,9 +183,15 @@ def cmd_isolability(args):
     workers = min(workers, len(cases))
     _check_scheduler(args)
     if not args.quiet:
-        parameters = len({c.parameter for c in cases})
-        print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({parameters} "
-              f"parameters x {len(cases) // parameters} factors, fault at "
+        kinds = []
+        for is_offset, what in ((False, "parameters x {} factors"),
+                                (True, "zero parameters x {} offsets")):
+            mine = [c for c in cases if (c.factor is None) == is_offset]
+            names = len({c.parameter for c in mine})
+            if names:
+                kinds.append(f"{names} " + what.format(len(mine) // names))
+        kinds = ", ".join(kinds)
+        print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({kinds}, fault at "
               f"{cases[0].fault_time:g} s of {scenario.duration:g} s), methods "
               f"{', '.join(methods)}, "
               + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
@@ -205,7 +212,8 @@ def cmd_isolability(args):
             print(f"fdi-drake: {m}: {s['isolated']}/{s['cases']} isolated"
                   + ("" if median is None else f", median delay {median:.4g} s")
                   + f", {s['with_wrong_reports']} cases with wrong reports", file=sys.stderr)
-        diverged = len({(r["parameter"], r["factor"]) for r in rows if r["error"]})
+        diverged = len({(r["parameter"], r["factor"], r.get("offset"))
+                        for r in rows if r["error"]})
         if diverged:
             print(f"fdi-drake: {diverged} cases diverged (see the note column)",
                   file=sys.stderr)
@@ -391,8 +399,14 @@ def make_parser():
                      help="fault factors: the parameter is multiplied by each (default: 0.7 1.3)")
     iso.add_argument("--fault-time", default="1200", metavar="T",
                      help="time of the fault, s (default: 1200)")
+    iso.add_argument("--offsets", nargs="+", metavar="D",
+                     help="offsets for the parameters that are 0 in the plant (which a factor "
+                          "cannot move): each gets D x its natural scale (the size of its "
+                          "block's non-zero entries, see campaign.offset_scales) added, per D; "
+                          "with offsets the default parameters are all of them")
     iso.add_argument("--parameters", nargs="+", metavar="NAME",
-                     help="parameters to fault (default: every one with a non-zero nominal)")
+                     help="parameters to fault (default: every one with a non-zero nominal, "
+                          "or every one with --offsets)")
     iso.add_argument("--methods", nargs="+", default=["exhaustive", "relative+gate"],
                      metavar="METHOD", help="isolation methods to compare: exhaustive, fast, "
                                             "relative, each optionally with +gate (the "
