@@ -589,7 +589,9 @@ def kind_summaries(rows, method) -> dict:
 
 def figure_isolability(rows, title="Isolability of single-parameter faults"):
     """Parameters across, factor x method down; colour = isolation delay (log scale),
-    grey = missed, black = the simulation diverged; a marker where wrong reports were made."""
+    grey = missed, black = the simulation diverged; a marker where wrong reports were made.
+    With as many offsets as factors, the i-th factor and the i-th offset share a line (a
+    parameter has cases of one kind only), so no line is half empty."""
     import matplotlib.pyplot as plt  # imported here: the workers never need it
     from matplotlib.colors import LogNorm
     from matplotlib.lines import Line2D
@@ -599,14 +601,18 @@ def figure_isolability(rows, title="Isolability of single-parameter faults"):
     cases = _cases_of(rows)
     table = _by_key(rows)
     parameters = list(_unique(p for p, _ in cases))
-    magnitudes = sorted(_unique(f for _, f in cases), key=lambda k: k[0] != "x")  # x first
-    lines_ = [(f, m) for f in magnitudes for m in methods]
+    magnitudes = list(_unique(f for _, f in cases))
+    factors = [f for f in magnitudes if f[0] == "x"]
+    offsets = [f for f in magnitudes if f[0] != "x"]
+    slots = (list(zip(factors, offsets)) if factors and len(factors) == len(offsets)
+             else [(f,) for f in factors + offsets])
+    lines_ = [(slot, m) for slot in slots for m in methods]
     delay = np.full((len(lines_), len(parameters)), np.nan)
     state = np.zeros_like(delay)  # 0 no case, 1 isolated, 2 missed, 3 diverged
     wrong = np.zeros_like(delay)
-    for i, (f, m) in enumerate(lines_):
+    for i, (slot, m) in enumerate(lines_):
         for j, p in enumerate(parameters):
-            row = table.get((p, f, m))
+            row = next((table[(p, f, m)] for f in slot if (p, f, m) in table), None)
             if row is None:
                 continue
             wrong[i, j] = row["wrong_reports"]
@@ -642,13 +648,13 @@ def figure_isolability(rows, title="Isolability of single-parameter faults"):
     ax.scatter(jj + 0.3, ii - 0.28, marker="v", s=22, c="#d62728", edgecolors="white",
                linewidths=0.5, zorder=3)
     ax.set_xticks(range(len(parameters)), parameters, rotation=60, ha="right", fontsize=8)
-    ax.set_yticks(range(len(lines_)), [f"{_magnitude_label(f)}  {m}" for f, m in lines_],
-                  fontsize=8)
+    ax.set_yticks(range(len(lines_)), [" / ".join(map(_magnitude_label, slot)) + f"  {m}"
+                                       for slot, m in lines_], fontsize=8)
     ax.set_xticks(np.arange(len(parameters) + 1) - 0.5, minor=True)
     ax.set_yticks(np.arange(len(lines_) + 1) - 0.5, minor=True)
     ax.grid(which="minor", color="white", lw=1.0)
     ax.tick_params(which="minor", length=0)
-    for k in range(1, len(magnitudes)):
+    for k in range(1, len(slots)):
         ax.axhline(k * len(methods) - 0.5, color="k", lw=1.2)
     ax.set_xlabel("faulty parameter")
     ax.set_ylabel("fault factor" + (" or offset" if _has_offsets(rows) else "")
