@@ -108,7 +108,8 @@ calibrate-bluerov2: venv
 
 # Isolability of single-parameter faults at 2000 s on the study shortened to 4000 s: every
 # parameter non-zero in the plant x0.5 and x1.5, every zero one offset by +-0.2 of its
-# natural scale (campaign.offset_scales); 170 cases, ~20 min on 2 workers.
+# natural scale (campaign.offset_scales); 170 cases, ~20 min on 2 workers. offsets_0.5/:
+# the zero ones again at +-0.5 (72 cases, ~8 min), how far the misses are the tolerances.
 isolability-bluerov2: venv
 	mkdir -p results
 	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
@@ -118,3 +119,11 @@ isolability-bluerov2: venv
 	$(FDI) isolability results/bluerov2_isolability.yaml --out docs/isolability_bluerov2 \
 		--factors 0.5 1.5 --offsets 0.2 -0.2 --fault-time 2000 --methods relative+gate \
 		--workers 2
+	$(FDI) isolability results/bluerov2_isolability.yaml \
+		--out docs/isolability_bluerov2/offsets_0.5 --parameters $(ROV_ZEROS) \
+		--offsets 0.5 -0.5 --fault-time 2000 --methods relative+gate --workers 2
+
+# The parameters that are 0 in the BlueROV2's plant (the offset cases).
+ROV_ZEROS = $(shell $(PY) -c "from fdi_drake.app.scenario import load_scenario; \
+	s = load_scenario('$(ROV)'); \
+	print(' '.join(n for n, v in zip(s.vehicle().parameter_names, s.theta_true()) if v == 0))")

@@ -343,6 +343,9 @@ def test_offset_rows_in_the_table_csv_and_summaries(tmp_path):
     assert document["settings"]["offsets"] == [-0.2]
     assert document["settings"]["offset_scales"] == {"a11": 0.615}
     assert document["summary_by_kind"]["relative"]["offset"]["isolated"] == 0
+    # Offsets alone: no summary of a kind with no case.
+    only = markdown_table(rows[1:])
+    assert "- **relative**: 0/1 isolated" in only and "  - " not in only
 
 
 # ----------------------------------------------------------------------- a real campaign

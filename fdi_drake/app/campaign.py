@@ -558,8 +558,9 @@ def markdown_table(rows, title="Isolability", fault_time=None) -> str:
     lines.append("")
     for m in methods:
         lines.append(_summary_line(f"**{m}**", method_summary(rows, m)))
-        if offsets:
-            for kind, summary in kind_summaries(rows, m).items():
+        kinds = kind_summaries(rows, m)
+        if len(kinds) > 1:
+            for kind, summary in kinds.items():
                 lines.append("  " + _summary_line(KINDS[kind], summary))
     return "\n".join(lines) + "\n"
 
@@ -581,10 +582,12 @@ KINDS = {"scaled": "scaled (non-zero in the plant)", "offset": "offset (zero in 
 
 
 def kind_summaries(rows, method) -> dict:
-    """{"scaled": method_summary of the factor cases, "offset": of the offset cases}."""
-    offset = [r for r in rows if r.get("offset_units") is not None]
-    scaled = [r for r in rows if r.get("offset_units") is None]
-    return {"scaled": method_summary(scaled, method), "offset": method_summary(offset, method)}
+    """{"scaled": method_summary of the factor cases, "offset": of the offset cases}, each
+    only if there are such cases."""
+    kinds = {"scaled": [r for r in rows if r.get("offset_units") is None],
+             "offset": [r for r in rows if r.get("offset_units") is not None]}
+    return {kind: method_summary(mine, method) for kind, mine in kinds.items()
+            if any(r["method"] == method for r in mine)}
 
 
 def figure_isolability(rows, title="Isolability of single-parameter faults"):
