@@ -106,8 +106,10 @@ calibrate-bluerov2: venv
 	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
 	$(FDI) calibrate $(ROV_NOISY) --hours 5 --out docs/bluerov2/noisy/calibration
 
-# Isolability of single-parameter faults (every parameter with a non-zero nominal halved
-# at 2000 s; zero nominals cannot be scaled) on the study shortened to 4000 s.
+# Isolability of single-parameter faults at 2000 s on the study shortened to 4000 s: every
+# parameter non-zero in the plant x0.5 and x1.5, every zero one offset by +-0.2 of its
+# natural scale (campaign.offset_scales); 170 cases, ~20 min on 2 workers. offsets_0.5/:
+# the zero ones again at +-0.5 (72 cases, ~8 min), how far the misses are the tolerances.
 isolability-bluerov2: venv
 	mkdir -p results
 	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
@@ -115,4 +117,13 @@ isolability-bluerov2: venv
 	sys.stdout.write(scenario_to_yaml(dataclasses.replace(s, duration=4000.0)))" \
 		> results/bluerov2_isolability.yaml
 	$(FDI) isolability results/bluerov2_isolability.yaml --out docs/isolability_bluerov2 \
-		--factors 0.5 --fault-time 2000 --methods relative+gate relative
+		--factors 0.5 1.5 --offsets 0.2 -0.2 --fault-time 2000 --methods relative+gate \
+		--workers 2
+	$(FDI) isolability results/bluerov2_isolability.yaml \
+		--out docs/isolability_bluerov2/offsets_0.5 --parameters $(ROV_ZEROS) \
+		--offsets 0.5 -0.5 --fault-time 2000 --methods relative+gate --workers 2
+
+# The parameters that are 0 in the BlueROV2's plant (the offset cases).
+ROV_ZEROS = $(shell $(PY) -c "from fdi_drake.app.scenario import load_scenario; \
+	s = load_scenario('$(ROV)'); \
+	print(' '.join(n for n, v in zip(s.vehicle().parameter_names, s.theta_true()) if v == 0))")
