@@ -308,3 +308,26 @@ def test_bad_sensor_and_current_settings_on_the_cli(tmp_path, capsys, text, fiel
     assert lines[0].startswith("fdi-drake: error: ") and field in lines[0] and detail in lines[0]
     assert captured.out == ""
     assert not out.exists()
+
+
+def test_bluerov2_unpowered_drifts_with_a_steady_current():
+    """The 6-DOF in a diagram: with its thrusters off (it sinks slowly: its net weight is
+    not 0), drag on the velocity relative to the water carries it along with a 0.1 m/s
+    current (world x) within seconds (its surge time constant (m + added) / D_l is
+    ~1.2 s), and not sideways. (Not exactly at 0.1: it also pitches by 1.5 deg, and the
+    body-frame drag of its sinking then has a share along x.)"""
+    scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios"
+                             / "bluerov2_heavy.yaml")
+    scenario.duration, scenario.faults = 40.0, []
+    scenario.inputs.amplitude = [[0.0] * 8]
+    scenario.inputs.frequency = [[1.0] * 8]
+    scenario.inputs.phase = [[0.0] * 8]
+    still = copy.deepcopy(scenario)
+    scenario.current.velocity = [0.1, 0.0, 0.0]
+    times, q = (np.asarray(x) for x in run_logs(scenario)["q"])
+    q_still = np.asarray(run_logs(still)["q"][1])
+    later = times >= 20.0
+    drift = np.diff(q[later, 0] - q_still[later, 0]) / np.diff(times[later])
+    np.testing.assert_allclose(drift, 0.1, rtol=0.02)             # moves with the water
+    np.testing.assert_allclose(q_still[:, :2], 0.0, atol=1e-9)    # (only sinking without)
+    np.testing.assert_allclose(q[:, 1], 0.0, atol=1e-9)           # and not sideways
