@@ -26,6 +26,7 @@ gains:
   dead_zone: 0.0        # m/s; robust adaptation: theta_hat stops while ||dv|| is below this
   leakage: 0.0          # 1/s; robust adaptation: pull towards the scaled initial estimate
   projection: false     # robust adaptation: keep the mass and drag diagonals >= 0
+  velocity_noise_std: []  # per v channel: compensate the laws for this noise's bias
 
 # Thruster commands xi_j(t) = amplitude_j * sin(frequency_j * t + phase_j), j = 1..3.
 inputs:
@@ -77,6 +78,7 @@ isolation:
   zero_floors: {}       # ... for the zero nominals
   average_window: 0.0   # s; > 0: isolate the estimate averaged over this long
   persistence: 1        # report a result once this many consecutive evaluations agree
+  after_detection: false  # true: a fault set only once the detector raised an onset
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:

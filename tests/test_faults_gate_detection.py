@@ -69,12 +69,15 @@ def test_gate_needs_quiet_dv_and_a_still_direction():
 
 # ------------------------------------------------- one evaluation: unexplained, averaging
 
-def detection_state(velocity_alarm=0.0, nominal_alarm=0.0, last_velocity_exceed=-math.inf):
+def detection_state(velocity_alarm=0.0, nominal_alarm=0.0, last_velocity_exceed=-math.inf,
+                    velocity_onset_time=math.nan, nominal_onset_time=math.nan):
     d = list(INITIAL_DETECTION)
     d[DETECTION_FIELDS.index("armed")] = 1.0
     d[DETECTION_FIELDS.index("velocity_alarm")] = velocity_alarm
     d[DETECTION_FIELDS.index("nominal_alarm")] = nominal_alarm
     d[DETECTION_FIELDS.index("last_velocity_exceed_time")] = last_velocity_exceed
+    d[DETECTION_FIELDS.index("velocity_onset_time")] = velocity_onset_time
+    d[DETECTION_FIELDS.index("nominal_onset_time")] = nominal_onset_time
     return np.array(d)
 
 
@@ -162,3 +165,24 @@ def test_persistence_reports_a_result_once_enough_evaluations_agree():
     undecided_now = IsolationResult(np.full(3, -1), None)
     assert persistent(settings, undecided_now, []) == undecided_now
     assert persistent(Isolation(), fault, []) == fault               # default: off
+
+
+def test_after_detection_a_fault_set_waits_for_an_onset():
+    """With after_detection, QS-FI's fault set before any detection onset is reported as
+    healthy; once either signal has had an onset (the alarm may have cleared since), it
+    is reported as found. Off (the default), it is reported either way."""
+    faulty = PAPER_TRUE.copy()
+    faulty[INDEX["a11"]] *= 0.5
+    settings = Isolation(method="relative", after_detection=True)
+    history = np.full((history_length(settings), len(PAPER_TRUE)), math.nan)
+
+    def report(settings, **detection):
+        return evaluate_with_history(settings, 700.0, faulty, PAPER_TRUE, history,
+                                     detection_state(**detection))
+
+    assert report(settings).status == "healthy"
+    assert report(settings).k == 0 and not report(settings).flags.any()
+    for onset in (dict(nominal_onset_time=650.0), dict(velocity_onset_time=650.0)):
+        found = report(settings, **onset)                      # alarm since cleared
+        assert found.status == "fault" and list(found.faulty) == [INDEX["a11"]], onset
+    assert report(dataclasses.replace(settings, after_detection=False)).status == "fault"

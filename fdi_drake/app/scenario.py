@@ -253,6 +253,7 @@ class Isolation:
     zero_floors: dict[str, float] = field(default_factory=dict)
     average_window: float = 0.0  # s; > 0: isolate the mean estimate of the evaluations in it
     persistence: int = 1  # report a result once this many consecutive evaluations agree
+    after_detection: bool = False  # a fault set only once the detector raised an onset
 
 
 @dataclass

@@ -25,6 +25,11 @@ INITIAL_DETECTION = (0.0, 0.0, 0.0, math.nan, math.nan, -math.inf, -math.inf, 0.
 LAST_VELOCITY_EXCEED = _V_LAST
 
 
+def ever_detected(d) -> bool:
+    """Whether the detector has raised an onset (either signal) since it armed."""
+    return not (math.isnan(d[_V_ONSET]) and math.isnan(d[_N_ONSET]))
+
+
 def last_unsettled_time(d) -> float:
     """The last time the detector saw the estimator unsettled: its velocity statistic
     above threshold, or any onset (a new nominal-error channel included). A fault seen by

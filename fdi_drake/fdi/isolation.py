@@ -115,6 +115,11 @@ def undecided(n: int) -> IsolationResult:
     return IsolationResult(np.full(int(n), -1, dtype=np.int64), None)
 
 
+def no_fault(n: int) -> IsolationResult:
+    """All flags 0, k 0: healthy."""
+    return _no_fault(int(n))
+
+
 def unexplained(n: int) -> IsolationResult:
     """All flags -1, k UNEXPLAINED: a fault was detected, but the method reports none."""
     return IsolationResult(undecided(n).flags, UNEXPLAINED)

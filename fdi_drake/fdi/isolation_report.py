@@ -8,7 +8,11 @@ gate_rate_tol; rel_tols, zero_floors and average_window are optional).
 
 A method's "no fault" (k = 0) while a detection alarm is on is reported as unexplained
 (``isolation.UNEXPLAINED``): something changed that no fault set explains, which is not
-"healthy".
+"healthy". With ``after_detection``, the converse: a fault set found before the detector
+has raised any onset is reported as healthy. MB-FD then triggers QS-FI, as a fault
+detection and isolation chain does: under noise an estimate that wanders past a
+tolerance is not reported as a fault that the detector, calibrated to a false-alarm
+rate, has not seen.
 """
 
 import dataclasses
@@ -17,7 +21,7 @@ import math
 import numpy as np
 
 from . import isolation
-from .detection import alarm_on, last_unsettled_time
+from .detection import alarm_on, ever_detected, last_unsettled_time
 from .settling import is_settled
 
 
@@ -72,11 +76,12 @@ def tolerances(settings, index=None):
 
 
 def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unsettled_time,
-             *, alarm=False, index=None):
+             *, alarm=False, detected=True, index=None):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
     is not settled or the nominal is not known yet (NaN), else `isolation.isolate`, made
-    unexplained if it finds no fault while `alarm` (a detection alarm) is on. `index`:
-    the model's parameter index, for per-parameter tolerances (`tolerances`)."""
+    unexplained if it finds no fault while `alarm` (a detection alarm) is on, and healthy
+    if it finds one before any detection (`detected` False) with ``after_detection``.
+    `index`: the model's parameter index, for per-parameter tolerances (`tolerances`)."""
     n = len(theta_hat)
     if settings.gate and not is_settled(t, last_unsettled_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
@@ -90,6 +95,9 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unset
                                zero_floor=zero_floor)
     if result.k == 0 and alarm:
         return isolation.unexplained(n)
+    if result.k and result.k > 0 and not detected and getattr(settings, "after_detection",
+                                                               False):
+        return isolation.no_fault(n)
     return result
 
 
@@ -118,7 +126,7 @@ def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detect
     estimates, oldest first, NaN rows where there was none yet) and the detection state."""
     now, before = averaged_estimates(settings, theta_hat, history)
     return evaluate(settings, t, now, theta_nominal, before, last_unsettled_time(detection),
-                    alarm=alarm_on(detection), index=index)
+                    alarm=alarm_on(detection), detected=ever_detected(detection), index=index)
 
 
 def persistence_samples(settings):
