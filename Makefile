@@ -8,7 +8,8 @@ STAMP := $(VENV)/.installed
 
 .PHONY: venv run test test-fast diagram isolability bench clean calibrate montecarlo baselines \
 	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
-	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy
+	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
+	montecarlo-bluerov2-noisy
 
 venv: $(STAMP)
 
@@ -92,6 +93,11 @@ run-bluerov2: venv
 	$(FDI) run $(ROV) --out results/bluerov2
 	cp results/bluerov2/velocity_errors.png results/bluerov2/parameter_estimates.png \
 		results/bluerov2/isolation_flags.png results/bluerov2/diagram.svg docs/bluerov2/
+
+# The noisy study over evaluation seeds 1-10, with and without its faults.
+montecarlo-bluerov2-noisy: venv
+	$(FDI) montecarlo $(ROV_NOISY) --seeds 10 --estimators nsaid --fault-free \
+		--methods relative+gate --out docs/bluerov2/noisy/montecarlo
 
 run-bluerov2-noisy: venv
 	$(FDI) run $(ROV_NOISY) --out results/bluerov2_noisy

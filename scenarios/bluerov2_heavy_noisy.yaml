@@ -132,6 +132,10 @@ detection:
 # Tolerances and gate rate: the same calibration (1.5 x the largest fault-free deviation
 # from the latched nominal), run with rel_tols and zero_floors empty (the relative
 # method's scale fit reads them: empty them again before re-calibrating).
+# after_detection: a fault set is reported only once the detector (calibrated to 0.01
+# false alarms per hour) has raised an onset. Without it, on 10 evaluation seeds, two
+# fault-free runs reported faults the detector never saw (dq3, poorly excited, wandering
+# past its tolerance on seed 5: 103 of its 253 decided reports).
 isolation:
   method: relative
   eps: 0.05
@@ -161,6 +165,7 @@ isolation:
     a33: 0.141, a34: 0.203, a65: 0.0162, a66: 0.0134, a67: 0.0139, a68: 0.0152}
   average_window: 30.0
   persistence: 4
+  after_detection: true   # QS-FI triggered by MB-FD (see the comment above)
 
 # Fixed-step RK3 at 0.1 s (the log period; ~10 steps per period of the fastest input,
 # 5.9 rad/s, and ~35 of the roll/pitch oscillation): checked against error-controlled
