@@ -1,5 +1,8 @@
 """The RLS and EKF baselines: their math, their systems, and what they estimate."""
 
+import copy
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -11,7 +14,9 @@ from fdi_drake.fdi import rls
 from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
 from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
-from fdi_drake.app.scenario import Scenario, ScenarioError, load_scenario_text, validate
+from fdi_drake.app.run import simulate
+from fdi_drake.app.scenario import (Scenario, ScenarioError, load_scenario, load_scenario_text,
+                                    validate)
 from fdi_drake.systems import EkfEstimator, NsAidEstimator, RlsEstimator
 
 from _helpers import ports
@@ -20,6 +25,7 @@ Q = np.array([1.0, -2.0, 0.4])
 V = np.array([0.3, -0.2, 0.5])
 XI = np.array([0.8, -0.5, 0.3])
 FIXED = [INDEX["m11"], INDEX["m33"]]
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def normalised_error(theta_hat, truth):
@@ -144,6 +150,38 @@ def test_ekf_update_moves_nothing_without_innovation_and_corrects_with_it():
     assert np.abs(v_post - V).max() < 0.002 and np.abs(theta - free).max() > 0
 
 
+def test_parameter_scales_are_sizes_and_zero_entries_take_their_blocks_at_their_order():
+    theta = np.array([20.0, 0.0, -0.5, 0.0, 3.0, 0.0])
+    weights = np.array([1.0, 1.0, 0.01, 0.01, 1.0, 1.0])  # entries 2, 3: order L = 0.1
+    blocks = [slice(0, 4), slice(4, 6)]
+    # Block 0's size is max(20, 0.5 / 0.1) = 20: its zero entry of order 0 is 20, of
+    # order 1 is 20 x 0.1 = 2; block 1's zero entry is 3.
+    np.testing.assert_allclose(ekf.parameter_scales(theta, blocks, weights),
+                               [20.0, 20.0, 0.5, 2.0, 3.0, 3.0])
+    np.testing.assert_allclose(ekf.parameter_scales(theta, blocks), [20, 20, 0.5, 20, 3, 3])
+    with pytest.raises(ValueError, match="all zero"):
+        ekf.parameter_scales([1.0, 0.0, 0.0], [slice(0, 1), slice(1, 3)])
+
+
+def test_ekf_takes_one_variance_and_process_noise_per_parameter():
+    free = np.delete(PAPER_TRUE, FIXED)
+    n = len(free)
+    variances = np.linspace(1e-3, 1e-1, n)
+    np.testing.assert_array_equal(np.diag(ekf.initial_covariance(n, variances, [1e-3] * 3)),
+                                  np.concatenate([np.full(3, 1e-6), variances]))
+    cov = ekf.initial_covariance(n, 0.01, [1e-3] * 3)
+    head, tail = (Q, V, XI, FIXED, PAPER_TRUE[FIXED], 0.1, 1e-2), (np.full(3, 1e-3),)
+    scalar = ekf.ekf_update(MODEL, V + 0.01, free, cov, *head, 1e-3, *tail)
+    same = ekf.ekf_update(MODEL, V + 0.01, free, cov, *head, np.full(n, 1e-3), *tail)
+    for a, b in zip(scalar, same):
+        np.testing.assert_array_equal(a, b)
+    # A larger random walk on one parameter leaves that parameter less certain.
+    process = np.full(n, 1e-3)
+    process[5] = 0.1
+    _, _, p = ekf.ekf_update(MODEL, V + 0.01, free, cov, *head, process, *tail)
+    assert p[3 + 5, 3 + 5] > scalar[2][3 + 5, 3 + 5] + 0.5 * 0.1 ** 2
+
+
 # ----------------------------------------------------------------- Drake systems
 
 
@@ -250,6 +288,32 @@ def test_baselines_converge_under_dvl_grade_noise(method, bound):
     assert normalised_error(theta_hat[-1], PAPER_TRUE) < bound
 
 
+def test_relative_ekf_covariance_converges_on_the_bluerov2_where_the_absolute_stalls():
+    # The BlueROV2's parameters span 0.01 to 400, so the 3-DOF's absolute P(0) of 0.01
+    # barely moves the large ones. Measured on the noise-free study, error 0.186 at 0:
+    # relative (1, 1e-4) 0.073 at 100 s (0.048 at 150 s, 0.020 at 300 s), absolute 0.185.
+    scenario = load_scenario(ROOT / "scenarios" / "bluerov2_heavy.yaml")
+    scenario.duration, scenario.faults = 100.0, []
+    scenario.estimator.method = "ekf"
+    truth = scenario.theta_true()
+
+    def error_at_end(estimator):
+        s = copy.deepcopy(scenario)
+        for name, value in estimator.items():
+            setattr(s.estimator, name, value)
+        result = simulate(s)
+        assert result.error is None
+        t, theta_hat = result.logs["theta_hat"]
+        assert t[-1] == pytest.approx(100.0)
+        return normalised_error(theta_hat[0], truth), normalised_error(theta_hat[-1], truth)
+
+    start, relative = error_at_end({"parameter_std_relative": 1.0,
+                                    "process_noise_theta_relative": 1e-4})
+    assert start > 0.18 and relative < 0.6 * start
+    _, absolute = error_at_end({})
+    assert absolute > 0.95 * start
+
+
 # ----------------------------------------------------------------- scenario settings
 
 
@@ -276,6 +340,14 @@ def test_baselines_converge_under_dvl_grade_noise(method, bound):
     ("estimator: {fixed_parameter: a31}", r"fixed_parameter: 'a31' is in the pitch row"),
     ("estimator: {pitch_fixed_parameter: m22}",
      r"estimator\.pitch_fixed_parameter: must be one of the pitch row's own parameters"),
+    ("estimator: {parameter_std_relative: -1}", r"parameter_std_relative: must be >= 0"),
+    ("estimator: {parameter_std_relative: 1, process_noise_theta_relative: -1}",
+     r"estimator\.process_noise_theta_relative: must be >= 0"),
+    ("estimator: {process_noise_theta_relative: 1e-4}",
+     r"process_noise_theta_relative: is used only with estimator\.parameter_std_relative > 0"),
+    ("estimator: {method: ekf, parameter_std_relative: 1}\n"
+     "initial_estimate: {a11: 0, a21: 0, a31: 0, a12: 0, a22: 0, a32: 0, a13: 0, a23: 0, "
+     "a33: 0}", r"parameter_std_relative: block 'a' is zero throughout in the initial"),
     ("gains: {dead_zone: -0.01}", r"gains\.dead_zone: must be >= 0"),
     ("gains: {leakage: -1}", r"gains\.leakage: must be >= 0"),
 ])
@@ -296,6 +368,28 @@ def test_estimator_settings_load_and_measurement_noise_defaults():
     assert load_scenario_text("initial_estimate: {m11: 0.0}").estimator.method == "nsaid"
     scenario.estimator.measurement_noise_std = [0.1, 0.2, 0.3]
     np.testing.assert_array_equal(scenario.measurement_noise_std(), [0.1, 0.2, 0.3])
+
+
+def test_ekf_parameter_noise_is_absolute_by_default_and_relative_on_request():
+    assert Scenario().ekf_parameter_noise() == (0.01, 3e-3)  # the 3-DOF's, as before
+    scenario = load_scenario_text("model: bluerov2_heavy\nisolation: {method: relative}\n"
+                                  "estimator: {method: ekf, "
+                                  "parameter_std_relative: 0.5, "
+                                  "process_noise_theta_relative: 1e-4}\n")
+    model = scenario.vehicle()
+    variance, process = scenario.ekf_parameter_noise()
+    names = [n for n in model.parameter_names if n != "m11"]  # m11 is fixed
+    assert len(variance) == len(process) == len(names) == 84
+    theta0 = scenario.theta_initial_estimate()
+    # A non-zero entry: relative to its own size (dq1 starts at 100, a moment row at 0.057).
+    for name in ("dq1", "a41", "m44"):
+        i = names.index(name)
+        size = abs(theta0[model.index[name]])
+        assert variance[i] == pytest.approx((0.5 * size) ** 2)
+        assert process[i] == pytest.approx(1e-4 * size)
+    # A zero cross-inertia is sized as an inertia, a zero cross-mass as a mass.
+    assert 0.1 < np.sqrt(variance[names.index("m45")]) / 0.5 < 1.0
+    assert np.sqrt(variance[names.index("m12")]) / 0.5 > 10.0
 
 
 @pytest.mark.slow

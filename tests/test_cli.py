@@ -111,6 +111,20 @@ def test_diverging_run_stops_with_a_clear_error_and_keeps_its_logs(tmp_path):
     assert np.load(out / "logs.npz")["theta_hat_t"][-1] == summary["final_time"]
 
 
+def test_diverging_bluerov2_ekf_stops_with_a_one_line_error(tmp_path):
+    # A relative P(0) of 100 x each parameter's size: the estimate blows up in ~2 s.
+    from fdi_drake.app.scenario import load_scenario, scenario_to_yaml
+
+    s = load_scenario(ROOT / "scenarios" / "bluerov2_heavy.yaml")
+    s.duration, s.faults = 10.0, []
+    s.estimator.method, s.estimator.parameter_std_relative = "ekf", 100.0
+    result = cli("run", write(tmp_path, scenario_to_yaml(s)), "--out", tmp_path / "out",
+                 "--quiet")
+    assert result.returncode == 1
+    assert "Traceback" not in result.stderr
+    assert "EKF estimate is not finite at t =" in result.stderr.strip().splitlines()[-1]
+
+
 def test_singular_initial_mass_estimate_is_reported(tmp_path, capsys):
     out = tmp_path / "out"
     code = main(["run", str(write(tmp_path, "duration: 5\ninitial_estimate: {m12: 1.0}\n")),

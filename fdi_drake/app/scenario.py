@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
+from ..fdi.ekf import parameter_scales
 from ..fdi.nsaid import NsAidGains
 from ..models import DEFAULT_MODEL, MODELS, get_model
 from .yamlcheck import CheckError, Failure, Walker, parse_yaml, suggest
@@ -212,6 +213,13 @@ class Estimator:
     initial_parameter_variance: float = 0.01
     process_noise_v: float = 1e-2  # m/s (model and integration error of the v prediction)
     process_noise_theta: float = 3e-3  # parameter units (how fast theta may change)
+    # ... or both relative to each parameter's natural size s_i (fdi.ekf.parameter_scales:
+    # |initial estimate|, a zero entry its block's size at its order), for a model whose
+    # parameters span orders of magnitude (BlueROV2: 0.01 to 400): > 0 replaces the two
+    # above with P(0)_ii = (this x s_i)^2 and a random walk of process_noise_theta_relative
+    # x s_i per update. 0: the absolute settings above.
+    parameter_std_relative: float = 0.0
+    process_noise_theta_relative: float = 0.0
     # m/s, rad/s per channel; empty: the sensors' noise_std.v where > 0, else 1e-3
     measurement_noise_std: list[float] = field(default_factory=list)
 
@@ -313,6 +321,20 @@ class Scenario:
             return np.array(self.estimator.measurement_noise_std, dtype=float)
         sensed = np.array(self.sensors.noise_std.v, dtype=float)
         return np.where(sensed > 0.0, sensed, 1e-3)
+
+    def ekf_parameter_noise(self, model=None):
+        """(P(0) variances, random-walk stds per update) of the ekf's free parameters:
+        the absolute estimator settings, or with estimator.parameter_std_relative > 0
+        those relative to each parameter's natural size (fdi.ekf.parameter_scales)."""
+        model = self.vehicle() if model is None else model
+        est = self.estimator
+        if est.parameter_std_relative == 0.0:
+            return est.initial_parameter_variance, est.process_noise_theta
+        scales = np.delete(parameter_scales(self.theta_initial_estimate(),
+                                            [b.slice for b in model.blocks],
+                                            model.gain_weights), est.fixed_indices(model))
+        return (np.square(est.parameter_std_relative * scales),
+                est.process_noise_theta_relative * scales)
 
     def theta_nominal(self) -> np.ndarray:
         """The fault-free reference parameters (theta_true() + nominal)."""
@@ -611,6 +633,19 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("estimator.filter_bandwidth", est.filter_bandwidth)
     non_negative("estimator.process_noise_v", est.process_noise_v)
     non_negative("estimator.process_noise_theta", est.process_noise_theta)
+    non_negative("estimator.parameter_std_relative", est.parameter_std_relative)
+    non_negative("estimator.process_noise_theta_relative", est.process_noise_theta_relative)
+    if est.process_noise_theta_relative and not est.parameter_std_relative:
+        raise error("estimator.process_noise_theta_relative",
+                    "is used only with estimator.parameter_std_relative > 0 (set it, or "
+                    "use the absolute process_noise_theta)")
+    if est.parameter_std_relative:
+        theta0 = s.theta_initial_estimate()
+        for b in model.blocks:
+            if not np.any(theta0[b.slice]):
+                raise error("estimator.parameter_std_relative",
+                            f"block {b.name!r} is zero throughout in the initial estimate, "
+                            "so its parameters have no size to be relative to")
     if est.measurement_noise_std:
         length("estimator.measurement_noise_std", est.measurement_noise_std, model.nv,
                f"{v_channels}; or empty for the sensors' noise")

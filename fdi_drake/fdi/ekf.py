@@ -33,16 +33,37 @@ def acceleration_jacobians(model, theta, q, v, xi):
     return vdot, model.acceleration_jacobian_v(theta, q, v, xi), d_theta
 
 
+def parameter_scales(theta, block_slices, weights=None):
+    """s_i, each parameter's natural size, for a covariance relative to it: |theta_i|
+    where it is non-zero; for a zero entry its block's size at the entry's order,
+    sqrt(w_i) max_j |theta_j| / sqrt(w_j) over the block's entries j. `weights` are the
+    model's gain_weights (~ size^2 of each entry relative to its block's largest, e.g.
+    L^(2 n) for n rotational indices; None: 1), so a zero cross-inertia is sized as an
+    inertia, not as a mass. A block that is zero throughout has no size: ValueError."""
+    theta = np.abs(np.asarray(theta, dtype=float))
+    root_w = np.ones_like(theta) if weights is None else np.sqrt(np.asarray(weights, float))
+    scales = theta.copy()
+    for block in block_slices:
+        size = np.max(theta[block] / root_w[block])
+        if size == 0.0:
+            raise ValueError(f"parameters {block.start}..{block.stop - 1} are all zero")
+        zero = theta[block] == 0.0
+        scales[block][zero] = size * root_w[block][zero]
+    return scales
+
+
 def initial_covariance(num_free, parameter_variance, measurement_std):
-    """P(0): v as uncertain as one measurement, each free parameter `parameter_variance`."""
-    return np.diag(np.concatenate([np.square(measurement_std),
-                                   np.full(num_free, float(parameter_variance))]))
+    """P(0): v as uncertain as one measurement, each free parameter `parameter_variance`
+    (one number, or one per free parameter)."""
+    variance = np.broadcast_to(np.asarray(parameter_variance, dtype=float), (num_free,))
+    return np.diag(np.concatenate([np.square(measurement_std), variance]))
 
 
 def ekf_update(model, v_prior, theta_free, covariance, q, v_measured, xi, fixed_indices,
                fixed_values, period, process_std_v, process_std_theta, measurement_std):
     """One EKF step at a sample: covariance prediction over `period`, then the update with
-    the measured v. `v_prior` is the model's v propagated from the last posterior.
+    the measured v. `v_prior` is the model's v propagated from the last posterior;
+    `process_std_theta` is one number or one per free parameter.
 
     Returns (v_posterior, theta_free, covariance).
     """
@@ -54,7 +75,7 @@ def ekf_update(model, v_prior, theta_free, covariance, q, v_measured, xi, fixed_
     transition[:nv, :nv] += period * d_v
     transition[:nv, nv:] = period * np.delete(d_theta, fixed_indices, axis=1)
     process = np.concatenate([np.full(nv, process_std_v ** 2),
-                              np.full(n - nv, process_std_theta ** 2)])
+                              np.broadcast_to(np.square(process_std_theta), (n - nv,))])
     p = transition @ covariance @ transition.T + np.diag(process)
     # H = [I 0]: the innovation covariance is P's v block plus the measurement noise.
     innovation_cov = p[:nv, :nv] + np.diag(np.square(measurement_std))

@@ -110,9 +110,9 @@ def make_estimator(scenario: Scenario, model=None):
         return RlsEstimator(model, theta0, fixed, scenario.gains.alpha, est.sample_period,
                             est.forgetting_factor, est.filter_bandwidth,
                             est.initial_covariance)
+    variance, process_std_theta = scenario.ekf_parameter_noise(model)
     return EkfEstimator(model, theta0, fixed, scenario.gains.alpha, est.sample_period,
-                        est.initial_parameter_variance, est.process_noise_v,
-                        est.process_noise_theta,
+                        variance, est.process_noise_v, process_std_theta,
                         scenario.measurement_noise_std())
 
 

@@ -17,7 +17,9 @@ class EkfEstimator(FixedScaleEstimator):
     Continuous state: [vhat (nv): NS-AID's observer (eq. 24) with theta held at the
     estimate, v_ekf (nv): the EKF's v, following the model between updates].
     Discrete state: [theta without the fixed parameters (`fixed_indices`, default the
-    model's scale_indices), P ((nv + free) x (nv + free)) row-major]. Every
+    model's scale_indices), P ((nv + free) x (nv + free)) row-major].
+    `parameter_variance` (P(0)) and `process_std_theta` are one number or one per free
+    parameter. Every
     `sample_period` s an unrestricted update corrects v_ekf, theta and P with the
     measured v.
     """
@@ -29,7 +31,8 @@ class EkfEstimator(FixedScaleEstimator):
         theta_hat0, fixed_indices = self._declare_inputs(model, theta_hat0, fixed_indices)
         vhat0 = model.v0 if vhat0 is None else vhat0
         self._alpha = float(alpha)
-        self._noise = (float(sample_period), float(process_std_v), float(process_std_theta),
+        self._noise = (float(sample_period), float(process_std_v),
+                       np.asarray(process_std_theta, dtype=float),
                        np.asarray(measurement_std, dtype=float))
         n = self._n
         self.DeclareContinuousState(BasicVector(np.concatenate([vhat0, vhat0]).astype(float)))
