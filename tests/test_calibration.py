@@ -79,6 +79,18 @@ def test_fragment_normalises_each_channel_and_keeps_a_margin():
         calibration.calibration_fragment(scenario, runs, 1.5)
 
 
+def test_a_statistic_that_never_leaves_zero_is_a_calibration_error():
+    # A CUSUM drift far above every noise sample: the velocity statistic stays 0 and a
+    # threshold of 0 (1.2 x the largest) would alarm at the first excursion.
+    scenario = load_scenario_text(SHORT.replace("statistic: cusum", "statistic: cusum, "
+                                                "cusum_drift: 1.0e6"))
+    runs = synthetic_runs(np.full(3, 0.005), np.full(3, 0.01))
+    with pytest.raises(calibration.CalibrationError,
+                       match=r"^detection\.velocity_error_threshold: the statistic never left "
+                             r"0 .* lower detection\.cusum_drift\)$"):
+        calibration.calibration_fragment(scenario, runs, 0.05)
+
+
 def test_calibrate_reaches_its_target_on_held_out_seeds(tmp_path, capsys):
     from fdi_drake.app.run import simulate
 

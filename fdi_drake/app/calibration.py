@@ -212,6 +212,11 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     thresholds = {}
     for signal in SIGNALS:
         largest = max(run_maxima[signal])
+        if largest <= 0.0:
+            raise CalibrationError(
+                f"detection.{signal}_threshold", "the statistic never left 0 on the "
+                "calibration runs, so there is nothing to fit a threshold to (a CUSUM whose "
+                "drift no noise sample exceeds: lower detection.cusum_drift)")
         mu, beta = gumbel_fit(maxima[signal])
         fitted = rate_threshold(maxima[signal], block, false_alarms_per_hour)
         thresholds[signal] = max(fitted, MARGIN * largest)

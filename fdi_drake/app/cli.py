@@ -339,7 +339,10 @@ def cmd_calibrate(args):
     start = time.perf_counter()
     runs_logs = calibration.run_calibration(scenario, hours, workers=workers,
                                             scheduler=args.scheduler, progress=not args.quiet)
-    fragment, numbers = calibration.calibration_fragment(scenario, runs_logs, rate)
+    try:
+        fragment, numbers = calibration.calibration_fragment(scenario, runs_logs, rate)
+    except calibration.CalibrationError as e:
+        raise UsageError(f"{args.scenario}: {e}") from None
     numbers["wall_time_s"] = round(time.perf_counter() - start, 1)
     calibration.write_calibration(fragment, numbers, out, scenario_source=args.scenario,
                                   scenario=scenario)
