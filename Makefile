@@ -8,7 +8,8 @@ STAMP := $(VENV)/.installed
 
 .PHONY: venv run test test-fast diagram isolability bench clean calibrate montecarlo baselines \
 	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
-	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy
+	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
+	baselines-bluerov2
 
 venv: $(STAMP)
 
@@ -116,3 +117,29 @@ isolability-bluerov2: venv
 		> results/bluerov2_isolability.yaml
 	$(FDI) isolability results/bluerov2_isolability.yaml --out docs/isolability_bluerov2 \
 		--factors 0.5 --fault-time 2000 --methods relative+gate relative
+
+# NS-AID, RLS and EKF side by side at DVL-grade noise (README, "The 6-DOF study"): for
+# each estimator, its own calibration on fault-free seeds 1001.. (the fragment applied to
+# results/bluerov2_baselines_<estimator>.yaml), then a Monte Carlo on seeds 1..N with and
+# without the T5 fault; docs/bluerov2/baselines/metrics.md is the three side by side.
+ROV_BASELINES := scenarios/bluerov2_heavy_baselines.yaml
+ROV_BASELINES_DOCS := docs/bluerov2/baselines
+ROV_BASELINES_SEEDS := 5
+ROV_BASELINES_ESTIMATORS := nsaid rls ekf
+COMPARE := $(PY) tools/estimator_comparison.py
+
+baselines-bluerov2: venv
+	for e in $(ROV_BASELINES_ESTIMATORS); do \
+		$(COMPARE) scenario $(ROV_BASELINES) --method $$e \
+			--out results/bluerov2_baselines_$$e.yaml && \
+		$(FDI) calibrate results/bluerov2_baselines_$$e.yaml --hours 1 --workers 1 \
+			--out $(ROV_BASELINES_DOCS)/$$e/calibration && \
+		$(COMPARE) scenario $(ROV_BASELINES) --method $$e \
+			--calibration $(ROV_BASELINES_DOCS)/$$e/calibration \
+			--out results/bluerov2_baselines_$$e.yaml && \
+		$(FDI) montecarlo results/bluerov2_baselines_$$e.yaml --seeds $(ROV_BASELINES_SEEDS) \
+			--estimators $$e --fault-free --methods relative+gate --workers 1 \
+			--out $(ROV_BASELINES_DOCS)/$$e || exit 1; \
+	done
+	$(COMPARE) table $(ROV_BASELINES_DOCS)/nsaid $(ROV_BASELINES_DOCS)/rls \
+		$(ROV_BASELINES_DOCS)/ekf --out $(ROV_BASELINES_DOCS)/metrics.md
