@@ -150,17 +150,17 @@ def test_ekf_update_moves_nothing_without_innovation_and_corrects_with_it():
     assert np.abs(v_post - V).max() < 0.002 and np.abs(theta - free).max() > 0
 
 
-def test_parameter_scales_are_sizes_and_zero_entries_take_their_blocks_at_their_order():
-    theta = np.array([20.0, 0.0, -0.5, 0.0, 3.0, 0.0])
-    weights = np.array([1.0, 1.0, 0.01, 0.01, 1.0, 1.0])  # entries 2, 3: order L = 0.1
-    blocks = [slice(0, 4), slice(4, 6)]
-    # Block 0's size is max(20, 0.5 / 0.1) = 20: its zero entry of order 0 is 20, of
-    # order 1 is 20 x 0.1 = 2; block 1's zero entry is 3.
-    np.testing.assert_allclose(ekf.parameter_scales(theta, blocks, weights),
-                               [20.0, 20.0, 0.5, 2.0, 3.0, 3.0])
-    np.testing.assert_allclose(ekf.parameter_scales(theta, blocks), [20, 20, 0.5, 20, 3, 3])
-    with pytest.raises(ValueError, match="all zero"):
-        ekf.parameter_scales([1.0, 0.0, 0.0], [slice(0, 1), slice(1, 3)])
+def test_parameter_scales_are_sizes_and_zero_entries_take_their_blocks_at_their_order(
+        mass_damper):
+    theta = np.array([2.0, 0.0, 0.3, 4.0])       # mass, drag block (d1 zero, d2), gain
+    # Non-zero entries: their size; the zero d1: its block's RMS of non-zero entries (0.3).
+    np.testing.assert_allclose(ekf.parameter_scales(mass_damper, theta), [2.0, 0.3, 0.3, 4.0])
+    # With weights (a size squared per entry) d2 is twice d1's dimension: d1 gets half.
+    weighted = type("Weighted", (type(mass_damper),),
+                    {"gain_weights": np.array([1.0, 1.0, 4.0, 1.0])})()
+    np.testing.assert_allclose(ekf.parameter_scales(weighted, theta), [2.0, 0.15, 0.3, 4.0])
+    with pytest.raises(ValueError, match="d1's block is all zero"):
+        ekf.parameter_scales(mass_damper, np.array([2.0, 0.0, 0.0, 4.0]))
 
 
 def test_ekf_takes_one_variance_and_process_noise_per_parameter():

@@ -255,26 +255,24 @@ def fake_scenario(**changes):
                     **changes)
 
 
-def test_offset_scales_are_the_blocks_size_in_each_entrys_dimension(mass_damper):
+def test_natural_scales_are_the_blocks_size_in_each_entrys_dimension(mass_damper):
     theta = np.array([2.0, 0.0, 0.3, 4.0])
-    from fdi_drake.app.campaign import offset_scales
     # Without weights: the RMS of the block's non-zero entries (D: d2 alone).
-    np.testing.assert_allclose(offset_scales(mass_damper, theta), [2.0, 0.3, 0.3, 4.0])
+    np.testing.assert_allclose(mass_damper.natural_scales(theta), [2.0, 0.3, 0.3, 4.0])
     # With weights (a size squared per entry): d2 is twice d1's size, so d1's scale is half
     # of d2's value.
     weighted = type("Weighted", (type(mass_damper),),
                     {"gain_weights": np.array([1.0, 1.0, 4.0, 1.0])})()
-    np.testing.assert_allclose(offset_scales(weighted, theta), [2.0, 0.15, 0.3, 4.0])
+    np.testing.assert_allclose(weighted.natural_scales(theta), [2.0, 0.15, 0.3, 4.0])
     # A block with no non-zero entry has no scale.
-    assert np.isnan(offset_scales(mass_damper, np.array([2.0, 0.0, 0.0, 4.0]))[1:3]).all()
+    assert np.isnan(mass_damper.natural_scales(np.array([2.0, 0.0, 0.0, 4.0]))[1:3]).all()
 
 
-def test_bluerov2_offset_scales_have_each_entrys_dimension():
-    from fdi_drake.app.campaign import offset_scales
+def test_bluerov2_natural_scales_have_each_entrys_dimension():
     from fdi_drake.models.bluerov2_heavy import parameters as P
     scenario = load_scenario(ROOT / "scenarios" / "bluerov2_heavy.yaml")
     model, theta = scenario.vehicle(), scenario.theta_true()
-    scale = dict(zip(model.parameter_names, offset_scales(model, theta)))
+    scale = dict(zip(model.parameter_names, model.natural_scales(theta)))
     mass = np.diag(P.RIGID_BODY_MASS + P.ADDED_MASS)
     # m12 (a mass coupling) is mass-sized, m45 (a product of inertia) inertia-sized, m14
     # (a mass times an arm) in between.

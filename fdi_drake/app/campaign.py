@@ -4,7 +4,7 @@ For every parameter (by default those with a non-zero nominal) and every factor,
 case: the scenario with its own faults replaced by a single abrupt fault
 ``Fault(time=fault_time, scale={parameter: factor})``. A factor cannot move a parameter
 whose plant value is 0 (an off-diagonal mass, a thruster's misalignment): given `offsets`
-(D, in units of the parameter's natural scale, `offset_scales`), each such parameter gets
+(D, in units of the parameter's natural scale, `VehicleModel.natural_scales`), each such parameter gets
 instead, per D, ``Fault(time=fault_time, offset={parameter: D * scale})``, and the default
 parameters are all of them. Each case is simulated once, in a
 worker process; the isolator is then replayed on its logs with each method
@@ -186,29 +186,6 @@ def check_offsets(offsets) -> tuple[float, ...]:
     return _unique(offsets)
 
 
-def offset_scales(model, theta) -> np.ndarray:
-    """The natural scale of each parameter, the size an offset D = 1 has: per block,
-
-        s_i = sqrt(w_i) RMS_j(|theta_j| / sqrt(w_j))   over the block's non-zero theta_j,
-
-    w the model's `gain_weights` (1 without). The weights are a size squared per entry
-    (BlueROV2: L^(2 n), n the rotational order), so theta_j / sqrt(w_j) brings every entry
-    of a block to one size (a mass, 20-32 kg for M's diagonal with the inertias divided by
-    L^2) and sqrt(w_i) gives it back the entry's own dimension: m12 gets a mass, m45 an
-    inertia (x L^2), a15 a force per unit thrust, a65 a moment arm. NaN for a block with
-    no non-zero entry (nothing to size an offset from)."""
-    theta = np.asarray(theta, dtype=float)
-    size = (np.ones(theta.size) if model.gain_weights is None
-            else np.sqrt(np.asarray(model.gain_weights, dtype=float)))
-    scales = np.full(theta.size, np.nan)
-    for block in model.blocks:
-        reduced = theta[block.slice] / size[block.slice]
-        reduced = reduced[reduced != 0.0]
-        if reduced.size:
-            scales[block.slice] = size[block.slice] * math.sqrt(np.mean(reduced ** 2))
-    return scales
-
-
 def check_fault_time(scenario: Scenario, fault_time) -> float:
     """A fault time in [0, duration)."""
     t = _number(fault_time, "fault_time")
@@ -255,7 +232,7 @@ def campaign_cases(scenario: Scenario, parameters=None, factors=DEFAULT_FACTORS,
                    fault_time=DEFAULT_FAULT_TIME, offsets=None) -> list[Case]:
     """The cases, parameter-major: for each parameter (default: `default_parameters`, or
     every parameter when there are `offsets`), each factor if its plant value is non-zero,
-    else each offset D (the parameter + D x its `offset_scales` entry). Raises
+    else each offset D (the parameter + D x its `VehicleModel.natural_scales` entry). Raises
     CampaignError on a bad setting."""
     offsets = check_offsets(offsets)
     model = scenario.vehicle()
@@ -266,7 +243,7 @@ def campaign_cases(scenario: Scenario, parameters=None, factors=DEFAULT_FACTORS,
     factors = check_factors(factors)
     t = check_fault_time(scenario, fault_time)
     theta = scenario.theta_true()
-    scales = offset_scales(model, theta)
+    scales = model.natural_scales(theta)
     cases = []
     for name in names:
         i = model.index[name]

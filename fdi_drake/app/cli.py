@@ -405,7 +405,7 @@ def make_parser():
     iso.add_argument("--offsets", nargs="+", metavar="D",
                      help="offsets for the parameters that are 0 in the plant (which a factor "
                           "cannot move): each gets D x its natural scale (the size of its "
-                          "block's non-zero entries, see campaign.offset_scales) added, per D; "
+                          "block's non-zero entries, see VehicleModel.natural_scales) added, per D; "
                           "with offsets the default parameters are all of them")
     iso.add_argument("--parameters", nargs="+", metavar="NAME",
                      help="parameters to fault (default: every one with a non-zero nominal, "

@@ -336,9 +336,8 @@ class Scenario:
         est = self.estimator
         if est.parameter_std_relative == 0.0:
             return est.initial_parameter_variance, est.process_noise_theta
-        scales = np.delete(parameter_scales(self.theta_initial_estimate(),
-                                            [b.slice for b in model.blocks],
-                                            model.gain_weights), est.fixed_indices(model))
+        scales = np.delete(parameter_scales(model, self.theta_initial_estimate()),
+                           est.fixed_indices(model))
         return (np.square(est.parameter_std_relative * scales),
                 est.process_noise_theta_relative * scales)
 

@@ -33,22 +33,16 @@ def acceleration_jacobians(model, theta, q, v, xi):
     return vdot, model.acceleration_jacobian_v(theta, q, v, xi), d_theta
 
 
-def parameter_scales(theta, block_slices, weights=None):
+def parameter_scales(model, theta):
     """s_i, each parameter's natural size, for a covariance relative to it: |theta_i|
-    where it is non-zero; for a zero entry its block's size at the entry's order,
-    sqrt(w_i) max_j |theta_j| / sqrt(w_j) over the block's entries j. `weights` are the
-    model's gain_weights (~ size^2 of each entry relative to its block's largest, e.g.
-    L^(2 n) for n rotational indices; None: 1), so a zero cross-inertia is sized as an
-    inertia, not as a mass. A block that is zero throughout has no size: ValueError."""
-    theta = np.abs(np.asarray(theta, dtype=float))
-    root_w = np.ones_like(theta) if weights is None else np.sqrt(np.asarray(weights, float))
-    scales = theta.copy()
-    for block in block_slices:
-        size = np.max(theta[block] / root_w[block])
-        if size == 0.0:
-            raise ValueError(f"parameters {block.start}..{block.stop - 1} are all zero")
-        zero = theta[block] == 0.0
-        scales[block][zero] = size * root_w[block][zero]
+    where it is non-zero; for a zero entry the model's `natural_scales` (its block's size
+    in the entry's dimension: a zero cross-inertia is sized as an inertia, not as a mass).
+    A block that is zero throughout has no size: ValueError."""
+    theta = np.asarray(theta, dtype=float)
+    scales = np.where(theta != 0.0, np.abs(theta), model.natural_scales(theta))
+    if np.isnan(scales).any():
+        first = int(np.flatnonzero(np.isnan(scales))[0])
+        raise ValueError(f"parameter {model.parameter_names[first]}'s block is all zero")
     return scales
 
 

@@ -233,6 +233,30 @@ class VehicleModel:
                               - np.asarray(self.acceleration(theta, q, down, xi))) / (2 * step)
         return jacobian
 
+    def natural_scales(self, theta) -> np.ndarray:
+        """Each parameter's natural scale at `theta`: per block,
+
+            s_i = sqrt(w_i) RMS_j(|theta_j| / sqrt(w_j))   over the block's non-zero theta_j,
+
+        w the `gain_weights` (1 without). The weights are a size squared per entry
+        (BlueROV2: L^(2 n), n the rotational order), so theta_j / sqrt(w_j) brings every
+        entry of a block to one size (a mass, 20-32 kg for M's diagonal with the inertias
+        divided by L^2) and sqrt(w_i) gives it back the entry's own dimension: m12 gets a
+        mass, m45 an inertia (x L^2), a15 a force per unit thrust, a65 a moment arm. NaN
+        for a block with no non-zero entry. What a zero parameter's fault offset is
+        measured in (isolability campaigns), and its uncertainty (the EKF's relative
+        covariance)."""
+        theta = np.asarray(theta, dtype=float)
+        size = (np.ones(theta.size) if self.gain_weights is None
+                else np.sqrt(np.asarray(self.gain_weights, dtype=float)))
+        scales = np.full(theta.size, np.nan)
+        for block in self.blocks:
+            reduced = theta[block.slice] / size[block.slice]
+            reduced = reduced[reduced != 0.0]
+            if reduced.size:
+                scales[block.slice] = size[block.slice] * math.sqrt(np.mean(reduced ** 2))
+        return scales
+
     def warm_up(self) -> float:
         """Call every fast form once (numba compiles, or loads its cache, on the first
         call), so a run's timing starts after it; the seconds it took."""
