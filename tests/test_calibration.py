@@ -144,3 +144,17 @@ def test_a_cusum_never_above_zero_gets_its_drift_as_threshold():
     with pytest.raises(calibration.CalibrationError, match="velocity_error_threshold: the "
                                                            "statistic was 0"):
         calibration.calibration_fragment(rms, exact, 0.05)
+
+
+def test_runs_that_stop_before_arming_are_left_out_and_none_left_is_an_error():
+    scenario = load_scenario_text(SHORT)
+    runs = synthetic_runs(np.full(3, 0.005), np.full(3, 0.01))
+    early = dict(runs[0], times=runs[0]["times"][:500], dv=runs[0]["dv"][:500],
+                 dv_nominal=runs[0]["dv_nominal"][:500], error="estimate is not finite")
+    fragment, numbers = calibration.calibration_fragment(scenario, [early] + runs[1:], 0.05)
+    assert len(numbers["velocity_error"]["run_maxima"]) == len(runs) - 1
+    assert numbers["stopped_early"] == {"1001": "estimate is not finite"}
+    with pytest.raises(calibration.CalibrationError,
+                       match=r"^detection\.arm_time: every calibration run stopped before it "
+                             r"\(seed 1001: estimate is not finite\)$"):
+        calibration.calibration_fragment(scenario, [early], 0.05)

@@ -209,6 +209,8 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         times = np.asarray(run["times"])
         values = replay_statistic(statistic, times, run["dv"], run["dv_nominal"], d.arm_time)
         armed = _armed(run, d.arm_time)
+        if not armed.any():  # stopped (diverged) before arming: nothing to take from it
+            continue
         block_index = np.floor((times[armed] - d.arm_time) / block).astype(int)
         for j, signal in enumerate(SIGNALS):
             armed_values = values[armed, j]
@@ -217,6 +219,10 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
                 in_block = armed_values[block_index == b]
                 if len(in_block):
                     maxima[signal].append(float(in_block.max()))
+    if not run_maxima[SIGNALS[0]]:
+        stopped = "; ".join(f"seed {r['seed']}: {r['error']}" for r in runs if r.get("error"))
+        raise CalibrationError("detection.arm_time", "every calibration run stopped before "
+                               f"it ({stopped or 'no samples'})")
     numbers = {"statistic": d.statistic, "false_alarms_per_hour": false_alarms_per_hour,
                "seeds": [int(r["seed"]) for r in runs], "runs": len(runs),
                "armed_hours": round(len(runs) * armed_duration(scenario) / 3600.0, 6),
