@@ -148,7 +148,7 @@ baselines-bluerov2: venv
 	for e in $(ROV_BASELINES_ESTIMATORS); do \
 		$(COMPARE) scenario $(ROV_BASELINES) --method $$e \
 			--out results/bluerov2_baselines_$$e.yaml && \
-		$(FDI) calibrate results/bluerov2_baselines_$$e.yaml --hours 1 --workers 2 \
+		$(FDI) calibrate results/bluerov2_baselines_$$e.yaml --hours 2.5 --workers 2 \
 			--out $(ROV_BASELINES_DOCS)/$$e/calibration && \
 		$(COMPARE) scenario $(ROV_BASELINES) --method $$e \
 			--calibration $(ROV_BASELINES_DOCS)/$$e/calibration \

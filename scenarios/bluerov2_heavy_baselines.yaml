@@ -1,6 +1,6 @@
 # NS-AID, RLS and EKF side by side on the BlueROV2 Heavy at DVL-grade noise
 # (`make baselines-bluerov2`, README "The 6-DOF study"): scenarios/bluerov2_heavy_noisy.yaml
-# (its sensors, inputs, NS-AID settings, arming and latch times) shortened to 2600 s with
+# (its sensors, inputs, NS-AID settings, arming and latch times) shortened to 4000 s with
 # only its first fault (T5 at half thrust, at 2000 s). The detection and isolation
 # settings below are the noisy study's, calibrated for NS-AID: the target re-calibrates
 # them for each estimator on fault-free calibration seeds 1001.. (`fdi-drake calibrate`,
@@ -8,7 +8,7 @@
 
 name: bluerov2_heavy_baselines
 model: bluerov2_heavy
-duration: 2600.0        # s: convergence until 2000 s, then T5 for 600 s
+duration: 4000.0        # s: convergence until 2000 s, then T5 for 2000 s
 log_period: 0.1
 seed: 0
 
@@ -173,11 +173,14 @@ integrator:
   use_error_control: false
   min_step_size: 1.0e-6
 
-# The EKF's covariance relative to each parameter's size (fdi_drake.fdi.ekf): r 0.5 and a
-# random walk of 3e-5 of the size per update; r 1 diverged at 328 s under this noise.
+# The EKF's covariance relative to each parameter's size (fdi_drake.fdi.ekf): r 0.3 and a
+# random walk of 3e-5 of the size per update. Chosen on fault-free calibration seeds 1001
+# and 1003 (1500 s): r 0.5 diverged at 336 s on 1001 (r 1 at 328 s with the noise-free
+# study's inputs); r 0.3 ends at 0.049 / 0.091, r 0.2 (q 1e-5) at 0.069 / 0.092, r 0.1 at
+# 0.15.
 estimator:
   method: nsaid
-  parameter_std_relative: 0.5
+  parameter_std_relative: 0.3
   process_noise_theta_relative: 3.0e-5
 
 # DVL grade: velocity 0.01 m/s (DVL), angular rates 0.002 rad/s (gyro); position 0.02 m
