@@ -106,11 +106,19 @@ run-bluerov2-noisy: venv
 
 # The calibrations behind the two scenarios' detection and isolation settings (paste the
 # fragments into them): noise-free, one fault-free run and the other-fault runs of
-# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise, 5 h of fault-free runs.
+# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise, 5 h of fault-free runs of
+# the noisy study with its per-parameter tolerances emptied (the relative method's scale
+# fit reads them: so the calibration does not depend on its own last result).
 calibrate-bluerov2: venv
 	$(FDI) calibrate $(ROV) --hours 1.25 --workers 1 --out docs/bluerov2/calibration
 	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
-	$(FDI) calibrate $(ROV_NOISY) --hours 5 --out docs/bluerov2/noisy/calibration
+	mkdir -p results
+	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
+	scenario_to_yaml; s = load_scenario('$(ROV_NOISY)'); \
+	s.isolation = dataclasses.replace(s.isolation, rel_tols={}, zero_floors={}); \
+	sys.stdout.write(scenario_to_yaml(s))" > results/bluerov2_heavy_noisy.yaml
+	$(FDI) calibrate results/bluerov2_heavy_noisy.yaml --hours 5 \
+		--out docs/bluerov2/noisy/calibration
 
 # Isolability of single-parameter faults at 2000 s on the study shortened to 4000 s: every
 # parameter non-zero in the plant x0.5 and x1.5, every zero one offset by +-0.2 of its

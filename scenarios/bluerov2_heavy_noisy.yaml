@@ -131,7 +131,7 @@ detection:
 # within the noise's spread of the truth, so it is compared with itself before the fault.
 # Tolerances and gate rate: the same calibration (1.5 x the largest fault-free deviation
 # from the latched nominal), run with rel_tols and zero_floors empty (the relative
-# method's scale fit reads them: empty them again before re-calibrating).
+# method's scale fit reads them; make calibrate-bluerov2 empties them first).
 # after_detection: a fault set is reported only once the detector (calibrated to 0.01
 # false alarms per hour) has raised an onset. Without it, on 10 evaluation seeds, two
 # fault-free runs reported faults the detector never saw (dq3, poorly excited, wandering
