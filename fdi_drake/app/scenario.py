@@ -217,7 +217,7 @@ class Estimator:
     process_noise_v: float = 1e-2  # m/s (model and integration error of the v prediction)
     process_noise_theta: float = 3e-3  # parameter units (how fast theta may change)
     # ... or both relative to each parameter's natural size s_i (fdi.ekf.parameter_scales:
-    # |initial estimate|, a zero entry its block's size at its order), for a model whose
+    # |initial estimate|, a zero entry VehicleModel.natural_scales), for a model whose
     # parameters span orders of magnitude (BlueROV2: 0.01 to 400): > 0 replaces the two
     # above with P(0)_ii = (this x s_i)^2 and a random walk of process_noise_theta_relative
     # x s_i per update. 0: the absolute settings above.

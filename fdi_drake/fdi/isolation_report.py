@@ -4,7 +4,7 @@ Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
 a scenario's ``isolation`` section (``fdi_drake.app.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
-gate_rate_tol; rel_tols, zero_floors and average_window are optional).
+gate_rate_tol; rel_tols, zero_floors, average_window and after_detection are optional).
 
 A method's "no fault" (k = 0) while a detection alarm is on is reported as unexplained
 (``isolation.UNEXPLAINED``): something changed that no fault set explains, which is not
@@ -95,8 +95,7 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unset
                                zero_floor=zero_floor)
     if result.k == 0 and alarm:
         return isolation.unexplained(n)
-    if result.k and result.k > 0 and not detected and getattr(settings, "after_detection",
-                                                               False):
+    if (result.k or 0) > 0 and not detected and getattr(settings, "after_detection", False):
         return isolation.no_fault(n)
     return result
 
