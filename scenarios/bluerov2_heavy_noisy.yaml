@@ -135,7 +135,8 @@ detection:
 # after_detection: a fault set is reported only once the detector (calibrated to 0.01
 # false alarms per hour) has raised an onset. Without it, on 10 evaluation seeds, two
 # fault-free runs reported faults the detector never saw (dq3, poorly excited, wandering
-# past its tolerance on seed 5: 103 of its 253 decided reports).
+# past its tolerance on seed 5: 103 of its 253 decided reports); switched on after that,
+# so checked on fresh seeds 11-20 (fault-free: no false alarm, no wrong report; README).
 isolation:
   method: relative
   eps: 0.05
