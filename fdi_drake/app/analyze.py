@@ -10,24 +10,30 @@ diagram, scenario.yaml), without the true parameters.
 
 import dataclasses
 
-from .recorded_log import RecordedLog, read_log, write_csv
+from .recorded_log import RecordedLog, check_sampled, read_log, write_csv
 from .scenario import Scenario
 
 
 def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:
     """The scenario as the analysis runs it: the log's duration, no faults, sensors or
-    current (those are the simulated vehicle's, and the log already has them)."""
-    return dataclasses.replace(scenario, duration=log.duration, faults=[],
-                               sensors=type(scenario.sensors)(),
+    current (those are the simulated vehicle's, and the log already has them); but the
+    sensors' sampling (``sensors.sampled``, `period`), which says how to play the log."""
+    sensors = type(scenario.sensors)(period=scenario.sensors.period,
+                                     sampled=scenario.sensors.sampled)
+    return dataclasses.replace(scenario, duration=log.duration, faults=[], sensors=sensors,
                                current=type(scenario.current)())
 
 
 def analyze(scenario: Scenario, log: RecordedLog, progress=None):
     """Replay `log` through the FDI systems of `scenario`: a RunResult (``app.run``)
-    whose summary also names the log and the time stamp it started at."""
+    whose summary also names the log and the time stamp it started at. With
+    ``sensors.sampled`` the log's samples are held, as the run held them (LogError if
+    they are not every sensors.period s)."""
     from ..systems.diagram import build_replay_diagram
     from .run import simulate
 
+    if scenario.sensors.sampled:  # LogError if it is not sampled so
+        check_sampled(log, scenario.sensors.period)
     scenario = analysis_scenario(scenario, log)
     fdi = build_replay_diagram(scenario, log)
     result = simulate(scenario, progress=progress, fdi=fdi)

@@ -105,10 +105,14 @@ def _warm_up(scenario, quiet):
               "(numba; cached for later runs)", file=sys.stderr)
 
 
-def _read_log(path, scenario):
+def _read_log(path, scenario, to_play=False):
+    """The log at `path` for `scenario`'s model; `to_play`: also as its sensors.sampled
+    plays it (a sample every period)."""
     from .recorded_log import LogError, read_log
+    sensors = scenario.sensors
+    period = sensors.period if to_play and sensors.sampled else None
     try:
-        return read_log(path, scenario.vehicle())
+        return read_log(path, scenario.vehicle(), sample_period=period)
     except LogError as e:
         raise UsageError(str(e)) from None
 
@@ -116,7 +120,7 @@ def _read_log(path, scenario):
 def cmd_analyze(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
-    log = _read_log(args.log, scenario)
+    log = _read_log(args.log, scenario, to_play=True)
     from .analyze import analyze  # Drake loads here, after the checks
 
     if not args.quiet:

@@ -84,6 +84,20 @@ def _check(log: RecordedLog, model) -> RecordedLog:
     return log
 
 
+def check_sampled(log: RecordedLog, period) -> RecordedLog:
+    """`log` if its samples are every `period` s from its first (to 0.1 % of a period: a
+    clock's rounding, not a logger's jitter), as a scenario with ``sensors.sampled``
+    plays them; LogError naming the first sample that is not."""
+    offsets = (log.t - log.t[0]) / period - np.arange(len(log.t))
+    off = np.flatnonzero(np.abs(offsets) > 1e-3)
+    if len(off):
+        i = int(off[0])
+        raise LogError(f"{log.source}: sample {i} is {log.t[i] - log.t[0]:.9g} s after the "
+                       f"first, not {i * period:.9g} s: with sensors.sampled the log must have "
+                       f"a sample every sensors.period = {period:g} s")
+    return log
+
+
 def read_csv(path, model) -> RecordedLog:
     path = Path(path)
     src = str(path)
@@ -194,13 +208,16 @@ def read_npz(path, model) -> RecordedLog:
     return _check(RecordedLog(t, q, v, xi, src), model)
 
 
-def read_log(path, model) -> RecordedLog:
-    """A CSV or logs.npz log, checked against `model` (LogError otherwise)."""
+def read_log(path, model, sample_period=None) -> RecordedLog:
+    """A CSV or logs.npz log, checked against `model` and, given a `sample_period`, for a
+    sample every `sample_period` s (``check_sampled``); LogError otherwise."""
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such file")
     if path.suffix.lower() == ".npz":
-        return read_npz(path, model)
-    if path.suffix.lower() in (".csv", ".txt"):
-        return read_csv(path, model)
-    raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")
+        log = read_npz(path, model)
+    elif path.suffix.lower() in (".csv", ".txt"):
+        log = read_csv(path, model)
+    else:
+        raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")
+    return log if sample_period is None else check_sampled(log, sample_period)

@@ -159,12 +159,19 @@ class SensorChannels:
 @dataclass
 class Sensors:
     """What the FDI systems measure: q and v plus zero-order-held Gaussian noise (drawn
-    every `period` s) and a constant bias. All zero (the default): exact measurements."""
+    every `period` s) and a constant bias. All zero (the default): exact measurements.
+
+    `sampled` (default false: the FDI systems see q, v and xi in continuous time): a
+    digital vehicle. The commands are sent, and q and v read, every `period` s and held
+    in between (``systems.SampleAndHold``), for the plant's commands and the FDI systems
+    alike; ``fdi-drake analyze`` then holds a log's samples the same way instead of
+    interpolating them, so a run's exported log replays bit for bit (README)."""
 
     seed: int = 1
     period: float = 0.1  # s
     noise_std: SensorChannels = field(default_factory=SensorChannels)
     bias: SensorChannels = field(default_factory=SensorChannels)
+    sampled: bool = False
 
     def enabled(self) -> bool:
         return any(x != 0.0 for c in (self.noise_std, self.bias) for x in (*c.q, *c.v))
@@ -598,6 +605,10 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     sensors = s.sensors
     non_negative("sensors.seed", sensors.seed)
     positive("sensors.period", sensors.period)
+    if sensors.sampled and sensors.period != s.log_period:
+        raise error("sensors.period", f"must equal log_period ({s.log_period:g} s) with "
+                                      f"sensors.sampled (the log holds every sample), got "
+                                      f"{sensors.period:g}")
     for section in ("noise_std", "bias"):
         channels = getattr(sensors, section)
         length(f"sensors.{section}.q", channels.q, model.nq, ", ".join(model.q_labels))

@@ -13,6 +13,7 @@ from pydrake.systems.primitives import (
     Demultiplexer,
     LogVectorOutput,
     MatrixGain,
+    Multiplexer,
     Sine,
     VectorLogSink,
 )
@@ -35,6 +36,7 @@ from . import (
     seed_random_source,
 )
 from .log_playback import LogPlayback
+from .sample_hold import add_sampled_signals
 
 #: Logged signals: name -> (system attribute of FdiDiagram, output port name).
 LOGGED_SIGNALS = {
@@ -178,6 +180,26 @@ def add_control_input(builder, inputs, nu):
     return total, terms
 
 
+def sampled_measurements(builder, q_port, v_port, xi_port, period, commands=None):
+    """What the FDI systems of a digital vehicle (``sensors.sampled``) see: the samples
+    of q and v every `period`, interpolated a period late, and the commands of that
+    period ({"q", "v", "xi"}: output ports). `commands`: the SampledSignal of xi already
+    there (the plant's), else one is added behind `xi_port`."""
+    # q and v through one SampledSignal (its interpolation is one Python call per
+    # evaluation), joined and split by C++ systems.
+    sizes = [q_port.size(), v_port.size()]
+    join = builder.AddNamedSystem("measurements", Multiplexer(sizes))
+    builder.Connect(q_port, join.get_input_port(0))
+    builder.Connect(v_port, join.get_input_port(1))
+    sampled = add_sampled_signals(builder, {"q_v": join.get_output_port(0)}, period)["q_v"]
+    split = builder.AddNamedSystem("sampled_q_v_split", Demultiplexer(sizes))
+    builder.Connect(sampled.GetOutputPort("interpolated"), split.get_input_port(0))
+    if commands is None:
+        commands = add_sampled_signals(builder, {"xi": xi_port}, period)["xi"]
+    return {"q": split.get_output_port(0), "v": split.get_output_port(1),
+            "xi": commands.GetOutputPort("delayed")}
+
+
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal."""
     model = scenario.vehicle()
@@ -188,6 +210,11 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     plant = builder.AddNamedSystem("plant", VehiclePlant(model, with_current=with_current))
 
     xi = control_input.get_output_port(0)
+    sampled = scenario.sensors.sampled  # a digital vehicle: commands sent every period
+    xi_seen = xi
+    if sampled:
+        commands = add_sampled_signals(builder, {"xi": xi}, scenario.sensors.period)["xi"]
+        xi, xi_seen = commands.GetOutputPort("held"), commands.GetOutputPort("delayed")
     builder.Connect(xi, plant.GetInputPort("xi"))
     builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
     current, random_sources = None, []
@@ -205,7 +232,13 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)
         random_sources.append((sensors, scenario.sensors.seed))
         measured_q, measured_v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
-    fdi = add_fdi_systems(builder, model, scenario, measured_q, measured_v, xi)
+    # The loggers log the measurement itself: with sampled sensors, at each t_k exactly
+    # the sample taken then (SampledSignal), so a run's log holds all its FDI saw.
+    seen = {"q": measured_q, "v": measured_v, "xi": xi_seen}
+    if sampled:
+        seen.update(sampled_measurements(builder, measured_q, measured_v, xi_seen,
+                                         scenario.sensors.period, commands))
+    fdi = add_fdi_systems(builder, model, scenario, seen["q"], seen["v"], seen["xi"])
     detector = fdi.detector
 
     parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
@@ -253,12 +286,17 @@ REPLAYED_SIGNALS = {
 
 def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     """The FDI systems of `scenario` (`add_fdi_systems`, as in the simulated study) fed
-    by a RecordedLog's q, v and xi (``LogPlayback``), with a VectorLogSink per signal."""
+    by a RecordedLog's q, v and xi (``LogPlayback``; with ``sensors.sampled`` its samples
+    held by SampleAndHolds, as in the run), with a VectorLogSink per signal."""
     model = scenario.vehicle()
     builder = DiagramBuilder()
-    playback = builder.AddNamedSystem("log_playback", LogPlayback(log))
-    fdi = add_fdi_systems(builder, model, scenario, playback.GetOutputPort("q"),
-                          playback.GetOutputPort("v"), playback.GetOutputPort("xi"))
+    sampled = scenario.sensors.sampled
+    period = scenario.sensors.period if sampled else None
+    playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
+    ports = {name: playback.GetOutputPort(name) for name in ("q", "v", "xi")}
+    if sampled:  # the samples seen as the vehicle's FDI saw them (build_fdi_diagram)
+        ports = sampled_measurements(builder, *ports.values(), period)
+    fdi = add_fdi_systems(builder, model, scenario, ports["q"], ports["v"], ports["xi"])
     parts = dict(playback=playback, estimator=fdi.estimator, detector=fdi.detector,
                  isolator=fdi.isolator)
     signals = dict(REPLAYED_SIGNALS)

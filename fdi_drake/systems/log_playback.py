@@ -1,5 +1,7 @@
 """A recorded log played back as Drake output ports, for ``fdi-drake analyze``."""
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
@@ -8,20 +10,30 @@ from ..fdi.interpolation import HermiteSpline
 
 class LogPlayback(LeafSystem):
     """Outputs ``q`` (nq), ``v`` (nv) and ``xi`` (nu): a recorded log's samples (`log`
-    has `t` (n,) and `q`, `v`, `xi` (n, width)), interpolated in time by a cubic Hermite
-    spline (``fdi.interpolation.HermiteSpline``) and held outside the log. The log plays
-    from t = 0 at its first sample (`start_time` is that sample's time stamp). Outputs
-    depend on time only; no state, no inputs.
+    has `t` (n,) and `q`, `v`, `xi` (n, width)), held outside the log. The log plays from
+    t = 0 at its first sample (`start_time` is that sample's time stamp). Between samples:
+
+    - `sample_period` None: a cubic Hermite spline (``fdi.interpolation.HermiteSpline``);
+    - `sample_period` P (a log sampled every P s, as ``recorded_log.check_sampled`` checks):
+      sample k from t = k P (Drake's periodic event times, the same floats) to the next,
+      so a ``SampleAndHold`` of period P behind it holds what the vehicle's did.
+
+    Outputs depend on time only; no state, no inputs.
     """
 
-    def __init__(self, log):
+    def __init__(self, log, sample_period=None):
         super().__init__()
         t = np.ascontiguousarray(log.t, dtype=float)
         self.start_time = float(t[0])
         self._t = t - self.start_time
-        # One spline over [q, v, xi]: the three ports are read at the same times, so the
-        # last evaluation is kept (the outputs depend on time alone).
-        self._spline = HermiteSpline(self._t, np.column_stack([log.q, log.v, log.xi]))
+        self.sample_period = None if sample_period is None else float(sample_period)
+        # [q, v, xi] in one table: the three ports are read at the same times, so the last
+        # evaluation is kept (the outputs depend on time alone).
+        samples = np.column_stack([log.q, log.v, log.xi])
+        if self.sample_period is None:
+            self._spline = HermiteSpline(self._t, samples)
+        else:
+            self._samples = samples
         self._last = (None, None)
         start = 0
         for name in ("q", "v", "xi"):
@@ -30,9 +42,22 @@ class LogPlayback(LeafSystem):
                                          prerequisites_of_calc={self.time_ticket()})
             start += width
 
+    def _sample_index(self, time):
+        """The k with k P <= time < (k + 1) P (products as Drake forms event times),
+        within the log."""
+        period = self.sample_period
+        k = math.floor(time / period)
+        if (k + 1) * period <= time:
+            k += 1
+        elif k * period > time:
+            k -= 1
+        return min(max(k, 0), len(self._samples) - 1)
+
     def _at(self, time):
         if self._last[0] != time:
-            self._last = (time, self._spline(time))
+            value = (self._spline(time) if self.sample_period is None
+                     else self._samples[self._sample_index(time)])
+            self._last = (time, value)
         return self._last[1]
 
     def _make_calc(self, start, stop):
