@@ -9,7 +9,7 @@ STAMP := $(VENV)/.installed
 .PHONY: venv run test test-fast diagram isolability bench clean calibrate montecarlo baselines \
 	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
 	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
-	montecarlo-bluerov2-noisy baselines-bluerov2
+	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled
 
 venv: $(STAMP)
 
@@ -88,6 +88,7 @@ clean:
 # results/bluerov2 and copies its figures and diagram to docs/bluerov2/.
 ROV := scenarios/bluerov2_heavy.yaml
 ROV_NOISY := scenarios/bluerov2_heavy_noisy.yaml
+ROV_SAMPLED := scenarios/bluerov2_heavy_sampled.yaml
 
 run-bluerov2: venv
 	$(FDI) run $(ROV) --out results/bluerov2
@@ -99,26 +100,31 @@ montecarlo-bluerov2-noisy: venv
 	$(FDI) montecarlo $(ROV_NOISY) --seeds 10 --estimators nsaid --fault-free \
 		--methods relative+gate --out docs/bluerov2/noisy/montecarlo
 
+# The noisy study as a digital vehicle (sensors.sampled): 10 evaluation seeds, ~5 min.
+montecarlo-bluerov2-sampled: venv
+	$(FDI) montecarlo $(ROV_SAMPLED) --seeds 10 --estimators nsaid --fault-free \
+		--methods relative+gate --out docs/bluerov2/sampled/montecarlo
+
 run-bluerov2-noisy: venv
 	$(FDI) run $(ROV_NOISY) --out results/bluerov2_noisy
 	cp results/bluerov2_noisy/velocity_errors.png results/bluerov2_noisy/parameter_estimates.png \
 		results/bluerov2_noisy/isolation_flags.png docs/bluerov2/noisy/
 
-# The calibrations behind the two scenarios' detection and isolation settings (paste the
+# The calibrations behind the three scenarios' detection and isolation settings (paste the
 # fragments into them): noise-free, one fault-free run and the other-fault runs of
-# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise, 5 h of fault-free runs of
-# the noisy study with its per-parameter tolerances emptied (the relative method's scale
-# fit reads them: so the calibration does not depend on its own last result).
+# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise (continuous and sampled), 5 h
+# of fault-free runs of the study with its per-parameter tolerances emptied (the relative
+# method's scale fit reads them: so the calibration does not depend on its own last result).
 calibrate-bluerov2: venv
 	$(FDI) calibrate $(ROV) --hours 1.25 --workers 1 --out docs/bluerov2/calibration
 	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
 	mkdir -p results
-	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
-	scenario_to_yaml; s = load_scenario('$(ROV_NOISY)'); \
-	s.isolation = dataclasses.replace(s.isolation, rel_tols={}, zero_floors={}); \
-	sys.stdout.write(scenario_to_yaml(s))" > results/bluerov2_heavy_noisy.yaml
+	$(PY) tools/without_tolerances.py $(ROV_NOISY) > results/bluerov2_heavy_noisy.yaml
 	$(FDI) calibrate results/bluerov2_heavy_noisy.yaml --hours 5 \
 		--out docs/bluerov2/noisy/calibration
+	$(PY) tools/without_tolerances.py $(ROV_SAMPLED) > results/bluerov2_heavy_sampled.yaml
+	$(FDI) calibrate results/bluerov2_heavy_sampled.yaml --hours 5 \
+		--out docs/bluerov2/sampled/calibration
 
 # Isolability of single-parameter faults at 2000 s on the study shortened to 4000 s: every
 # parameter non-zero in the plant x0.5 and x1.5, every zero one offset by +-0.2 of its

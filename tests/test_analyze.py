@@ -82,18 +82,14 @@ def _reports(summary):
     return [(r["time"], r["status"], tuple(r["faulty"])) for r in summary["isolations"]]
 
 
-@pytest.mark.slow
-def test_simulated_run_exported_and_analysed_gives_its_detections_and_reports(tmp_path):
-    """The paper's study to 1500 s (its thrust fault at 1200 s), exported to CSV and
-    replayed: the same detections, and the same isolation reports but for a few
-    evaluations in transients (before arming, when the estimate has not converged, and
-    just after the fault), where the isolator's decisions sit on its tolerance and the
-    replay's 1e-6-level differences (interpolation, the integrator's other steps) flip
-    them (README, "FDI on recorded logs")."""
-    spec = yaml.safe_load(PAPER.read_text())
-    spec["duration"] = 1500.0
+def _run_exported_and_analysed(tmp_path, source, duration):
+    """The scenario of `source` to `duration` with its first fault only, run, exported to
+    CSV with ``fdi-drake export`` and analysed with ``fdi-drake analyze`` (into
+    tmp_path / "an"): (scenario, run, the analysis's summary)."""
+    spec = yaml.safe_load(source.read_text())
+    spec["duration"] = duration
     spec["faults"] = spec["faults"][:1]
-    scenario_file = tmp_path / "paper_1500.yaml"
+    scenario_file = tmp_path / f"{source.stem}_{duration:g}.yaml"
     scenario_file.write_text(yaml.safe_dump(spec))
     scenario = load_scenario(scenario_file)
     run = simulate(scenario)
@@ -106,6 +102,18 @@ def test_simulated_run_exported_and_analysed_gives_its_detections_and_reports(tm
                  "--quiet")
     assert result.returncode == 0, result.stderr
     analysed = json.loads((tmp_path / "an" / "summary.json").read_text())
+    return scenario, run, analysed
+
+
+@pytest.mark.slow
+def test_simulated_run_exported_and_analysed_gives_its_detections_and_reports(tmp_path):
+    """The paper's study to 1500 s (its thrust fault at 1200 s), exported to CSV and
+    replayed: the same detections, and the same isolation reports but for a few
+    evaluations in transients (before arming, when the estimate has not converged, and
+    just after the fault), where the isolator's decisions sit on its tolerance and the
+    replay's 1e-6-level differences (interpolation, the integrator's other steps) flip
+    them (README, "FDI on recorded logs")."""
+    scenario, run, analysed = _run_exported_and_analysed(tmp_path, PAPER, 1500.0)
     for name in FIGURES + ("logs.npz", "diagram.dot", "scenario.yaml"):
         assert (tmp_path / "an" / name).exists()
 
@@ -126,3 +134,22 @@ def test_simulated_run_exported_and_analysed_gives_its_detections_and_reports(tm
     direct = analyze(scenario, read_log(tmp_path / "run" / "logs.npz", scenario.vehicle()))
     assert _reports(direct.summary) == ours and direct.summary["detections"] == \
         analysed["detections"]
+
+
+@pytest.mark.slow
+def test_sampled_run_exported_and_analysed_replays_bit_for_bit(tmp_path):
+    """A digital vehicle (``sensors.sampled``: the noisy BlueROV2 study of
+    scenarios/bluerov2_heavy_sampled.yaml, to 2700 s with its thruster fault at 2000 s):
+    its log, exported to CSV and analysed, replays through the same SampledSignals, so the
+    estimates are equal bit for bit, and the detections and isolation reports all equal."""
+    _, run, analysed = _run_exported_and_analysed(
+        tmp_path, ROOT / "scenarios" / "bluerov2_heavy_sampled.yaml", 2700.0)
+    with np.load(tmp_path / "an" / "logs.npz") as replayed:
+        np.testing.assert_array_equal(replayed["theta_hat"], run.logs["theta_hat"][1])
+        np.testing.assert_array_equal(replayed["fault_signals"], run.logs["fault_signals"][1])
+
+    onsets = [d["time"] for d in run.summary["detections"]]
+    assert onsets and 2000.0 < onsets[0] < 2001.0  # T5 at half thrust, within a second
+    assert analysed["detections"] == run.summary["detections"]
+    assert _reports(analysed) == _reports(run.summary)
+    assert ("a35", "a45", "a55") in [r[2] for r in _reports(run.summary) if r[0] > 2500.0]

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from fdi_drake.app.run import simulate
 from fdi_drake.app.scenario import load_scenario
@@ -13,6 +14,8 @@ from fdi_drake.systems.diagram import build_fdi_diagram
 
 STUDY = Path(__file__).resolve().parents[1] / "scenarios" / "bluerov2_heavy.yaml"
 NOISY = STUDY.with_name("bluerov2_heavy_noisy.yaml")
+SAMPLED = STUDY.with_name("bluerov2_heavy_sampled.yaml")
+DOCS = STUDY.parents[1] / "docs" / "bluerov2"
 T5_CHANGED = {"a35", "a45", "a55"}  # a15, a25, a65 are 0: halving them changes nothing
 
 
@@ -130,6 +133,27 @@ def test_noisy_study_differs_from_the_study_only_in_sensing_and_fdi_settings():
     assert rows[0].shape == (7, 8) and not rows[0][4:, :4].any()
     assert noisy.detection.statistic == "cusum"
     assert noisy.isolation.nominal == "latched"
+
+
+def test_sampled_study_is_the_noisy_one_sampled_with_its_own_calibration():
+    noisy, sampled = load_scenario(NOISY), load_scenario(SAMPLED)
+    assert sampled.sensors.sampled and not noisy.sensors.sampled
+    assert sampled.sensors.period == sampled.log_period
+    for name in ("faults", "duration", "integrator", "current", "inputs", "model"):
+        assert getattr(sampled, name) == getattr(noisy, name), name
+    assert {k: v for k, v in vars(sampled.sensors).items() if k != "sampled"} == \
+        {k: v for k, v in vars(noisy.sensors).items() if k != "sampled"}
+    # compensated for the interpolated noise: variance 2/3 of the samples' on average
+    np.testing.assert_allclose(sampled.gains.velocity_noise_std,
+                               np.sqrt(2 / 3) * np.array(noisy.sensors.noise_std.v), rtol=1e-4)
+    for name in noisy.vehicle().gain_names:
+        assert getattr(sampled.gains, name) == getattr(noisy.gains, name), name
+    # detection and isolation: the committed calibration of the sampled study
+    fragment = yaml.safe_load((DOCS / "sampled" / "calibration" / "calibration.yaml").read_text())
+    for section in ("detection", "isolation"):
+        for key, value in fragment[section].items():
+            assert getattr(getattr(sampled, section), key) == value, f"{section}.{key}"
+    assert sampled.isolation.nominal == noisy.isolation.nominal == "latched"
 
 
 @pytest.fixture(scope="module")

@@ -3,13 +3,14 @@
     python tools/noise_compensation_numbers.py [--quick]
 
 Runs scenarios/bluerov2_heavy_noisy.yaml on evaluation seeds 1 and 2, and on seed 1
-without the compensation (gains.velocity_noise_std empty, all else the same), and prints
+without the compensation (gains.velocity_noise_std empty, all else the same), and
+scenarios/bluerov2_heavy_sampled.yaml (the same, sampled) on seeds 1 and 2; prints
 for each: the normalised parameter error (fdi_drake.fdi.metrics.parameter_error) at 2000 s,
 roll and pitch ranges before and after the first fault, and the isolator's decided reports
 after each fault (exactly the truth, naming an unchanged parameter). Then the 3-DOF noisy
 study (scenarios/paper_3dof_noisy.yaml) on calibration seeds 1001 and 1002, plain and
 compensated (its sensors' v std): the error at 1100 and 3500 s. `--quick` skips the 3-DOF
-(~3 min of the ~4).
+(~3 min of the ~5).
 """
 
 import argparse
@@ -68,15 +69,16 @@ def report_counts(scenario, result):
     return out
 
 
-def bluerov2():
-    study = load_scenario(ROOT / "scenarios" / "bluerov2_heavy_noisy.yaml")
+def bluerov2(file, cases):
+    """The study of scenarios/`file` on each (seed, compensated) case."""
+    study = load_scenario(ROOT / "scenarios" / file)
     first = fault_times(study)[0]
-    for seed, compensate in ((1, True), (2, True), (1, False)):
+    for seed, compensate in cases:
         scenario = with_seed(study, seed, compensate)
         result = simulate(scenario)
         (error,) = errors_at(scenario, result, [first])
         ranges = roll_pitch_ranges(result, first)
-        print(f"BlueROV2 noisy, seed {seed}, {'compensated' if compensate else 'plain'}: "
+        print(f"{study.name}, seed {seed}, {'compensated' if compensate else 'plain'}: "
               f"error at {first:g} s {error:.3f}; roll/pitch before "
               f"[{ranges[0][0]:.0f}, {ranges[0][1]:.0f}] / [{ranges[1][0]:.0f}, "
               f"{ranges[1][1]:.0f}] deg, after [{ranges[2][0]:.0f}, {ranges[2][1]:.0f}] / "
@@ -106,7 +108,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="skip the 3-DOF runs")
     args = parser.parse_args(argv)
-    bluerov2()
+    bluerov2("bluerov2_heavy_noisy.yaml", ((1, True), (2, True), (1, False)))
+    bluerov2("bluerov2_heavy_sampled.yaml", ((1, True), (2, True)))
     if not args.quick:
         uuv3dof()
 

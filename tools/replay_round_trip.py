@@ -4,6 +4,9 @@ and analysed, and the two compared (detections, isolation reports).
     python tools/replay_round_trip.py [--scenario FILE] [--fixed-step DT]
 
 --fixed-step runs both with a fixed-step integrator of step DT (so the same steps).
+With a scenario whose sensors are sampled (``sensors.sampled``, as
+scenarios/bluerov2_heavy_sampled.yaml) the replay holds the log's samples as the run did,
+and it also says whether the estimates are equal bit for bit.
 """
 
 import argparse
@@ -11,6 +14,8 @@ import dataclasses
 import sys
 import tempfile
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -48,6 +53,10 @@ def main():
     for a, b in zip(theirs, ours):
         if a != b:
             print(f"  t = {a[0]:6.0f} s: run {a[1]} {list(a[2])}, replay {b[1]} {list(b[2])}")
+    equal = np.array_equal(np.asarray(run.logs["theta_hat"][1]),
+                           np.asarray(replay.logs["theta_hat"][1]))
+    print(f"theta_hat equal bit for bit at all {run.logs.rows('theta_hat')} logged times: "
+          f"{equal}")
     print(f"last report equal: {ours[-1] == theirs[-1]} ({theirs[-1][1]} {list(theirs[-1][2])})")
     print(f"replay: {scenario.duration / replay.summary['wall_time_s']:.0f} simulated s per wall s")
 
