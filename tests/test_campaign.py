@@ -24,6 +24,7 @@ from fdi_drake.app.campaign import (
     check_methods,
     check_workers,
     default_parameters,
+    figure_isolability,
     markdown_table,
     run_campaign,
     write_campaign,
@@ -541,3 +542,28 @@ def test_gated_method_label_turns_the_gate_on():
     assert gated.gate is True and gated.method == "relative"
     with pytest.raises(CampaignError, match="relative\\+gat"):
         check_methods(["relative+gat"])
+
+
+def test_figure_wraps_many_parameters_onto_rows_of_equal_length():
+    """85 parameters (the BlueROV2's) wrap onto 3 rows of at most 29 columns, one colour
+    scale for all; 34 (the 3-DOF's) stay on one row."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    def rows_for(n):
+        return [dict(parameter=f"p{j}", factor=0.5, method="relative+gate", isolated=j % 3 != 0,
+                     isolation_delay_s=60.0 + j, wrong_reports=int(j == 4), error=None)
+                for j in range(n)]
+
+    fig = figure_isolability(rows_for(85))
+    heatmaps = [ax for ax in fig.axes if ax.get_xticklabels()]
+    columns = [len(ax.get_xticklabels()) for ax in heatmaps if ax.get_label() != "<colorbar>"]
+    assert columns == [29, 29, 27]
+    assert heatmaps[0].get_xticklabels()[0].get_text() == "p0"
+    assert heatmaps[2].get_xticklabels()[-1].get_text() == "p84"
+    assert len(fig.axes) == 4  # the three rows and one colour bar
+    plt.close(fig)
+    fig = figure_isolability(rows_for(34))
+    assert len(fig.axes) == 2
+    plt.close(fig)

@@ -567,10 +567,41 @@ def kind_summaries(rows, method) -> dict:
             if any(r["method"] == method for r in mine)}
 
 
+#: The most parameters in one row of the isolability figure.
+_FIGURE_COLUMNS = 36
+
+
+def _draw_isolability_row(ax, parameters, lines_, slots, methods, delay, state, wrong, cmap,
+                          norm):
+    """One row of `figure_isolability`: these parameters' columns."""
+    background = np.where(state == 2, 0.86, np.where(state == 3, 0.0, 1.0))
+    ax.imshow(np.dstack([background] * 3), aspect="auto", interpolation="nearest")
+    if norm is not None:
+        ax.imshow(np.ma.masked_invalid(delay), aspect="auto", interpolation="nearest",
+                  cmap=cmap, norm=norm)
+    for i, j in zip(*np.nonzero(state == 1)):
+        shade = cmap(norm(delay[i, j]))
+        light = 0.299 * shade[0] + 0.587 * shade[1] + 0.114 * shade[2] > 0.5
+        ax.text(j, i, f"{delay[i, j]:.0f}", ha="center", va="center", fontsize=6.5,
+                color="black" if light else "white")
+    ii, jj = np.nonzero(wrong > 0)
+    ax.scatter(jj + 0.3, ii - 0.28, marker="v", s=22, c="#d62728", edgecolors="white",
+               linewidths=0.5, zorder=3)
+    ax.set_xticks(range(len(parameters)), parameters, rotation=60, ha="right", fontsize=8)
+    ax.set_yticks(range(len(lines_)), [" / ".join(map(_magnitude_label, slot)) + f"  {m}"
+                                       for slot, m in lines_], fontsize=8)
+    ax.set_xticks(np.arange(len(parameters) + 1) - 0.5, minor=True)
+    ax.set_yticks(np.arange(len(lines_) + 1) - 0.5, minor=True)
+    ax.grid(which="minor", color="white", lw=1.0)
+    ax.tick_params(which="minor", length=0)
+    for k in range(1, len(slots)):
+        ax.axhline(k * len(methods) - 0.5, color="k", lw=1.2)
+
+
 def figure_isolability(rows, title="Isolability of single-parameter faults"):
     """Parameters across, factor x method down; colour = isolation delay (log scale),
     grey = missed, black = the simulation diverged; a marker where wrong reports were made.
-    With as many offsets as factors, the i-th factor and the i-th offset share a line (a
+    More than _FIGURE_COLUMNS parameters wrap onto rows. With as many offsets as factors, the i-th factor and the i-th offset share a line (a
     parameter has cases of one kind only), so no line is half empty."""
     import matplotlib.pyplot as plt  # imported here: the workers never need it
     from matplotlib.colors import LogNorm
@@ -603,50 +634,49 @@ def figure_isolability(rows, title="Isolability of single-parameter faults"):
             else:
                 state[i, j] = 2
 
-    width = max(6.0, 0.42 * len(parameters) + 2.8)
-    height = max(2.6, 0.42 * len(lines_) + 1.9)
-    fig, ax = plt.subplots(figsize=(width, height), constrained_layout=True)
-    background = np.where(state == 2, 0.86, np.where(state == 3, 0.0, 1.0))
-    ax.imshow(np.dstack([background] * 3), aspect="auto", interpolation="nearest")
+    # At most _FIGURE_COLUMNS parameters a row, so a model with many (the BlueROV2's 85)
+    # wraps onto rows of equal length sharing one colour scale, instead of one long strip.
+    n_rows = -(-len(parameters) // _FIGURE_COLUMNS)
+    per_row = -(-len(parameters) // n_rows)
+    width = max(6.0, 0.42 * per_row + 2.8)
+    height = max(3.6, 0.42 * len(lines_) + 1.9)  # room for the y label and colour bar
+    fig, axes = plt.subplots(n_rows, 1, figsize=(width, height * n_rows),
+                             constrained_layout=True, squeeze=False)
+    axes = axes[:, 0]
     finite = delay[np.isfinite(delay)]
     cmap = plt.get_cmap("viridis")
+    norm = None
     if finite.size:
         lo, hi = float(finite.min()), float(finite.max())
         if hi <= lo * 1.5:
             lo, hi = lo / 1.5, hi * 1.5
-        image = ax.imshow(np.ma.masked_invalid(delay), aspect="auto", interpolation="nearest",
-                          cmap=cmap, norm=LogNorm(vmin=lo, vmax=hi))
-        bar = fig.colorbar(image, ax=ax, fraction=0.04, pad=0.01)
+        norm = LogNorm(vmin=lo, vmax=hi)
+    for r, ax in enumerate(axes):
+        columns = slice(r * per_row, min((r + 1) * per_row, len(parameters)))
+        _draw_isolability_row(ax, parameters[columns], lines_, slots, methods,
+                              delay[:, columns], state[:, columns], wrong[:, columns],
+                              cmap, norm)
+    xlabel = "faulty parameter"
+    ylabel = ("fault factor" + (" or offset" if _has_offsets(rows) else "")
+              + ", isolation method")
+    if n_rows == 1:
+        axes[0].set_xlabel(xlabel)
+        axes[0].set_ylabel(ylabel)
+    else:  # once for all rows
+        fig.supxlabel(xlabel, fontsize=10)
+        fig.supylabel(ylabel, fontsize=10)
+    if norm is not None:
+        bar = fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=list(axes),
+                           fraction=0.04 / n_rows, pad=0.01)
         bar.set_label("isolation delay after the fault (s)")
-    norm = image.norm if finite.size else None
-    for i, j in zip(*np.nonzero(state == 1)):
-        shade = cmap(norm(delay[i, j]))
-        light = 0.299 * shade[0] + 0.587 * shade[1] + 0.114 * shade[2] > 0.5
-        ax.text(j, i, f"{delay[i, j]:.0f}", ha="center", va="center", fontsize=6.5,
-                color="black" if light else "white")
-    ii, jj = np.nonzero(wrong > 0)
-    ax.scatter(jj + 0.3, ii - 0.28, marker="v", s=22, c="#d62728", edgecolors="white",
-               linewidths=0.5, zorder=3)
-    ax.set_xticks(range(len(parameters)), parameters, rotation=60, ha="right", fontsize=8)
-    ax.set_yticks(range(len(lines_)), [" / ".join(map(_magnitude_label, slot)) + f"  {m}"
-                                       for slot, m in lines_], fontsize=8)
-    ax.set_xticks(np.arange(len(parameters) + 1) - 0.5, minor=True)
-    ax.set_yticks(np.arange(len(lines_) + 1) - 0.5, minor=True)
-    ax.grid(which="minor", color="white", lw=1.0)
-    ax.tick_params(which="minor", length=0)
-    for k in range(1, len(slots)):
-        ax.axhline(k * len(methods) - 0.5, color="k", lw=1.2)
-    ax.set_xlabel("faulty parameter")
-    ax.set_ylabel("fault factor" + (" or offset" if _has_offsets(rows) else "")
-                  + ", isolation method")
-    ax.set_title(title, fontsize=11, loc="left")
+    axes[0].set_title(title, fontsize=11, loc="left")
     handles = [Patch(facecolor="0.86", edgecolor="0.6", label="missed"),
                Line2D([], [], marker="v", ls="", color="#d62728", markeredgecolor="white",
                       label="wrong reports")]
     if (state == 3).any():
         handles.insert(1, Patch(facecolor="black", label="diverged"))
-    ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 1.0),
-              ncol=len(handles), fontsize=8, frameon=False, borderaxespad=0.2)
+    axes[0].legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 1.0),
+                   ncol=len(handles), fontsize=8, frameon=False, borderaxespad=0.2)
     return fig
 
 
