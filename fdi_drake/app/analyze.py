@@ -27,8 +27,9 @@ def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:
 def analyze(scenario: Scenario, log: RecordedLog, progress=None):
     """Replay `log` through the FDI systems of `scenario`: a RunResult (``app.run``)
     whose summary also names the log and the time stamp it started at. With
-    ``sensors.sampled`` the log's samples are held, as the run held them (LogError if
-    they are not every sensors.period s)."""
+    ``sensors.sampled`` the FDI systems see the log's samples as a run's saw them
+    (``systems.diagram.sampled_measurements``; LogError if they are not every
+    sensors.period s)."""
     from ..systems.diagram import build_replay_diagram
     from .run import simulate
 

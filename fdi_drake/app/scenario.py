@@ -162,10 +162,12 @@ class Sensors:
     every `period` s) and a constant bias. All zero (the default): exact measurements.
 
     `sampled` (default false: the FDI systems see q, v and xi in continuous time): a
-    digital vehicle. The commands are sent, and q and v read, every `period` s and held
-    in between (``systems.SampleAndHold``), for the plant's commands and the FDI systems
-    alike; ``fdi-drake analyze`` then holds a log's samples the same way instead of
-    interpolating them, so a run's exported log replays bit for bit (README)."""
+    digital vehicle. The commands are sent, and q and v read, every `period` s: the
+    plant gets each command held, the FDI systems see q and v interpolated between the
+    last two samples, a period late, with the commands of that period
+    (``systems.sampled_signal``). ``fdi-drake analyze`` then plays a log's samples
+    through the same systems instead of its spline, so a run's exported log replays bit
+    for bit (README, "FDI on recorded logs")."""
 
     seed: int = 1
     period: float = 0.1  # s

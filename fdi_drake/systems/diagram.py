@@ -36,7 +36,7 @@ from . import (
     seed_random_source,
 )
 from .log_playback import LogPlayback
-from .sample_hold import add_sampled_signals
+from .sampled_signal import add_sampled_signals
 
 #: Logged signals: name -> (system attribute of FdiDiagram, output port name).
 LOGGED_SIGNALS = {
@@ -286,8 +286,8 @@ REPLAYED_SIGNALS = {
 
 def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     """The FDI systems of `scenario` (`add_fdi_systems`, as in the simulated study) fed
-    by a RecordedLog's q, v and xi (``LogPlayback``; with ``sensors.sampled`` its samples
-    held by SampleAndHolds, as in the run), with a VectorLogSink per signal."""
+    by a RecordedLog's q, v and xi (``LogPlayback``; with ``sensors.sampled`` through
+    SampledSignals, as in the run), with a VectorLogSink per signal."""
     model = scenario.vehicle()
     builder = DiagramBuilder()
     sampled = scenario.sensors.sampled

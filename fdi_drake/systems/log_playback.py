@@ -16,7 +16,7 @@ class LogPlayback(LeafSystem):
     - `sample_period` None: a cubic Hermite spline (``fdi.interpolation.HermiteSpline``);
     - `sample_period` P (a log sampled every P s, as ``recorded_log.check_sampled`` checks):
       sample k from t = k P (Drake's periodic event times, the same floats) to the next,
-      so a ``SampleAndHold`` of period P behind it holds what the vehicle's did.
+      so a ``SampledSignal`` of period P behind it samples what the vehicle's did.
 
     Outputs depend on time only; no state, no inputs.
     """

@@ -19,7 +19,7 @@ from fdi_drake.models import get_model
 from fdi_drake.systems import seed_random_source
 from fdi_drake.systems.diagram import build_fdi_diagram, build_replay_diagram
 from fdi_drake.systems.log_playback import LogPlayback
-from fdi_drake.systems.sample_hold import SampledSignal
+from fdi_drake.systems.sampled_signal import SampledSignal
 
 ROOT = Path(__file__).resolve().parents[1]
 PERIOD = 0.1
