@@ -1,0 +1,127 @@
+"""Tune the baselines of `make baselines-bluerov2` (RLS's forgetting factor, the EKF's
+random walk q) on calibration data only: calibration seeds 1001.. and a fault that is not
+the comparison's (T6 at half thrust at 2000 s, where the comparison has T5).
+
+    python tools/tune_bluerov2_baselines.py rls [--values 0.995 0.998 ...] [--seeds 1001 1002]
+    python tools/tune_bluerov2_baselines.py ekf [--values 3e-5 1e-4 3e-4] [--seeds ...]
+
+Each run is scenarios/bluerov2_heavy_baselines.yaml (4000 s) with its fault replaced by
+T6's and sensors.seed = current.seed = the seed. Printed per value and seed: the
+normalised parameter error (fdi_drake.fdi.metrics.parameter_error, to the truth of the
+time) at 2000 s (just before the fault: the noise's spread), 3000 s and 4000 s (1000 and
+2000 s after it: noise plus how far the estimate still lags the fault), and T6's ratio:
+the median over its Z, K, M entries a36, a46, a56 of the estimate (over its norm, so the
+fixed parameter's scale cancels) at t over the one latched at 1900 s, as the isolator's
+latched nominal sees it; the truth is 0.5. The criterion, fixed before the runs: the mean
+over the seeds of the worst of the three errors (isolation needs a quiet estimate before
+the fault and one that has followed it after). A run that diverges scores infinity.
+"""
+
+import argparse
+import dataclasses
+import math
+import statistics
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whichever is installed
+
+from fdi_drake.app.engine import run_tasks  # noqa: E402
+from fdi_drake.app.run import simulate  # noqa: E402
+from fdi_drake.app.scenario import (Fault, load_scenario, load_scenario_text,  # noqa: E402
+                                    scenario_to_yaml)
+from fdi_drake.fdi.metrics import parameter_error  # noqa: E402
+
+BASELINES = ROOT / "scenarios" / "bluerov2_heavy_baselines.yaml"
+FAULT_TIME = 2000.0
+LATCH_TIME = 1900.0      # the comparison's isolation.latch_time
+ERROR_TIMES = (2000.0, 3000.0, 4000.0)
+T6_ENTRIES = ("a36", "a46", "a56")   # T6's non-zero column of A: Z, K, M
+# The setting each estimator is tuned on, and the values tried by default.
+SETTINGS = {"rls": ("forgetting_factor", (0.995, 0.998, 0.999, 0.9995, 0.9998)),
+            "ekf": ("process_noise_theta_relative", (3e-5, 1e-4, 3e-4))}
+
+
+def tuning_scenario(base, method, value, seed):
+    """`base` with T6 at half thrust at 2000 s as its only fault, estimator `method` with
+    its tuned setting at `value`, and `seed` for the sensor noise and the current."""
+    setting, _ = SETTINGS[method]
+    fault = Fault(time=FAULT_TIME, scale={f"a{i}6": 0.5 for i in range(1, 7)})
+    return dataclasses.replace(
+        base, faults=[fault],
+        estimator=dataclasses.replace(base.estimator, method=method, **{setting: value}),
+        sensors=dataclasses.replace(base.sensors, seed=int(seed)),
+        current=dataclasses.replace(base.current, seed=int(seed)))
+
+
+def _sample(times, values, t):
+    """The logged row at the last time <= t."""
+    return values[max(0, int(np.searchsorted(times, t + 1e-9)) - 1)]
+
+
+def run_numbers(scenario_yaml):
+    """Errors at ERROR_TIMES, T6's ratio at 3000 and 4000 s, the stop message (or None)
+    and the wall time of one run."""
+    scenario = load_scenario_text(scenario_yaml, "<tuning>")
+    result = simulate(scenario)
+    times, theta_hat = result.logs["theta_hat"]
+    truth = result.logs["theta_pa"][1]
+    end = float(times[-1]) if len(times) else 0.0
+    errors = [parameter_error(_sample(times, theta_hat, t), _sample(times, truth, t))
+              if t <= end + 1e-6 else math.inf for t in ERROR_TIMES]
+    names = scenario.vehicle().parameter_names
+    cols = [names.index(n) for n in T6_ENTRIES]
+
+    def direction(t):
+        row = _sample(times, theta_hat, t)
+        return row[cols] / np.linalg.norm(row)
+
+    ratios = [float(np.median(direction(t) / direction(LATCH_TIME))) if t <= end + 1e-6
+              else math.nan for t in ERROR_TIMES[1:]]
+    return {"errors": [e if math.isfinite(e) else math.inf for e in errors],
+            "t6_ratio": ratios, "error": result.error,
+            "wall_s": result.summary["wall_time_s"]}
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("method", choices=sorted(SETTINGS))
+    parser.add_argument("--values", type=float, nargs="+")
+    parser.add_argument("--seeds", type=int, nargs="+", default=[1001, 1002])
+    parser.add_argument("--workers", type=int, default=1)
+    args = parser.parse_args(argv)
+    if any(s < 1001 for s in args.seeds):
+        parser.error("--seeds: calibration seeds only (1001 and up; 1.. are the evaluation's)")
+    setting, defaults = SETTINGS[args.method]
+    values = args.values or defaults
+    base = load_scenario(BASELINES)
+    cases = [(v, s) for v in values for s in args.seeds]
+    tasks = [(scenario_to_yaml(tuning_scenario(base, args.method, v, s)),) for v, s in cases]
+    results = run_tasks(run_numbers, tasks, workers=args.workers,
+                        description=f"{args.method} {setting}")
+    print(f"{args.method} {setting}; T6 at half thrust at {FAULT_TIME:g} s; "
+          f"normalised parameter error at {', '.join(f'{t:g}' for t in ERROR_TIMES)} s; "
+          f"T6 ratio (truth 0.5) at 3000, 4000 s")
+    print(f"| {setting} | seed | error 2000 s | 3000 s | 4000 s | T6 ratio 3000 s | 4000 s "
+          "| wall s | stopped |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    worst = {}
+    for (value, seed), r in zip(cases, results):
+        e, q = r["errors"], r["t6_ratio"]
+        print(f"| {value:g} | {seed} | " + " | ".join(f"{x:.3f}" for x in e)
+              + " | " + " | ".join(f"{x:.2f}" for x in q)
+              + f" | {r['wall_s']:.0f} | {r['error'] or ''} |")
+        worst.setdefault(value, []).append(max(e))
+    print("\ncriterion: mean over the seeds of the worst of the three errors")
+    for value, w in worst.items():
+        print(f"  {setting} {value:g}: {statistics.fmean(w):.3f}")
+    best = min(worst, key=lambda v: statistics.fmean(worst[v]))
+    print(f"best: {setting} {best:g}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
