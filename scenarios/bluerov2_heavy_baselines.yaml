@@ -173,15 +173,25 @@ integrator:
   use_error_control: false
   min_step_size: 1.0e-6
 
-# The EKF's covariance relative to each parameter's size (fdi_drake.fdi.ekf): r 0.3 and a
-# random walk of 3e-5 of the size per update. Chosen on fault-free calibration seeds 1001
-# and 1003 (1500 s): r 0.5 diverged at 336 s on 1001 (r 1 at 328 s with the noise-free
-# study's inputs); r 0.3 ends at 0.049 / 0.091, r 0.2 (q 1e-5) at 0.069 / 0.092, r 0.1 at
-# 0.15.
+# The baselines' settings, from tools/tune_bluerov2_baselines.py: calibration seeds
+# 1001-1002 with T6 (not the comparison's T5) at half thrust at 2000 s; criterion, fixed
+# before the runs, the worst of the normalised parameter errors at 2000, 3000 and 4000 s
+# (noise before the fault, lag after it), averaged over the seeds.
+# RLS: forgetting factor 0.9995 per update (a memory of ~200 s): 0.995 (the 3-DOF's, 20 s)
+# 0.325, 0.998 0.138, 0.999 0.108, 0.9995 0.088, 0.9998 0.249 (at 3000 s its T6 entries are
+# 0.05 of the latched ones, the truth 0.5: one fit across the fault).
+# EKF: covariance relative to each parameter's size (fdi_drake.fdi.ekf). r 0.3, chosen on
+# fault-free calibration seeds 1001 and 1003 (1500 s): r 0.5 diverged at 336 s on 1001 (r 1
+# at 328 s with the noise-free study's inputs); r 0.3 ends at 0.049 / 0.091, r 0.2 (q 1e-5)
+# at 0.069 / 0.092, r 0.1 at 0.15. Random walk q 3e-4 of the size per update: 3e-5 0.058,
+# 1e-4 0.048, 3e-4 0.048, 1e-3 0.051 (none diverged). The error is dominated by the large
+# parameters and hardly sees A's entries, so the tie is broken by T6's entries at 4000 s
+# against the latched ones (truth 0.5): 0.20 for 3e-5, 0.36 for 1e-4, 0.47 for 3e-4.
 estimator:
   method: nsaid
+  forgetting_factor: 0.9995
   parameter_std_relative: 0.3
-  process_noise_theta_relative: 3.0e-5
+  process_noise_theta_relative: 3.0e-4
 
 # DVL grade: velocity 0.01 m/s (DVL), angular rates 0.002 rad/s (gyro); position 0.02 m
 # (USBL / depth sensor), attitude quaternion components 0.001 (~2 mrad, an AHRS).

@@ -14,7 +14,10 @@ the median over its Z, K, M entries a36, a46, a56 of the estimate (over its norm
 fixed parameter's scale cancels) at t over the one latched at 1900 s, as the isolator's
 latched nominal sees it; the truth is 0.5. The criterion, fixed before the runs: the mean
 over the seeds of the worst of the three errors (isolation needs a quiet estimate before
-the fault and one that has followed it after). A run that diverges scores infinity.
+the fault and one that has followed it after). A run that diverges scores infinity. The
+error is dominated by the large parameters (masses, drag) and hardly sees A's entries, so
+values within 0.001 of the lowest criterion are told apart by T6's ratio at 4000 s (mean
+over the seeds; nearest 0.5 wins): a rule added after the EKF's 1e-4 and 3e-4 tied.
 """
 
 import argparse
@@ -40,6 +43,7 @@ FAULT_TIME = 2000.0
 LATCH_TIME = 1900.0      # the comparison's isolation.latch_time
 ERROR_TIMES = (2000.0, 3000.0, 4000.0)
 T6_ENTRIES = ("a36", "a46", "a56")   # T6's non-zero column of A: Z, K, M
+TIE = 0.001  # criteria this close count as equal
 # The setting each estimator is tuned on, and the values tried by default.
 SETTINGS = {"rls": ("forgetting_factor", (0.995, 0.998, 0.999, 0.9995, 0.9998)),
             "ekf": ("process_noise_theta_relative", (3e-5, 1e-4, 3e-4))}
@@ -108,17 +112,24 @@ def main(argv=None):
     print(f"| {setting} | seed | error 2000 s | 3000 s | 4000 s | T6 ratio 3000 s | 4000 s "
           "| wall s | stopped |")
     print("|---:|---:|---:|---:|---:|---:|---:|---:|---|")
-    worst = {}
+    worst, ratio_off = {}, {}
     for (value, seed), r in zip(cases, results):
         e, q = r["errors"], r["t6_ratio"]
         print(f"| {value:g} | {seed} | " + " | ".join(f"{x:.3f}" for x in e)
               + " | " + " | ".join(f"{x:.2f}" for x in q)
               + f" | {r['wall_s']:.0f} | {r['error'] or ''} |")
         worst.setdefault(value, []).append(max(e))
-    print("\ncriterion: mean over the seeds of the worst of the three errors")
-    for value, w in worst.items():
-        print(f"  {setting} {value:g}: {statistics.fmean(w):.3f}")
-    best = min(worst, key=lambda v: statistics.fmean(worst[v]))
+        off = abs(q[-1] - 0.5)
+        ratio_off.setdefault(value, []).append(off if math.isfinite(off) else math.inf)
+    print("\ncriterion: mean over the seeds of the worst of the three errors "
+          "(ties: T6's ratio at 4000 s nearest 0.5)")
+    criterion = {v: statistics.fmean(w) for v, w in worst.items()}
+    for value in worst:
+        print(f"  {setting} {value:g}: {criterion[value]:.4f}, T6 ratio at 4000 s off 0.5 by "
+              f"{statistics.fmean(ratio_off[value]):.2f}")
+    lowest = min(criterion.values())
+    tied = [v for v in worst if criterion[v] <= lowest + TIE]
+    best = min(tied, key=lambda v: statistics.fmean(ratio_off[v]))
     print(f"best: {setting} {best:g}")
     return 0
 
