@@ -41,11 +41,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whichever is installed
 sys.path.insert(0, str(ROOT / "tools"))
 
-from calibrate_bluerov2_isolation import unchanged_deviations  # noqa: E402
+from calibrate_bluerov2_isolation import half_thrust, unchanged_deviations  # noqa: E402
 from estimator_comparison import calibrated_scenario  # noqa: E402
 from fdi_drake.app.engine import run_tasks  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import (Fault, load_scenario, load_scenario_text,  # noqa: E402
+from fdi_drake.app.scenario import (load_scenario, load_scenario_text,  # noqa: E402
                                     scenario_to_yaml)
 from fdi_drake.fdi.isolation_report import evaluation_inputs, tolerances  # noqa: E402
 from fdi_drake.fdi.metrics import parameter_error  # noqa: E402
@@ -65,9 +65,8 @@ def tuning_scenario(base, method, value, seed):
     """`base` with T6 at half thrust at 2000 s as its only fault, estimator `method` with
     its tuned setting at `value`, and `seed` for the sensor noise and the current."""
     setting, _ = SETTINGS[method]
-    fault = Fault(time=FAULT_TIME, scale={f"a{i}6": 0.5 for i in range(1, 7)})
     return dataclasses.replace(
-        base, faults=[fault],
+        base, faults=[half_thrust(6, FAULT_TIME)],
         estimator=dataclasses.replace(base.estimator, method=method, **{setting: value}),
         sensors=dataclasses.replace(base.sensors, seed=int(seed)),
         current=dataclasses.replace(base.current, seed=int(seed)))

@@ -106,13 +106,14 @@ def _warm_up(scenario, quiet):
 
 
 def _read_log(path, scenario, to_play=False):
-    """The log at `path` for `scenario`'s model; `to_play`: also as its sensors.sampled
-    plays it (a sample every period)."""
-    from .recorded_log import LogError, read_log
-    sensors = scenario.sensors
-    period = sensors.period if to_play and sensors.sampled else None
+    """The log at `path` for `scenario`'s model; `to_play`: also checked as
+    ``sensors.sampled`` plays it (``analyze`` checks it too, but only after Drake loads)."""
+    from .recorded_log import LogError, check_sampled, read_log
     try:
-        return read_log(path, scenario.vehicle(), sample_period=period)
+        log = read_log(path, scenario.vehicle())
+        if to_play and scenario.sensors.sampled:
+            check_sampled(log, scenario.sensors.period)
+        return log
     except LogError as e:
         raise UsageError(str(e)) from None
 

@@ -208,16 +208,13 @@ def read_npz(path, model) -> RecordedLog:
     return _check(RecordedLog(t, q, v, xi, src), model)
 
 
-def read_log(path, model, sample_period=None) -> RecordedLog:
-    """A CSV or logs.npz log, checked against `model` and, given a `sample_period`, for a
-    sample every `sample_period` s (``check_sampled``); LogError otherwise."""
+def read_log(path, model) -> RecordedLog:
+    """A CSV or logs.npz log, checked against `model` (LogError otherwise)."""
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such file")
     if path.suffix.lower() == ".npz":
-        log = read_npz(path, model)
-    elif path.suffix.lower() in (".csv", ".txt"):
-        log = read_csv(path, model)
-    else:
-        raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")
-    return log if sample_period is None else check_sampled(log, sample_period)
+        return read_npz(path, model)
+    if path.suffix.lower() in (".csv", ".txt"):
+        return read_csv(path, model)
+    raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")

@@ -8,10 +8,10 @@ from .fault_injector import FaultInjector
 from .isolator import QsFiIsolator
 from .plant import VehiclePlant, plant_state_view
 from .rls_estimator import RlsEstimator
-from .sampled_signal import SampledSignal, add_sampled_signals
+from .sampled_signal import SampledSignal, add_sampled_signal
 from .sensors import Sensors, add_sensors, seed_random_source
 
 __all__ = ["CurrentSource", "EkfEstimator", "FaultInjector", "NominalModelDetector",
            "NsAidEstimator", "QsFiIsolator", "RlsEstimator", "SampledSignal", "Sensors",
-           "VehiclePlant", "add_current", "add_sampled_signals", "add_sensors",
+           "VehiclePlant", "add_current", "add_sampled_signal", "add_sensors",
            "estimator_state_view", "plant_state_view", "seed_random_source"]

@@ -36,7 +36,7 @@ from . import (
     seed_random_source,
 )
 from .log_playback import LogPlayback
-from .sampled_signal import add_sampled_signals
+from .sampled_signal import add_sampled_signal
 
 #: Logged signals: name -> (system attribute of FdiDiagram, output port name).
 LOGGED_SIGNALS = {
@@ -180,22 +180,19 @@ def add_control_input(builder, inputs, nu):
     return total, terms
 
 
-def sampled_measurements(builder, q_port, v_port, xi_port, period, commands=None):
+def sampled_measurements(builder, q_port, v_port, commands, period):
     """What the FDI systems of a digital vehicle (``sensors.sampled``) see: the samples
     of q and v every `period`, interpolated a period late, and the commands of that
-    period ({"q", "v", "xi"}: output ports). `commands`: the SampledSignal of xi already
-    there (the plant's), else one is added behind `xi_port`."""
+    period from `commands` (the SampledSignal of xi) ({"q", "v", "xi"}: output ports)."""
     # q and v through one SampledSignal (its interpolation is one Python call per
     # evaluation), joined and split by C++ systems.
     sizes = [q_port.size(), v_port.size()]
     join = builder.AddNamedSystem("measurements", Multiplexer(sizes))
     builder.Connect(q_port, join.get_input_port(0))
     builder.Connect(v_port, join.get_input_port(1))
-    sampled = add_sampled_signals(builder, {"q_v": join.get_output_port(0)}, period)["q_v"]
+    sampled = add_sampled_signal(builder, "q_v", join.get_output_port(0), period)
     split = builder.AddNamedSystem("sampled_q_v_split", Demultiplexer(sizes))
     builder.Connect(sampled.GetOutputPort("interpolated"), split.get_input_port(0))
-    if commands is None:
-        commands = add_sampled_signals(builder, {"xi": xi_port}, period)["xi"]
     return {"q": split.get_output_port(0), "v": split.get_output_port(1),
             "xi": commands.GetOutputPort("delayed")}
 
@@ -211,11 +208,11 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
 
     xi = control_input.get_output_port(0)
     sampled = scenario.sensors.sampled  # a digital vehicle: commands sent every period
-    xi_seen = xi
+    commands = None
     if sampled:
-        commands = add_sampled_signals(builder, {"xi": xi}, scenario.sensors.period)["xi"]
-        xi, xi_seen = commands.GetOutputPort("held"), commands.GetOutputPort("delayed")
-    builder.Connect(xi, plant.GetInputPort("xi"))
+        commands = add_sampled_signal(builder, "xi", xi, scenario.sensors.period)
+    builder.Connect(commands.GetOutputPort("held") if sampled else xi,
+                    plant.GetInputPort("xi"))
     builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
     current, random_sources = None, []
     if with_current:
@@ -234,10 +231,10 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
         measured_q, measured_v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
     # The loggers log the measurement itself: with sampled sensors, at each t_k exactly
     # the sample taken then (SampledSignal), so a run's log holds all its FDI saw.
-    seen = {"q": measured_q, "v": measured_v, "xi": xi_seen}
+    seen = {"q": measured_q, "v": measured_v, "xi": xi}
     if sampled:
-        seen.update(sampled_measurements(builder, measured_q, measured_v, xi_seen,
-                                         scenario.sensors.period, commands))
+        seen = sampled_measurements(builder, measured_q, measured_v, commands,
+                                    scenario.sensors.period)
     fdi = add_fdi_systems(builder, model, scenario, seen["q"], seen["v"], seen["xi"])
     detector = fdi.detector
 
@@ -295,7 +292,8 @@ def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
     ports = {name: playback.GetOutputPort(name) for name in ("q", "v", "xi")}
     if sampled:  # the samples seen as the vehicle's FDI saw them (build_fdi_diagram)
-        ports = sampled_measurements(builder, *ports.values(), period)
+        commands = add_sampled_signal(builder, "xi", ports["xi"], period)
+        ports = sampled_measurements(builder, ports["q"], ports["v"], commands, period)
     fdi = add_fdi_systems(builder, model, scenario, ports["q"], ports["v"], ports["xi"])
     parts = dict(playback=playback, estimator=fdi.estimator, detector=fdi.detector,
                  isolator=fdi.isolator)

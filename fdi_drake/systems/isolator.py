@@ -52,8 +52,9 @@ class QsFiIsolator(LeafSystem):
 
         report0 = np.concatenate([[math.nan, -1.0], np.full(p, -1.0)])
         self._report = self.DeclareDiscreteState(report0)
-        self._structural = (np.ones(p) if theta_nominal is None
-                            else (np.asarray(theta_nominal, dtype=float) != 0.0) * 1.0)
+        # 1 where the latched nominal takes theta_hat, 0 at the given nominal's zeros
+        self._latched_entries = (np.ones(p) if theta_nominal is None
+                                 else (np.asarray(theta_nominal, dtype=float) != 0.0) * 1.0)
         nominal0 = (np.full(p, math.nan) if latch_time is not None
                     else np.asarray(theta_nominal, dtype=float))
         self._nominal = self.DeclareDiscreteState(nominal0)
@@ -81,7 +82,7 @@ class QsFiIsolator(LeafSystem):
 
     def _latch(self, context, discrete_state):
         discrete_state.get_mutable_vector(self._nominal).SetFromVector(
-            self._structural * self._theta_hat.Eval(context))
+            self._latched_entries * self._theta_hat.Eval(context))
 
     def _evaluate(self, context, discrete_state):
         theta_hat = np.array(self._theta_hat.Eval(context))

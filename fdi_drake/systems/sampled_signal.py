@@ -65,12 +65,8 @@ class SampledSignal(LeafSystem):
         output.SetFromVector(before + s * (last - before))
 
 
-def add_sampled_signals(builder, ports, period):
-    """A ``SampledSignal`` ``sampled_<name>`` of `period` behind each of `ports` ({name:
-    output port}): {name: the system}."""
-    sampled = {}
-    for name, port in ports.items():
-        system = builder.AddNamedSystem(f"sampled_{name}", SampledSignal(port.size(), period))
-        builder.Connect(port, system.get_input_port(0))
-        sampled[name] = system
-    return sampled
+def add_sampled_signal(builder, name, port, period):
+    """A ``SampledSignal`` ``sampled_<name>`` of `period` behind the output `port`."""
+    system = builder.AddNamedSystem(f"sampled_{name}", SampledSignal(port.size(), period))
+    builder.Connect(port, system.get_input_port(0))
+    return system
