@@ -74,6 +74,7 @@ isolation:
   gate: false           # report only while the estimator is settled
   gate_window: 50.0     # s
   gate_rate_tol: 0.0005 # 1/s: max rate of the estimate's direction over the window
+  settle_time: 0.0      # s; the gate also waits this long after the detector's last onset
   rel_tols: {}          # relative method: per-parameter tolerances (calibrate)
   zero_floors: {}       # ... for the zero nominals
   average_window: 0.0   # s; > 0: isolate the estimate averaged over this long

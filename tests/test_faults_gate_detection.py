@@ -67,6 +67,24 @@ def test_gate_needs_quiet_dv_and_a_still_direction():
     assert is_settled(100.0, 40.0, moved, theta, window=50.0, rate_tol=rate * 2)
 
 
+def test_gate_waits_the_settle_time_after_the_detector_was_last_unsettled():
+    theta = PAPER_TRUE
+    # quiet for 60 s: past the 50 s window, not past a 100 s settle time
+    assert is_settled(100.0, 40.0, theta, theta, window=50.0, rate_tol=1e-3, settle_time=0.0)
+    assert not is_settled(100.0, 40.0, theta, theta, window=50.0, rate_tol=1e-3,
+                          settle_time=100.0)
+    assert is_settled(150.0, 40.0, theta, theta, window=50.0, rate_tol=1e-3, settle_time=100.0)
+    # shorter than the window: the window still rules
+    assert not is_settled(80.0, 40.0, theta, theta, window=50.0, rate_tol=1e-3,
+                          settle_time=10.0)
+    # and through the isolator's evaluation
+    from fdi_drake.app.scenario import Isolation
+    from fdi_drake.fdi.isolation_report import evaluate
+    settings = Isolation(method="relative", gate=True, gate_window=50.0, settle_time=100.0)
+    assert evaluate(settings, 100.0, theta, theta, theta, 40.0).status == "undecided"
+    assert evaluate(settings, 150.0, theta, theta, theta, 40.0).status == "healthy"
+
+
 # ------------------------------------------------- one evaluation: unexplained, averaging
 
 def detection_state(velocity_alarm=0.0, nominal_alarm=0.0, last_velocity_exceed=-math.inf,

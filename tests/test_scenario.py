@@ -207,6 +207,8 @@ ERROR_CASES = [
     ("period_zero", "isolation: {period: 0}\n", ["isolation.period", "must be > 0"]),
     ("eps_negative", "isolation: {eps: -0.1}\n", ["isolation.eps", "must be > 0"]),
     ("k_max_negative", "isolation: {k_max: -1}\n", ["isolation.k_max", "must be >= 0"]),
+    ("settle_time_negative", "isolation: {settle_time: -1}\n",
+     ["isolation.settle_time", "must be >= 0"]),
     ("velocity_threshold", "detection: {velocity_error_threshold: 0}\n",
      ["detection.velocity_error_threshold", "must be > 0"]),
     ("nominal_threshold", "detection: {nominal_error_threshold: -1}\n",

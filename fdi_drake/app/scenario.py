@@ -264,6 +264,8 @@ class Isolation:
     gate: bool = False  # report only while the estimator is settled
     gate_window: float = 50.0  # s
     gate_rate_tol: float = 5e-4  # 1/s; max rate of the estimate's direction over the window
+    settle_time: float = 0.0  # s; the gate also stays shut this long after the detector's
+    # last unsettled moment (a fault's re-convergence), when longer than gate_window
     # Relative method, per parameter (fdi_drake.fdi.isolation_calibration makes them): name ->
     # tolerance, overriding rel_tol (non-zero nominals) and zero_floor (zero nominals).
     rel_tols: dict[str, float] = field(default_factory=dict)
@@ -687,6 +689,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("isolation.zero_floor", iso.zero_floor)
     positive("isolation.gate_window", iso.gate_window)
     positive("isolation.gate_rate_tol", iso.gate_rate_tol)
+    non_negative("isolation.settle_time", iso.settle_time)
     n = model.num_parameters
     if iso.k_max > n - 1:
         raise error("isolation.k_max", f"must be <= {n - 1} (the number of parameters minus "

@@ -4,7 +4,8 @@ Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
 a scenario's ``isolation`` section (``fdi_drake.app.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
-gate_rate_tol; rel_tols, zero_floors, average_window and after_detection are optional).
+gate_rate_tol; rel_tols, zero_floors, average_window, settle_time and after_detection are
+optional).
 
 A method's "no fault" (k = 0) while a detection alarm is on is reported as unexplained
 (``isolation.UNEXPLAINED``): something changed that no fault set explains, which is not
@@ -85,7 +86,8 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unset
     n = len(theta_hat)
     if settings.gate and not is_settled(t, last_unsettled_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
-                                        settings.gate_rate_tol):
+                                        settings.gate_rate_tol,
+                                        getattr(settings, "settle_time", 0.0)):
         return isolation.undecided(n)
     if np.isnan(theta_nominal[0]):
         return isolation.undecided(n)

@@ -20,10 +20,14 @@ def direction_rate(theta_now, theta_before, elapsed):
     return float(np.linalg.norm(unit(theta_now) - unit(theta_before))) / elapsed
 
 
-def is_settled(t, last_unsettled_time, theta_now, theta_window_ago, window, rate_tol):
+def is_settled(t, last_unsettled_time, theta_now, theta_window_ago, window, rate_tol,
+               settle_time=0.0):
     """True when the detector has seen nothing unsettled (``detection.last_unsettled_time``:
-    ||dv|| over its threshold, or a new onset) for `window` s and theta_hat's direction
-    moved at less than `rate_tol` per second over that window."""
-    if t - last_unsettled_time < window or theta_window_ago is None:
+    ||dv|| over its threshold, or a new onset) for `window` s, and for `settle_time` s if
+    that is longer, and theta_hat's direction moved at less than `rate_tol` per second over
+    the window. (`settle_time`: after a fault, parameters that did not change drift with
+    the re-converging ones for a long time at rates the direction test cannot tell from
+    convergence; see tools/calibrate_bluerov2_isolation.py.)"""
+    if t - last_unsettled_time < max(window, settle_time) or theta_window_ago is None:
         return False
     return direction_rate(theta_now, theta_window_ago, window) < rate_tol
