@@ -102,18 +102,24 @@ detection:
 # QS-FI: the relative method (the exhaustive search over k <= 5 of 85 parameters is 3.5e7
 # subsets per evaluation; the payload fault changes 15 parameters, so k_max 20), with the
 # settling gate. gate_rate_tol: the largest direction rate of the fault-free run after
-# arming (`fdi-drake calibrate`, as above). The per-parameter tolerances are from
-# `python tools/calibrate_bluerov2_isolation.py` (docs/bluerov2/isolation_calibration/):
-# 1.5 x each parameter's largest deviation from the scaled nominal, where the gate's rate
-# test passes after arming and the parameter had not changed, over calibration runs with
-# OTHER faults than the study's: none; T6, T7, T8 each at half thrust (2000 s); T6's run
-# then a payload of mass +10 %, drag +50 % (4000 s). (From the fault-free run alone the
-# tolerances are 2-5x tighter and, while the estimate re-converges after the T5 fault,
-# T7's column, driven alike, leaves them: reports name a37, a47, a57 for ~1500 s.)
-# The smallest isolable relative change of a parameter is its tolerance: 0.2-0.38 for the
-# T5 column (a35, a45, a55: the fault is -0.5); for the payload's +20 % mass / +30 % drag
-# only m11, m22 (0.14, 0.17) and dq2 (0.15) are below; dq4 / dq5 (roll and pitch
-# quadratic drag, barely excited at moderate roll and pitch rates) need 0.64 / 1.04.
+# arming (`fdi-drake calibrate`, as above). settle_time and the per-parameter tolerances
+# are from `python tools/calibrate_bluerov2_isolation.py` (docs/bluerov2/isolation_calibration/),
+# on calibration runs with OTHER faults than the study's: none; T6, T7, T8 each at half
+# thrust (2000 s); T6's run then a payload of mass +10 %, drag +50 % (4000 s). A tolerance
+# is 1.5 x the parameter's largest deviation from the scaled nominal while it had not
+# changed, where the gate is open after arming; the entries of A in one row and one
+# thruster group (horizontal, vertical) share theirs (the runs fault 3 of the 8 symmetric
+# thrusters). settle_time: the gate also waits this long after the detector was last
+# unsettled (after a fault, parameters that did not change drift with the re-converging
+# ones); the smallest of 0, 100, ..., 1000 s for which each faulted calibration run, held
+# out of the tolerances, gets no report naming a parameter that had not changed (400 s:
+# 14 of 327 reports of the T6 run wrong; 800 s: 1 of the T8 run's; 900 s: none).
+# (Tolerances from the fault-free run alone are 2-5x tighter and reports name T7's column,
+# driven alike, after the T5 fault.)
+# The smallest isolable relative change of a parameter is its tolerance: 0.10-0.36 for the
+# T5 column (a35, a45, a55: the fault is -0.5); for the payload's +20 % mass / +30 % drag,
+# dq4 / dq5 (roll and pitch quadratic drag, barely excited at moderate roll and pitch
+# rates: 0.60 / 1.07) are above, m55, m66, dl1, dq6 (0.22, 0.20, 0.26, 0.23) near.
 isolation:
   method: relative
   eps: 0.05
@@ -126,20 +132,21 @@ isolation:
   gate: true
   gate_window: 50.0
   gate_rate_tol: 0.0012
-  rel_tols: {m11: 0.139, m22: 0.174, m33: 0.229, m44: 0.254, m55: 0.339, m66: 0.225, dl1: 0.586,
-    dl3: 0.486, dl5: 0.359, dq1: 0.433, dq2: 0.154, dq3: 0.468, dq4: 0.637, dq5: 1.04,
-    dq6: 0.299, net_weight: 1.15, moment_z: 0.167, a11: 0.116, a12: 0.139, a13: 0.0756,
-    a14: 0.111, a21: 0.0943, a22: 0.0875, a23: 0.125, a24: 0.0923, a35: 0.198,
-    a36: 0.185, a37: 0.168, a38: 0.165, a41: 0.241, a42: 0.292, a43: 0.213, a44: 0.326,
-    a45: 0.366, a46: 0.345, a47: 0.157, a48: 0.311, a51: 0.215, a52: 0.145, a53: 0.22,
-    a54: 0.267, a55: 0.377, a56: 0.39, a57: 0.359, a58: 0.393, a61: 0.22, a62: 0.242,
-    a63: 0.26, a64: 0.245}
-  zero_floors: {m12: 3.82, m13: 2.8, m14: 0.581, m15: 0.637, m16: 0.349, m23: 3.62, m24: 0.641,
-    m25: 0.663, m26: 0.388, m34: 1.31, m35: 1.26, m36: 0.62, m45: 0.128, m46: 0.103,
-    m56: 0.154, dl2: 13.7, dl4: 0.489, dl6: 0.528, moment_x: 0.201, moment_y: 0.179,
-    a15: 0.124, a16: 0.173, a17: 0.0513, a18: 0.108, a25: 0.161, a26: 0.163,
-    a27: 0.153, a28: 0.162, a31: 0.0956, a32: 0.0585, a33: 0.109, a34: 0.0721,
-    a65: 0.0138, a66: 0.0151, a67: 0.0268, a68: 0.0206}
+  settle_time: 900.0
+  rel_tols: {m11: 0.115, m22: 0.0863, m33: 0.062, m44: 0.16, m55: 0.22, m66: 0.195,
+    dl1: 0.261, dl3: 0.0927, dl5: 0.179, dq1: 0.156, dq2: 0.107, dq3: 0.159, dq4: 0.603,
+    dq5: 1.07, dq6: 0.23, net_weight: 0.144, moment_z: 0.176, a11: 0.135, a12: 0.135,
+    a13: 0.135, a14: 0.135, a21: 0.0915, a22: 0.0915, a23: 0.0915, a24: 0.0915, a35: 0.0953,
+    a36: 0.0953, a37: 0.0953, a38: 0.0953, a41: 0.332, a42: 0.332, a43: 0.332, a44: 0.332,
+    a45: 0.172, a46: 0.172, a47: 0.172, a48: 0.172, a51: 0.234, a52: 0.234, a53: 0.234,
+    a54: 0.234, a55: 0.364, a56: 0.364, a57: 0.364, a58: 0.364, a61: 0.219, a62: 0.219,
+    a63: 0.219, a64: 0.219}
+  zero_floors: {m12: 1.02, m13: 1.52, m14: 0.232, m15: 0.28, m16: 0.192, m23: 1.99,
+    m24: 0.453, m25: 0.249, m26: 0.222, m34: 0.274, m35: 0.229, m36: 0.212, m45: 0.0445,
+    m46: 0.0299, m56: 0.0312, dl2: 4.13, dl4: 0.416, dl6: 0.0745, moment_x: 0.042,
+    moment_y: 0.045, a15: 0.155, a16: 0.155, a17: 0.155, a18: 0.155, a25: 0.144, a26: 0.144,
+    a27: 0.144, a28: 0.144, a31: 0.0537, a32: 0.0537, a33: 0.0537, a34: 0.0537, a65: 0.0186,
+    a66: 0.0186, a67: 0.0186, a68: 0.0186}
   average_window: 0.0
   persistence: 1
 

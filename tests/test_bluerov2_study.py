@@ -1,6 +1,7 @@
 """The 6-DOF BlueROV2 Heavy study (scenarios/bluerov2_heavy.yaml): the file, its diagram,
 and (slow, ~20 s and ~60 s) the whole noise-free and noisy runs' detection and isolation."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -80,22 +81,42 @@ def test_study_isolates_the_thruster_and_no_wrong_parameter(study):
         assert r["faulty"] == [], r  # fault-free and armed: never a fault
     after_t5 = [r for r in reports(result, 2000.0, 4000.0) if r["status"] == "fault"]
     assert after_t5, "T5 never isolated"
-    # While re-converging, nearly every report names only T5's changed entries (some of
-    # them, then all): 2 of the 155 (a47 at 2400 s, a17 at 3080 s) also name a parameter
-    # that did not change, as measured ...
-    stray = [r for r in after_t5 if not set(r["faulty"]) <= T5_CHANGED]
-    assert len(stray) <= 2, stray
-    assert len(after_t5) >= 100
-    last = reports(result, 3900.0, 4000.0)  # ... and, re-converged, all of them
+    # The gate waits isolation.settle_time (900 s) after the last detection onset, so the
+    # first report comes 1250 s after the fault, as measured; from then on every report is
+    # exactly T5's changed entries (75 of them).
+    assert all(set(r["faulty"]) == T5_CHANGED for r in after_t5), after_t5
+    assert after_t5[0]["time"] <= 3400.0 and len(after_t5) >= 60
+    last = reports(result, 3900.0, 4000.0)
     assert last and all(set(r["faulty"]) == T5_CHANGED for r in last), last
     payload_truth = changed_parameters(scenario, 4000.5)
     after_payload = [r for r in reports(result, 4000.0, 6001.0) if r["status"] == "fault"]
     assert after_payload
     for r in after_payload:
         assert set(r["faulty"]) <= payload_truth, r  # no parameter that did not change
+    # The payload's 15 changes, less those its tolerances cannot resolve (m66, dq4, dq5,
+    # dq6): 11 named in 103 of the 108 reports, 10 in the last, as measured.
     final = set(reports(result, 5900.0, 6001.0)[-1]["faulty"])
-    assert T5_CHANGED < final and len(final - T5_CHANGED) >= 2, final
+    assert T5_CHANGED < final and len(final - T5_CHANGED) >= 10, final
+    largest = max(len(set(r["faulty"]) - T5_CHANGED) for r in after_payload)
+    assert largest >= 11
     assert all(name in index for name in final)
+
+
+def test_study_holds_the_committed_isolation_calibration():
+    """settle_time and the tolerances are tools/calibrate_bluerov2_isolation.py's fragment,
+    committed with its held-out table (re-made by make calibrate-bluerov2)."""
+    scenario = load_scenario(STUDY)
+    committed = json.loads((DOCS / "isolation_calibration" / "isolation_tolerances.json")
+                           .read_text())
+    fragment = committed["tolerances"]
+    assert scenario.isolation.settle_time == fragment["settle_time"]
+    assert scenario.isolation.rel_tols == fragment["rel_tols"]
+    assert scenario.isolation.zero_floors == fragment["zero_floors"]
+    # the chosen settle time is the first with no wrong held-out report
+    held_out = committed["held_out"]
+    passing = [float(t) for t, runs in held_out.items()
+               if all(r["wrong"] == 0 for r in runs.values())]
+    assert min(passing) == fragment["settle_time"]
 
 
 def test_parameter_figure_splits_only_large_blocks():
