@@ -128,8 +128,8 @@ calibrate-bluerov2: venv
 
 # Isolability of single-parameter faults at 2000 s on the study shortened to 4000 s: every
 # parameter non-zero in the plant x0.5 and x1.5, every zero one offset by +-0.2 of its
-# natural scale (campaign.offset_scales); 170 cases, ~20 min on 2 workers. offsets_0.5/:
-# the zero ones again at +-0.5 (72 cases, ~8 min), how far the misses are the tolerances.
+# natural scale (campaign.offset_scales); 170 cases, ~17 min on 2 workers. offsets_0.5/:
+# the zero ones again at +-0.5 (72 cases, ~5 min), how far the misses are the tolerances.
 isolability-bluerov2: venv
 	mkdir -p results
 	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
