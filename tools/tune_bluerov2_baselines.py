@@ -46,7 +46,7 @@ from estimator_comparison import calibrated_scenario  # noqa: E402
 from fdi_drake.app.engine import run_tasks  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
 from fdi_drake.app.scenario import (load_scenario, load_scenario_text,  # noqa: E402
-                                    scenario_to_yaml)
+                                    scenario_to_yaml, with_seed)
 from fdi_drake.fdi.isolation_report import evaluation_inputs, tolerances  # noqa: E402
 from fdi_drake.fdi.metrics import parameter_error  # noqa: E402
 
@@ -65,11 +65,10 @@ def tuning_scenario(base, method, value, seed):
     """`base` with T6 at half thrust at 2000 s as its only fault, estimator `method` with
     its tuned setting at `value`, and `seed` for the sensor noise and the current."""
     setting, _ = SETTINGS[method]
-    return dataclasses.replace(
+    return with_seed(dataclasses.replace(
         base, faults=[half_thrust(6, FAULT_TIME)],
-        estimator=dataclasses.replace(base.estimator, method=method, **{setting: value}),
-        sensors=dataclasses.replace(base.sensors, seed=int(seed)),
-        current=dataclasses.replace(base.current, seed=int(seed)))
+        estimator=dataclasses.replace(base.estimator, method=method, **{setting: value})),
+        seed)
 
 
 def _sample(times, values, t):

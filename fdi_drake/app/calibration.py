@@ -51,7 +51,7 @@ from .engine import run_tasks
 from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
 from ..fdi.isolation_report import thin_for_replay
 from .output import json_text, staged_folder
-from .scenario import Scenario, load_scenario_text, scenario_to_yaml
+from .scenario import Scenario, load_scenario_text, scenario_to_yaml, with_seed
 
 CALIBRATION_SEED_BASE = 1000  # run j (1-based) uses seed 1000 + j; evaluation uses 1..N
 BLOCK_S = 300.0  # s of armed time per block maximum
@@ -110,10 +110,7 @@ def calibration_scenario(scenario: Scenario, seed) -> Scenario:
     detection = scenario.detection
     if detection.statistic == "instantaneous":
         detection = dataclasses.replace(detection, statistic="rms", window=scenario.log_period)
-    return dataclasses.replace(
-        scenario, faults=[], detection=detection,
-        sensors=dataclasses.replace(scenario.sensors, seed=int(seed)),
-        current=dataclasses.replace(scenario.current, seed=int(seed)))
+    return with_seed(dataclasses.replace(scenario, faults=[], detection=detection), seed)
 
 
 def _calibration_run(scenario_yaml, seed):

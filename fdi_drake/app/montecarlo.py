@@ -42,6 +42,7 @@ from .scenario import (
     ScenarioError,
     load_scenario_text,
     scenario_to_yaml,
+    with_seed,
 )
 
 DEFAULT_METHODS: tuple[str, ...] = ("relative+gate", "exhaustive")
@@ -199,12 +200,13 @@ def run_scenario(base: Scenario, seed, estimator, noise_level, current_speed,
                  faults) -> Scenario:
     """The scenario of one run (module docstring). `noise_level`, `current_speed`: None
     keeps the base's."""
-    sensors = dataclasses.replace(base.sensors, seed=int(seed))
+    base = with_seed(base, seed)
+    sensors = base.sensors
     if noise_level is not None:
         std = base.sensors.noise_std
         sensors = dataclasses.replace(sensors, noise_std=dataclasses.replace(
             std, q=[noise_level * x for x in std.q], v=[noise_level * x for x in std.v]))
-    current = dataclasses.replace(base.current, seed=int(seed))
+    current = base.current
     if current_speed is not None:
         rest = [0.0] * (len(base.current.velocity) - 1)  # the model's other components
         current = dataclasses.replace(current, velocity=[float(current_speed), *rest])

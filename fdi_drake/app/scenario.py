@@ -801,6 +801,14 @@ def load_scenario(path) -> Scenario:
     return load_scenario_text(text, source)
 
 
+def with_seed(scenario, seed) -> Scenario:
+    """The scenario with `seed` for its sensor noise and its current (one run of a
+    calibration, a Monte Carlo or a tuning)."""
+    return dataclasses.replace(
+        scenario, sensors=dataclasses.replace(scenario.sensors, seed=int(seed)),
+        current=dataclasses.replace(scenario.current, seed=int(seed)))
+
+
 def scenario_to_yaml(scenario) -> str:
     """The (resolved) scenario as YAML text that load_scenario_text() reads back."""
     return yaml_dump_typed(scenario, schema=type(scenario))
@@ -832,4 +840,5 @@ __all__ = [
     "scenario_to_yaml",
     "scenario_warnings",
     "validate",
+    "with_seed",
 ]

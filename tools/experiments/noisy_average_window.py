@@ -36,7 +36,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 from calibrate_bluerov2_isolation import half_thrust, payload  # noqa: E402
 from fdi_drake.app.calibration import calibration_scenario  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import load_scenario  # noqa: E402
+from fdi_drake.app.scenario import load_scenario, with_seed  # noqa: E402
 from fdi_drake.fdi.isolation import UNEXPLAINED  # noqa: E402
 from fdi_drake.fdi.isolation_calibration import calibrate_isolation  # noqa: E402
 from fdi_drake.fdi.isolation_report import replay, thin_for_replay  # noqa: E402
@@ -49,14 +49,8 @@ HELD_OUT_FREE = (1005, 1006)
 FAULTED_SEEDS = (1001, 1002)
 
 
-def seeded(scenario, seed):
-    return dataclasses.replace(
-        scenario, sensors=dataclasses.replace(scenario.sensors, seed=seed),
-        current=dataclasses.replace(scenario.current, seed=seed))
-
-
 def faulted_case(study, seed):
-    return seeded(dataclasses.replace(
+    return with_seed(dataclasses.replace(
         study, faults=[half_thrust(6, 2000.0), payload(4000.0, 1.1, 1.5)]), seed)
 
 
