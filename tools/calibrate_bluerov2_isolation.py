@@ -54,7 +54,7 @@ from fdi_drake.fdi.isolation_report import (averaged_estimates, evaluation_input
                                             gate_samples, replay, thin_for_replay,
                                             tolerances)
 from fdi_drake.fdi.metrics import changed_parameters  # noqa: E402
-from fdi_drake.fdi.settling import direction_rate  # noqa: E402
+from fdi_drake.fdi.settling import direction_rate, quiet_long_enough  # noqa: E402
 
 
 def half_thrust(j, time):
@@ -124,7 +124,8 @@ def unchanged_deviations(scenario, logs):
 
 def gate_open(settings, rates, quiet, settle_time):
     """Which evaluations the settling gate lets report, with `settle_time`."""
-    return (quiet >= max(settings.gate_window, settle_time)) & (rates < settings.gate_rate_tol)
+    return (quiet_long_enough(quiet, settings.gate_window, settle_time)
+            & (rates < settings.gate_rate_tol))
 
 
 def thruster_classes(names, nominal):

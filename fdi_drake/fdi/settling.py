@@ -20,6 +20,12 @@ def direction_rate(theta_now, theta_before, elapsed):
     return float(np.linalg.norm(unit(theta_now) - unit(theta_before))) / elapsed
 
 
+def quiet_long_enough(quiet, window, settle_time=0.0):
+    """The gate's detector test: quiet (s since the detector was last unsettled; a number
+    or an array) for the window, and for `settle_time` if that is longer."""
+    return quiet >= max(window, settle_time)
+
+
 def is_settled(t, last_unsettled_time, theta_now, theta_window_ago, window, rate_tol,
                settle_time=0.0):
     """True when the detector has seen nothing unsettled (``detection.last_unsettled_time``:
@@ -28,6 +34,7 @@ def is_settled(t, last_unsettled_time, theta_now, theta_window_ago, window, rate
     the window. (`settle_time`: after a fault, parameters that did not change drift with
     the re-converging ones for a long time at rates the direction test cannot tell from
     convergence; see tools/calibrate_bluerov2_isolation.py.)"""
-    if t - last_unsettled_time < max(window, settle_time) or theta_window_ago is None:
+    if not quiet_long_enough(t - last_unsettled_time, window, settle_time) \
+            or theta_window_ago is None:
         return False
     return direction_rate(theta_now, theta_window_ago, window) < rate_tol
