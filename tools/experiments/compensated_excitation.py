@@ -37,6 +37,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 
 import explore_bluerov2_study as ex  # noqa: E402
 from fdi_drake.models.bluerov2_heavy import MODEL  # noqa: E402
+from fdi_drake.models.bluerov2_heavy.structure import actuator_matrix, thrust  # noqa: E402
 
 CACHE = ROOT / "results" / "exp" / "compensated_excitation"
 FREE_SEEDS = (1001, 1002)
@@ -50,15 +51,6 @@ PAYLOAD = {**{f"m{i}{i}": 0.2 for i in range(1, 7)},
 NAMES = tuple(PAYLOAD) + ("a35", "a45", "a55")
 NOISE = np.repeat([0.01, 0.002], 3)
 SURGE_ROW, SWAY_ROW = 1, 2   # rows of DESIGNS["noisy"]
-
-
-def actuator_matrix(theta=MODEL.theta_true):
-    return np.array([[theta[MODEL.index[f"a{i}{j}"]] for j in range(1, 9)]
-                     for i in range(1, 7)])
-
-
-def thrust(xi):
-    return np.polyval([-140.3, 0, 389.9, 0, -404.1, 0, 176.0, 0, 8.9, 0], xi)
 
 
 def first_harmonic(a, n=2048):
@@ -106,7 +98,7 @@ def plant_roll_pitch(inputs, duration=1200.0):
 
 def design(scale, compensate=True, factor=1.0):
     amp, freq, phase = (x.copy() for x in ex.DESIGNS["noisy"])
-    A = actuator_matrix()
+    A = actuator_matrix(MODEL.theta_true)
     info = {}
     for row, pattern, vpattern, moment, label in (
             (SURGE_ROW, ex._SURGE, ex._PITCH, 4, "surge"),
