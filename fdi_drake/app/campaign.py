@@ -601,8 +601,9 @@ def _draw_isolability_row(ax, parameters, lines_, slots, methods, delay, state, 
 def figure_isolability(rows, title="Isolability of single-parameter faults"):
     """Parameters across, factor x method down; colour = isolation delay (log scale),
     grey = missed, black = the simulation diverged; a marker where wrong reports were made.
-    More than _FIGURE_COLUMNS parameters wrap onto rows. With as many offsets as factors, the i-th factor and the i-th offset share a line (a
-    parameter has cases of one kind only), so no line is half empty."""
+    More than _FIGURE_COLUMNS parameters wrap onto rows. With as many offsets as factors,
+    the i-th factor and the i-th offset share a line (a parameter has cases of one kind
+    only), so no line is half empty."""
     import matplotlib.pyplot as plt  # imported here: the workers never need it
     from matplotlib.colors import LogNorm
     from matplotlib.lines import Line2D
