@@ -39,15 +39,17 @@ def test_short_run_writes_every_output(tmp_path):
     assert summary["parameter_names"] == list(PARAMETER_NAMES)
     assert len(summary["nominal"]) == len(summary["final_estimate"]) == 34
     assert [r["time"] for r in summary["isolations"]] == [10.0, 20.0]
-    assert all(set(r) == {"time", "k", "faulty", "status"} for r in summary["isolations"])
+    assert all(set(r) == {"time", "k", "faulty", "status", "components", "component_status"}
+               for r in summary["isolations"])
     # Still converging at 10 s: undecided, written as JSON null (issue 3).
     assert summary["isolations"][0] == {"time": 10.0, "k": None, "faulty": [],
-                                        "status": "undecided"}
+                                        "status": "undecided", "components": [],
+                                        "component_status": "undecided"}
     assert '"k": null' in (out / "summary.json").read_text()
     assert summary["wall_time_s"] > 0
     logs = np.load(out / "logs.npz")
     for name in ("q", "v", "vhat", "theta_hat", "theta_pa", "dv", "dv_nominal",
-                 "fault_signals", "detection", "isolation"):
+                 "fault_signals", "detection", "isolation", "components"):
         assert logs[name].shape[0] == logs[name + "_t"].shape[0] > 250
     a11 = PARAMETER_NAMES.index("a11")
     t, theta = logs["theta_pa_t"], logs["theta_pa"]
@@ -191,7 +193,8 @@ def test_last_isolation_line_says_unexplained(tmp_path, capsys):
     assert "fdi-drake: last isolation at 20 s: unexplained" in err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["isolations"][-1] == {"time": 20.0, "k": None, "faulty": [],
-                                         "status": "unexplained"}
+                                         "status": "unexplained", "components": [],
+                                         "component_status": "unexplained"}
     assert np.load(out / "logs.npz")["isolation"][-1, 1] == -2
 
 

@@ -59,7 +59,9 @@ def test_systems_are_sized_by_the_model(model):
 
     iso = QsFiIsolator(model, model.theta_true, new_scenario(model.name).isolation)
     assert ports(iso) == ({"theta_hat": p, "detection": len(DETECTION_FIELDS)},
-                          {"flags": p, "k": 1, "report": 2 + p, "theta_nominal": p})
+                          {"flags": p, "k": 1, "report": 2 + p,
+                           "component_report": 2 + len(model.component_list),
+                           "theta_nominal": p})
 
     free = p - len(model.scale_indices)
     rls = RlsEstimator(model, None, None, 1.0, 0.1, 0.995, 1.0, 100.0)

@@ -201,6 +201,11 @@ def test_isolator_reports_on_its_period_and_latches_the_nominal():
     report = given.GetOutputPort("report").Eval(given.GetMyContextFromRoot(root))
     assert report[0] == 10.0 and report[1] == 2
     assert set(np.flatnonzero(report[2:] > 0)) == {INDEX["a11"], INDEX["a31"]}
+    # The same report by component: column 1 of A is thruster t1, one component.
+    parts = given.GetOutputPort("component_report").Eval(given.GetMyContextFromRoot(root))
+    assert parts.size == 2 + len(MODEL.component_list) == 8
+    assert parts[0] == 10.0 and parts[1] == 1
+    assert [MODEL.component_names[i] for i in np.flatnonzero(parts[2:] > 0)] == ["t1"]
     # Latched at 15 s from the (faulty) estimate itself: nothing to isolate against it.
     assert latched.GetOutputPort("k").Eval(latched.GetMyContextFromRoot(root))[0] == -1
     simulator.AdvanceTo(20.5)
@@ -231,3 +236,12 @@ def test_isolator_with_persistence_equals_its_replay():
     raw = replay(dataclasses.replace(scenario.isolation, persistence=1), result.logs)
     held_back = [t for (t, r), (_, p) in zip(raw, replayed) if r.k is not None and p.k is None]
     assert held_back
+    # The component reports, with their own persistence, equal their replay too.
+    from fdi_drake.fdi.isolation_report import replay_with_components
+    logged = isolations(result.logs["isolation"], MODEL.parameter_names,
+                        result.logs["components"], MODEL.component_names)
+    both = replay_with_components(scenario.isolation, result.logs, MODEL)
+    assert [r.k for _, r, _ in both] == [r["k"] for r in logged]
+    assert [[MODEL.component_names[i] for i in c.faulty] for _, _, c in both] == [
+        r["components"] for r in logged]
+    assert [c.status for _, _, c in both] == [r["component_status"] for r in logged]

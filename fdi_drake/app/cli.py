@@ -92,6 +92,9 @@ def _print_findings(summary, duration, out):
                  "unexplained": "unexplained (a fault is detected, but no fault set "
                                 "explains it)"}[last["status"]]
         print(f"fdi-drake: last isolation at {last['time']:.0f} s: {found}", file=sys.stderr)
+        if last.get("component_status") == "fault":
+            print(f"fdi-drake: changed components: {', '.join(last['components'])}",
+                  file=sys.stderr)
     print(f"fdi-drake: {duration / max(summary['wall_time_s'], 1e-9):.0f} simulated s per "
           f"wall s; wrote {out}", file=sys.stderr)
 

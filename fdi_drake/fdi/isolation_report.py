@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from . import isolation
+from .components import component_result, membership
 from .detection import alarm_on, ever_detected, last_unsettled_time
 from .settling import is_settled
 
@@ -160,6 +161,23 @@ def replay(settings, logs, index=None):
         result = evaluate_with_history(settings, t, *inputs, index=index)
         results.append((t, persistent(settings, result, raw)))
         raw.append(result)
+    return results
+
+
+def replay_with_components(settings, logs, model):
+    """`replay` for `model`, with each report also read as the model's components (the
+    isolator's ``component_report``: each evaluation's own result mapped onto them, then
+    persistence on those): [(t, result, component result)]."""
+    member = membership(model.component_list, model.index)
+    count = len(model.component_list)
+    results, raw, raw_parts = [], [], []
+    for t, *inputs in evaluation_inputs(settings, logs):
+        result = evaluate_with_history(settings, t, *inputs, index=model.index)
+        parts = component_result(result, member, count)
+        results.append((t, persistent(settings, result, raw),
+                        persistent(settings, parts, raw_parts)))
+        raw.append(result)
+        raw_parts.append(parts)
     return results
 
 

@@ -79,6 +79,9 @@ class VehicleModel:
       q0, v0: the default initial state.
       default_inputs: {"amplitude", "frequency", "phase"}: nu values each, the scenario's
         default sinusoidal commands xi_j = amplitude_j sin(frequency_j t + phase_j).
+      components: the vehicle's parts as (name, parameter names) pairs, each parameter
+        in at most one: what a fault set is read as (``fdi_drake.fdi.components``), e.g.
+        ("t5", column 5 of A), ("drag", the drag coefficients). By default one per block.
     """
 
     name: str
@@ -100,8 +103,20 @@ class VehicleModel:
     q0: tuple[float, ...]
     v0: tuple[float, ...]
     default_inputs: dict
+    components: tuple[tuple[str, tuple[str, ...]], ...] | None = None
 
     # ---------------------------------------------------------------- derived
+
+    @property
+    def component_list(self) -> tuple[tuple[str, tuple[str, ...]], ...]:
+        """`components`, or one component per block (named as the block) without them."""
+        if self.components is not None:
+            return tuple(self.components)
+        return tuple((b.name, tuple(self.parameter_names[b.slice])) for b in self.blocks)
+
+    @property
+    def component_names(self) -> tuple[str, ...]:
+        return tuple(name for name, _ in self.component_list)
 
     @property
     def num_parameters(self) -> int:

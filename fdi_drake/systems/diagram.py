@@ -51,6 +51,7 @@ LOGGED_SIGNALS = {
     "fault_signals": ("detector", "fault_signals"),
     "detection": ("detector", "detection"),
     "isolation": ("isolator", "report"),
+    "components": ("isolator", "component_report"),
     "theta_nominal": ("isolator", "theta_nominal"),
 }
 

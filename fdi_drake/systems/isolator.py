@@ -6,6 +6,7 @@ import math
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..fdi.components import component_result, membership
 from ..fdi.detection import DETECTION_FIELDS
 from ..fdi.isolation import IsolationResult
 from ..fdi.isolation_report import (
@@ -34,8 +35,10 @@ class QsFiIsolator(LeafSystem):
     NominalModelDetector: read by the gate and for the alarms).
     Output ports: ``flags`` (p: -1 undecided, 0 healthy, k member of a k-fault); ``k``
     (1: -1 undecided, -2 unexplained); ``report`` = [evaluation time, k, flags] (2 + p,
-    for logging); ``theta_nominal`` (p; NaN until latched).
-    Discrete state: the report; the nominal; the recent estimates (the gate compares with
+    for logging); ``component_report`` = the same over the model's components (2 + its
+    number of components: which parts changed, ``fdi_drake.fdi.components``, with its own
+    persistence); ``theta_nominal`` (p; NaN until latched).
+    Discrete state: the reports; the nominal; the recent estimates (the gate compares with
     them; ``average_window`` averages over them); with ``persistence`` > 1, the recent
     evaluations' own results (a result is reported once that many agree).
     """
@@ -52,6 +55,10 @@ class QsFiIsolator(LeafSystem):
 
         report0 = np.concatenate([[math.nan, -1.0], np.full(p, -1.0)])
         self._report = self.DeclareDiscreteState(report0)
+        self._member = membership(model.component_list, model.index)
+        self._nc = len(model.component_list)
+        self._component_report = self.DeclareDiscreteState(
+            np.concatenate([[math.nan, -1.0], np.full(self._nc, -1.0)]))
         # 1 where the latched nominal takes theta_hat, 0 at the given nominal's zeros
         self._latched_entries = (np.ones(p) if theta_nominal is None
                                  else (np.asarray(theta_nominal, dtype=float) != 0.0) * 1.0)
@@ -78,6 +85,7 @@ class QsFiIsolator(LeafSystem):
         self.DeclareVectorOutputPort("k", 1, self._calc_k, prerequisites_of_calc=discrete)
         # The logged ports are the discrete state itself, computed in C++.
         self.DeclareStateOutputPort("report", self._report)
+        self.DeclareStateOutputPort("component_report", self._component_report)
         self.DeclareStateOutputPort("theta_nominal", self._nominal)
 
     def _latch(self, context, discrete_state):
@@ -94,6 +102,7 @@ class QsFiIsolator(LeafSystem):
         result = evaluate_with_history(
             self.settings, t, theta_hat, context.get_discrete_state(self._nominal).CopyToVector(),
             history, self._detection.Eval(context), self.model.index)
+        parts = component_result(result, self._member, self._nc)
         if self._recent is not None:
             rows = context.get_discrete_state(self._recent).CopyToVector().reshape(
                 -1, 1 + self._p)
@@ -103,9 +112,12 @@ class QsFiIsolator(LeafSystem):
             discrete_state.get_mutable_vector(self._recent).SetFromVector(
                 np.concatenate([rows[1:].ravel(), [k_raw], result.flags]))
             result = persistent(self.settings, result, previous)
-        k = -1.0 if result.k is None else float(result.k)
-        discrete_state.get_mutable_vector(self._report).SetFromVector(
-            np.concatenate([[t, k], result.flags]))
+            parts = persistent(self.settings, parts, [
+                component_result(r, self._member, self._nc) for r in previous])
+        for state, report in ((self._report, result), (self._component_report, parts)):
+            k = -1.0 if report.k is None else float(report.k)
+            discrete_state.get_mutable_vector(state).SetFromVector(
+                np.concatenate([[t, k], report.flags]))
 
     def _calc_flags(self, context, output: BasicVector):
         output.SetFromVector(context.get_discrete_state(self._report).CopyToVector()[2:])

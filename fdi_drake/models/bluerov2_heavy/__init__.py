@@ -90,6 +90,15 @@ class BlueROV2Heavy(VehicleModel):
     default_inputs = {"amplitude": [0.15, 0.15, 0.15, 0.15, 0.12, 0.12, 0.12, 0.12],
                       "frequency": [0.31, 0.47, 0.73, 1.13, 2.9, 3.7, 4.3, 5.3],  # rad/s
                       "phase": [0.0, 1.1, 2.3, 0.6, 1.9, 0.3, 2.8, 1.5]}  # rad
+    # The parts a fault set is read as: mass and inertia (rigid body and added mass),
+    # drag (linear and quadratic), weight and buoyancy (W - B and the moment c), and
+    # each thruster (its column of A).
+    components = (
+        ("mass", P.PARAMETER_NAMES[P.SLICE_M]),
+        ("drag", P.PARAMETER_NAMES[P.SLICE_DL.start:P.SLICE_DQ.stop]),
+        ("restoring", P.PARAMETER_NAMES[P.SLICE_G]),
+        *((f"t{c}", tuple(f"a{r}{c}" for r in range(1, 7))) for c in range(1, 9)),
+    )
 
     # structure (numpy)
     def w_mass(self, a):

@@ -61,6 +61,15 @@ class Uuv3Dof(VehicleModel):
     v0 = (0.0, 0.0, 0.0)
     default_inputs = {"amplitude": [1.0, 1.0, 1.0], "frequency": [0.7, 1.1, 2.0],  # rad/s
                       "phase": [0.0, -math.pi / 4, -math.pi / 3]}  # rad
+    # The parts a fault set is read as: the hull's mass and drag (D1-D3 are one drag,
+    # split by which speed weights it), weight and buoyancy, and each thruster (its
+    # column of A).
+    components = (
+        ("mass", PARAMETER_NAMES[0:4]),
+        ("drag", PARAMETER_NAMES[4:22]),
+        ("restoring", PARAMETER_NAMES[22:25]),
+        *((f"t{c}", tuple(f"a{r}{c}" for r in (1, 2, 3))) for c in (1, 2, 3)),
+    )
     #: Parameters that appear only in the pitch row of W_pa (``fdi_drake.fdi.rls``).
     pitch_only = regressor_signals.PITCH_ONLY
     parameter_hint = "m11..m33, d1_11..d3_33, net_weight, buoy_x, buoy_z, a11..a33"

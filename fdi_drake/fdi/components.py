@@ -1,0 +1,76 @@
+"""What changed, by component: an isolator's fault set read as the vehicle's parts.
+
+QS-FI names parameters. A user asks which part of the vehicle changed: a thruster, the
+mass, the drag. A model lists its components (``VehicleModel.components``: a name and
+the parameters it moves, e.g. "t5" = column 5 of A, "drag" = the linear and quadratic
+drag coefficients), and a parameter-level result maps onto them: a component is named
+when at least one of its parameters is.
+
+The same quotient-space reading holds at this coarser level. A set of components
+explains the estimate when the parameters outside it are within tolerance, and the
+smallest such set is the union of the named parameters' components, since the
+per-parameter test flags exactly the parameters outside tolerance. So the component
+report answers "what changed" even when the parameter report misses some of a part's
+parameters that lie within their resolution (a payload's +20 % on a poorly excited
+inertia), and it is steadier: a parameter at its tolerance that flickers in and out of
+the set does not change the component set while another parameter of the same part is
+named.
+
+Persistence (``isolation_report.persistent``) is applied to the component results on
+their own: a component set is reported once ``persistence`` evaluations in a row give it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .isolation import UNEXPLAINED, IsolationResult, no_fault, undecided, unexplained
+
+
+def membership(components, index) -> np.ndarray:
+    """The component of each parameter (int array over the model's parameters; -1 for a
+    parameter in no component). `components`: (name, parameter names) pairs;
+    `index`: the model's name -> position. A parameter may be in one component only."""
+    member = np.full(len(index), -1, dtype=np.int64)
+    for c, (name, parameters) in enumerate(components):
+        for parameter in parameters:
+            if parameter not in index:
+                raise ValueError(f"component {name!r} names {parameter!r}, which is not "
+                                 "a parameter of the model")
+            if member[index[parameter]] >= 0:
+                raise ValueError(f"parameter {parameter!r} is in two components")
+            member[index[parameter]] = c
+    return member
+
+
+def component_result(result: IsolationResult, member: np.ndarray,
+                     count: int) -> IsolationResult:
+    """`result` (over parameters) as a result over `count` components: undecided,
+    unexplained and "no fault" as they are; a fault names the components of its
+    flagged parameters (k = how many). A flagged parameter in no component makes the
+    result unexplained: no component accounts for it."""
+    if result.k is None:
+        return undecided(count)
+    if result.k == UNEXPLAINED:
+        return unexplained(count)
+    faulty = result.faulty
+    if faulty.size == 0:
+        return no_fault(count)
+    parts = member[faulty]
+    if (parts < 0).any():
+        return unexplained(count)
+    named = np.zeros(count, dtype=bool)
+    named[parts] = True
+    k = int(named.sum())
+    return IsolationResult(np.where(named, k, 0), k)
+
+
+def component_names(result: IsolationResult, names) -> list[str]:
+    """The names of the components `result` (over components) names."""
+    return [names[c] for c in result.faulty]
+
+
+def changed_components(changed_parameters, components) -> frozenset:
+    """The components that a set of changed parameter names touches."""
+    changed = set(changed_parameters)
+    return frozenset(name for name, parameters in components if changed & set(parameters))

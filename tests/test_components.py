@@ -1,0 +1,112 @@
+"""Fault sets read as the vehicle's components (fdi_drake.fdi.components): plain numpy."""
+
+import numpy as np
+import pytest
+
+from fdi_drake.fdi import isolation
+from fdi_drake.fdi.components import (
+    changed_components,
+    component_names,
+    component_result,
+    membership,
+)
+from fdi_drake.fdi.isolation import IsolationResult
+from fdi_drake.fdi.isolation_report import persistent
+from fdi_drake.app.scenario import Isolation
+from fdi_drake.models import MODELS, get_model
+
+from _helpers import NOMINAL, scaled
+
+MODEL = get_model("uuv3dof")
+
+
+def fault(model, names):
+    """A parameter-level fault result naming `names` (k = how many)."""
+    flags = np.zeros(model.num_parameters, dtype=int)
+    flags[[model.index[n] for n in names]] = len(names)
+    return IsolationResult(flags, len(names))
+
+
+@pytest.mark.parametrize("name", sorted(MODELS))
+def test_every_parameter_of_each_model_is_in_exactly_one_component(name):
+    model = get_model(name)
+    member = membership(model.component_list, model.index)
+    assert (member >= 0).all()
+    sizes = np.bincount(member, minlength=len(model.component_list))
+    assert sizes.sum() == model.num_parameters and (sizes > 0).all()
+    # a thruster's component is its column of A
+    assert dict(model.component_list)["t1"] == tuple(
+        f"a{r}1" for r in range(1, model.nv + 1))
+
+
+def test_bluerov2_components_are_its_parts():
+    model = get_model("bluerov2_heavy")
+    assert model.component_names == ("mass", "drag", "restoring", *(f"t{j}" for j in
+                                                                     range(1, 9)))
+    parts = dict(model.component_list)
+    assert len(parts["mass"]) == 21 and len(parts["drag"]) == 12
+    assert parts["restoring"] == ("net_weight", "moment_x", "moment_y", "moment_z")
+
+
+def test_membership_rejects_unknown_and_repeated_parameters():
+    with pytest.raises(ValueError, match="'m99', which is not a parameter"):
+        membership([("mass", ("m11", "m99"))], MODEL.index)
+    with pytest.raises(ValueError, match="'m11' is in two components"):
+        membership([("mass", ("m11",)), ("other", ("m11",))], MODEL.index)
+
+
+def test_default_components_are_the_blocks():
+    class Blocks(type(MODEL)):
+        components = None
+    model = Blocks()
+    assert model.component_names == tuple(b.name for b in MODEL.blocks)
+
+
+def test_a_fault_names_the_components_of_its_parameters():
+    member = membership(MODEL.component_list, MODEL.index)
+    count = len(MODEL.component_list)
+    result = component_result(fault(MODEL, ["d2_11", "d2_22", "a11", "a31"]), member, count)
+    assert result.k == 2 and result.status == "fault"
+    assert component_names(result, MODEL.component_names) == ["drag", "t1"]
+    assert list(result.flags) == [0, 2, 0, 2, 0, 0]
+    # what the parameter search found, mapped: the same as isolating the paper's fault
+    found = isolation.isolate(NOMINAL, scaled(a11=0.5, a31=0.5), method="relative")
+    assert component_names(component_result(found, member, count),
+                           MODEL.component_names) == ["t1"]
+
+
+def test_other_results_keep_their_status():
+    member = membership(MODEL.component_list, MODEL.index)
+    n, count = MODEL.num_parameters, len(MODEL.component_list)
+    assert component_result(isolation.undecided(n), member, count).status == "undecided"
+    assert component_result(isolation.unexplained(n), member, count).status == "unexplained"
+    healthy = component_result(isolation.no_fault(n), member, count)
+    assert healthy.status == "healthy" and healthy.flags.size == count
+    # a flagged parameter that no component holds: no component explains it
+    partial = membership([("mass", ("m11", "m12", "m22", "m33"))], MODEL.index)
+    assert component_result(fault(MODEL, ["a11"]), partial, 1).status == "unexplained"
+
+
+def test_changed_components_of_a_fault():
+    parts = MODEL.component_list
+    assert changed_components({"d2_11", "a11"}, parts) == {"drag", "t1"}
+    assert changed_components(set(), parts) == frozenset()
+
+
+def test_components_persist_while_a_parameter_at_its_tolerance_flickers():
+    """The noisy BlueROV2 payload's case: a parameter in and out of the set from one
+    evaluation to the next holds back every parameter report, but not the component
+    report, while another parameter of its part stays named."""
+    model = get_model("bluerov2_heavy")
+    member = membership(model.component_list, model.index)
+    count = len(model.component_list)
+    settings = Isolation(persistence=4)
+    steady = ["m33", "m44", "dq4", "a35", "a45", "a55"]
+    raw = [fault(model, steady + (["dq3"] if i % 2 else [])) for i in range(8)]
+    parts = [component_result(r, member, count) for r in raw]
+    reported = [persistent(settings, r, raw[:i]) for i, r in enumerate(raw)]
+    reported_parts = [persistent(settings, p, parts[:i]) for i, p in enumerate(parts)]
+    assert all(r.status == "undecided" for r in reported)
+    assert [p.status for p in reported_parts] == ["undecided"] * 3 + ["fault"] * 5
+    assert component_names(reported_parts[-1], model.component_names) == [
+        "mass", "drag", "t5"]
