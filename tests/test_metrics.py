@@ -139,6 +139,39 @@ def test_isolation_reports_and_delays(run):
             {"true": "d2_22, a11", "reported": "d2_22, a11"}]
 
 
+def test_isolation_by_component(run):
+    """The same reports read as components: {a11} is thruster t1, {d2_22, a11} drag and
+    t1, the wrong {a12} thruster t2; so here the component metrics are the parameter ones."""
+    iso = run["isolation"]["relative"]
+    parts = iso["components"]
+    for key in ("reports", "decided_reports", "wrong_reports", "first_wrong_s",
+                "correct_at_end"):
+        assert parts[key] == iso[key], key
+    assert parts["last_report"] == "drag, t1"
+    assert parts["faults"] == [
+        {"time": 100.0, "truth": "t1", "isolation_delay_s": 90.0},
+        {"time": 250.0, "truth": "drag, t1", "isolation_delay_s": 60.0}]
+
+
+def test_a_wrong_parameter_of_the_right_component_is_right_by_component():
+    # Thruster 1 at half thrust in the estimate (a11 and a31), while only a11 changed:
+    # every parameter report after the fault names a31 too (wrong), every component
+    # report names t1 (right).
+    both = 2.0 * scaled(a11=0.5, a31=0.5)
+    estimate = piecewise((100, 255, both), (255, 1e9, scaled(a11=0.5, a31=0.5, d2_22=1.5)))
+    run = run_metrics(SCENARIO, fake_logs(400.0, estimate, {}), ("relative",))
+    iso = run["isolation"]["relative"]
+    assert iso["wrong_reports"] == 30 and not iso["correct_at_end"]   # t = 110 .. 400
+    parts = iso["components"]
+    assert parts["wrong_reports"] == 0 and parts["correct_at_end"]
+    assert [f["isolation_delay_s"] for f in parts["faults"]] == [10.0, 10.0]
+    a = aggregate([run], "relative")
+    assert a["isolation_correct_at_end_rate"] == 0.0
+    assert a["component_correct_at_end_rate"] == 1.0
+    assert a["component_wrong_report_rate"] == 0.0
+    assert a["component_confusion"]["true"] == ["no fault", "t1", "drag, t1"]
+
+
 def test_not_isolated_when_the_last_report_of_a_stretch_is_wrong():
     estimate = piecewise((100, 245, A11), (245, 1e9, WRONG))
     iso = run_metrics(SCENARIO, fake_logs(400.0, estimate, {}), ("exhaustive",))[

@@ -321,7 +321,9 @@ def _pct(value):
 
 _HEADER = ("false alarms / h | detection delay median / mean / max | missed | "
            "correct at end | wrong reports | isolation delay (median) | "
+           "components correct at end | wrong component reports | "
            "parameter error (median) | wall s per simulated h")
+_COLUMNS = 10
 
 
 def _cells(a):
@@ -331,6 +333,8 @@ def _cells(a):
             f"{_fmt(d['max'], unit=' s')}",
             _pct(a["missed_detection_rate"]), _pct(a["isolation_correct_at_end_rate"]),
             _pct(a["wrong_report_rate"]), _fmt(a["isolation_delay_s"], unit=" s"),
+            _pct(a.get("component_correct_at_end_rate")),
+            _pct(a.get("component_wrong_report_rate")),
             _fmt(a["parameter_error_at_end"]["median"]),
             _fmt(a["wall_time_per_simulated_hour_s"])]
 
@@ -363,9 +367,11 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
         "fault, per armed fault-free hour. Delays and misses: first onset after each fault, "
         "within the detection window. Wrong reports: decided isolator reports naming a wrong "
         "set, per report after arming. Isolation delay: to the start of the unbroken run of "
-        "correct reports that lasts to the next fault or the end.", "",
+        "correct reports that lasts to the next fault or the end. Components: the same, "
+        "with each report read as the vehicle's parts it names (a thruster, the mass, the "
+        "drag) against the parts the true changes belong to.", "",
         "| estimator | method | " + _HEADER + " |",
-        "|---|---|" + "---:|" * 8]
+        "|---|---|" + "---:|" * _COLUMNS]
     for e, by_method in document["results"].items():
         for m, a in by_method.items():
             lines.append(f"| {e} | {m} | " + " | ".join(_cells(a)) + " |")
@@ -375,7 +381,7 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
                   "Noise level: factor on the scenario's sensor noise (0: exact). Current: "
                   "world-frame x speed.", "",
                   "| estimator | method | noise level | current (m/s) | runs | " + _HEADER
-                  + " |", "|---|---|---:|---:|---:|" + "---:|" * 8]
+                  + " |", "|---|---|---:|---:|---:|" + "---:|" * _COLUMNS]
         for c in conditions:
             lines.append(f"| {c['estimator']} | {c['method']} | "
                          f"{_axis_label(c['noise_level'], '', 'scenario')} | "
@@ -384,7 +390,7 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
     if len(document["fault_cases"]) > 1:
         lines += ["", "## Per fault case", "",
                   "| fault case | estimator | method | " + _HEADER + " |",
-                  "|---|---|---|" + "---:|" * 8]
+                  "|---|---|---|" + "---:|" * _COLUMNS]
         for case, by_estimator in document["fault_cases"].items():
             for e, by_method in by_estimator.items():
                 for m, a in by_method.items():
@@ -407,17 +413,19 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
                 cells.append(f"{_fmt(fa)} / {_pct(rate)}")
             lines.append(f"| {e} | {signal.replace('_', ' ')} | " + " | ".join(cells) + " |")
     lines += ["", "## Isolation: true fault against the last report of each stretch", ""]
-    for e, by_method in document["results"].items():
-        for m, a in by_method.items():
-            c = a["confusion"]
-            if not c["true"]:
-                continue
-            lines += [f"**{e}, {m}** (rows: true set; columns: reported set)", "",
-                      "| true \\ reported | " + " | ".join(c["reported"]) + " |",
-                      "|---|" + "---:|" * len(c["reported"])]
-            for label, row in zip(c["true"], c["counts"]):
-                lines.append(f"| {label} | " + " | ".join(str(n) for n in row) + " |")
-            lines.append("")
+    for key, what in (("confusion", "set"), ("component_confusion", "components")):
+        for e, by_method in document["results"].items():
+            for m, a in by_method.items():
+                c = a.get(key)
+                if not c or not c["true"]:
+                    continue
+                lines += [f"**{e}, {m}**, {'by parameter' if what == 'set' else 'by component'}"
+                          f" (rows: true {what}; columns: reported {what})", "",
+                          "| true \\ reported | " + " | ".join(c["reported"]) + " |",
+                          "|---|" + "---:|" * len(c["reported"])]
+                for label, row in zip(c["true"], c["counts"]):
+                    lines.append(f"| {label} | " + " | ".join(str(n) for n in row) + " |")
+                lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 
 

@@ -33,6 +33,9 @@ parameter error      ``|| theta_hat/|theta_hat| - theta/|theta| ||`` at the end,
 confusion            per stretch of the run (from arming to the first fault, then from each
                      fault to the next or the end): the truth against the set named by the
                      stretch's last report ("undecided" when k is None).
+components           the same isolation metrics for the reports read as the model's
+                     components (``fdi_drake.fdi.components``: "t5", "mass", "drag"),
+                     the truth being the components the changed parameters belong to.
 ROC                  per detection signal, the alarm logic of ``fdi_drake.fdi.detection``
                      (arming, hold time) replayed on the logged ``fault_signals`` for each
                      threshold of a grid (`multipliers` x the scenario's threshold): false
@@ -48,9 +51,10 @@ import statistics
 
 import numpy as np
 
+from .components import changed_components
 from .detection import detections
 from .faults import FaultSchedule, ParameterFault
-from .isolation_report import method_settings, replay
+from .isolation_report import method_settings, replay_with_components
 
 #: Detection signals, in the order of the ``fault_signals`` columns.
 SIGNALS: tuple[str, ...] = ("velocity_error", "nominal_error")
@@ -168,15 +172,29 @@ def roc_data(scenario, logs, *, detection_window=DEFAULT_DETECTION_WINDOW,
 
 def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
     """The isolation metrics (module docstring) of one method label (``exhaustive``,
-    ``relative+gate``, ...), with the isolator replayed on the logs."""
+    ``relative+gate``, ...), with the isolator replayed on the logs; "components": the
+    same for its reports read as the model's components (``fdi_drake.fdi.components``),
+    judged against the components the true changes touch."""
+    model = scenario.vehicle()
+    reports = replay_with_components(method_settings(scenario, method), logs, model)
+    metrics = _judged(scenario, logs, [(t, r) for t, r, _ in reports], model.parameter_names,
+                      lambda t: changed_parameters(scenario, t), error)
+    metrics["components"] = _judged(
+        scenario, logs, [(t, c) for t, _, c in reports], model.component_names,
+        lambda t: changed_components(changed_parameters(scenario, t), model.component_list),
+        error)
+    return metrics
+
+
+def _judged(scenario, logs, reports, names, truth_at, error) -> dict:
+    """Isolation metrics of [(t, IsolationResult)] whose flags index `names`, against
+    the set of names that `truth_at(t)` says changed."""
     arm = float(scenario.detection.arm_time)
     end = end_time(logs)
     faults = fault_times(scenario, end)
-    reports = replay(method_settings(scenario, method), logs, scenario.vehicle().index)
-    names = scenario.vehicle().parameter_names
     entries = []
     for t, result in reports:
-        truth = changed_parameters(scenario, t)
+        truth = truth_at(t)
         named = (None if result.k is None else
                  frozenset(names[i] for i in np.flatnonzero(result.flags > 0)))
         correct = named is not None and result.k == len(truth) and named == truth
@@ -205,8 +223,8 @@ def isolation_metrics(scenario, logs, method, *, error=None) -> dict:
                 break
             first_of_run = e[0]
         isolated = first_of_run is not None and error is None
-        per_fault.append({"time": start, "truth": set_label(changed_parameters(
-            scenario, math.nextafter(start, math.inf)), names),
+        per_fault.append({"time": start, "truth": set_label(
+            truth_at(math.nextafter(start, math.inf)), names),
             "isolation_delay_s": _seconds(first_of_run - start) if isolated else None})
     return {
         "reports": len(counted),
@@ -318,36 +336,55 @@ def aggregate_roc(runs) -> dict:
 
 def aggregate(runs, method) -> dict:
     """The metrics.json entry of one estimator and isolation method over `runs` (per-run
-    metrics from :func:`run_metrics`)."""
+    metrics from :func:`run_metrics`); the ``component_`` entries are the isolation
+    metrics of its reports read as the model's components."""
     runs = list(runs)
     faults = [f for r in runs for f in r["detection"]]
     isolation = [r["isolation"][method] for r in runs]
     hours = sum(r["armed_fault_free_hours"] for r in runs)
     simulated_hours = sum(r["end_time_s"] for r in runs) / _HOUR
     walls = [r["wall_time_s"] for r in runs if r["wall_time_s"] is not None]
-    counted = sum(i["reports"] for i in isolation)
-    return {
+    entry = {
         "false_alarms_per_hour": _ratio(sum(len(r["false_alarm_times"]) for r in runs),
                                         hours),
         "detection_delay_s": _stats(f["delay_s"] for f in faults if f["detected"]),
         "missed_detection_rate": _ratio(sum(not f["detected"] for f in faults), len(faults)),
-        "isolation_correct_at_end_rate": _ratio(sum(i["correct_at_end"] for i in isolation),
-                                                len(isolation)),
-        "wrong_report_rate": _ratio(sum(i["wrong_reports"] for i in isolation), counted),
-        "isolation_delay_s": _stats(f["isolation_delay_s"] for i in isolation
-                                    for f in i["faults"])["median"],
+        **_isolation_rates(isolation),
         "parameter_error_at_end": _stats(r["parameter_error_at_end"] for r in runs),
         "wall_time_per_simulated_hour_s": (_ratio(sum(walls), simulated_hours)
                                            if len(walls) == len(runs) else None),
         "confusion": confusion_matrix([c for i in isolation for c in i["confusion"]]),
         "roc": aggregate_roc(runs) if runs else None,
     }
+    parts = [i.get("components") for i in isolation]   # None in runs made before them
+    parts = parts if all(p is not None for p in parts) else []
+    rates = _isolation_rates(parts)
+    entry.update({
+        "component_correct_at_end_rate": rates["isolation_correct_at_end_rate"],
+        "component_wrong_report_rate": rates["wrong_report_rate"],
+        "component_isolation_delay_s": rates["isolation_delay_s"],
+        "component_confusion": confusion_matrix([c for i in parts for c in i["confusion"]]),
+    })
+    return entry
+
+
+def _isolation_rates(isolation) -> dict:
+    counted = sum(i["reports"] for i in isolation)
+    return {
+        "isolation_correct_at_end_rate": _ratio(sum(i["correct_at_end"] for i in isolation),
+                                                len(isolation)),
+        "wrong_report_rate": _ratio(sum(i["wrong_reports"] for i in isolation), counted),
+        "isolation_delay_s": _stats(f["isolation_delay_s"] for i in isolation
+                                    for f in i["faults"])["median"],
+    }
 
 
 #: The keys of an `aggregate` entry, in order.
 METRIC_KEYS = ("false_alarms_per_hour", "detection_delay_s", "missed_detection_rate",
                "isolation_correct_at_end_rate", "wrong_report_rate", "isolation_delay_s",
-               "parameter_error_at_end", "wall_time_per_simulated_hour_s", "confusion", "roc")
+               "parameter_error_at_end", "wall_time_per_simulated_hour_s", "confusion", "roc",
+               "component_correct_at_end_rate", "component_wrong_report_rate",
+               "component_isolation_delay_s", "component_confusion")
 
 __all__ = [
     "DEFAULT_DETECTION_WINDOW",
