@@ -133,8 +133,11 @@ def figure_isolation_flags(scenario, logs):
     colors = ["0.8", "white"] + [plt.cm.Reds(0.35 + 0.6 * j / k_max) for j in range(1, k_max + 1)]
     cmap = ListedColormap(colors)
     norm = BoundaryNorm(np.arange(-1.5, k_max + 1.5), cmap.N)
-    fig, (ax, ax_k) = plt.subplots(2, 1, figsize=(9, 8), sharex=True, constrained_layout=True,
-                                   gridspec_kw={"height_ratios": [5, 1]})
+    parts = distinct_rows(logs, "components")[1] if "components" in logs else None
+    rows = [5, 1] if parts is None else [5, 1.3, 1]
+    fig, axes = plt.subplots(len(rows), 1, figsize=(9, 8 + (parts is not None)), sharex=True,
+                             constrained_layout=True, gridspec_kw={"height_ratios": rows})
+    ax, ax_k = axes[0], axes[-1]
     period = scenario.isolation.period
     extent = (times[0] - period / 2 if len(times) else 0, times[-1] + period / 2 if len(times)
               else scenario.duration, len(names) - 0.5, -0.5)
@@ -148,6 +151,8 @@ def figure_isolation_flags(scenario, logs):
     bar.ax.set_yticklabels(["undecided", "healthy"] + [f"k={j}" for j in range(1, k_max + 1)],
                            fontsize=7)
     _fault_lines(ax, scenario)
+    if parts is not None:
+        _component_flags(axes[1], scenario, parts, extent[:2])
     k = report[:, 1] if len(report) else np.array([])
     ax_k.step(times, np.where(k < 0, np.nan, k), where="mid", color="C3")
     undecided = k == -1
@@ -163,6 +168,22 @@ def figure_isolation_flags(scenario, logs):
     ax_k.set_ylim(-1, k_max + 0.5)
     _fault_lines(ax_k, scenario)
     return fig
+
+
+def _component_flags(ax, scenario, parts, x_extent):
+    """The isolator's component report (``fdi_drake.fdi.components``): which parts of the
+    vehicle each evaluation names."""
+    names = scenario.vehicle().component_names
+    named = (parts[:, 2:].T > 0) * 1.0 + (parts[:, 2:].T == 0) * 0.5 if len(parts) else \
+        np.zeros((len(names), 1))
+    ax.imshow(named, aspect="auto", interpolation="nearest",
+              cmap=ListedColormap(["0.8", "white", plt.cm.Reds(0.85)]),
+              norm=BoundaryNorm([-0.25, 0.25, 0.75, 1.25], 3),
+              extent=(*x_extent, len(names) - 0.5, -0.5))
+    ax.set_yticks(range(len(names)), names, fontsize=7)
+    ax.set_title("by component: red named (changed), white healthy, grey undecided or "
+                 "unexplained", fontsize=9)
+    _fault_lines(ax, scenario)
 
 
 def save_figures(scenario, logs, out_dir, dpi=150):
