@@ -7,7 +7,8 @@ without the compensation (gains.velocity_noise_std empty, all else the same), an
 scenarios/bluerov2_heavy_sampled.yaml (the same, sampled) on seeds 1 and 2; prints
 for each: the normalised parameter error (fdi_drake.fdi.metrics.parameter_error) at 2000 s,
 roll and pitch ranges before and after the first fault, and the isolator's decided reports
-after each fault (exactly the truth, naming an unchanged parameter). Then the 3-DOF noisy
+after each fault (exactly the truth, naming an unchanged parameter), by parameter and by
+component. Then the 3-DOF noisy
 study (scenarios/paper_3dof_noisy.yaml) on calibration seeds 1001 and 1002, plain and
 compensated (its sensors' v std): the error at 1100 and 3500 s. `--quick` skips the 3-DOF
 (~3 min of the ~5).
@@ -25,6 +26,7 @@ sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whichever is install
 
 from fdi_drake.app.run import simulate  # noqa: E402
 from fdi_drake.app.scenario import load_scenario  # noqa: E402
+from fdi_drake.fdi.components import changed_components  # noqa: E402
 from fdi_drake.fdi.metrics import changed_parameters, fault_times, parameter_error  # noqa: E402
 
 
@@ -54,18 +56,25 @@ def roll_pitch_ranges(result, split):
 
 def report_counts(scenario, result):
     """Per fault: (decided reports, exactly the truth, naming an unchanged parameter,
-    time of the first exact one) up to the next fault."""
-    names = scenario.vehicle().parameter_names
+    time of the first exact one) up to the next fault; then the same three counts and
+    first time for the component reports (against the components the truth touches)."""
+    model = scenario.vehicle()
     times = fault_times(scenario) + [scenario.duration + 1.0]
     out = []
     for start, end in zip(times[:-1], times[1:]):
         truth = changed_parameters(scenario, start + 1e-6)
-        decided = [r for r in result.summary["isolations"]
-                   if start <= r["time"] < end and r["status"] == "fault"]
+        parts = changed_components(truth, model.component_list)
+        here = [r for r in result.summary["isolations"] if start < r["time"] < end]
+        decided = [r for r in here if r["status"] == "fault"]
         exact = [r for r in decided if set(r["faulty"]) == truth]
         stray = [r for r in decided if not set(r["faulty"]) <= truth]
-        out.append((len(decided), len(exact), len(stray), exact[0]["time"] if exact else None))
-        assert all(n in names for r in decided for n in r["faulty"])
+        by_part = [r for r in here if r["component_status"] == "fault"]
+        exact_parts = [r for r in by_part if set(r["components"]) == parts]
+        stray_parts = [r for r in by_part if not set(r["components"]) <= parts]
+        out.append((len(decided), len(exact), len(stray), exact[0]["time"] if exact else None,
+                    len(by_part), len(exact_parts), len(stray_parts),
+                    exact_parts[0]["time"] if exact_parts else None))
+        assert all(n in model.parameter_names for r in decided for n in r["faulty"])
     return out
 
 
@@ -83,11 +92,13 @@ def bluerov2(file, cases):
               f"[{ranges[0][0]:.0f}, {ranges[0][1]:.0f}] / [{ranges[1][0]:.0f}, "
               f"{ranges[1][1]:.0f}] deg, after [{ranges[2][0]:.0f}, {ranges[2][1]:.0f}] / "
               f"[{ranges[3][0]:.0f}, {ranges[3][1]:.0f}] deg")
-        for t, (decided, exact, stray, first_exact) in zip(fault_times(scenario),
-                                                            report_counts(scenario, result)):
+        for t, counts in zip(fault_times(scenario), report_counts(scenario, result)):
+            decided, exact, stray, first_exact, *parts = counts
             print(f"  after the fault at {t:g} s: {decided} decided reports, {exact} exactly "
                   f"the truth (first at {first_exact} s), {stray} naming an unchanged "
                   f"parameter")
+            print(f"    by component: {parts[0]} decided, {parts[1]} exactly the changed "
+                  f"components (first at {parts[3]} s), {parts[2]} naming another")
 
 
 def uuv3dof():
