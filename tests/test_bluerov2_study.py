@@ -100,6 +100,20 @@ def test_study_isolates_the_thruster_and_no_wrong_parameter(study):
     largest = max(len(set(r["faulty"]) - T5_CHANGED) for r in after_payload)
     assert largest >= 11
     assert all(name in index for name in final)
+    # Read as the vehicle's parts, every decided report is exactly what changed: thruster
+    # T5, then T5 and the payload's mass and drag (75 and 108 reports, as measured).
+    assert_components(result, 2001.0, 4000.0, {"t5"}, at_least=60)
+    assert_components(result, 4001.0, 6001.0, {"t5", "mass", "drag"}, at_least=100)
+
+
+def assert_components(result, start, end, truth, at_least):
+    """Every decided component report in [start, end) names exactly `truth`, and there
+    are at least `at_least` of them (the last one included)."""
+    decided = [r for r in reports(result, start, end) if r["component_status"] == "fault"]
+    assert all(set(r["components"]) == truth for r in decided), [
+        (r["time"], r["components"]) for r in decided if set(r["components"]) != truth]
+    assert len(decided) >= at_least, len(decided)
+    assert set(reports(result, start, end)[-1]["components"]) == truth
 
 
 def test_study_holds_the_committed_isolation_calibration():
@@ -215,3 +229,11 @@ def test_noisy_study_detects_and_isolates_the_thruster(noisy_study):
         assert set(r["faulty"]) <= payload_truth, r  # no parameter that did not change
     final = set(after_payload[-1]["faulty"])
     assert T5_CHANGED < final and len(final - T5_CHANGED) >= 4, final
+    # By component: after the payload all 191 decided reports are exactly T5, mass and
+    # drag (from 4090 s), though 6-8 of the payload's 15 parameters are named; after T5,
+    # 160 of 161 are exactly t5 (the other adds drag and t8, at 2250 s), as measured.
+    assert_components(result, 4001.0, 6001.0, {"t5", "mass", "drag"}, at_least=150)
+    assert next(r["time"] for r in reports(result, 4001.0, 6001.0)
+                if r["component_status"] == "fault") <= 4300.0
+    after_t5 = [r for r in reports(result, 2001.0, 4000.0) if r["component_status"] == "fault"]
+    assert sum(set(r["components"]) == {"t5"} for r in after_t5) >= len(after_t5) - 1
