@@ -82,6 +82,10 @@ def test_other_results_keep_their_status():
     assert component_result(isolation.unexplained(n), member, count).status == "unexplained"
     healthy = component_result(isolation.no_fault(n), member, count)
     assert healthy.status == "healthy" and healthy.flags.size == count
+    # a fault whose passing k-sets share no parameter (QS-FI) names no part: undecided
+    ambiguous = IsolationResult(np.zeros(n, dtype=int), 2)
+    assert ambiguous.status == "fault" and ambiguous.faulty.size == 0
+    assert component_result(ambiguous, member, count).status == "undecided"
     # a flagged parameter that no component holds: no component explains it
     partial = membership([("mass", ("m11", "m12", "m22", "m33"))], MODEL.index)
     assert component_result(fault(MODEL, ["a11"]), partial, 1).status == "unexplained"

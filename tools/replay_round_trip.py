@@ -1,5 +1,5 @@
 """The round trip of README's "FDI on recorded logs": a study run, its log exported to CSV
-and analysed, and the two compared (detections, isolation reports).
+and analysed, and the two compared (detections, isolation reports, component reports).
 
     python tools/replay_round_trip.py [--scenario FILE] [--fixed-step DT]
 
@@ -30,6 +30,11 @@ def reports(summary):
     return [(r["time"], r["status"], tuple(r["faulty"])) for r in summary["isolations"]]
 
 
+def component_reports(summary):
+    return [(r["time"], r["component_status"], tuple(r["components"]))
+            for r in summary["isolations"]]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default=str(ROOT / "scenarios" / "paper_3dof.yaml"))
@@ -51,6 +56,12 @@ def main():
     same = sum(a == b for a, b in zip(ours, theirs))
     print(f"isolation reports: {len(theirs)} in the run, {len(ours)} in the replay, {same} equal")
     for a, b in zip(theirs, ours):
+        if a != b:
+            print(f"  t = {a[0]:6.0f} s: run {a[1]} {list(a[2])}, replay {b[1]} {list(b[2])}")
+    ours_c, theirs_c = component_reports(replay.summary), component_reports(run.summary)
+    print(f"component reports: {sum(a == b for a, b in zip(ours_c, theirs_c))} of "
+          f"{len(theirs_c)} equal")
+    for a, b in zip(theirs_c, ours_c):
         if a != b:
             print(f"  t = {a[0]:6.0f} s: run {a[1]} {list(a[2])}, replay {b[1]} {list(b[2])}")
     equal = np.array_equal(np.asarray(run.logs["theta_hat"][1]),

@@ -47,15 +47,19 @@ def component_result(result: IsolationResult, member: np.ndarray,
                      count: int) -> IsolationResult:
     """`result` (over parameters) as a result over `count` components: undecided,
     unexplained and "no fault" as they are; a fault names the components of its
-    flagged parameters (k = how many). A flagged parameter in no component makes the
-    result unexplained: no component accounts for it."""
+    flagged parameters (k = how many). A fault that flags no parameter (QS-FI: several
+    k-sets pass and no parameter is in all of them) names no part either: undecided. A
+    flagged parameter in no component makes the result unexplained: no component
+    accounts for it."""
     if result.k is None:
         return undecided(count)
     if result.k == UNEXPLAINED:
         return unexplained(count)
+    if result.k == 0:
+        return no_fault(count)
     faulty = result.faulty
     if faulty.size == 0:
-        return no_fault(count)
+        return undecided(count)
     parts = member[faulty]
     if (parts < 0).any():
         return unexplained(count)
