@@ -53,6 +53,10 @@ def test_membership_rejects_unknown_and_repeated_parameters():
         membership([("mass", ("m11", "m99"))], MODEL.index)
     with pytest.raises(ValueError, match="'m11' is in two components"):
         membership([("mass", ("m11",)), ("other", ("m11",))], MODEL.index)
+    with pytest.raises(ValueError, match="'mass' is listed twice"):
+        membership([("mass", ("m11",)), ("mass", ("m22",))], MODEL.index)
+    with pytest.raises(ValueError, match="'mass' has no parameters"):
+        membership([("mass", ())], MODEL.index)
 
 
 def test_default_components_are_the_blocks():

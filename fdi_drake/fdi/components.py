@@ -32,7 +32,12 @@ def membership(components, index) -> np.ndarray:
     parameter in no component). `components`: (name, parameter names) pairs;
     `index`: the model's name -> position. A parameter may be in one component only."""
     member = np.full(len(index), -1, dtype=np.int64)
+    names = [name for name, _ in components]
     for c, (name, parameters) in enumerate(components):
+        if names.count(name) > 1:
+            raise ValueError(f"component {name!r} is listed twice")
+        if not parameters:
+            raise ValueError(f"component {name!r} has no parameters")
         for parameter in parameters:
             if parameter not in index:
                 raise ValueError(f"component {name!r} names {parameter!r}, which is not "
