@@ -144,6 +144,8 @@ def figure_isolation_flags(scenario, logs):
     image = ax.imshow(flags, aspect="auto", interpolation="nearest", cmap=cmap, norm=norm,
                       extent=extent)
     ax.set_yticks(range(len(names)), names, fontsize=6)
+    for block in scenario.vehicle().blocks[1:]:  # thin lines between the gain blocks
+        ax.axhline(block.start - 0.5, color="0.55", lw=0.5)
     ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided or unexplained, "
                  "white healthy, "
                  "red member of a k-parameter fault", fontsize=10)
