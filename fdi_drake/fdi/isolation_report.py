@@ -151,17 +151,26 @@ def persistent(settings, result, previous):
     return result
 
 
+def raw_results(settings, logs, index=None):
+    """[(t, IsolationResult)]: each evaluation's own result (before persistence) at the
+    evaluation times of the logged ``isolation`` report. The estimate, the nominal and
+    the detection state are read at each evaluation time, as the isolator system read
+    them. `index`: the model's parameter index, for per-parameter tolerances."""
+    return [(t, evaluate_with_history(settings, t, *inputs, index=index))
+            for t, *inputs in evaluation_inputs(settings, logs)]
+
+
+def persisted(settings, results):
+    """[(t, result)] with persistence applied, in order (`persistent`)."""
+    own, m = [r for _, r in results], persistence_samples(settings)
+    return [(t, persistent(settings, r, own[max(0, i - m):i]))
+            for i, (t, r) in enumerate(results)]
+
+
 def replay(settings, logs, index=None):
-    """Re-run the isolator on logged signals: [(t, IsolationResult)] at the evaluation
-    times of the logged ``isolation`` report. The estimate, the nominal and the detection
-    state are read at each evaluation time, as the isolator system read them. `index`:
-    the model's parameter index, for per-parameter tolerances."""
-    results, raw = [], []
-    for t, *inputs in evaluation_inputs(settings, logs):
-        result = evaluate_with_history(settings, t, *inputs, index=index)
-        results.append((t, persistent(settings, result, raw)))
-        raw.append(result)
-    return results
+    """Re-run the isolator on logged signals: [(t, IsolationResult)] as it reported them
+    (`raw_results`, then persistence)."""
+    return persisted(settings, raw_results(settings, logs, index))
 
 
 def replay_with_components(settings, logs, model):
@@ -170,15 +179,10 @@ def replay_with_components(settings, logs, model):
     persistence on those): [(t, result, component result)]."""
     member = membership(model.component_list, model.index)
     count = len(model.component_list)
-    results, raw, raw_parts = [], [], []
-    for t, *inputs in evaluation_inputs(settings, logs):
-        result = evaluate_with_history(settings, t, *inputs, index=model.index)
-        parts = component_result(result, member, count)
-        results.append((t, persistent(settings, result, raw),
-                        persistent(settings, parts, raw_parts)))
-        raw.append(result)
-        raw_parts.append(parts)
-    return results
+    raw = raw_results(settings, logs, model.index)
+    parts = [(t, component_result(r, member, count)) for t, r in raw]
+    return [(t, r, c) for (t, r), (_, c) in zip(persisted(settings, raw),
+                                              persisted(settings, parts))]
 
 
 def evaluation_inputs(settings, logs):
