@@ -333,8 +333,8 @@ def _cells(a):
             f"{_fmt(d['max'], unit=' s')}",
             _pct(a["missed_detection_rate"]), _pct(a["isolation_correct_at_end_rate"]),
             _pct(a["wrong_report_rate"]), _fmt(a["isolation_delay_s"], unit=" s"),
-            _pct(a.get("component_correct_at_end_rate")),
-            _pct(a.get("component_wrong_report_rate")),
+            _pct(a["component_correct_at_end_rate"]),
+            _pct(a["component_wrong_report_rate"]),
             _fmt(a["parameter_error_at_end"]["median"]),
             _fmt(a["wall_time_per_simulated_hour_s"])]
 
@@ -416,8 +416,8 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
     for key, what in (("confusion", "set"), ("component_confusion", "components")):
         for e, by_method in document["results"].items():
             for m, a in by_method.items():
-                c = a.get(key)
-                if not c or not c["true"]:
+                c = a[key]
+                if not c["true"]:
                     continue
                 lines += [f"**{e}, {m}**, {'by parameter' if what == 'set' else 'by component'}"
                           f" (rows: true {what}; columns: reported {what})", "",

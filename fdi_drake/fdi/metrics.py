@@ -356,8 +356,7 @@ def aggregate(runs, method) -> dict:
         "confusion": confusion_matrix([c for i in isolation for c in i["confusion"]]),
         "roc": aggregate_roc(runs) if runs else None,
     }
-    parts = [i.get("components") for i in isolation]   # None in runs made before them
-    parts = parts if all(p is not None for p in parts) else []
+    parts = [i["components"] for i in isolation]
     rates = _isolation_rates(parts)
     entry.update({
         "component_correct_at_end_rate": rates["isolation_correct_at_end_rate"],
