@@ -25,16 +25,19 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whichever is installed
 
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import load_scenario  # noqa: E402
+from fdi_drake.app.scenario import load_scenario, with_seed  # noqa: E402
 from fdi_drake.fdi.components import changed_components  # noqa: E402
 from fdi_drake.fdi.metrics import changed_parameters, fault_times, parameter_error  # noqa: E402
 
 
-def with_seed(scenario, seed, compensate=True):
-    gains = scenario.gains if compensate else dataclasses.replace(scenario.gains,
-                                                                  velocity_noise_std=[])
-    return dataclasses.replace(scenario, gains=gains,
-                               sensors=dataclasses.replace(scenario.sensors, seed=seed))
+def seeded(scenario, seed, compensate=True):
+    """`scenario` on `seed` (``scenario.with_seed``), without NS-AID's noise compensation
+    unless `compensate`."""
+    scenario = with_seed(scenario, seed)
+    if compensate:
+        return scenario
+    return dataclasses.replace(scenario, gains=dataclasses.replace(scenario.gains,
+                                                                   velocity_noise_std=[]))
 
 
 def errors_at(scenario, result, times):
@@ -83,7 +86,7 @@ def bluerov2(file, cases):
     study = load_scenario(ROOT / "scenarios" / file)
     first = fault_times(study)[0]
     for seed, compensate in cases:
-        scenario = with_seed(study, seed, compensate)
+        scenario = seeded(study, seed, compensate)
         result = simulate(scenario)
         (error,) = errors_at(scenario, result, [first])
         ranges = roll_pitch_ranges(result, first)
@@ -106,7 +109,7 @@ def uuv3dof():
     at = (1100.0, 3500.0)
     for seed in (1001, 1002):
         for compensate in (False, True):
-            scenario = with_seed(study, seed)
+            scenario = seeded(study, seed)
             if compensate:
                 scenario = dataclasses.replace(scenario, gains=dataclasses.replace(
                     scenario.gains, velocity_noise_std=list(scenario.sensors.noise_std.v)))

@@ -27,7 +27,7 @@ from fdi_drake.app.logstore import read_npz  # noqa: E402
 from fdi_drake.app.scenario import load_scenario  # noqa: E402
 from fdi_drake.fdi import isolation_report as report  # noqa: E402
 from fdi_drake.fdi.detection import last_unsettled_time  # noqa: E402
-from fdi_drake.fdi.settling import is_settled  # noqa: E402
+from fdi_drake.fdi.settling import is_settled, quiet_long_enough  # noqa: E402
 
 CAUSES = ("decided", "gate: detector", "gate: rate", "no nominal yet", "over k_max",
           "persistence")
@@ -36,17 +36,17 @@ CAUSES = ("decided", "gate: detector", "gate: rate", "no nominal yet", "over k_m
 def cause(settings, t, theta_hat, nominal, history, detection, result, raw):
     """The cause of one evaluation's report (one of CAUSES); `result` its own result
     before persistence, `raw` the earlier ones."""
-    if report.persistent(settings, result, raw).k is not None:
+    if report.persistent(settings, result, raw[-report.persistence_samples(settings):]).k \
+            is not None:
         return "decided"
     now, before = report.averaged_estimates(settings, theta_hat, history)
     if settings.gate:
-        args = (t, last_unsettled_time(detection))
+        unsettled = last_unsettled_time(detection)
         settle = getattr(settings, "settle_time", 0.0)
-        if not is_settled(*args, now, now, settings.gate_window, settings.gate_rate_tol,
-                          settle):
+        if not quiet_long_enough(t - unsettled, settings.gate_window, settle):
             return "gate: detector"
-        if not is_settled(*args, now, before, settings.gate_window, settings.gate_rate_tol,
-                          settle):
+        if not is_settled(t, unsettled, now, before, settings.gate_window,
+                          settings.gate_rate_tol, settle):
             return "gate: rate"
     if np.isnan(nominal[0]):
         return "no nominal yet"
