@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fdi_drake.fdi.nsaid import NsAidGains, robust_rates
+from fdi_drake.fdi.nsaid import NsAidGains, hold, robust_rates
 from fdi_drake.models.uuv3dof import MODEL
 from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.models.uuv3dof.parameters import (
@@ -239,3 +239,46 @@ def test_projection_never_raises_the_lyapunov_rate(trial):
     m = uuv3dof.mass_matrix(theta)
     projected = (vhat - v) @ m @ (rates[:3] - vdot) + (theta_hat - theta) @ (rates[3:] / gamma)
     assert projected <= plain + 1e-9 * (1 + abs(plain))
+
+
+def two_scaled_truth(s_all, s_pitch):
+    """The paper's plant on W theta = 0's two free scales: every parameter x s_all, the
+    pitch row's own ones (MODEL.pitch_only) x s_pitch instead."""
+    theta = NOMINAL_TRUE * s_all
+    for name in MODEL.pitch_only:
+        theta[INDEX[name]] = NOMINAL_TRUE[INDEX[name]] * s_pitch
+    return theta
+
+
+NOMINAL_TRUE = np.array(PAPER_TRUE, dtype=float)
+
+
+@pytest.mark.parametrize("trial", range(20))
+def test_lyapunov_rate_with_the_scale_held_is_minus_alpha_dv_m_dv(trial):
+    # Holding m11 and m33 at their initial estimates: the plant is the point of the
+    # nullspace with those values (two free scales of the paper's plant), and with
+    # their rates 0 Vdot keeps eq. (33)'s -alpha dv^T M* dv (fdi.nsaid, "Holding the scale").
+    rng = np.random.default_rng(4000 + trial)
+    gains = gains_for(*(0.2 + 5 * rng.random(7)))
+    held = (INDEX["m11"], INDEX["m33"])
+    theta_hat = np.abs(random_theta(rng))
+    theta = two_scaled_truth(theta_hat[held[0]] / NOMINAL_TRUE[held[0]],
+                             theta_hat[held[1]] / NOMINAL_TRUE[held[1]])
+    q, v, xi = random_state(rng)
+    vdot = np.array(uuv3dof.acceleration(PAPER_TRUE, q, v, xi))
+    # the premise: the two-scaled truth is the same plant
+    np.testing.assert_allclose(uuv3dof.regressor(vdot, v, q, xi) @ theta, 0.0, atol=1e-10)
+    vhat = v + rng.normal(size=3)
+    rates = hold(np.array(law_rates(gains, q, v, xi, vhat, theta_hat)), 3, held)
+    assert rates[3 + held[0]] == rates[3 + held[1]] == 0.0
+    dv = vhat - v
+    m = uuv3dof.mass_matrix(theta)
+    gamma = MODEL.gamma_per_parameter(gains.gammas)
+    v_dot = dv @ m @ (rates[:3] - vdot) + (theta_hat - theta) @ (rates[3:] / gamma)
+    np.testing.assert_allclose(v_dot, -gains.alpha * dv @ m @ dv, rtol=1e-9, atol=1e-9)
+    # The free laws would move them off the plant's point (their dtheta would not stay
+    # 0), the rest of the rates are the free laws'.
+    free = np.array(law_rates(gains, q, v, xi, vhat, theta_hat))
+    assert abs(free[3 + held[0]]) > 1e-6 and abs(free[3 + held[1]]) > 1e-6
+    others = [3 + i for i in range(NUM_PARAMETERS) if i not in held]
+    np.testing.assert_array_equal(rates[others], free[others])

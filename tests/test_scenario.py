@@ -331,3 +331,15 @@ def test_not_utf8(tmp_path):
     with pytest.raises(ScenarioError) as info:
         load_scenario(path)
     assert_one_line(info.value, ["UTF-8"], str(path))
+
+
+def test_holding_the_scale_needs_non_zero_held_estimates():
+    assert load_scenario_text("gains: {hold_scale: true}\n").nsaid_gains().held == (
+        parameters.INDEX["m11"], parameters.INDEX["m33"])
+    assert load_scenario_text("{}\n").nsaid_gains().held == ()
+    with pytest.raises(ScenarioError) as info:
+        load_scenario_text("gains: {hold_scale: true}\ninitial_estimate: {m33: 0.0}\n",
+                           source="bad.yaml")
+    assert_one_line(info.value, ["estimator.pitch_fixed_parameter", "'m33' is 0"], "bad.yaml")
+    # without holding, an NS-AID start at 0 stays allowed
+    load_scenario_text("initial_estimate: {m33: 0.0}\n")

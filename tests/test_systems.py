@@ -17,7 +17,7 @@ from fdi_drake.fdi.detection import DETECTION_FIELDS
 from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
 from fdi_drake.fdi.faults import FaultSchedule, ParameterFault
 from fdi_drake.models.uuv3dof.parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
-from fdi_drake.app.scenario import Fault, Isolation, Scenario
+from fdi_drake.app.scenario import Fault, Isolation, Scenario, load_scenario_text
 from fdi_drake.systems import (
     FaultInjector,
     NominalModelDetector,
@@ -79,6 +79,25 @@ def test_estimator_ports_state_and_derivatives():
                                         output_port=est.GetOutputPort("theta_hat").get_index())
     assert est.HasDirectFeedthrough(input_port=v_port,
                                     output_port=est.GetOutputPort("dv").get_index())
+
+
+def test_estimator_with_the_scale_held_keeps_those_parameters():
+    scenario = load_scenario_text("gains: {hold_scale: true}\n")
+    gains = scenario.nsaid_gains()
+    held = (MODEL.index["m11"], MODEL.index["m33"])  # the estimator's fixed parameters
+    assert gains.held == held
+    est = NsAidEstimator(MODEL, PAPER_INITIAL_ESTIMATE, gains)
+    context = est.CreateDefaultContext()
+    vhat = V + [0.1, -0.05, 0.02]
+    context.SetContinuousState(np.concatenate([vhat, PAPER_INITIAL_ESTIMATE]))
+    for name, value in (("q", Q), ("v", V), ("xi", XI)):
+        est.GetInputPort(name).FixValue(context, value)
+    free = reference_nsaid_rates(MODEL, gains.vector(MODEL), Q, V, XI, vhat,
+                                 PAPER_INITIAL_ESTIMATE)
+    expected = free.copy()
+    expected[[3 + i for i in held]] = 0.0
+    assert np.all(free[[3 + i for i in held]] != 0.0)
+    np.testing.assert_allclose(est.EvalTimeDerivatives(context).CopyToVector(), expected)
 
 
 def test_estimator_reports_a_non_finite_state():

@@ -74,6 +74,10 @@ def _gains_schema(model):
     fields += [("dead_zone", float, field(default=0.0)),  # m/s; no adaptation below it
                ("leakage", float, field(default=0.0)),  # 1/s; towards the scaled estimate
                ("projection", bool, field(default=False)),  # keep non_negative >= 0
+               # hold estimator.fixed_parameter (and pitch_fixed_parameter) at their
+               # initial estimates: the free scale W theta = 0 leaves, along which a plant
+               # that is not its model drives NS-AID to a singular mass (fdi.nsaid)
+               ("hold_scale", bool, field(default=False)),
                # std of the measured v's noise per v channel (m/s, rad/s) that the laws
                # are compensated for (fdi_drake.fdi.nsaid); empty: not compensated
                ("velocity_noise_std", list[float], field(default_factory=list))]
@@ -329,6 +333,8 @@ class Scenario:
         return NsAidGains(alpha=g.alpha,
                           gammas={n: getattr(g, n) for n in self.vehicle().gain_names[1:]},
                           dead_zone=g.dead_zone, leakage=g.leakage, projection=g.projection,
+                          held=(tuple(self.estimator.fixed_indices(self.vehicle()))
+                                if g.hold_scale else ()),
                           velocity_noise_std=tuple(g.velocity_noise_std))
 
     def measurement_noise_std(self) -> np.ndarray:
@@ -637,8 +643,10 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
         if name not in model.index:
             raise error(path, unknown_parameter(model, name))
         # theta = 0 would then fit W theta = 0: the scale fix needs a non-zero value.
-        # (Checked only where used, so an nsaid scenario may start m11 at 0.)
-        if est.method != "nsaid" and s.theta_initial_estimate()[model.index[name]] == 0.0:
+        # (Checked only where used, so an nsaid scenario may start m11 at 0 unless it
+        # holds the scale, gains.hold_scale.)
+        uses_fixed = est.method != "nsaid" or s.gains.hold_scale
+        if uses_fixed and s.theta_initial_estimate()[model.index[name]] == 0.0:
             raise error(path, f"{name!r} is 0 in the initial estimate; fix a non-zero one")
     pitch_only = getattr(model, "pitch_only", None)  # a model with a second scale
     if est.pitch_fixed_parameter and pitch_only is not None:

@@ -27,6 +27,19 @@ outward rate is set to 0. Signs do not change with the free (positive) scale, so
 bound needs no knowledge of it, and it only removes terms that raise V while the plant's
 theta_i >= 0.
 
+Holding the scale (`NsAidGains.held`, off by default): W theta = 0 fixes theta only up to
+its nullspace (the scale, and for the 3-DOF a second scale of the pitch row), and the laws
+have no restoring term along it. On a plant that is not the model (a thruster lag of 0.3 s
+the model lacks) the model error drives theta_hat along that free direction until a mass
+entry reaches 0 and M^ turns singular: the run diverges (at 269 s on the noisy 3-DOF
+study). Holding one parameter of each free scale at its initial estimate (the ones the
+RLS and EKF baselines fix, the model's `scale_indices`) removes the direction without
+changing the Lyapunov argument: the plant's parameters are then the point theta* of the
+nullspace with those entries equal to their initial estimates, their dtheta_i is 0 at all
+times, and Vdot = -alpha dv^T M* dv as before (M* the scaled plant mass matrix, positive
+definite for positive scales). Nothing is lost for FDI: every test of QS-FI compares the
+estimate with a scaled nominal, fitting the scale.
+
 Noise compensation (`noise_compensated_rates`, off by default): with a measured
 v_m = v + n, n zero-mean with independent channels of std sigma_i, the laws are biased.
 They hold products of v_m with dv = vhat - v_m (w_other(v_m)^T dv: its linear-drag
@@ -67,6 +80,9 @@ class NsAidGains:
     projection: bool = False  # keep the model's non_negative parameters >= 0
     # std of the measured v's noise per channel the laws are compensated for (empty: off)
     velocity_noise_std: tuple[float, ...] = ()
+    # indices of theta_hat held at their initial estimates (one per free scale: module
+    # docstring, "Holding the scale"); empty: every parameter adapts (the paper's laws)
+    held: tuple[int, ...] = ()
 
     @classmethod
     def for_model(cls, model, **settings):
@@ -75,9 +91,11 @@ class NsAidGains:
         values = dict(model.default_gains)
         values.update(settings)
         robust = {k: values.pop(k) for k in ("dead_zone", "leakage", "projection",
-                                             "velocity_noise_std") if k in values}
+                                             "velocity_noise_std", "held") if k in values}
         if "velocity_noise_std" in robust:
             robust["velocity_noise_std"] = tuple(float(x) for x in robust["velocity_noise_std"])
+        if "held" in robust:
+            robust["held"] = tuple(int(i) for i in robust["held"])
         alpha = values.pop("alpha")
         unknown = set(values) - set(model.gain_names)
         if unknown:
@@ -131,3 +149,11 @@ def robust_rates(rates, nv, dead_zone, leakage, theta_ref, v, vhat, theta_hat, n
         if theta_hat[i] <= 0.0 and theta_rates[i] < 0.0:
             theta_rates[i] = 0.0
     return rates[:nv] + theta_rates
+
+
+def hold(rates, nv, held):
+    """`rates` [vhat_dot (nv), theta_hat_dot] (an array, changed in place and returned)
+    with the rates of the parameters `held` set to 0 (module docstring)."""
+    for i in held:
+        rates[nv + i] = 0.0
+    return rates

@@ -4,7 +4,7 @@ import numpy as np
 from pydrake.common.containers import namedview
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from ..fdi.nsaid import EstimatorDiverged, NsAidGains, robust_rates
+from ..fdi.nsaid import EstimatorDiverged, NsAidGains, hold, robust_rates
 from ._fast import continuous_state_array, input_array
 
 
@@ -26,7 +26,8 @@ class NsAidEstimator(LeafSystem):
     set, theta_hat adapts by ``robust_rates`` (leaking towards the scaled `theta_hat0`).
     With `gains.velocity_noise_std`, the laws are the model's
     `nsaid_compensated_state_rates` (their mean bias under that noise in the measured v
-    removed: ``fdi_drake.fdi.nsaid.noise_compensated_rates``).
+    removed: ``fdi_drake.fdi.nsaid.noise_compensated_rates``). With `gains.held`, those
+    parameters stay at their initial estimates (the free scale held: ``fdi.nsaid.hold``).
     `gains` defaults to the model's.
     """
 
@@ -44,6 +45,7 @@ class NsAidEstimator(LeafSystem):
         self._non_negative = model.non_negative if gains.projection else ()
         self._noise_std = (np.asarray(gains.velocity_noise_std, dtype=float)
                            if gains.compensates_noise() else None)
+        self._held = tuple(int(i) for i in gains.held)
         self._q = self.DeclareVectorInputPort("q", model.nq)
         self._v = self.DeclareVectorInputPort("v", nv)
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
@@ -74,6 +76,8 @@ class NsAidEstimator(LeafSystem):
             rates = np.array(robust_rates(rates, nv, *self._robust, v.tolist(),
                                           x[:nv].tolist(), x[nv:].tolist(),
                                           self._non_negative))
+        if self._held:
+            rates = hold(np.array(rates, dtype=float), self._nv, self._held)
         derivatives.SetFromVector(rates)
 
     def _calc_vhat(self, context, output: BasicVector):
