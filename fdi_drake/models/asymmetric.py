@@ -1,0 +1,200 @@
+"""Asymmetric actuators: forward and reverse coefficients per thruster, both estimated.
+
+A real thruster pushes less in reverse than forward (70-80 % is typical), which a model
+with one coefficient per thruster and direction of force cannot express: the estimate of
+A then depends on how often each thruster ran backwards, and the FDI reads a change in
+that mix as a fault. Splitting each command into its forward and reverse parts,
+xi = xi+ + xi- (xi+ = max(xi, 0), xi- = min(xi, 0)), and giving each part its own copy of
+the actuator block,
+
+    tau = G_a(xi+) theta_a + G_a(xi-) theta_a_rev,
+
+keeps the model linear in its parameters (W_pa theta_pa = 0 with W's actuator columns
+-G_a(xi+) and -G_a(xi-)), so NS-AID and QS-FI apply unchanged. It needs of the base model
+only that its actuator block comes last and that G_a(xi) is linear in a thrust f_j(xi_j)
+per input with f_j(0) = 0 (both vehicles here: the 3-DOF's f = xi |xi|, the BlueROV2's
+T200 curve); then G_a(xi) = G_a(xi+) + G_a(xi-), and with theta_a_rev = theta_a the model is
+the base model exactly.
+
+The reverse copy of a parameter is named ``<name>_rev`` and sits in the actuator block
+(one gain, ``gamma_a``). A fault that names a base actuator parameter changes both its
+copies (a thruster that loses a blade loses it in both directions): `fault_parameters`.
+Each component of the base model gets the reverse copies of its parameters.
+
+The fast forms are the base model's kernels, composed (no new compiled code): with
+theta_r the parameters with theta_a replaced by theta_a_rev, the reverse thrust's
+acceleration is Delta = acc(theta_r, xi-) - acc(theta_r, 0) (the rest cancels), and the
+NS-AID laws, whose only dependence on the actuators is through vhat_dot (in the mass
+block's law, linearly) and through the actuator block's own law, are
+
+    rates = r(xi+, theta) + [r(xi-, theta_r) - r(0, theta_r)]   on vhat and the mass block,
+    theta_a_dot = r(xi+, theta)[a],   theta_a_rev_dot = r(xi-, theta_r)[a],
+
+r the base model's `nsaid_rates` (the other blocks' laws do not depend on xi or theta).
+Tests check these against `reference_nsaid_rates` of the wrapped structure.
+"""
+
+import numba
+import numpy as np
+
+from .base import ParameterBlock, VehicleModel
+
+REVERSE_SUFFIX = "_rev"
+
+
+class AsymmetricActuators(VehicleModel):
+    """`base` with forward and reverse coefficients per thruster (module docstring)."""
+
+    def __init__(self, base: VehicleModel, actuator_block: str = "a"):
+        blocks = tuple(base.blocks)
+        if blocks[-1].name != actuator_block:
+            raise ValueError(f"{base.name}: asymmetric actuators need the actuator block "
+                             f"{actuator_block!r} last, found {blocks[-1].name!r}")
+        self.base = base
+        a = blocks[-1]
+        self._a = a.slice
+        n_a = a.stop - a.start
+        p = base.num_parameters
+        self._rev = slice(p, p + n_a)
+        forward = tuple(base.parameter_names[a.slice])
+        self.reverse_names = {name: name + REVERSE_SUFFIX for name in forward}
+        self.name = base.name
+        self.nq, self.nv, self.nu = base.nq, base.nv, base.nu
+        self.parameter_names = tuple(base.parameter_names) + tuple(self.reverse_names.values())
+        self.blocks = blocks[:-1] + (ParameterBlock(
+            a.name, a.start, p + n_a, a.description + "; forward, then reverse (_rev)"),)
+        for attribute in ("q_labels", "v_labels", "xi_labels", "current_labels",
+                          "default_gains", "non_negative", "scale_indices", "q0", "v0",
+                          "default_inputs"):
+            setattr(self, attribute, getattr(base, attribute))
+        self.theta_true = self.with_reverse(base.theta_true)
+        self.theta_initial_estimate = self.with_reverse(base.theta_initial_estimate)
+        self.gain_weights = (None if base.gain_weights is None
+                             else self.with_reverse(base.gain_weights))
+        self.components = tuple(
+            (name, tuple(names) + tuple(self.reverse_names[n] for n in names
+                                        if n in self.reverse_names))
+            for name, names in base.component_list)
+        if getattr(base, "pitch_only", None) is not None:
+            self.pitch_only = tuple(base.pitch_only) + tuple(
+                self.reverse_names[n] for n in base.pitch_only if n in self.reverse_names)
+        hint = getattr(base, "parameter_hint", None)
+        if hint:
+            self.parameter_hint = f"{hint}, and each actuator's reverse <name>_rev"
+
+    # ---------------------------------------------------------------- parameters
+
+    def with_reverse(self, theta_base) -> np.ndarray:
+        """The base model's parameters with the reverse copies equal to the forward ones
+        (the base model's own, symmetric actuators)."""
+        theta_base = np.asarray(theta_base, dtype=float)
+        return np.concatenate([theta_base, theta_base[self._a]])
+
+    def fault_parameters(self, name) -> tuple[str, ...]:
+        """The parameters a fault on `name` changes: a base actuator parameter and its
+        reverse copy; any other just itself."""
+        return (name, self.reverse_names[name]) if name in self.reverse_names else (name,)
+
+    def _split(self, theta):
+        """(forward theta: the base's, theta_r: theta_a replaced by theta_a_rev)."""
+        return _split_parameters(np.asarray(theta, dtype=float), self._a.start, self._a.stop,
+                                 self._rev.start)
+
+    @staticmethod
+    def _parts(xi):
+        """(xi+, xi-, 0)."""
+        return _split_commands(np.asarray(xi, dtype=float))
+
+    # ---------------------------------------------------------------- structure (numpy)
+
+    def w_mass(self, a):
+        return self.base.w_mass(a)
+
+    def coriolis_operator(self, v):
+        return self.base.coriolis_operator(v)
+
+    def w_other(self, v, q, xi):
+        xi_f, xi_r, _ = self._parts(xi)
+        forward = self.base.w_other(v, q, xi_f)
+        m = self.blocks[0].stop  # w_other starts after the mass block
+        reverse = self.base.w_other(v, q, xi_r)[:, self._a.start - m:self._a.stop - m]
+        return np.hstack([forward, reverse])
+
+    def mass_matrix(self, theta):
+        return self.base.mass_matrix(np.asarray(theta, dtype=float)[:self._rev.start])
+
+    def thrust_curve(self, xi):
+        return self.base.thrust_curve(xi)
+
+    # ---------------------------------------------------------------- fast forms
+
+    def acceleration(self, theta, q, v, xi, v_relative=None):
+        forward, reverse = self._split(theta)
+        xi_f, xi_r, zero = self._parts(xi)
+        base = self.base
+        return (np.asarray(base.acceleration(forward, q, v, xi_f, v_relative))
+                + np.asarray(base.acceleration(reverse, q, v, xi_r))
+                - np.asarray(base.acceleration(reverse, q, v, zero)))
+
+    def kinematics(self, q, v):
+        return self.base.kinematics(q, v)
+
+    def relative_velocity(self, q, v, current):
+        return self.base.relative_velocity(q, v, current)
+
+    def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
+        forward, reverse = self._split(theta_hat)
+        xi_f, xi_r, zero = self._parts(xi)
+        base, gain_vector = self.base, np.asarray(gain_vector, dtype=float)
+        r_f = np.asarray(base.nsaid_rates(gain_vector, q, v, xi_f, vhat, forward), dtype=float)
+        r_r = np.asarray(base.nsaid_rates(gain_vector, q, v, xi_r, vhat, reverse), dtype=float)
+        r_0 = np.asarray(base.nsaid_rates(gain_vector, q, v, zero, vhat, reverse), dtype=float)
+        return _combined_rates(r_f, r_r, r_0, self.nv + self._a.start, self.nv + self._a.stop)
+
+    def normalize_q(self, q):
+        return self.base.normalize_q(q)
+
+
+# Small compiled helpers: the wrapper runs at every derivative evaluation of the estimator,
+# where numpy's per-call overhead (a few us per ufunc) would cost more than the kernels.
+@numba.njit(cache=True)
+def _split_commands(xi):
+    forward, reverse = np.zeros_like(xi), np.zeros_like(xi)
+    for j in range(xi.size):
+        if xi[j] > 0.0:
+            forward[j] = xi[j]
+        else:
+            reverse[j] = xi[j]
+    return forward, reverse, np.zeros_like(xi)
+
+
+@numba.njit(cache=True)
+def _split_parameters(theta, a_start, a_stop, p):
+    forward = theta[:p].copy()
+    reverse = theta[:p].copy()
+    reverse[a_start:a_stop] = theta[p:]
+    return forward, reverse
+
+
+@numba.njit(cache=True)
+def _combined_rates(r_f, r_r, r_0, a_start, a_stop):
+    """r_f + (r_r - r_0) on vhat_dot and the laws before the actuators, r_f's actuator
+    laws, then r_r's as the reverse copies' (module docstring)."""
+    n, n_a = r_f.size, a_stop - a_start
+    out = np.empty(n + n_a)
+    for i in range(n):
+        out[i] = r_f[i] + (r_r[i] - r_0[i]) if i < a_start else r_f[i]
+    for k in range(n_a):
+        out[n + k] = r_r[a_start + k]
+    return out
+
+
+def asymmetric(base: VehicleModel) -> AsymmetricActuators:
+    """`base` with forward and reverse actuator coefficients (one wrapper per model)."""
+    cached = _WRAPPED.get(id(base))
+    if cached is None or cached.base is not base:
+        cached = _WRAPPED[id(base)] = AsymmetricActuators(base)
+    return cached
+
+
+_WRAPPED: dict[int, AsymmetricActuators] = {}

@@ -1,0 +1,144 @@
+"""Asymmetric actuators (forward and reverse coefficients per thruster), for both models,
+in numpy and numba alone (no Drake): the tests every model has."""
+
+import numpy as np
+import pytest
+
+from fdi_drake.models import get_model, reference_nsaid_rates
+from fdi_drake.models.asymmetric import AsymmetricActuators, asymmetric
+
+MODELS = ("uuv3dof", "bluerov2_heavy")
+
+
+def random_theta(model, rng):
+    """Random parameters of the wrapped `model` with a well-conditioned, positive-definite
+    mass matrix (each base model's mass block layout), reverse coefficients independent."""
+    theta = rng.normal(size=model.num_parameters)
+    base = model.base
+    if base.name == "uuv3dof":
+        index = base.index
+        theta[[index["m11"], index["m22"], index["m33"]]] = 1.0 + rng.random(3)
+        theta[index["m12"]] = 0.3 * rng.uniform(-1, 1)
+    else:
+        b = rng.normal(size=(base.nv, base.nv))
+        m = b @ b.T / base.nv + np.diag(rng.uniform(0.5, 2.0, base.nv))
+        theta[base.block("M").slice] = [m[i, j] for i in range(base.nv)
+                                        for j in range(i, base.nv)]
+    return theta
+
+
+def random_state(model, rng):
+    q = rng.normal(size=model.nq)
+    if model.nq == 7:
+        q[3:] = rng.normal(size=4)  # a quaternion, not unit: the kernels normalise it
+    return q, rng.normal(size=model.nv), rng.uniform(-1.0, 1.0, size=model.nu)
+
+
+@pytest.fixture(params=MODELS)
+def model(request):
+    return asymmetric(get_model(request.param))
+
+
+def test_names_blocks_components_and_faults(model):
+    base = model.base
+    n_a = base.blocks[-1].stop - base.blocks[-1].start
+    assert model.num_parameters == base.num_parameters + n_a
+    assert model.parameter_names[:base.num_parameters] == base.parameter_names
+    first = base.parameter_names[base.blocks[-1].start]
+    assert model.parameter_names[base.num_parameters] == first + "_rev"
+    assert model.blocks[-1].stop == model.num_parameters  # one actuator block, one gain
+    assert model.gain_names == base.gain_names
+    assert model.fault_parameters(first) == (first, first + "_rev")
+    assert model.fault_parameters(base.parameter_names[0]) == (base.parameter_names[0],)
+    parts = dict(model.component_list)
+    assert parts["t1"] == tuple(dict(base.component_list)["t1"]) + tuple(
+        n + "_rev" for n in dict(base.component_list)["t1"])
+    assert parts["mass"] == tuple(dict(base.component_list)["mass"])
+    assert asymmetric(base) is model  # one wrapper per model
+    np.testing.assert_array_equal(model.theta_true[base.num_parameters:],
+                                  base.theta_true[base.blocks[-1].slice])
+
+
+def test_an_actuator_block_that_is_not_last_is_refused():
+    base = get_model("uuv3dof")
+    with pytest.raises(ValueError, match="actuator block 'G' last"):
+        AsymmetricActuators(base, actuator_block="G")
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_with_equal_coefficients_it_is_the_base_model(model, trial):
+    rng = np.random.default_rng(10 + trial)
+    base = model.base
+    theta = model.with_reverse(model.base.theta_true)
+    q, v, xi = random_state(base, rng)
+    np.testing.assert_allclose(model.acceleration(theta, q, v, xi),
+                               base.acceleration(base.theta_true, q, v, xi), atol=1e-10)
+    vhat = v + 0.1 * rng.normal(size=base.nv)
+    gains = base.gain_vector(base.default_gains)
+    rates = model.nsaid_rates(gains, q, v, xi, vhat, theta)
+    plain = base.nsaid_rates(gains, q, v, xi, vhat, base.theta_true)
+    np.testing.assert_allclose(rates[:base.nv + base.num_parameters - len(model.reverse_names)],
+                               plain[:base.nv + base.num_parameters - len(model.reverse_names)],
+                               rtol=1e-10, atol=1e-10)
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_thrust_by_hand_for_the_3dof(trial):
+    # tau = A+ f(xi+) + A- f(xi-), the 3-DOF's thrust f(xi) = xi |xi| (eq. (22)): with every other
+    # parameter of the acceleration's force at zero speed and level, compare.
+    model = asymmetric(get_model("uuv3dof"))
+    rng = np.random.default_rng(20 + trial)
+    theta = random_theta(model, rng)
+    q, v, xi = np.zeros(3), np.zeros(3), rng.uniform(-1, 1, size=3)
+    a_f = theta[25:34].reshape(3, 3)
+    a_r = theta[34:43].reshape(3, 3)
+    no_thrust = theta.copy()
+    no_thrust[25:] = 0.0
+    force = a_f @ np.maximum(xi, 0) ** 2 - a_r @ np.minimum(xi, 0) ** 2
+    expected = (model.acceleration(no_thrust, q, v, xi)
+                + np.linalg.solve(model.mass_matrix(theta), force))
+    np.testing.assert_allclose(model.acceleration(theta, q, v, xi), expected, atol=1e-10)
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_acceleration_is_in_the_nullspace_of_the_regressor(model, trial):
+    rng = np.random.default_rng(30 + trial)
+    theta = random_theta(model, rng)
+    q, v, xi = random_state(model, rng)
+    vdot = model.acceleration(theta, q, v, xi)
+    np.testing.assert_allclose(model.regressor(vdot, v, q, xi) @ theta, 0.0, atol=1e-9)
+    # ... and the base model's actuator columns are the sum of the two parts'
+    base_w = model.base.regressor(vdot, v, q, xi)
+    w = model.regressor(vdot, v, q, xi)
+    a = model.base.blocks[-1].slice
+    np.testing.assert_allclose(w[:, a] + w[:, model.base.num_parameters:], base_w[:, a],
+                               atol=1e-12)
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_composed_nsaid_rates_equal_the_reference(model, trial):
+    rng = np.random.default_rng(40 + trial)
+    theta_hat = random_theta(model, rng)
+    q, v, xi = random_state(model, rng)
+    vhat = v + 0.1 * rng.normal(size=model.nv)
+    gains = rng.uniform(0.1, 10.0, size=len(model.gain_names))
+    fast = model.nsaid_rates(gains, q, v, xi, vhat, theta_hat)
+    reference = reference_nsaid_rates(model, gains, q, v, xi, vhat, theta_hat)
+    np.testing.assert_allclose(fast, reference, rtol=1e-9, atol=1e-9)
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_lyapunov_rate_is_minus_alpha_dv_m_dv(model, trial):
+    # eq. (33) on a plant with asymmetric thrust: Vdot = -alpha dv^T M dv.
+    rng = np.random.default_rng(50 + trial)
+    theta, theta_hat = random_theta(model, rng), random_theta(model, rng)
+    q, v, xi = random_state(model, rng)
+    vhat = v + rng.normal(size=model.nv)
+    gains = rng.uniform(0.2, 5.0, size=len(model.gain_names))
+    rates = model.nsaid_rates(gains, q, v, xi, vhat, theta_hat)
+    vdot = model.acceleration(theta, q, v, xi)
+    dv = vhat - v
+    m = model.mass_matrix(theta)
+    gamma = model.gamma_per_parameter(dict(zip(model.gain_names, gains)))
+    v_dot = dv @ m @ (rates[:model.nv] - vdot) + (theta_hat - theta) @ (rates[model.nv:] / gamma)
+    np.testing.assert_allclose(v_dot, -gains[0] * dv @ m @ dv, rtol=1e-8, atol=1e-8)
