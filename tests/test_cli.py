@@ -1,5 +1,6 @@
 """The command line: runs, outputs, and one-line errors for a user's mistakes."""
 
+import dataclasses
 import json
 import os
 import subprocess
@@ -63,6 +64,32 @@ def test_short_run_writes_every_output(tmp_path):
 def test_quiet_run_prints_nothing(tmp_path):
     result = cli("run", write(tmp_path, "duration: 2\n"), "--out", tmp_path / "o", "--quiet")
     assert result.returncode == 0 and result.stderr == ""
+
+
+def test_trial_run_with_its_own_seed_and_without_faults(tmp_path):
+    # A healthy trial log (calibrate --logs): the faults removed, the noise of seed 1003.
+    from fdi_drake.app.run import simulate
+    from fdi_drake.app.scenario import load_scenario, with_seed
+
+    text = ("duration: 4\nsensors: {noise_std: {v: [0.01, 0.01, 0.01]}}\n"
+            "faults: [{time: 1, scale: {a11: 0.5}}]\n")
+    scenario = write(tmp_path, text)
+    out = tmp_path / "trial"
+    result = cli("run", scenario, "--out", out, "--quiet", "--seed", "1003", "--without-faults")
+    assert result.returncode == 0, result.stderr
+    trial = np.load(out / "logs.npz")
+    a11 = PARAMETER_NAMES.index("a11")
+    assert np.all(trial["theta_pa"][:, a11] == 5.0)  # no fault
+    written = (out / "scenario.yaml").read_text()
+    assert "seed: 1003" in written and "faults: []" in written
+    healthy = dataclasses.replace(load_scenario(scenario), faults=[])
+    expected = simulate(with_seed(healthy, 1003)).logs["v_measured"][1]
+    np.testing.assert_array_equal(trial["v_measured"], expected)  # seed 1003's noise
+    assert not np.array_equal(expected, simulate(healthy).logs["v_measured"][1])  # not 1's
+    for bad in ("-1", "x"):
+        result = cli("run", scenario, "--out", tmp_path / "bad", "--seed", bad)
+        assert result.returncode == 2 and "--seed" in result.stderr
+        assert len(result.stderr.strip().splitlines()) == 1 and not (tmp_path / "bad").exists()
 
 
 BAD_SCENARIOS = [

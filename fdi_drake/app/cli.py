@@ -1,12 +1,13 @@
 """The command line: ``fdi-drake run SCENARIO.yaml --out DIR`` and friends."""
 
 import argparse
+import dataclasses
 import sys
 import tempfile
 from pathlib import Path
 
 from .engine import EngineError
-from .scenario import ScenarioError, load_scenario, scenario_warnings, validate
+from .scenario import ScenarioError, load_scenario, scenario_warnings, validate, with_seed
 
 EXIT_USAGE = 2      # the user's mistake: bad scenario, bad arguments
 EXIT_FAILED = 1     # the run itself failed (diverged); what it logged is still written
@@ -22,6 +23,17 @@ def _number(text, option):
         return float(text)
     except ValueError:
         raise UsageError(f"{option}: expected a number, got {text!r}") from None
+
+
+def _seed(text, option):
+    """A seed given on the command line: an integer >= 0, or a UsageError naming it."""
+    try:
+        seed = int(text)
+    except ValueError:
+        raise UsageError(f"{option}: expected an integer >= 0, got {text!r}") from None
+    if seed < 0:
+        raise UsageError(f"{option}: expected an integer >= 0, got {text!r}")
+    return seed
 
 
 def _check_out_dir(path):
@@ -48,6 +60,10 @@ def _check_out_dir(path):
 
 def cmd_run(args):
     scenario = load_scenario(args.scenario)
+    if args.seed is not None:  # a trial run: its own sensor noise and current
+        scenario = with_seed(scenario, _seed(args.seed, "--seed"))
+    if args.without_faults:  # a healthy trial log (calibrate --logs)
+        scenario = dataclasses.replace(scenario, faults=[])
     out = _check_out_dir(args.out)
     for note in scenario_warnings(scenario, args.scenario):
         print(f"fdi-drake: warning: {note}", file=sys.stderr)
@@ -381,6 +397,12 @@ def make_parser():
     run.add_argument("scenario", help="scenario YAML file")
     run.add_argument("--out", required=True, help="output folder")
     run.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    run.add_argument("--seed", metavar="N",
+                     help="seed of the sensor noise and the current (sensors.seed and "
+                          "current.seed; default: the scenario's): a trial run")
+    run.add_argument("--without-faults", action="store_true",
+                     help="remove the scenario's faults: a healthy trial log for "
+                          "calibrate --logs")
     run.set_defaults(func=cmd_run)
     analyze = sub.add_parser("analyze", help="FDI on a recorded log of q, v and commands "
                                              "(CSV or a run's logs.npz)")
