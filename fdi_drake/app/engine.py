@@ -10,10 +10,12 @@ the task, so it is the same serially, on a local cluster and in any order.
 
 - by default on a Dask distributed ``LocalCluster`` of worker processes started for the
   campaign (``workers`` of them, default ``os.cpu_count()``, one thread each, no
-  dashboard, quiet logs), shut down at the end;
+  dashboard, quiet logs), shut down at the end; spawned from this process, the workers
+  import with its ``sys.path`` (a model's module found here is found there);
 - with ``scheduler=ADDRESS`` on an existing Dask cluster (``dask scheduler`` and
   ``dask worker ADDRESS`` on the machines; every worker needs fdi_drake and Drake
-  importable); an unreachable scheduler is an :class:`EngineError`;
+  importable, and the package of a model from outside fdi_drake: the workers resolve the
+  scenario's ``model:`` again); an unreachable scheduler is an :class:`EngineError`;
 - with ``workers=1`` (and no scheduler) serially in this process, without Dask: the
   cheapest way to run a few tasks, and what a debugger can step into.
 

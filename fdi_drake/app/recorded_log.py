@@ -166,16 +166,15 @@ def _is_float(text):
 
 
 def _other_model(header, model):
-    """The name of a registered model whose columns `header` has, if not `model`."""
-    from fdi_drake.models import MODELS, get_model
-    for name in MODELS:
-        if name == model.name:
-            continue
+    """The name of an installed model (built-in or entry point) whose columns `header`
+    has, if not `model`."""
+    from fdi_drake.models import ModelError, get_model, model_names
+    for name in model_names():
         try:
             other = get_model(name)
-        except Exception:  # a model that fails to import is no hint
+        except ModelError:  # a model that fails to import is no hint
             continue
-        if all(c in header for c in column_names(other)):
+        if other is not model and all(c in header for c in column_names(other)):
             return name
     return None
 

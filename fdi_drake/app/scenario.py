@@ -5,11 +5,13 @@ A scenario is a YAML mapping loaded into the :class:`Scenario` dataclass with
 (or ``{}``) is the paper's study without faults. See ``scenarios/paper_3dof.yaml``
 for every knob written out.
 
-``model:`` names the vehicle (``fdi_drake.models.MODELS``, default ``uuv3dof``); the
-rest is checked against it: parameter names (faults, overrides, tolerances), the gains
-(``alpha``, ``gamma_<block>`` per parameter block, the robust terms), and the lengths of
-the lists (inputs: one per command; sensor channels: its q and v; the current's
-components), whose defaults also come from the model (`scenario_schema`).
+``model:`` names the vehicle (default ``uuv3dof``): a built-in model, an installed
+package's (entry point group ``fdi_drake.models``), or ``package.module:NAME``
+(``fdi_drake.models.registry``); the rest is checked against it: parameter names
+(faults, overrides, tolerances), the gains (``alpha``, ``gamma_<block>`` per parameter
+block, the robust terms), and the lengths of the lists (inputs: one per command; sensor
+channels: its q and v; the current's components), whose defaults also come from the
+model (`scenario_schema`).
 
 Error handling is the point of this module: every mistake in a scenario raises
 :class:`ScenarioError`, whose ``str()`` is a single line of the form
@@ -38,7 +40,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from ..fdi.ekf import parameter_scales
 from ..fdi.nsaid import NsAidGains
-from ..models import DEFAULT_MODEL, MODELS, get_model
+from ..models import DEFAULT_MODEL, ModelError, UnknownModel, get_model
 from .yamlcheck import CheckError, Failure, Walker, parse_yaml, suggest
 
 #: Mirrors ``fdi_drake.fdi.isolation.METHODS`` (hard-coded to avoid an import cycle).
@@ -290,7 +292,7 @@ class Integrator:
 class Scenario:
     """One simulation study. All fields default to the paper's study."""
 
-    model: str = DEFAULT_MODEL  # a name in fdi_drake.models.MODELS
+    model: str = DEFAULT_MODEL  # built-in, entry point (fdi-drake models) or package.module:NAME
     duration: float = 3600.0  # s
     true_parameters: dict[str, float] = field(default_factory=dict)  # on the model's theta_true
     initial_estimate: dict[str, float] = field(default_factory=dict)  # on its initial estimate
@@ -478,9 +480,14 @@ def _walker(model, **settings):
 
 
 def _check_model_name(name, error):
-    if not isinstance(name, str) or name not in MODELS:
-        raise error("model", f"unknown model {name!r}{suggest(name, MODELS)} "
-                             f"(choose from {', '.join(MODELS)})")
+    """ScenarioError unless `name` leads to a VehicleModel (importing its module)."""
+    try:
+        get_model(name)
+    except UnknownModel as e:
+        raise error("model", str(UnknownModel(name, e.choices,
+                                              suggest(name, e.choices)))) from None
+    except ModelError as e:  # "model 'x': ..." is said once by the field path
+        raise error("model", str(e).removeprefix("model ")) from None
 
 
 #: Most subsets (sum over k <= k_max of C(n, k)) the exhaustive search may test per
@@ -520,7 +527,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     schema = scenario_schema(scenario.model)
     if not isinstance(scenario.gains, schema.__dataclass_fields__["gains"].type):
         raise error("gains", f"these are not {model.name}'s gains (make the scenario with "
-                             f"new_scenario({model.name!r}))")
+                             f"new_scenario({scenario.model!r}))")
 
     s = scenario
 

@@ -53,6 +53,7 @@ def summarize(scenario, logs, wall_time_s, error=None):
     names = scenario.vehicle().parameter_names
     summary = {
         "scenario": scenario.name,
+        "model": scenario.model,
         "parameter_names": list(names),
         "nominal": logs["theta_nominal"][1][-1].tolist() if len(theta_hat) else [],
         "final_estimate": theta_hat[-1].tolist() if len(theta_hat) else [],

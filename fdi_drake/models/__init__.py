@@ -1,28 +1,10 @@
-"""Vehicle models: one folder each, registered here by their scenario ``model:`` name."""
+"""Vehicle models: one folder each for the built-in ones, and models from other packages
+(entry points in the group ``fdi_drake.models``, or ``package.module:NAME``): `registry`."""
 
 from .base import ParameterBlock, VehicleModel, reference_nsaid_rates
+from .registry import (DEFAULT_MODEL, ENTRY_POINT_GROUP, MODELS, ModelError, ModelSource,
+                       UnknownModel, find_model, get_model, model_names)
 
-#: model name -> "module:attribute" of its VehicleModel instance (imported on first use).
-MODELS = {
-    "uuv3dof": "fdi_drake.models.uuv3dof:MODEL",
-    "bluerov2_heavy": "fdi_drake.models.bluerov2_heavy:MODEL",
-}
-DEFAULT_MODEL = "uuv3dof"
-
-
-class UnknownModel(KeyError):
-    pass
-
-
-def get_model(name: str = DEFAULT_MODEL) -> VehicleModel:
-    """The registered model `name` (``UnknownModel`` naming the choices otherwise)."""
-    import importlib
-    try:
-        module, attribute = MODELS[name].split(":")
-    except KeyError:
-        raise UnknownModel(f"unknown model {name!r} (choose from {', '.join(MODELS)})") from None
-    return getattr(importlib.import_module(module), attribute)
-
-
-__all__ = ["MODELS", "DEFAULT_MODEL", "ParameterBlock", "UnknownModel", "VehicleModel",
-           "get_model", "reference_nsaid_rates"]
+__all__ = ["DEFAULT_MODEL", "ENTRY_POINT_GROUP", "MODELS", "ModelError", "ModelSource",
+           "ParameterBlock", "UnknownModel", "VehicleModel", "find_model", "get_model",
+           "model_names", "reference_nsaid_rates"]

@@ -26,8 +26,11 @@ symmetry of M: dv^T M(dtheta) psi2 = psi2^T M(dtheta) dv).
 `reference_nsaid_rates` writes them with numpy from the structure; a model's
 `nsaid_rates` is the fast (compiled) form of the same, and tests check the two agree.
 
-A new model is one folder under ``fdi_drake/models/`` with a subclass of `VehicleModel`
-filling in the attributes and methods below, registered in ``fdi_drake.models.MODELS``.
+A new model is a subclass of `VehicleModel` filling in the attributes and methods below,
+and an instance of it that a scenario's ``model:`` names (``fdi_drake.models.registry``):
+in the user's own package, declared as an entry point in the group ``fdi_drake.models``
+or named by its module path ``package.module:NAME``; a built-in one is a folder under
+``fdi_drake/models/`` listed in ``fdi_drake.models.MODELS``.
 """
 
 import math
