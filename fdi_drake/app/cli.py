@@ -164,6 +164,27 @@ def cmd_diagram(args):
     return 0
 
 
+def cmd_models(args):
+    """One line per model: its name, where it comes from, nq nv nu and its number of
+    parameters (or why it does not load)."""
+    from ..models.registry import ModelError, find_model, installed_models, load_model
+
+    if args.names:  # the ones named, each checked as a scenario's model: would be
+        try:
+            rows = [(s, load_model(s), None) for s in map(find_model, args.names)]
+        except ModelError as e:
+            raise UsageError(str(e)) from None
+    else:
+        rows = installed_models()
+    names = max(len(source.name) for source, _, _ in rows)
+    origins = max(len(source.describe()) for source, _, _ in rows)
+    for source, model, problem in rows:
+        what = problem or (f"nq {model.nq}  nv {model.nv}  nu {model.nu}  "
+                           f"{model.num_parameters} parameters")
+        print(f"{source.name:<{names}}  {source.describe():<{origins}}  {what}")
+    return 0
+
+
 def cmd_isolability(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
@@ -402,6 +423,11 @@ def make_parser():
     diagram.add_argument("--out", default="diagrams", help="output folder (default: diagrams)")
     diagram.add_argument("--name", default="paper_3dof", help="file stem (default: paper_3dof)")
     diagram.set_defaults(func=cmd_diagram)
+    models = sub.add_parser("models", help="the models a scenario can name: built-in, "
+                                           "from installed packages, or package.module:NAME")
+    models.add_argument("names", nargs="*", metavar="MODEL",
+                        help="models to check and describe (default: every installed one)")
+    models.set_defaults(func=cmd_models)
     iso = sub.add_parser("isolability",
                          help="campaign: which single-parameter faults each method isolates")
     iso.add_argument("scenario", help="scenario YAML file (its faults are replaced)")
