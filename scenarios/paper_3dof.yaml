@@ -3,7 +3,7 @@
 # empty file gives exactly this study (minus the faults below).
 
 name: paper_3dof
-model: uuv3dof          # the vehicle model (fdi_drake.models.MODELS); the default
+model: uuv3dof          # the vehicle model (`fdi-drake models` lists them); the default
 duration: 3600.0        # s, simulated time
 log_period: 0.1         # s, sampling period of the logs
 seed: 0                 # for reproducibility of any random parts
