@@ -3,6 +3,7 @@
 import dataclasses
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -151,7 +152,9 @@ def test_diverging_bluerov2_ekf_stops_with_a_one_line_error(tmp_path):
                  "--quiet")
     assert result.returncode == 1
     assert "Traceback" not in result.stderr
-    assert "EKF estimate is not finite at t =" in result.stderr.strip().splitlines()[-1]
+    # the update's check or the derivative's, whichever meets the blown-up estimate first
+    assert re.search(r"EKF (estimate|state) is not finite at t =",
+                     result.stderr.strip().splitlines()[-1])
 
 
 def test_singular_initial_mass_estimate_is_reported(tmp_path, capsys):
