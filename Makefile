@@ -1,5 +1,11 @@
 # fdi-drake: `make run` sets up and runs the paper's study; `make test` sets up and runs
 # the tests. Both create the virtual environment (.venv) when it is missing.
+#
+# Two kinds of targets: those that run a study (run, run-bluerov2, run-bluerov2-noisy)
+# write only into results/ (gitignored), so the tree stays clean; those that re-make
+# committed files (diagram, docs-*, isolability*, calibrate*, montecarlo*, baselines*,
+# sweep, noisy-docs) write into diagrams/ or docs/, and `git diff` then shows what changed.
+# tests/test_makefile.py checks the first kind.
 
 PYTHON_FOR_VENV := $(shell tools/find-python)
 VENV := .venv
@@ -9,7 +15,8 @@ STAMP := $(VENV)/.installed
 .PHONY: venv run test test-fast diagram isolability bench clean calibrate montecarlo baselines \
 	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
 	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
-	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled
+	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled \
+	docs-paper docs-bluerov2 docs-bluerov2-noisy
 
 venv: $(STAMP)
 
@@ -22,14 +29,20 @@ $(STAMP): pyproject.toml
 run: venv
 	$(VENV)/bin/fdi-drake run scenarios/paper_3dof.yaml --out results/paper_3dof
 
+# The README's figures of the paper's study (docs/*.png), from `make run`'s results.
+docs-paper: run
+	cp results/paper_3dof/velocity_errors.png results/paper_3dof/parameter_estimates.png \
+		results/paper_3dof/isolation_flags.png docs/
+
 test: venv
 	$(PY) -m pytest -q
 
 test-fast: venv
 	$(PY) -m pytest -q -m "not slow"
 
+# diagrams/paper_3dof.dot and .svg (named after the scenario's `name`).
 diagram: venv
-	$(VENV)/bin/fdi-drake diagram scenarios/paper_3dof.yaml --out diagrams --name paper_3dof
+	$(VENV)/bin/fdi-drake diagram scenarios/paper_3dof.yaml --out diagrams
 
 # Re-makes docs/isolability/ (the README's table); a slow test checks it is current.
 isolability: venv
@@ -85,13 +98,16 @@ clean:
 	rm -rf $(VENV) results
 
 # The 6-DOF BlueROV2 Heavy study (README, "The 6-DOF study"). run-bluerov2 writes
-# results/bluerov2 and copies its figures and diagram to docs/bluerov2/.
+# results/bluerov2; docs-bluerov2 runs it and copies its figures and diagram to
+# docs/bluerov2/ (the noisy study likewise: run-bluerov2-noisy, docs-bluerov2-noisy).
 ROV := scenarios/bluerov2_heavy.yaml
 ROV_NOISY := scenarios/bluerov2_heavy_noisy.yaml
 ROV_SAMPLED := scenarios/bluerov2_heavy_sampled.yaml
 
 run-bluerov2: venv
 	$(FDI) run $(ROV) --out results/bluerov2
+
+docs-bluerov2: run-bluerov2
 	cp results/bluerov2/velocity_errors.png results/bluerov2/parameter_estimates.png \
 		results/bluerov2/isolation_flags.png results/bluerov2/diagram.svg docs/bluerov2/
 
@@ -107,6 +123,8 @@ montecarlo-bluerov2-sampled: venv
 
 run-bluerov2-noisy: venv
 	$(FDI) run $(ROV_NOISY) --out results/bluerov2_noisy
+
+docs-bluerov2-noisy: run-bluerov2-noisy
 	cp results/bluerov2_noisy/velocity_errors.png results/bluerov2_noisy/parameter_estimates.png \
 		results/bluerov2_noisy/isolation_flags.png docs/bluerov2/noisy/
 

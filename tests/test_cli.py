@@ -144,6 +144,43 @@ def test_diagram_command_writes_dot_and_svg(tmp_path):
         assert (tmp_path / "d.svg").read_text().lstrip().startswith("<?xml")
 
 
+def test_diagram_is_named_after_the_scenario_and_written_only_into_out(tmp_path, capsys,
+                                                                      monkeypatch):
+    # Issue 18: a default stem (paper_3dof) overwrote the paper's committed diagram.
+    monkeypatch.chdir(tmp_path)
+    named = write(tmp_path, "name: my study\nduration: 10\n", "named.yaml")
+    unnamed = write(tmp_path, "duration: 10\n", "unnamed.yaml")
+    before = sorted(tmp_path.iterdir())
+    out = tmp_path / "out"
+    assert main(["diagram", str(named), "--out", str(out)]) == 0
+    assert main(["diagram", str(unnamed), "--out", str(out)]) == 0
+    assert main(["diagram", str(unnamed), "--out", str(out), "--name", "chosen"]) == 0
+    assert main(["diagram", "--out", str(out)]) == 0  # the default scenario: its model
+    assert sorted(tmp_path.iterdir()) == sorted(before + [out])
+    assert {p.stem for p in out.iterdir()} == {"my_study", "unnamed", "chosen", "uuv3dof"}
+    assert all(p.suffix in (".dot", ".svg") for p in out.iterdir())
+    assert "digraph" in (out / "my_study.dot").read_text()
+    capsys.readouterr()
+    assert main(["diagram", str(unnamed), "--out", str(out), "--name", "../up"]) == 2
+    assert capsys.readouterr().err == ("fdi-drake: error: --name: '../up' is not a plain "
+                                       "file stem\n")
+    assert not (tmp_path / "up.dot").exists()
+
+
+def test_diagram_needs_out(tmp_path):
+    result = cli("diagram", cwd=tmp_path)
+    assert result.returncode == 2 and "--out" in result.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_version_is_the_package_version():
+    import tomllib
+
+    version = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    result = cli("--version")
+    assert result.returncode == 0 and result.stdout == f"fdi-drake {version}\n"
+
+
 # Issue 7, "also found": caught before simulating, one line, exit 2, nothing written.
 @pytest.mark.parametrize("text, detail", [
     ("isolation: {k_max: 40}\n", "isolation.k_max: must be <= 33"),

@@ -1,6 +1,7 @@
 """The command line: ``fdi-drake run SCENARIO.yaml --out DIR`` and friends."""
 
 import argparse
+import re
 import sys
 import tempfile
 from pathlib import Path
@@ -148,18 +149,32 @@ def cmd_export(args):
     return 0
 
 
+def diagram_stem(scenario, source):
+    """The file stem of a scenario's diagram: its `name`, else its file's stem, else the
+    default model's name; characters other than letters, digits, '.', '-' and '_' as '_'
+    (so a name cannot reach outside --out)."""
+    stem = scenario.name or (Path(source).stem if source else scenario.model)
+    stem = re.sub(r"[^\w.-]+", "_", stem).lstrip(".")
+    return stem or scenario.model
+
+
 def cmd_diagram(args):
     scenario = load_scenario(args.scenario) if args.scenario else None
     out = _check_out_dir(args.out)
     from ..systems.diagram import build_fdi_diagram
+    from .output import staged_folder
     from .run import render_diagram
     from .scenario import Scenario
 
-    out.mkdir(parents=True, exist_ok=True)
-    fdi = build_fdi_diagram(scenario or Scenario())
-    svg = render_diagram(fdi.diagram, out, stem=args.name)
-    print(f"fdi-drake: wrote {out / (args.name + '.dot')}"
-          + (f" and {out / (args.name + '.svg')}" if svg else " (no Graphviz 'dot': no SVG)"),
+    scenario = scenario or Scenario()
+    stem = args.name if args.name is not None else diagram_stem(scenario, args.scenario)
+    if not stem or Path(stem).name != stem or stem.startswith("."):
+        raise UsageError(f"--name: {stem!r} is not a plain file stem")
+    fdi = build_fdi_diagram(scenario)
+    with staged_folder(out) as folder:
+        svg = render_diagram(fdi.diagram, folder, stem=stem)
+    print(f"fdi-drake: wrote {out / (stem + '.dot')}"
+          + (f" and {out / (stem + '.svg')}" if svg else " (no Graphviz 'dot': no SVG)"),
           file=sys.stderr)
     return 0
 
@@ -371,11 +386,21 @@ def cmd_calibrate(args):
     return 0
 
 
+def _version():
+    """The installed package's version (its metadata: pyproject.toml's `version`)."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("fdi-drake")
+    except PackageNotFoundError:  # run from a source tree that was never installed
+        return "(not installed: version unknown)"
+
+
 def make_parser():
     parser = argparse.ArgumentParser(
         prog="fdi-drake",
         description="Model-based fault detection and isolation (NS-AID, MB-FD, QS-FI) "
                     "on Drake diagrams.")
+    parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="simulate a scenario and write its results")
     run.add_argument("scenario", help="scenario YAML file")
@@ -399,8 +424,9 @@ def make_parser():
     export.set_defaults(func=cmd_export)
     diagram = sub.add_parser("diagram", help="render the FDI diagram (Graphviz source and SVG)")
     diagram.add_argument("scenario", nargs="?", help="scenario YAML (default: the paper's)")
-    diagram.add_argument("--out", default="diagrams", help="output folder (default: diagrams)")
-    diagram.add_argument("--name", default="paper_3dof", help="file stem (default: paper_3dof)")
+    diagram.add_argument("--out", required=True, help="output folder")
+    diagram.add_argument("--name", help="file stem (default: the scenario's name, else its "
+                                        "file's stem)")
     diagram.set_defaults(func=cmd_diagram)
     iso = sub.add_parser("isolability",
                          help="campaign: which single-parameter faults each method isolates")
