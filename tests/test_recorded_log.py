@@ -1,5 +1,7 @@
 """Recorded logs: CSV/npz reading, the one-line errors, and the playback interpolation."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -76,6 +78,17 @@ def test_bad_csv_is_one_line_naming_the_problem(tmp_path, edit, message):
         read_log(path, MODEL)
     text = str(info.value)
     assert message in text and "\n" not in text and str(path) in text
+
+
+@pytest.mark.parametrize("rows", ["", "\n\n"])
+def test_header_only_csv_is_the_one_line_error_without_a_warning(tmp_path, rows):
+    path = tmp_path / "header.csv"
+    path.write_text(", ".join(column_names(MODEL)) + "\n" + rows)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # numpy's "input contained no data" would raise
+        with pytest.raises(LogError) as info:
+            read_log(path, MODEL)
+    assert str(info.value) == f"{path}: 0 sample(s); at least 2 are needed"
 
 
 def test_log_of_another_model_is_named(tmp_path):

@@ -13,6 +13,7 @@ another model), so the command can print it and exit 2 before writing anything.
 """
 
 import csv
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -120,8 +121,10 @@ def read_csv(path, model) -> RecordedLog:
         raise LogError(f"{src}: missing column(s) {shown} for model {model.name}{hint}")
     columns = [header.index(c) for c in wanted]
     try:  # numpy's C parser: a day-long log (10^6 rows) in bounded memory
-        data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=columns, ndmin=2,
-                          dtype=float)
+        with warnings.catch_warnings():  # no rows: _check says so, in one line
+            warnings.filterwarnings("ignore", "loadtxt: input contained no data")
+            data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=columns, ndmin=2,
+                              dtype=float)
         widths_ok = True
     except ValueError:
         data, widths_ok = None, False
