@@ -242,7 +242,36 @@ ERROR_CASES = [
      ["isolation.zero_floors.m12", ">= 0"]),
     ("average_window_negative", "isolation: {average_window: -1}\n",
      ["isolation.average_window", ">= 0"]),
+    # Issue 18: a duration far beyond memory; a fault that changes nothing.
+    ("duration_unreasonable", "duration: 1.0e12\n",
+     ["duration: 1e+12 s at log_period 0.1 s is 1e+13 log samples", "1.7e+06 GB",
+      "at most 1e+08", "lengthen log_period", "line 1"]),
+    ("log_samples_unreasonable", "duration: 1.0e6\nlog_period: 0.001\n",
+     ["duration", "1e+09 log samples", "170 GB"]),
+    ("fault_scales_a_zero", "faults:\n  - time: 10\n    scale: {a13: 2.0}\n",
+     ["faults[0].scale", "a13 is 0 in the plant at 10 s", "use offset: {a13: ...}", "line 3"]),
+    ("fault_scales_zeros", "faults: [{time: 10, scale: {a13: 2.0, m12: 3.0, a11: 1.0}}]\n",
+     ["faults[0].scale", "a13, m12 are 0 in the plant"]),
+    ("fault_scales_a_zeroed_true_value", "true_parameters: {a11: 0}\n"
+                                         "faults: [{time: 10, scale: {a11: 0.5}}]\n",
+     ["faults[0].scale", "a11 is 0 in the plant at 10 s"]),
+    ("fault_scales_what_an_earlier_fault_zeroed",
+     "faults:\n  - {time: 20, scale: {a11: 0.5}}\n  - {time: 5, scale: {a11: 0}}\n",
+     ["faults[0].scale", "a11 is 0 in the plant at 20 s"]),
 ]
+
+
+def test_long_runs_and_faults_on_zeros_that_are_allowed():
+    # 1e8 log samples: the limit itself (1e7 s at 0.1 s, 1e8 s at 1 s).
+    assert load_scenario_text("duration: 1.0e7\n").duration == 1e7
+    assert load_scenario_text("duration: 1.0e8\nlog_period: 1\n").duration == 1e8
+    # A column of A scaled whole (a21 = 0 in the paper's plant): its non-zero entries change.
+    assert load_scenario_text("faults: [{time: 10, scale: {a11: 0.5, a21: 0.5}}]\n")
+    # An offset first makes a zero parameter something a later fault can scale; a scale
+    # of 1 is no change asked for.
+    text = "faults: [{time: 30, scale: {a13: 2.0}}, {time: 20, offset: {a13: 0.1}}]\n"
+    assert load_scenario_text(text).faults[0].scale == {"a13": 2.0}
+    assert load_scenario_text("faults: [{time: 10, scale: {a13: 1.0}}]\n")
 
 
 def test_largest_searches_that_are_allowed():

@@ -49,6 +49,13 @@ NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
 ESTIMATOR_METHODS: tuple[str, ...] = ("nsaid", "rls", "ekf")
 #: Choices of ``detection.statistic``.
 DETECTION_STATISTICS: tuple[str, ...] = ("instantaneous", "rms", "cusum")
+#: At most this many log samples (duration / log_period) a run: the summary reads the
+#: detection and isolation logs whole, ~170 B a sample (README, "Memory": 392 MB at 1 h,
+#: 532 MB at 24 h, at 0.1 s), so 1e8 samples (1e7 s, 116 days, at 0.1 s) are ~17 GB and
+#: ~6 h of wall time at ~450 simulated s per wall s: more is a typo, not a study.
+MAX_LOG_SAMPLES = 1e8
+BYTES_PER_LOG_SAMPLE = 170
+
 #: The model a scenario names by default (its schema is the classes below as written).
 _DEFAULT = get_model(DEFAULT_MODEL)
 
@@ -542,6 +549,13 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     if s.log_period > s.duration:  # the detector samples at log_period: never, then
         raise error("log_period", f"must be <= duration ({s.duration:g} s), got "
                                   f"{s.log_period:g}")
+    samples = s.duration / s.log_period
+    if samples > MAX_LOG_SAMPLES:
+        raise error("duration", f"{s.duration:g} s at log_period {s.log_period:g} s is "
+                                f"{samples:.3g} log samples, ~"
+                                f"{samples * BYTES_PER_LOG_SAMPLE / 1e9:.3g} GB of memory (at "
+                                f"most {MAX_LOG_SAMPLES:.0e} samples): shorten the run or "
+                                f"lengthen log_period")
     non_negative("seed", s.seed)
 
     positive("gains.alpha", s.gains.alpha)
@@ -586,6 +600,21 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     for i, fault in enumerate(s.faults):
         non_negative(f"faults[{i}].time", fault.time)
         non_negative(f"faults[{i}].ramp", fault.ramp)
+    # A scale whose every parameter is 0 then is a silent no-op (a column of A scaled
+    # whole, zeros included, is not: its non-zero entries change).
+    theta = s.theta_true()  # as the faults leave it, in time order (fdi.faults)
+    for i, fault in sorted(enumerate(s.faults), key=lambda pair: pair[1].time):
+        scaled = [n for n, factor in fault.scale.items() if factor != 1.0]
+        if scaled and all(theta[model.index[n]] == 0.0 for n in scaled):
+            names = ", ".join(scaled)
+            raise error(f"faults[{i}].scale", f"{names} {'is' if len(scaled) == 1 else 'are'} "
+                                              f"0 in the plant at {fault.time:g} s, so "
+                                              f"scaling does nothing: use offset: "
+                                              f"{{{scaled[0]}: ...}} (it adds)")
+        for name, factor in fault.scale.items():
+            theta[model.index[name]] *= factor
+        for name, value in fault.offset.items():
+            theta[model.index[name]] += value
 
     positive("detection.velocity_error_threshold", s.detection.velocity_error_threshold)
     positive("detection.nominal_error_threshold", s.detection.nominal_error_threshold)
