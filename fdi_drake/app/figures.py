@@ -4,12 +4,16 @@ most 20 000 points each, so a day-long run plots in bounded memory)."""
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.ticker import MaxNLocator
 
 from ..fdi.detection import DETECTION_FIELDS
 from ..fdi.isolation import UNEXPLAINED
 from .logstore import decimated, distinct_rows
 
 FIGURES = ("velocity_errors.png", "parameter_estimates.png", "isolation_flags.png")
+
+#: The unit of a velocity (generalised: linear and angular channels) and of its errors.
+VELOCITY_UNIT = "m/s, rad/s"
 
 
 def _fault_lines(ax, scenario):
@@ -29,7 +33,7 @@ def figure_velocity_errors(scenario, logs):
         for j, label in enumerate(labels):
             ax.plot(t, data[:, j], lw=0.6, label=label)
         ax.set_title(title, fontsize=10)
-        ax.set_ylabel("velocity error")
+        ax.set_ylabel(f"velocity error ({VELOCITY_UNIT})")
         _fault_lines(ax, scenario)
     axes[0].legend(loc="upper right", fontsize=8, ncol=min(len(labels), 6))
     ts, signals = decimated(logs, "fault_signals")
@@ -50,7 +54,10 @@ def figure_velocity_errors(scenario, logs):
             ax.axvline(onset, color=color, lw=1.2, alpha=0.7)
     _fault_lines(ax, scenario)
     ax.set_ylim(1e-6, None)
-    ax.set_ylabel("fault signal")
+    # The paper's norms keep the velocity's units; rms and cusum run on residuals divided
+    # by each channel's noise level (fdi.detection): numbers without a unit.
+    ax.set_ylabel(f"fault signal ({VELOCITY_UNIT})" if d.statistic == "instantaneous"
+                  else "fault signal (normalised, no unit)")
     ax.set_xlabel("time (s)")
     ax.set_title("MB-FD signals, thresholds (dashed) and detection onsets (solid)", fontsize=10)
     ax.legend(loc="lower right", fontsize=8, ncol=3)
@@ -116,6 +123,8 @@ def figure_parameter_estimates(scenario, logs):
                      fontsize=10 if not split else 9)
         ax.legend(fontsize=6, ncol=3 if not split else 4, loc="best")
         _fault_lines(ax, scenario)
+    for ax in axes.T.ravel()[:len(panels)]:  # scaled onto theta: each parameter's own unit
+        ax.set_ylabel("value (each parameter's own unit)", fontsize=8)
     for ax in axes[-1]:
         ax.set_xlabel("time (s)")
     fig.suptitle("normalised parameter estimates (solid) and "
@@ -144,6 +153,7 @@ def figure_isolation_flags(scenario, logs):
     image = ax.imshow(flags, aspect="auto", interpolation="nearest", cmap=cmap, norm=norm,
                       extent=extent)
     ax.set_yticks(range(len(names)), names, fontsize=6)
+    ax.set_ylabel("parameter")
     for block in scenario.vehicle().blocks[1:]:  # thin lines between the gain blocks
         ax.axhline(block.start - 0.5, color="0.55", lw=0.5)
     ax.set_title(f"QS-FI flags ({scenario.isolation.method}): grey undecided or unexplained, "
@@ -161,13 +171,15 @@ def figure_isolation_flags(scenario, logs):
     ax_k.plot(times[undecided], np.zeros(np.count_nonzero(undecided)) - 0.5, "|",
               color="0.5", label="undecided")
     unexplained = k == UNEXPLAINED  # a detected fault that no fault set explains
-    if np.any(unexplained):
-        ax_k.plot(times[unexplained], np.zeros(np.count_nonzero(unexplained)) - 0.5, "|",
-                  color="C1", label="unexplained")
-        ax_k.legend(loc="upper left", fontsize=7)
-    ax_k.set_ylabel("k")
+    ax_k.plot(times[unexplained], np.zeros(np.count_nonzero(unexplained)) - 0.5, "|",
+              color="C1", label="unexplained")
+    ax_k.set_title("k: parameters in the fault set; marks under 0: no k (grey undecided, "
+                   "orange unexplained)", fontsize=9)
+    ax_k.set_ylabel("k (count)")
     ax_k.set_xlabel("time (s)")
     ax_k.set_ylim(-1, k_max + 0.5)
+    ax_k.set_yticks([int(j) for j in MaxNLocator(nbins=5, integer=True).tick_values(0, k_max)
+                     if 0 <= j <= k_max])
     _fault_lines(ax_k, scenario)
     return fig
 
@@ -183,6 +195,7 @@ def _component_flags(ax, scenario, parts, x_extent):
               norm=BoundaryNorm([-0.25, 0.25, 0.75, 1.25], 3),
               extent=(*x_extent, len(names) - 0.5, -0.5))
     ax.set_yticks(range(len(names)), names, fontsize=7)
+    ax.set_ylabel("component")
     ax.set_title("by component: red named (changed), white healthy, grey undecided or "
                  "unexplained", fontsize=9)
     _fault_lines(ax, scenario)
