@@ -15,7 +15,7 @@ from fdi_drake.app.figures import (  # noqa: E402
     figure_parameter_estimates,
     figure_velocity_errors,
 )
-from fdi_drake.app.scenario import Detection, Fault, Scenario  # noqa: E402
+from fdi_drake.app.scenario import Detection, Fault, Scenario, new_scenario  # noqa: E402
 from fdi_drake.fdi.detection import DETECTION_FIELDS, INITIAL_DETECTION  # noqa: E402
 from fdi_drake.fdi.isolation import UNEXPLAINED  # noqa: E402
 
@@ -57,12 +57,19 @@ def test_velocity_error_axes_have_units(statistic, unit):
     assert signals.get_xlabel() == "time (s)"
 
 
-def test_parameter_estimate_axes_say_their_unit():
-    fig = figure_parameter_estimates(SCENARIO, hand_logs(SCENARIO))
+@pytest.mark.parametrize("scenario, count", [
+    (SCENARIO, 6),  # the 3-DOF's six blocks, in two full columns
+    (new_scenario("bluerov2_heavy", duration=100.0), 9)])  # M and A in parts: 5 + 4
+def test_parameter_estimate_axes_say_their_unit(scenario, count):
+    fig = figure_parameter_estimates(scenario, hand_logs(scenario))
     panels = [ax for ax in fig.axes if ax.get_visible()]
-    assert len(panels) == len(SCENARIO.vehicle().blocks)
-    assert all(ax.get_ylabel() == "value (each parameter's own unit)" for ax in panels)
-    assert {ax.get_xlabel() for ax in panels if ax.get_xlabel()} == {"time (s)"}
+    assert len(panels) == count
+    assert all(ax.get_ylabel() == "value (per-parameter unit)" for ax in panels)
+    # Time under the lowest panel of each column, with its tick labels.
+    lowest = [ax for ax in panels if ax.get_xlabel()]
+    assert [ax.get_xlabel() for ax in lowest] == ["time (s)", "time (s)"]
+    assert all(any(label.get_visible() for label in ax.get_xticklabels()) for ax in lowest)
+    assert len({ax.get_position().x0 for ax in lowest}) == 2  # one per column
 
 
 def test_isolation_k_axis_has_integer_ticks_and_explains_its_marks():

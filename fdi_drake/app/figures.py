@@ -124,9 +124,11 @@ def figure_parameter_estimates(scenario, logs):
         ax.legend(fontsize=6, ncol=3 if not split else 4, loc="best")
         _fault_lines(ax, scenario)
     for ax in axes.T.ravel()[:len(panels)]:  # scaled onto theta: each parameter's own unit
-        ax.set_ylabel("value (each parameter's own unit)", fontsize=8)
-    for ax in axes[-1]:
-        ax.set_xlabel("time (s)")
+        ax.set_ylabel("value (per-parameter unit)", fontsize=8)
+    for column in axes.T:  # the lowest panel shown (a column may end with a hidden one)
+        lowest = [ax for ax in column if ax.get_visible()][-1]
+        lowest.set_xlabel("time (s)")
+        lowest.tick_params(labelbottom=True)
     fig.suptitle("normalised parameter estimates (solid) and "
                  f"{'nominal' if recorded else 'true'} parameters (dashed)", fontsize=11)
     return fig
