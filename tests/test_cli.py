@@ -167,6 +167,19 @@ def test_diagram_is_named_after_the_scenario_and_written_only_into_out(tmp_path,
     assert not (tmp_path / "up.dot").exists()
 
 
+def test_diagram_of_the_paper_study_is_the_committed_one_with_sorted_edges(tmp_path):
+    # `make diagram`: diagrams/paper_3dof.* from the scenario's name; Drake's edge order
+    # changes between processes, so the edges are written sorted (re-renders: no diff).
+    # In a fresh process, as make runs it (Drake numbers the diagram per process).
+    result = cli("diagram", ROOT / "scenarios" / "paper_3dof.yaml", "--out", tmp_path)
+    assert result.returncode == 0, result.stderr
+    lines = (tmp_path / "paper_3dof.dot").read_text().splitlines()
+    committed = (ROOT / "diagrams" / "paper_3dof.dot").read_text().splitlines()
+    assert sorted(lines) == sorted(committed)
+    edges = [line for line in lines if " -> " in line]
+    assert len(edges) > 20 and edges == sorted(edges)
+
+
 def test_diagram_needs_out(tmp_path):
     result = cli("diagram", cwd=tmp_path)
     assert result.returncode == 2 and "--out" in result.stderr

@@ -98,9 +98,20 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
     return RunResult(scenario, fdi, logs, summary, error, stats)
 
 
+def graphviz_source(diagram) -> str:
+    """The diagram's Graphviz source with its edges in sorted order: Drake lists them in
+    an order that changes from one process to the next, which would make every
+    re-render of a committed diagram a diff."""
+    lines = diagram.GetGraphvizString(max_depth=1).split("\n")
+    edges = [i for i, line in enumerate(lines) if " -> " in line]
+    for i, line in zip(edges, sorted(lines[i] for i in edges)):
+        lines[i] = line
+    return "\n".join(lines)
+
+
 def render_diagram(diagram, out_dir: Path, stem="diagram"):
     """Write the diagram as Graphviz source, and as SVG where Graphviz's dot exists."""
-    dot_source = diagram.GetGraphvizString(max_depth=1)
+    dot_source = graphviz_source(diagram)
     (out_dir / f"{stem}.dot").write_text(dot_source)
     dot = shutil.which("dot")
     if dot is None:
