@@ -103,14 +103,25 @@ def calibration_seeds(runs) -> list[int]:
     return [CALIBRATION_SEED_BASE + j for j in range(1, runs + 1)]
 
 
-def calibration_scenario(scenario: Scenario, seed) -> Scenario:
-    """The scenario without faults, with `seed` for its sensor noise and its current.
-    The detector is given a statistic with memory (for `instantaneous`, a one-sample
-    rms), only so that it logs the residuals it samples (``sampled_residuals``)."""
+def calibration_scenario(scenario: Scenario, seed=None) -> Scenario:
+    """The scenario without faults, with `seed` for its sensor noise and its current
+    (None: its own seeds). The detector is given a statistic with memory (for
+    `instantaneous`, a one-sample rms), only so that it logs the residuals it samples
+    (``sampled_residuals``)."""
     detection = scenario.detection
     if detection.statistic == "instantaneous":
         detection = dataclasses.replace(detection, statistic="rms", window=scenario.log_period)
-    return with_seed(dataclasses.replace(scenario, faults=[], detection=detection), seed)
+    scenario = dataclasses.replace(scenario, faults=[], detection=detection)
+    return scenario if seed is None else with_seed(scenario, seed)
+
+
+def calibration_logs(result) -> dict:
+    """What a calibration takes from a fault-free run or replay (a RunResult): the
+    residuals the detector sampled and the isolator's inputs, as plain arrays."""
+    times, dv, dv_nominal = (np.array(a) for a in
+                             detector_samples(result.logs["sampled_residuals"]))
+    return {"times": times, "dv": dv, "dv_nominal": dv_nominal,
+            "isolation_logs": thin_for_replay(result.logs), "error": result.error}
 
 
 def _calibration_run(scenario_yaml, seed):
@@ -120,9 +131,8 @@ def _calibration_run(scenario_yaml, seed):
     scenario = calibration_scenario(load_scenario_text(scenario_yaml, "<calibration>"), seed)
     start = time.perf_counter()
     result = simulate(scenario)
-    times, dv, dv_nominal = detector_samples(result.logs["sampled_residuals"])
-    return {"seed": int(seed), "times": times, "dv": dv, "dv_nominal": dv_nominal,
-            "isolation_logs": thin_for_replay(result.logs), "error": result.error, "wall_time_s": round(time.perf_counter() - start, 2)}
+    return {"seed": int(seed), **calibration_logs(result),
+            "wall_time_s": round(time.perf_counter() - start, 2)}
 
 
 def run_calibration(scenario: Scenario, hours, *, workers=None, scheduler=None,
@@ -182,9 +192,23 @@ def never_above_zero_threshold(detection, signal):
                            "runs (no noise?): set it by hand")
 
 
+def _run_name(run):
+    """A run's calibration seed, or a replayed log's file name."""
+    return f"seed {run['seed']}" if run.get("seed") is not None else str(run["source"])
+
+
+def _run_key(run):
+    return str(run["seed"]) if run.get("seed") is not None else str(run["source"])
+
+
 def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     """From fault-free runs (dicts with times, dv, dv_nominal, seed: `_calibration_run`),
-    the scenario fragment ``{"detection": {...}}`` and the numbers behind it."""
+    the scenario fragment ``{"detection": {...}}`` and the numbers behind it.
+
+    A replayed log has `source` (its file) instead of `seed`, and `duration` (its own,
+    instead of the scenario's). Blocks are BLOCK_S long, or the longest armed run when
+    that is shorter; a run shorter than a block gives no block maximum (a maximum over
+    less time would bias the fit low), but its largest value counts for the margin."""
     if not 0.0 < false_alarms_per_hour < 1.0:
         raise CalibrationError("false_alarms_per_hour",
                                f"must be in (0, 1), got {false_alarms_per_hour!r}")
@@ -198,16 +222,17 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     # the threshold chosen here, hence below any cap, so the values are the detector's.
     statistic = dataclasses.replace(Statistic.from_settings(calibrated, scenario.log_period),
                                     thresholds=(math.inf, math.inf))
-    block = min(BLOCK_S, armed_duration(scenario))
-    per_block = blocks_per_run(scenario)
+    armed_s = [run.get("duration", scenario.duration) - d.arm_time for run in runs]
+    block = min(BLOCK_S, max(armed_s))
     maxima = {s: [] for s in SIGNALS}
     run_maxima = {s: [] for s in SIGNALS}
-    for run in runs:
+    for run, run_armed_s in zip(runs, armed_s):
         times = np.asarray(run["times"])
         values = replay_statistic(statistic, times, run["dv"], run["dv_nominal"], d.arm_time)
         armed = _armed(run, d.arm_time)
         if not armed.any():  # stopped (diverged) before arming: nothing to take from it
             continue
+        per_block = int(run_armed_s // block)
         block_index = np.floor((times[armed] - d.arm_time) / block).astype(int)
         for j, signal in enumerate(SIGNALS):
             armed_values = values[armed, j]
@@ -217,15 +242,22 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
                 if len(in_block):
                     maxima[signal].append(float(in_block.max()))
     if not run_maxima[SIGNALS[0]]:
-        stopped = "; ".join(f"seed {r['seed']}: {r['error']}" for r in runs if r.get("error"))
+        stopped = "; ".join(f"{_run_name(r)}: {r['error']}" for r in runs if r.get("error"))
         raise CalibrationError("detection.arm_time", "every calibration run stopped before "
                                f"it ({stopped or 'no samples'})")
-    numbers = {"statistic": d.statistic, "false_alarms_per_hour": false_alarms_per_hour,
-               "seeds": [int(r["seed"]) for r in runs], "runs": len(runs),
-               "armed_hours": round(len(runs) * armed_duration(scenario) / 3600.0, 6),
-               "block_s": block, "blocks": len(maxima[SIGNALS[0]]), "margin": MARGIN,
-               "velocity_error_scale": v_scale, "nominal_error_scale": n_scale,
-               "stopped_early": {str(r["seed"]): r["error"] for r in runs if r.get("error")}}
+    if len(maxima[SIGNALS[0]]) < 2:
+        raise CalibrationError("detection.arm_time", f"{len(maxima[SIGNALS[0]])} block "
+                               f"maximum of {block:g} s armed: a Gumbel fit needs more")
+    numbers = {"statistic": d.statistic, "false_alarms_per_hour": false_alarms_per_hour}
+    if all(r.get("seed") is not None for r in runs):
+        numbers["seeds"] = [int(r["seed"]) for r in runs]
+    else:
+        numbers["logs"] = [str(r["source"]) for r in runs]
+    numbers.update({
+        "runs": len(runs), "armed_hours": round(sum(armed_s) / 3600.0, 6),
+        "block_s": block, "blocks": len(maxima[SIGNALS[0]]), "margin": MARGIN,
+        "velocity_error_scale": v_scale, "nominal_error_scale": n_scale,
+        "stopped_early": {_run_key(r): r["error"] for r in runs if r.get("error")}})
     thresholds = {}
     for signal in SIGNALS:
         largest = max(run_maxima[signal])
@@ -240,11 +272,11 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
                            "fitted_threshold": fitted, "threshold": thresholds[signal],
                            "from": source}
     detection = {"statistic": d.statistic,
-                 "velocity_error_threshold": _round(thresholds["velocity_error"]),
-                 "nominal_error_threshold": _round(thresholds["nominal_error"])}
+                 "velocity_error_threshold": rounded(thresholds["velocity_error"]),
+                 "nominal_error_threshold": rounded(thresholds["nominal_error"])}
     if normalised:
-        detection["velocity_error_scale"] = [_round(x) for x in v_scale]
-        detection["nominal_error_scale"] = [_round(x) for x in n_scale]
+        detection["velocity_error_scale"] = [rounded(x) for x in v_scale]
+        detection["nominal_error_scale"] = [rounded(x) for x in n_scale]
         if d.statistic == "rms":
             detection["window"] = d.window
         else:
@@ -259,7 +291,7 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     return fragment, numbers
 
 
-def _round(x, digits=4):
+def rounded(x, digits=4):
     """`digits` significant digits, as a plain float for YAML."""
     return float(f"{x:.{digits}g}")
 
@@ -278,10 +310,19 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
         f"{n['armed_hours']:.4g} h armed in all",
         f"calibration seeds (sensors.seed = current.seed) {seeds[0]}..{seeds[-1]}; "
         "evaluation seeds are 1, 2, ...",
-        f"target {n['false_alarms_per_hour']:g} false alarms per hour: threshold = the "
-        f"Gumbel fit to {n['blocks']} maxima over {n['block_s']:g} s blocks, extrapolated to "
-        f"that rate, and at least {n['margin']:g} x the largest value seen",
+        *fit_lines(n),
+        "paste into the scenario:",
     ]
+    return "".join(f"# {line}\n" for line in lines)
+
+
+def fit_lines(numbers) -> list[str]:
+    """The header lines on how the thresholds and tolerances were chosen."""
+    n = numbers
+    lines = [f"target {n['false_alarms_per_hour']:g} false alarms per hour: threshold = the "
+             f"Gumbel fit to {n['blocks']} maxima over {n['block_s']:g} s blocks, "
+             f"extrapolated to that rate, and at least {n['margin']:g} x the largest value "
+             "seen"]
     for signal in SIGNALS:
         s = n[signal]
         lines.append(f"{signal}: largest armed statistic {s['largest']:.4g}, Gumbel mu "
@@ -291,15 +332,17 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     lines.append("isolation (when present): each parameter's tolerance is "
                  f"{DEFAULT_MARGIN:g} x its largest fault-free deviation from the scaled "
                  "nominal after arming; gate_rate_tol the largest fault-free direction rate")
-    lines.append("paste into the scenario:")
-    return "".join(f"# {line}\n" for line in lines)
+    return lines
 
 
-def write_calibration(fragment, numbers, out_dir, *, scenario_source, scenario):
-    """DIR/calibration.yaml (the fragment with a header) and DIR/calibration.json."""
+def write_calibration(fragment, numbers, out_dir, *, scenario_source, scenario,
+                      header=None):
+    """DIR/calibration.yaml (the fragment with a header: `header(numbers, scenario_source,
+    scenario)`, default `yaml_header`) and DIR/calibration.json."""
+    header = yaml_header if header is None else header
     with staged_folder(out_dir) as folder:
         (folder / "calibration.yaml").write_text(
-            yaml_header(numbers, scenario_source, scenario)
+            header(numbers, scenario_source, scenario)
             + yaml.safe_dump(fragment, sort_keys=False, default_flow_style=None))
         (folder / "calibration.json").write_text(
             json_text({"scenario_file": str(scenario_source), "fragment": fragment,

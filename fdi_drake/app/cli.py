@@ -325,19 +325,31 @@ def _add_engine_arguments(parser):
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
 
 
+DEFAULT_CALIBRATION_HOURS = "10"
+
+
 def cmd_calibrate(args):
     scenario = load_scenario(args.scenario)
+    if args.logs is not None and args.hours is not None:
+        raise UsageError("--logs, --hours: give one, not both (--hours simulates the "
+                         "scenario, --logs calibrates on recorded logs)")
+    if args.logs is None and args.nominal is not None:
+        raise UsageError("--nominal: only with --logs (the simulated calibration uses the "
+                         "scenario's nominal)")
     out = _check_out_dir(args.out)
+    rate = _number(args.false_alarms_per_hour, "--false-alarms-per-hour")
+    if not 0.0 < rate < 1.0:
+        raise UsageError("--false-alarms-per-hour: must be in (0, 1), got "
+                         f"{args.false_alarms_per_hour}")
+    if args.logs is not None:
+        return _calibrate_from_logs(args, scenario, out, rate)
     import time
 
     from . import calibration  # no Drake systems are built in this process
     from .campaign import CampaignError, check_workers
 
-    hours = _number(args.hours, "--hours")
-    rate = _number(args.false_alarms_per_hour, "--false-alarms-per-hour")
-    if not 0.0 < rate < 1.0:
-        raise UsageError("--false-alarms-per-hour: must be in (0, 1), got "
-                         f"{args.false_alarms_per_hour}")
+    hours = _number(DEFAULT_CALIBRATION_HOURS if args.hours is None else args.hours,
+                    "--hours")
     try:
         workers = check_workers(args.workers)
         runs = calibration.number_of_runs(scenario, hours)
@@ -368,6 +380,66 @@ def cmd_calibrate(args):
               f"nominal_error {d['nominal_error_threshold']:g} (largest seen "
               f"{numbers['velocity_error']['largest']:.4g}, "
               f"{numbers['nominal_error']['largest']:.4g}); wrote {out}", file=sys.stderr)
+    return 0
+
+
+def _calibrate_from_logs(args, scenario, out, rate):
+    """``calibrate --logs``: the calibration from recorded healthy logs
+    (``log_calibration.calibrate_from_logs``), every log checked before any replay."""
+    import time
+
+    from . import calibration, log_calibration
+    from .campaign import CampaignError, check_workers
+    from .recorded_log import LogError
+
+    if not args.logs:
+        raise UsageError("--logs: no log files given")
+    nominal = args.nominal or log_calibration.NOMINAL_SOURCES[0]
+    if nominal not in log_calibration.NOMINAL_SOURCES:
+        raise UsageError(f"--nominal: must be one of "
+                         f"{', '.join(log_calibration.NOMINAL_SOURCES)}, got {nominal!r}")
+    try:
+        workers = check_workers(args.workers)
+    except CampaignError as e:
+        raise UsageError(f"--workers: {e.problem}") from None
+    logs = [_read_log(path, scenario) for path in args.logs]
+    try:
+        log_calibration.check_logs(scenario, logs)
+    except LogError as e:
+        raise UsageError(str(e)) from None
+    except calibration.CalibrationError as e:
+        raise UsageError(f"--logs: {e.problem}") from None
+    _check_scheduler(args)
+    workers = min(workers, len(logs))
+    if not args.quiet:
+        hours = sum(log.duration for log in logs) / 3600.0
+        passes = "twice (the given, then the identified nominal)" if nominal == "identified" \
+            else "once (the given nominal)"
+        print(f"fdi-drake: calibrating {args.scenario} ({scenario.detection.statistic}) from "
+              f"{len(logs)} log(s), {hours:.4g} h in all, each replayed {passes}, "
+              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              file=sys.stderr)
+    start = time.perf_counter()
+    try:
+        fragment, numbers = log_calibration.calibrate_from_logs(
+            scenario, logs, rate, nominal, workers=workers, scheduler=args.scheduler,
+            progress=not args.quiet)
+    except LogError as e:
+        raise UsageError(str(e)) from None
+    except calibration.CalibrationError as e:
+        raise UsageError(f"{args.scenario}: {e}") from None
+    numbers["wall_time_s"] = round(time.perf_counter() - start, 1)
+    calibration.write_calibration(fragment, numbers, out, scenario_source=args.scenario,
+                                  scenario=scenario, header=log_calibration.yaml_header)
+    if not args.quiet:
+        d = fragment["detection"]
+        print(f"fdi-drake: thresholds velocity_error {d['velocity_error_threshold']:g}, "
+              f"nominal_error {d['nominal_error_threshold']:g} (largest seen "
+              f"{numbers['velocity_error']['largest']:.4g}, "
+              f"{numbers['nominal_error']['largest']:.4g})", file=sys.stderr)
+        print(f"fdi-drake: {log_calibration.support_statement(numbers)}", file=sys.stderr)
+        print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
+              file=sys.stderr)
     return 0
 
 
@@ -449,12 +521,20 @@ def make_parser():
                     help="a fault not detected within S s counts as missed (default 60)")
     _add_engine_arguments(mc)
     mc.set_defaults(func=cmd_montecarlo)
-    cal = sub.add_parser("calibrate", help="detection thresholds for a false-alarm rate, "
-                                           "from fault-free runs at the scenario's noise")
+    cal = sub.add_parser("calibrate", help="detection thresholds for a false-alarm rate "
+                                           "and isolation tolerances, from fault-free runs "
+                                           "at the scenario's noise or recorded healthy logs")
     cal.add_argument("scenario", help="scenario YAML file (its faults are removed)")
     cal.add_argument("--out", required=True, help="output folder (calibration.yaml, .json)")
-    cal.add_argument("--hours", default="10", metavar="H",
-                     help="armed fault-free hours to simulate (default: 10)")
+    cal.add_argument("--hours", metavar="H",
+                     help=f"armed fault-free hours to simulate (default: "
+                          f"{DEFAULT_CALIBRATION_HOURS}; not with --logs)")
+    cal.add_argument("--logs", nargs="*", metavar="LOG",
+                     help="calibrate on these recorded healthy logs instead of simulating "
+                          "(CSV or logs.npz, as analyze reads them)")
+    cal.add_argument("--nominal", metavar="SOURCE",
+                     help="with --logs: identified (default: the logs' healthy model, "
+                          "written as nominal:) or given (the scenario's)")
     cal.add_argument("--false-alarms-per-hour", default="0.01", metavar="RATE",
                      help="target false-alarm rate (default: 0.01)")
     _add_engine_arguments(cal)

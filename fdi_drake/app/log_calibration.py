@@ -1,0 +1,213 @@
+"""Calibrating from a vehicle's own healthy logs: ``fdi-drake calibrate SCENARIO --logs LOG...``.
+
+A user with a real vehicle has its logs, not a simulator of it. Each log (CSV or a run's
+logs.npz, read as ``fdi-drake analyze`` reads it: ``recorded_log.read_log``) is replayed
+through the scenario's FDI systems (``analyze.analyze``: the scenario's estimator,
+detection and isolation settings; nothing of its plant, faults, sensors or current),
+with the detector tweaked as in the simulated calibration
+(``calibration.calibration_scenario``) so that it logs the residuals it samples. The
+replays then take the place of the simulated runs in the same functions: thresholds
+and channel scales (``calibration.calibration_fragment``: the Gumbel fit), isolation
+tolerances and the gate's rate (``fdi.isolation_calibration.calibrate_isolation``). The
+logs must be healthy: whatever they hold is what "no fault" means from then on.
+
+**The healthy nominal** (`nominal="identified"`, the default): the vehicle is not its
+published model, and a detector or isolator comparing with the published values reads
+every difference as a fault. The logs' converged NS-AID estimates give the vehicle's own
+model (``fdi.healthy_model.identified_nominal``: each log's armed mean, brought to the
+scale of the model's first ``scale_indices`` parameter at its nominal value, median over
+the logs, the nominal's zeros kept). The fragment has it as ``nominal:`` (every
+parameter: the scenario's ``nominal:`` overrides the true parameters), and the logs are
+replayed a second time with it, since the detector's nominal-model observer and the
+isolator's relative method both use the nominal: the thresholds, scales and tolerances
+are those of the identified nominal. `nominal="given"` keeps the scenario's (one pass).
+
+**What the data support**: no calibrated threshold is exceeded on the logs it was fitted
+to, and T armed hours without an alarm show a false-alarm rate below 3.0 / T per hour
+at 95 % (``fdi.healthy_model.supported_false_alarm_rate``, the rule of three); a lower
+target rests on the Gumbel fit's extrapolation alone. The header, the command's output
+and ``supported_false_alarms_per_hour`` in calibration.json say which.
+"""
+
+import dataclasses
+
+import numpy as np
+
+from ..fdi.healthy_model import CONFIDENCE, armed_mean, identified_nominal
+from ..fdi.healthy_model import supported_false_alarm_rate
+from .calibration import (BLOCK_S, MIN_BLOCKS, CalibrationError, calibration_fragment,
+                          calibration_logs, calibration_scenario, fit_lines, rounded)
+from .engine import run_tasks
+from .recorded_log import LogError, check_sampled
+from .scenario import Scenario, load_scenario_text, scenario_to_yaml, validate
+
+NOMINAL_SOURCES = ("identified", "given")
+NOMINAL_DIGITS = 6  # significant digits of the identified nominal in the fragment
+
+
+def check_logs(scenario: Scenario, logs):
+    """LogError for a log the calibration cannot use (naming it): not sampled as
+    ``sensors.sampled`` plays it, or not reaching ``detection.arm_time``;
+    CalibrationError when all of them give fewer than MIN_BLOCKS block maxima."""
+    if not logs:
+        raise CalibrationError("logs", "no log files given")
+    arm = scenario.detection.arm_time
+    for log in logs:
+        if scenario.sensors.sampled:
+            check_sampled(log, scenario.sensors.period)
+        if log.duration <= arm:
+            raise LogError(f"{log.source}: {log.duration:g} s long, it does not reach "
+                           f"detection.arm_time = {arm:g} s: nothing of it is armed")
+    armed = [log.duration - arm for log in logs]
+    block = min(BLOCK_S, max(armed))
+    blocks = sum(int(a // block) for a in armed)
+    if blocks < MIN_BLOCKS:
+        raise CalibrationError("logs", f"{len(logs)} log(s) with {sum(armed):g} s armed in "
+                                       f"all give {blocks} block(s) of {block:g} s, fewer "
+                                       f"than {MIN_BLOCKS} for the fit: give longer or more "
+                                       "logs")
+
+
+def _log_replay(scenario_yaml, log):
+    """Worker: one log replayed through the FDI systems; what a calibration takes from
+    it, and its mean estimate over the armed part (or why there is none)."""
+    from .analyze import analyze  # Drake's systems: built here, in the worker
+
+    scenario = calibration_scenario(load_scenario_text(scenario_yaml, "<calibration>"))
+    result = analyze(scenario, log)
+    try:
+        replay = {"source": log.source, "duration": log.duration, **calibration_logs(result)}
+        times, theta_hat = result.logs["theta_hat"]
+        try:
+            replay["estimate"] = armed_mean(times, theta_hat, scenario.detection.arm_time)
+        except ValueError as e:
+            replay["estimate_error"] = str(e)
+        replay["wall_time_s"] = round(float(result.summary["wall_time_s"]), 2)
+    finally:
+        result.logs.close()
+    return replay
+
+
+def replay_logs(scenario: Scenario, logs, *, description, workers=1, scheduler=None,
+                progress=True):
+    """Each log replayed (`_log_replay`) on the campaign engine, in order."""
+    text = scenario_to_yaml(scenario)
+    return run_tasks(_log_replay, [(text, log) for log in logs], workers=workers,
+                     scheduler=scheduler, description=description, progress=progress)
+
+
+def identify_nominal(scenario: Scenario, replays):
+    """(the identified nominal {name: value}, rounded for the fragment; its numbers)
+    from the replays' armed mean estimates (`fdi.healthy_model.identified_nominal`)."""
+    model = scenario.vehicle()
+    usable = [r for r in replays if "estimate" in r and not r.get("error")]
+    if not usable:
+        reasons = "; ".join(f"{r['source']}: {r.get('error') or r.get('estimate_error')}"
+                            for r in replays)
+        raise CalibrationError("logs", f"no log gives a converged estimate ({reasons})")
+    scale_index = model.scale_indices[0]
+    reference = scenario.theta_nominal()
+    for r in usable:  # the one-line error names the log
+        own = r["estimate"][scale_index]
+        if own == 0.0 or not np.isfinite(own):
+            raise CalibrationError(
+                "logs", f"{r['source']}: the estimate of {model.parameter_names[scale_index]} "
+                        f"is {own:g}: it cannot fix the scale of the identified nominal")
+    theta, scaled = identified_nominal([r["estimate"] for r in usable], reference,
+                                       scale_index)
+    names = model.parameter_names
+    mapping = {name: rounded(float(x), NOMINAL_DIGITS) for name, x in zip(names, theta)}
+    numbers = {"scale_parameter": names[scale_index],
+               "scale_value": float(reference[scale_index]),
+               "logs": [r["source"] for r in usable],
+               "per_log": {r["source"]: dict(zip(names, map(float, row)))
+                           for r, row in zip(usable, scaled)},
+               "given": dict(zip(names, map(float, reference)))}
+    return mapping, numbers
+
+
+def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
+                        nominal="identified", *, workers=1, scheduler=None, progress=True):
+    """The calibration fragment of `scenario` from healthy RecordedLogs, and its numbers
+    (as ``calibration.calibration_fragment``, plus the logs, the identified nominal and
+    the supported rate). `nominal`: "identified" (the logs' healthy model, then a second
+    replay with it) or "given" (the scenario's). LogError for a log that cannot be used,
+    CalibrationError for data that cannot give a calibration."""
+    if nominal not in NOMINAL_SOURCES:
+        raise CalibrationError("nominal", f"must be one of {', '.join(NOMINAL_SOURCES)}, "
+                                          f"got {nominal!r}")
+    if not 0.0 < false_alarms_per_hour < 1.0:
+        raise CalibrationError("false_alarms_per_hour",
+                               f"must be in (0, 1), got {false_alarms_per_hour!r}")
+    check_logs(scenario, logs)
+    engine = dict(workers=workers, scheduler=scheduler, progress=progress)
+    replays = replay_logs(scenario, logs, description="replaying logs (given nominal)",
+                          **engine)
+    identified = None
+    if nominal == "identified":
+        mapping, identified = identify_nominal(scenario, replays)
+        scenario = validate(dataclasses.replace(scenario, nominal=mapping),
+                            "<identified nominal>")
+        replays = replay_logs(scenario, logs, description="replaying logs (identified "
+                                                          "nominal)", **engine)
+    fragment, numbers = calibration_fragment(scenario, replays, false_alarms_per_hour)
+    if "isolation" not in fragment:
+        raise CalibrationError("logs", "no isolator evaluation after detection.arm_time")
+    if identified is not None:
+        fragment = {"nominal": mapping, **fragment}
+    # The hours the detector actually watched: a replay that stopped early (its
+    # estimator diverged) shows nothing about the rest of its log.
+    watched = sum(log.duration - scenario.detection.arm_time
+                  for log, r in zip(logs, replays) if not r.get("error")) / 3600.0
+    if watched <= 0.0:
+        raise CalibrationError("logs", "every replay stopped early: "
+                               + "; ".join(f"{r['source']}: {r['error']}" for r in replays))
+    supported = supported_false_alarm_rate(watched)
+    numbers.update({
+        "nominal": nominal, "identified_nominal": identified,
+        "log_durations_s": [float(log.duration) for log in logs],
+        "watched_hours": round(watched, 6), "supported_false_alarms_per_hour": supported,
+        "supported_confidence": CONFIDENCE,
+        "target_supported": false_alarms_per_hour >= supported,
+        "replay_wall_time_s": [r["wall_time_s"] for r in replays]})
+    return fragment, numbers
+
+
+def support_statement(numbers) -> str:
+    """One line: the rate the logs show, and whether the target is shown or extrapolated."""
+    hours, supported = numbers["watched_hours"], numbers["supported_false_alarms_per_hour"]
+    target = numbers["false_alarms_per_hour"]
+    shown = (f"no false alarm in {hours:.4g} h armed shows a rate below {supported:.3g} per "
+             f"hour ({-np.log1p(-numbers['supported_confidence']):.2g} / T, "
+             f"{100 * numbers['supported_confidence']:g} %)")
+    if numbers["target_supported"]:
+        return f"{shown}: the target {target:g} per hour is shown by the data"
+    needed = supported * hours / target
+    return (f"{shown}: the target {target:g} per hour is below it, an extrapolation of the "
+            f"Gumbel fit that the data do not show (that needs {needed:.3g} h of healthy "
+            "logs)")
+
+
+def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
+    """The comment header of calibration.yaml for a calibration from logs."""
+    n = numbers
+    logs = ", ".join(f"{name} ({duration:g} s)"
+                     for name, duration in zip(n["logs"], n["log_durations_s"]))
+    lines = [
+        f"fdi-drake calibrate --logs: FDI settings for {scenario_source}"
+        + (f" ({scenario.name})" if scenario.name else "") + " from recorded healthy logs",
+        f"statistic {n['statistic']}; {n['runs']} log(s), assumed fault-free: {logs}; "
+        f"armed from {scenario.detection.arm_time:g} s: {n['armed_hours']:.4g} h armed in all",
+    ]
+    if n["nominal"] == "identified":
+        i = n["identified_nominal"]
+        lines.append(f"nominal: identified from the logs (NS-AID's estimate averaged over each "
+                     f"log's armed part, scaled to {i['scale_parameter']} = "
+                     f"{i['scale_value']:g}, median over the logs, the scenario's zeros kept); "
+                     "the thresholds and tolerances below are computed with it")
+    else:
+        lines.append("nominal: the scenario's (--nominal given)")
+    lines += fit_lines(n)
+    lines.append("what the data support: " + support_statement(n))
+    lines.append("paste into the scenario:")
+    return "".join(f"# {line}\n" for line in lines)

@@ -1,0 +1,210 @@
+"""fdi-drake calibrate --logs: the calibration from a vehicle's own healthy logs."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+
+from fdi_drake.app import calibration, log_calibration
+from fdi_drake.app.analyze import export_csv
+from fdi_drake.app.cli import main
+from fdi_drake.app.logstore import write_npz
+from fdi_drake.app.recorded_log import RecordedLog, write_csv
+from fdi_drake.app.scenario import load_scenario, load_scenario_text
+from fdi_drake.models import get_model
+
+# The DVL-grade 3-DOF as a digital vehicle (sensors.sampled: its log replays bit for bit)
+# on a fixed step (error control would step differently without the plant; 0.1 s is
+# unstable for the paper's gains, 0.05 s is not), armed early and short so that two
+# runs give 6 blocks of 300 s: the cheapest calibration the fit accepts.
+SAMPLED = """\
+name: short_sampled
+duration: 1000.0
+detection: {arm_time: 100.0, statistic: cusum}
+sensors: {seed: 1, sampled: true, noise_std: {q: [0.05, 0.05, 0.002], v: [0.005, 0.005, 0.002]}}
+isolation: {method: relative, gate: true, average_window: 30.0}
+integrator: {use_error_control: false, max_step_size: 0.05}
+faults: [{time: 600.0, scale: {a11: 0.5, a21: 0.5, a31: 0.5}}]
+"""
+
+
+def _log(model, duration, period=0.1):
+    n = int(round(duration / period)) + 1
+    return RecordedLog(np.arange(n) * period, np.zeros((n, model.nq)), np.zeros((n, model.nv)),
+                       np.zeros((n, model.nu)))
+
+
+@pytest.fixture
+def files(tmp_path):
+    """The scenario, a 3-DOF log long enough for it, and the output folder's path."""
+    source = tmp_path / "sampled.yaml"
+    source.write_text(SAMPLED)
+    good = tmp_path / "good.csv"
+    write_csv(good, get_model("uuv3dof"), _log(get_model("uuv3dof"), 2000.0))
+    return source, good, tmp_path / "cal"
+
+
+def _bad(tmp_path, kind):
+    """(log arguments, expected message) for each kind of bad calibration log."""
+    if kind == "other model":
+        rov = get_model("bluerov2_heavy")
+        write_csv(tmp_path / "rov.csv", rov, _log(rov, 2000.0))
+        return ["rov.csv"], "rov.csv: missing column(s) q_pitch, v_surge"
+    if kind == "too short":
+        write_csv(tmp_path / "short.csv", get_model("uuv3dof"), _log(get_model("uuv3dof"), 80.0))
+        return ["short.csv"], ("short.csv: 80 s long, it does not reach detection.arm_time = "
+                               "100 s")
+    if kind == "garbage":
+        (tmp_path / "junk.csv").write_bytes(b"\x00\xff garbage, not a log\n1,2\n")
+        return ["junk.csv"], "junk.csv: "
+    if kind == "missing":
+        return ["nowhere.csv"], "nowhere.csv: no such file"
+    if kind == "not sampled":
+        log = _log(get_model("uuv3dof"), 2000.0)
+        log.t[5] += 0.03
+        write_csv(tmp_path / "jitter.csv", get_model("uuv3dof"), log)
+        return ["jitter.csv"], "jitter.csv: sample 5 is"
+    if kind == "too few blocks":
+        write_csv(tmp_path / "brief.csv", get_model("uuv3dof"), _log(get_model("uuv3dof"), 700.0))
+        return ["brief.csv"], ("--logs: 1 log(s) with 600 s armed in all give 2 block(s) of "
+                               "300 s, fewer than 5")
+    raise ValueError(kind)
+
+
+@pytest.mark.parametrize("kind", ["other model", "too short", "garbage", "missing",
+                                  "not sampled", "too few blocks"])
+def test_a_bad_log_is_one_line_exit_2_and_nothing_written(files, capsys, monkeypatch,
+                                                          kind):
+    source, good, out = files
+    monkeypatch.chdir(source.parent)
+    logs, message = _bad(source.parent, kind)
+    if kind != "too few blocks":  # a good log first: the bad one is still refused
+        logs = [str(good), *logs]
+    before = sorted(source.parent.iterdir())
+    assert main(["calibrate", str(source), "--logs", *logs, "--out", str(out),
+                 "--workers", "1"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fdi-drake: error: ") and err.count("\n") == 1, err
+    assert message in err and "Traceback" not in err
+    if kind == "other model":
+        assert "looks like a log of model bluerov2_heavy" in err
+    assert not out.exists() and sorted(source.parent.iterdir()) == before
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--logs", "good.csv", "--hours", "1"], "--logs, --hours: give one, not both"),
+    (["--logs"], "--logs: no log files given"),
+    (["--logs", "good.csv", "--nominal", "latched"],
+     "--nominal: must be one of identified, given, got 'latched'"),
+    (["--nominal", "given"], "--nominal: only with --logs"),
+    (["--logs", "good.csv", "--false-alarms-per-hour", "2"],
+     "--false-alarms-per-hour: must be in (0, 1)"),
+])
+def test_bad_arguments_with_logs_are_one_line_and_write_nothing(files, capsys, monkeypatch,
+                                                                args, message):
+    source, _, out = files
+    monkeypatch.chdir(source.parent)
+    assert main(["calibrate", str(source), "--out", str(out), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fdi-drake: error: ") and message in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def _numbers(hours, target):
+    return {"watched_hours": hours, "false_alarms_per_hour": target,
+            "supported_false_alarms_per_hour": math.log(20.0) / hours,
+            "supported_confidence": 0.95, "target_supported": target >= math.log(20.0) / hours}
+
+
+def test_the_statement_says_what_the_hours_show_and_what_is_extrapolated():
+    # 3 h: ln(20) / 3 = 0.999 per hour shown; 0.01 needs ln(20) / 0.01 = 300 h.
+    low = log_calibration.support_statement(_numbers(3.0, 0.01))
+    assert "no false alarm in 3 h armed shows a rate below 0.999 per hour" in low
+    assert "the target 0.01 per hour is below it, an extrapolation of the Gumbel fit" in low
+    assert "that needs 300 h of healthy logs" in low
+    high = log_calibration.support_statement(_numbers(10.0, 0.5))   # 0.3 shown < 0.5
+    assert "below 0.3 per hour" in high and "the target 0.5 per hour is shown by the data" in high
+    assert "extrapolation" not in high
+
+
+def _fault_free_runs(scenario, seeds, folder):
+    """Fault-free runs as ``calibration.run_calibration``'s workers make them (the same
+    `calibration_scenario` and `calibration_logs`), each also written as a run's logs.npz."""
+    from fdi_drake.app.run import simulate
+
+    runs, paths = [], []
+    for seed in seeds:
+        result = simulate(calibration.calibration_scenario(scenario, seed))
+        assert result.error is None
+        runs.append({"seed": seed, **calibration.calibration_logs(result)})
+        paths.append(folder / f"run{seed}" / "logs.npz")
+        paths[-1].parent.mkdir()
+        write_npz(paths[-1], result.logs)
+    return runs, paths
+
+
+@pytest.mark.slow
+def test_calibration_from_the_runs_logs_equals_the_simulated_calibration(tmp_path, capsys):
+    """Two fault-free runs (seeds 1001, 1002) of a sampled scenario: the simulated
+    calibration on them, and ``calibrate --logs`` on their exported logs (one CSV, one
+    logs.npz) with the scenario's nominal, give the same fragment; with the identified
+    nominal (the default) the fragment also has the logs' healthy model, and the
+    residuals that use the nominal are re-measured with it."""
+    source = tmp_path / "sampled.yaml"
+    source.write_text(SAMPLED)
+    scenario = load_scenario(source)
+    runs, (npz, other_npz) = _fault_free_runs(scenario, [1001, 1002], tmp_path)
+    simulated, sim_numbers = calibration.calibration_fragment(scenario, runs, 0.01)
+    csv = tmp_path / "run1001.csv"
+    export_csv(npz, scenario, csv)
+
+    given = tmp_path / "given"
+    assert main(["calibrate", str(source), "--logs", str(csv), str(other_npz), "--nominal",
+                 "given", "--workers", "1", "--quiet", "--out", str(given)]) == 0
+    assert capsys.readouterr().err == ""
+    fragment = yaml.safe_load((given / "calibration.yaml").read_text())
+    assert set(fragment) == {"detection", "isolation"}
+    assert fragment == simulated
+    numbers = json.loads((given / "calibration.json").read_text())
+    for signal in calibration.SIGNALS:
+        assert numbers[signal]["run_maxima"] == sim_numbers[signal]["run_maxima"]
+    assert numbers["blocks"] == sim_numbers["blocks"] == 6
+    assert numbers["armed_hours"] == sim_numbers["armed_hours"] == 0.5
+
+    identified = tmp_path / "identified"
+    assert main(["calibrate", str(source), "--logs", str(csv), str(other_npz), "--workers",
+                 "1", "--out", str(identified)]) == 0
+    err = capsys.readouterr().err
+    # 0.5 h without an alarm shows ln(20) / 0.5 = 5.99 false alarms per hour, not 0.01.
+    statement = ("no false alarm in 0.5 h armed shows a rate below 5.99 per hour (3 / T, "
+                 "95 %): the target 0.01 per hour is below it, an extrapolation of the Gumbel "
+                 "fit that the data do not show (that needs 300 h of healthy logs)")
+    assert f"fdi-drake: {statement}" in err
+    text = (identified / "calibration.yaml").read_text()
+    assert f"# what the data support: {statement}\n" in text
+    numbers = json.loads((identified / "calibration.json").read_text())
+    assert numbers["supported_false_alarms_per_hour"] == pytest.approx(math.log(20.0) / 0.5)
+    assert numbers["target_supported"] is False and numbers["nominal"] == "identified"
+
+    fragment = yaml.safe_load(text)
+    model, truth = scenario.vehicle(), scenario.theta_true()
+    nominal = np.array([fragment["nominal"][name] for name in model.parameter_names])
+    assert nominal[model.index["m11"]] == truth[model.index["m11"]]   # the scale fixed
+    np.testing.assert_array_equal(nominal == 0.0, truth == 0.0)       # zeros kept, only them
+    # The plant is the published model: its healthy model is the truth, to the estimator's
+    # bias on 900 s armed from 100 s (0.80-1.09 of each parameter on these two runs).
+    np.testing.assert_allclose(nominal[truth != 0], truth[truth != 0], rtol=0.25)
+    # The velocity residuals (the estimator's) are as before; the nominal-model
+    # observer's were re-measured with the identified nominal: other scales.
+    d, before = fragment["detection"], simulated["detection"]
+    assert d["velocity_error_scale"] == before["velocity_error_scale"]
+    assert d["nominal_error_scale"] != before["nominal_error_scale"]
+    # The fragment is a valid part of the scenario.
+    spec = yaml.safe_load(SAMPLED)
+    spec["nominal"] = fragment["nominal"]
+    spec["detection"].update(d)
+    spec["isolation"].update(fragment["isolation"])
+    np.testing.assert_array_equal(load_scenario_text(yaml.safe_dump(spec)).theta_nominal(),
+                                  nominal)
