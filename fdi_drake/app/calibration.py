@@ -35,7 +35,9 @@ threshold that is quiet on noise and fires on a fault or a re-converging estimat
 
 :func:`calibration_fragment` (the run logs in, the scenario fragment and its numbers
 out) is the hook for other calibrations (the isolation tolerances): add an
-``isolation`` key to the fragment it returns.
+``isolation`` key to the fragment it returns. Replays of a vehicle's recorded logs can
+take the place of the simulated runs (``fdi_drake.app.log_calibration``: ``calibrate
+--logs``).
 """
 
 import dataclasses
