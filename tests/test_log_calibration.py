@@ -208,3 +208,31 @@ def test_calibration_from_the_runs_logs_equals_the_simulated_calibration(tmp_pat
     spec["isolation"].update(fragment["isolation"])
     np.testing.assert_array_equal(load_scenario_text(yaml.safe_dump(spec)).theta_nominal(),
                                   nominal)
+
+
+def test_identified_nominal_from_replays_names_every_parameter_and_the_bad_log():
+    scenario = load_scenario_text(SAMPLED)
+    model, truth = scenario.vehicle(), scenario.theta_true()
+    noise = np.where(truth == 0.0, 0.01, 0.0)          # estimates of the zeros are not 0
+    off = np.full(len(truth), 1.02)                    # 2 % off but for m11
+    off[model.index["m11"]] = 1.0
+    replays = [{"source": "a.csv", "estimate": 3.0 * truth + noise},
+               {"source": "b.csv", "estimate": 0.5 * truth * off + noise},
+               {"source": "c.csv", "estimate_error": "the estimate is not finite after 100 s"}]
+    mapping, numbers = log_calibration.identify_nominal(scenario, replays)
+    assert list(mapping) == list(model.parameter_names)
+    # At m11's scale, a.csv is the truth and b.csv the truth but for 2 % on every other
+    # entry; their median is 1 % off there; c.csv is left out; zeros stay 0.
+    expected = np.where(truth == 0.0, 0.0, truth * 1.01)
+    expected[model.index["m11"]] = truth[model.index["m11"]]
+    np.testing.assert_allclose([mapping[n] for n in model.parameter_names], expected,
+                               rtol=1e-6)
+    assert numbers["logs"] == ["a.csv", "b.csv"] and numbers["scale_parameter"] == "m11"
+    zero_m11 = dict(replays[1], estimate=np.where(np.arange(len(truth)) == 0, 0.0, truth))
+    with pytest.raises(calibration.CalibrationError,
+                       match="b.csv: the estimate of m11 is 0: it cannot fix the scale"):
+        log_calibration.identify_nominal(scenario, [replays[0], zero_m11])
+    with pytest.raises(calibration.CalibrationError,
+                       match=r"no log gives a converged estimate \(c.csv: the estimate is "
+                             r"not finite"):
+        log_calibration.identify_nominal(scenario, replays[2:])
