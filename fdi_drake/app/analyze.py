@@ -3,8 +3,8 @@
 The log's measured q, v and commands xi (``recorded_log``) drive the same FDI systems as
 the simulated study (``systems.diagram.build_replay_diagram``, which uses
 `add_fdi_systems`), with the scenario's estimator, detection and isolation settings and
-its nominal parameters; the scenario's plant, faults, sensors and current are not used
-(the log is the vehicle). The outputs are a run's (summary.json, logs.npz, figures,
+its nominal parameters and its ``actuator`` (the lag the FDI knows); the scenario's plant
+(and ``plant:``), faults, sensors and current are not used (the log is the vehicle). The outputs are a run's (summary.json, logs.npz, figures,
 diagram, scenario.yaml), without the true parameters.
 """
 
@@ -15,13 +15,14 @@ from .scenario import Scenario
 
 
 def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:
-    """The scenario as the analysis runs it: the log's duration, no faults, sensors or
-    current (those are the simulated vehicle's, and the log already has them); but the
-    sensors' sampling (``sensors.sampled``, `period`), which says how to play the log."""
+    """The scenario as the analysis runs it: the log's duration, no faults, sensors,
+    current or plant mismatch (those are the simulated vehicle's, and the log already has
+    them); but the sensors' sampling (``sensors.sampled``, `period`), which says how to
+    play the log."""
     sensors = type(scenario.sensors)(period=scenario.sensors.period,
                                      sampled=scenario.sensors.sampled)
     return dataclasses.replace(scenario, duration=log.duration, faults=[], sensors=sensors,
-                               current=type(scenario.current)())
+                               current=type(scenario.current)(), plant=type(scenario.plant)())
 
 
 def analyze(scenario: Scenario, log: RecordedLog, progress=None):

@@ -196,6 +196,73 @@ class Current:
         return self.std != 0.0 or any(x != 0.0 for x in self.velocity)
 
 
+def _per_input(values, n) -> np.ndarray:
+    """A one-or-n list as n numbers (one number: the same for all)."""
+    values = np.array(values, dtype=float)
+    return np.full(n, values[0]) if values.size == 1 else values
+
+
+@dataclass
+class Plant:
+    """How the simulated vehicle differs from its model, as real vehicles do; the FDI
+    knows none of it and sees the commands as sent (the logged xi). Each list is empty
+    (the default: the plant is the model), one number (every input) or one per input
+    (the model's nu; unmodelled_drag: one per v channel). The commands reach the plant
+    through the actuator stage lag -> saturation -> reverse thrust
+    (``systems.actuators``), built only for what is set."""
+
+    # s, >= 0: a first-order lag between each command and its thruster (0: none)
+    thruster_time_constant: list[float] = field(default_factory=list)
+    # > 0: a negative command's thrust relative to the model's thrust curve at the same
+    # |command| (VehicleModel.thrust_curve; 0.7-0.8 for real propellers, 1: the same)
+    reverse_thrust_ratio: list[float] = field(default_factory=list)
+    # > 0: the thrusters saturate |command| at this (after the lag)
+    input_limit: list[float] = field(default_factory=list)
+    # >= 0, one per v channel (3-DOF: surge, heave, pitch rate): c_i of a body force
+    # -c_i |v_r,i| v_r,i the plant adds (v_r relative to the water; fdi.unmodelled_drag)
+    unmodelled_drag: list[float] = field(default_factory=list)
+
+    def enabled(self) -> bool:
+        return bool(any(self.thruster_time_constant) or self.input_limit
+                    or any(x != 1.0 for x in self.reverse_thrust_ratio)
+                    or any(self.unmodelled_drag))
+
+    def time_constants(self, nu) -> np.ndarray | None:
+        """thruster_time_constant per input, or None without any lag."""
+        if not any(self.thruster_time_constant):
+            return None
+        return _per_input(self.thruster_time_constant, nu)
+
+    def reverse_ratios(self, nu) -> np.ndarray | None:
+        """reverse_thrust_ratio per input, or None where reverse thrust is as forward."""
+        if all(x == 1.0 for x in self.reverse_thrust_ratio):
+            return None
+        return _per_input(self.reverse_thrust_ratio, nu)
+
+    def input_limits(self, nu) -> np.ndarray | None:
+        """input_limit per input, or None without saturation."""
+        return _per_input(self.input_limit, nu) if self.input_limit else None
+
+    def drag_coefficients(self) -> np.ndarray | None:
+        """unmodelled_drag (nv), or None without it."""
+        return np.array(self.unmodelled_drag, dtype=float) if any(self.unmodelled_drag) else None
+
+
+@dataclass
+class Actuator:
+    """What the FDI knows of its actuators (its model of them; how the simulated
+    vehicle's differ is `plant`)."""
+
+    # s, >= 0: a known first-order lag (as measured on a test stand) the commands pass
+    # before the FDI systems see them, in a run as in `fdi-drake analyze` of a log; empty
+    # or 0: none. One number (every input) or one per input (the model's nu).
+    time_constant: list[float] = field(default_factory=list)
+
+    def time_constants(self, nu) -> np.ndarray | None:
+        """time_constant per input, or None without a lag."""
+        return _per_input(self.time_constant, nu) if any(self.time_constant) else None
+
+
 @dataclass
 class Estimator:
     """Which parameter estimator feeds the detector and the isolator, and the settings of
@@ -303,6 +370,8 @@ class Scenario:
     integrator: Integrator = field(default_factory=Integrator)
     sensors: Sensors = field(default_factory=Sensors)
     current: Current = field(default_factory=Current)
+    plant: Plant = field(default_factory=Plant)
+    actuator: Actuator = field(default_factory=Actuator)
     estimator: Estimator = field(default_factory=Estimator)
     log_period: float = 0.1  # s, sampling period of the logs
     seed: int = 0  # for reproducibility of any random parts
@@ -628,6 +697,25 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("current.time_constant", current.time_constant)
     non_negative("current.seed", current.seed)
 
+    def per_input(path, values, check):
+        """An empty, one-number or one-per-input list of values passing `check`."""
+        if len(values) not in (0, 1, model.nu):
+            raise error(path, f"expected 1 entry (every command) or {model.nu} ({commands}), "
+                              f"or none, got {len(values)}")
+        for i, x in enumerate(values):
+            check(f"{path}[{i}]", x)
+
+    plant = s.plant
+    per_input("plant.thruster_time_constant", plant.thruster_time_constant, non_negative)
+    per_input("plant.reverse_thrust_ratio", plant.reverse_thrust_ratio, positive)
+    per_input("plant.input_limit", plant.input_limit, positive)
+    if plant.unmodelled_drag:
+        length("plant.unmodelled_drag", plant.unmodelled_drag, model.nv,
+               f"one per v channel: {v_channels}; or none")
+        for i, x in enumerate(plant.unmodelled_drag):
+            non_negative(f"plant.unmodelled_drag[{i}]", x)
+    per_input("actuator.time_constant", s.actuator.time_constant, non_negative)
+
     est = s.estimator
     one_of("estimator.method", est.method, ESTIMATOR_METHODS)
     fixed = [("estimator.fixed_parameter", est.fixed_parameter)]
@@ -815,6 +903,7 @@ def scenario_to_yaml(scenario) -> str:
 
 
 __all__ = [
+    "Actuator",
     "Current",
     "DETECTION_STATISTICS",
     "Detection",
@@ -829,6 +918,7 @@ __all__ = [
     "Integrator",
     "Isolation",
     "NOMINAL_SOURCES",
+    "Plant",
     "Scenario",
     "ScenarioError",
     "SensorChannels",

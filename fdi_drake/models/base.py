@@ -167,6 +167,13 @@ class VehicleModel:
         """M(theta) (nv, nv), from theta_M."""
         raise NotImplementedError
 
+    def thrust_curve(self, xi) -> np.ndarray:
+        """Each thruster's thrust as a function of its own command, up to the actuator
+        matrix's gain: tau = A thrust_curve(xi). Elementwise on any array of commands
+        whose last axis is the inputs (nu). Default: linear, thrust proportional to the
+        command. What the plant's reverse thrust ratio acts on (``fdi.actuators``)."""
+        return np.asarray(xi, dtype=float)
+
     # ---------------------------------------------------------------- RLS signals
 
     @property

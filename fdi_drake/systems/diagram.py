@@ -35,6 +35,7 @@ from . import (
     add_sensors,
     seed_random_source,
 )
+from .actuators import add_actuator_stage, first_order_lag
 from .log_playback import LogPlayback
 from .sampled_signal import add_sampled_signal
 
@@ -62,6 +63,7 @@ class FdiSystems:
     estimator: NsAidEstimator | RlsEstimator | EkfEstimator  # as estimator.method says
     detector: NominalModelDetector
     isolator: QsFiIsolator
+    actuator_lag: object | None = None  # the known lag the commands pass first (or None)
 
 
 @dataclass
@@ -128,7 +130,16 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port)
     and reads the outputs of the returned systems (``estimator``: vhat, theta_hat, dv;
     ``detector``: detection, fault_signals; ``isolator``: report, flags). Nothing here
     needs a plant or a fault injector, so logged signals can drive it as well.
+
+    With ``actuator.time_constant`` the estimator and the detector see the commands
+    through that known lag (``actuators.first_order_lag``, "actuator_lag").
     """
+    actuator_lag = None
+    time_constants = settings.actuator.time_constants(model.nu)
+    if time_constants is not None:
+        actuator_lag = builder.AddNamedSystem("actuator_lag", first_order_lag(time_constants))
+        builder.Connect(xi_port, actuator_lag.get_input_port(0))
+        xi_port = actuator_lag.get_output_port(0)
     estimator = builder.AddNamedSystem("estimator", make_estimator(settings, model))
     d = settings.detection
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
@@ -148,7 +159,8 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port)
     builder.Connect(estimator.GetOutputPort("dv"), detector.GetInputPort("dv"))
     builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
     builder.Connect(detector.GetOutputPort("detection"), isolator.GetInputPort("detection"))
-    return FdiSystems(estimator=estimator, detector=detector, isolator=isolator)
+    return FdiSystems(estimator=estimator, detector=detector, isolator=isolator,
+                      actuator_lag=actuator_lag)
 
 
 def add_loggers(builder, parts, signals, log_period):
@@ -205,15 +217,20 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     control_input, input_sinusoids = add_control_input(builder, scenario.inputs, model.nu)
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
     with_current = scenario.current.enabled()
-    plant = builder.AddNamedSystem("plant", VehiclePlant(model, with_current=with_current))
+    plant = builder.AddNamedSystem("plant", VehiclePlant(
+        model, with_current=with_current,
+        unmodelled_drag=scenario.plant.drag_coefficients()))
 
     xi = control_input.get_output_port(0)
     sampled = scenario.sensors.sampled  # a digital vehicle: commands sent every period
     commands = None
     if sampled:
         commands = add_sampled_signal(builder, "xi", xi, scenario.sensors.period)
-    builder.Connect(commands.GetOutputPort("held") if sampled else xi,
-                    plant.GetInputPort("xi"))
+    # the plant's thrusters see the commands through the actuator stage (scenario.Plant);
+    # the FDI systems and the log see them as sent
+    actuated = add_actuator_stage(builder, commands.GetOutputPort("held") if sampled else xi,
+                                  model, scenario.plant, scenario.inputs.rows()[0])
+    builder.Connect(actuated, plant.GetInputPort("xi"))
     builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
     current, random_sources = None, []
     if with_current:

@@ -4,6 +4,7 @@ import numpy as np
 from pydrake.common.containers import namedview
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from ..fdi.unmodelled_drag import UnmodelledDrag
 from ._fast import continuous_state_array, input_array
 
 
@@ -27,13 +28,15 @@ class VehiclePlant(LeafSystem):
     Continuous state: [q, v] (`plant_state_view`).
     """
 
-    def __init__(self, model, q0=None, v0=None, with_current=False):
+    def __init__(self, model, q0=None, v0=None, with_current=False, unmodelled_drag=None):
         super().__init__()
         self.model = model
         q0 = model.q0 if q0 is None else q0
         v0 = model.v0 if v0 is None else v0
         nq, nv = model.nq, model.nv
         self._nq = nq
+        self._drag = (None if unmodelled_drag is None else
+                      UnmodelledDrag(np.reshape(unmodelled_drag, nv), model.mass_matrix))
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
         self._theta = self.DeclareVectorInputPort("theta_pa", model.num_parameters)
         self._current = (self.DeclareVectorInputPort("current", len(model.current_labels))
@@ -48,8 +51,12 @@ class VehiclePlant(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = continuous_state_array(context)
         current = None if self._current is None else input_array(self._current, context)
-        rates = self.model.plant_rates(input_array(self._theta, context), x[:self._nq],
-                                       x[self._nq:], input_array(self._xi, context), current)
+        theta, q, v = input_array(self._theta, context), x[:self._nq], x[self._nq:]
+        rates = self.model.plant_rates(theta, q, v, input_array(self._xi, context), current)
+        if self._drag is not None:
+            rates = np.asarray(rates, dtype=float)  # a new array per call: added to in place
+            v_relative = v if current is None else self.model.relative_velocity(q, v, current)
+            rates[self._nq:] += self._drag.acceleration(theta, v_relative)
         derivatives.get_mutable_vector().SetFromVector(np.asarray(rates, dtype=float))
 
     def _calc_q(self, context, output: BasicVector):

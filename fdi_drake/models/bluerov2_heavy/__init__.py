@@ -113,6 +113,9 @@ class BlueROV2Heavy(VehicleModel):
     def mass_matrix(self, theta):
         return structure.mass_matrix(theta)
 
+    def thrust_curve(self, xi):
+        return structure.thrust(xi)  # the T200's
+
     # fast kernels (numba)
     def acceleration(self, theta, q, v, xi, v_relative=None):
         v = _f64(v)

@@ -91,6 +91,9 @@ class Uuv3Dof(VehicleModel):
     def mass_matrix(self, theta):
         return dynamics.mass_matrix(theta)
 
+    def thrust_curve(self, xi):
+        return dynamics.thrust_basis(xi)  # xi |xi|, eq. (21)
+
     # ---------------------------------------------------------------- fast forms
     # The compiled kernels (``kernels``: the scalar arithmetic of ``dynamics`` and ``nsaid``
     # in the same order) run at every derivative evaluation of the plant, the NS-AID and
