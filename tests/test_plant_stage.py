@@ -14,6 +14,8 @@ from fdi_drake.app.scenario import (
     Scenario,
     load_scenario_text,
     new_scenario,
+    scenario_to_yaml,
+    with_seed,
 )
 from fdi_drake.fdi.actuators import ReverseThrust, command_bounds
 from fdi_drake.fdi.unmodelled_drag import UnmodelledDrag, unmodelled_drag_acceleration
@@ -372,6 +374,19 @@ def test_sections_load_from_yaml_one_or_per_input():
     assert (default.plant.time_constants(3), default.plant.reverse_ratios(3),
             default.plant.input_limits(3), default.plant.drag_coefficients(),
             default.actuator.time_constants(3)) == (None,) * 5
+
+
+def test_sections_survive_the_yaml_round_trip_and_a_seed_change():
+    # (Monte Carlo, calibration and campaign workers get their scenario as YAML)
+    s = new_scenario("bluerov2_heavy")
+    s.isolation.method = "fast"
+    s.plant.reverse_thrust_ratio = [0.8]
+    s.plant.unmodelled_drag = [1.0, 1.0, 1.0, 0.1, 0.1, 0.1]
+    s.actuator.time_constant = [0.1] * 8
+    back = load_scenario_text(scenario_to_yaml(s))
+    assert back == s
+    seeded = with_seed(back, 7)
+    assert seeded.plant == s.plant and seeded.actuator == s.actuator
 
 
 @pytest.mark.parametrize("text, field, problem", [

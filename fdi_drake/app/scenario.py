@@ -3,13 +3,18 @@
 A scenario is a YAML mapping loaded into the :class:`Scenario` dataclass with
 ``pydrake.common.yaml.yaml_load_typed``. Every field is optional; an empty file
 (or ``{}``) is the paper's study without faults. See ``scenarios/paper_3dof.yaml``
-for every knob written out.
+for every knob written out (but ``plant:`` and ``actuator:``, below).
 
 ``model:`` names the vehicle (``fdi_drake.models.MODELS``, default ``uuv3dof``); the
 rest is checked against it: parameter names (faults, overrides, tolerances), the gains
 (``alpha``, ``gamma_<block>`` per parameter block, the robust terms), and the lengths of
 the lists (inputs: one per command; sensor channels: its q and v; the current's
 components), whose defaults also come from the model (`scenario_schema`).
+
+``plant:`` makes the simulated vehicle differ from its model as real ones do (a thruster
+lag, saturation, weaker reverse thrust, a quadratic drag the model lacks; `Plant`), while
+``actuator:`` is what the FDI knows of its actuators (a known lag; `Actuator`): both off
+when absent, their lists one number for every input or one per input.
 
 Error handling is the point of this module: every mistake in a scenario raises
 :class:`ScenarioError`, whose ``str()`` is a single line of the form
