@@ -11,6 +11,8 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
     Demultiplexer,
+    FirstOrderLowPassFilter,
+    LinearSystem,
     LogVectorOutput,
     MatrixGain,
     Multiplexer,
@@ -63,7 +65,8 @@ class FdiSystems:
     estimator: NsAidEstimator | RlsEstimator | EkfEstimator  # as estimator.method says
     detector: NominalModelDetector
     isolator: QsFiIsolator
-    actuator_lag: object | None = None  # the known lag the commands pass first (or None)
+    # the known lag the commands pass first (actuators.first_order_lag), or None
+    actuator_lag: FirstOrderLowPassFilter | LinearSystem | None = None
 
 
 @dataclass
