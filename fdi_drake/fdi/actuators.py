@@ -11,8 +11,8 @@ command x' with
 
 x' is found once, at build time, on a uniform grid of commands in [-bound_j, 0] by
 bisection on the curve's monotone branch (from 0 to its first extremum: the T200 curve
-peaks at |xi| = 0.972 and falls slightly to 1; for r > 1 the branch is followed
-beyond the commands' bound, up to r^2 times it), and linearly interpolated at run time: one
+peaks at |xi| = 0.972 and falls slightly to 1; for r > 1 the branch is followed beyond
+the commands' bound, up to r^2 times it), and linearly interpolated at run time: one
 ``np.interp`` per evaluation for all inputs. The map x -> x' is smooth, so interpolation
 errs by O(grid step^2); `tests/test_plant_stage.py` states the thrust error for both
 models' curves. A target beyond the branch's peak (r > 1 near full command) gets the
@@ -41,8 +41,9 @@ def _monotone_branch_end(curve, grid):
 
 class ReverseThrust:
     """The command map x -> x' of the module docstring for `ratios` (nu, > 0) on commands
-    within +-`bounds` (nu, > 0: beyond them negative commands are mapped as -bound),
-    for the elementwise thrust `curve` (``VehicleModel.thrust_curve``).
+    within +-`bounds` (nu, > 0; `command_bounds`: a command below -bound, which the stage
+    never sees, gets the shift x' - x of -bound), for the elementwise thrust `curve`
+    (``VehicleModel.thrust_curve``).
 
     `negative_gains` (nu, or None): when the curve is homogeneous (linear: gain r; the
     signed square: sqrt(r)) the map is x' = gain x for x < 0, exactly, at any x."""
