@@ -142,3 +142,43 @@ def test_lyapunov_rate_is_minus_alpha_dv_m_dv(model, trial):
     gamma = model.gamma_per_parameter(dict(zip(model.gain_names, gains)))
     v_dot = dv @ m @ (rates[:model.nv] - vdot) + (theta_hat - theta) @ (rates[model.nv:] / gamma)
     np.testing.assert_allclose(v_dot, -gains[0] * dv @ m @ dv, rtol=1e-8, atol=1e-8)
+
+
+# ----------------------------------------------------------------------------- scenarios
+
+def test_a_scenario_with_asymmetric_actuators():
+    from fdi_drake.app.scenario import ScenarioError, load_scenario_text
+    from fdi_drake.fdi.metrics import changed_parameters
+
+    text = ("actuator: {asymmetric: true}\n"
+            "faults: [{time: 100, scale: {a11: 0.5, a21: 0.5, a31: 0.5}}]\n"
+            "isolation: {method: relative, rel_tols: {a11_rev: 0.3}}\n")
+    s = load_scenario_text(text)
+    base = get_model("uuv3dof")
+    assert s.plant_model() is base and s.vehicle() is asymmetric(base)
+    assert s.plant_theta().size == 34 and s.theta_true().size == 43
+    np.testing.assert_array_equal(s.theta_true()[34:], base.theta_true[25:34])
+    # a thruster that loses half its thrust loses it both ways; a21 is 0 (unchanged)
+    assert changed_parameters(s, 150.0) == {"a11", "a31", "a11_rev", "a31_rev"}
+    assert changed_parameters(s, 50.0) == frozenset()
+    # the reverse copies are the FDI's: not the plant's, not without asymmetric
+    for bad, where in (("faults: [{time: 1, scale: {a11_rev: 0.5}}]\n", "faults[0].scale"),
+                       ("true_parameters: {a11_rev: 4.0}\n", "true_parameters")):
+        with pytest.raises(ScenarioError, match=r"not of the plant") as info:
+            load_scenario_text("actuator: {asymmetric: true}\n" + bad, source="s.yaml")
+        assert where in str(info.value) and "\n" not in str(info.value)
+    with pytest.raises(ScenarioError, match=r"unknown parameter 'a11_rev'"):
+        load_scenario_text("isolation: {rel_tols: {a11_rev: 0.3}}\n")
+
+
+def test_the_diagram_runs_the_plant_on_its_model_and_the_fdi_on_the_wrapped_one():
+    from fdi_drake.app.scenario import load_scenario_text
+    from fdi_drake.app.run import simulate
+
+    s = load_scenario_text("duration: 3\nactuator: {asymmetric: true}\n"
+                           "plant: {reverse_thrust_ratio: [0.8]}\n")
+    result = simulate(s)
+    assert result.error is None
+    assert result.logs["theta_pa"][1].shape[1] == 34
+    assert result.logs["theta_hat"][1].shape[1] == 43
+    assert result.fdi.plant.get_input_port(1).size() == 34

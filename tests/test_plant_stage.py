@@ -407,7 +407,7 @@ def test_sections_survive_the_yaml_round_trip_and_a_seed_change():
     ("plant:\n  lag: [0.1]\n", "plant", "lag"),
     ("actuator:\n  time_constant: [0.1, 0.1]\n", "actuator.time_constant", "got 2"),
     ("actuator:\n  time_constant: [-0.2]\n", "actuator.time_constant[0]", "must be >= 0"),
-    ("actuator:\n  asymmetric: true\n", "actuator", "asymmetric"),
+    ("actuator:\n  asymmetric: 2\n", "actuator.asymmetric", "expected true or false"),
     ("model: bluerov2_heavy\nisolation: {method: fast}\n"
      "plant:\n  thruster_time_constant: [0.1, 0.1, 0.1]\n",
      "plant.thruster_time_constant", "or 8"),

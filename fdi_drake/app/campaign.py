@@ -234,6 +234,9 @@ def campaign_cases(scenario: Scenario, parameters=None, factors=DEFAULT_FACTORS,
     every parameter when there are `offsets`), each factor if its plant value is non-zero,
     else each offset D (the parameter + D x its `VehicleModel.natural_scales` entry). Raises
     CampaignError on a bad setting."""
+    if scenario.actuator.asymmetric:  # its cases would fault the FDI's reverse copies alone
+        raise CampaignError("scenario", "isolability campaigns of a scenario with "
+                                        "actuator.asymmetric are not supported yet")
     offsets = check_offsets(offsets)
     model = scenario.vehicle()
     if parameters is not None:

@@ -46,6 +46,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from ..fdi.ekf import parameter_scales
 from ..fdi.nsaid import NsAidGains
 from ..models import DEFAULT_MODEL, ModelError, UnknownModel, get_model
+from ..models.asymmetric import asymmetric
 from .yamlcheck import CheckError, Failure, Walker, parse_yaml, suggest
 
 #: Mirrors ``fdi_drake.fdi.isolation.METHODS`` (hard-coded to avoid an import cycle).
@@ -275,6 +276,10 @@ class Actuator:
     # before the FDI systems see them, in a run as in `fdi-drake analyze` of a log; empty
     # or 0: none. One number (every input) or one per input (the model's nu).
     time_constant: list[float] = field(default_factory=list)
+    # forward and reverse coefficients per thruster, both estimated (still linear:
+    # fdi_drake.models.asymmetric): the FDI's model gets a reverse copy <name>_rev of each
+    # actuator parameter; the plant, its faults and true_parameters keep the model's
+    asymmetric: bool = False
 
     def time_constants(self, nu) -> np.ndarray | None:
         """time_constant per input, or None without a lag."""
@@ -396,14 +401,25 @@ class Scenario:
     name: str = ""  # optional label
 
     def vehicle(self):
-        """The VehicleModel named by `model`."""
+        """The model the FDI uses: the VehicleModel named by `model`, with forward and
+        reverse actuator coefficients when ``actuator.asymmetric``."""
+        return fdi_model(get_model(self.model), self.actuator.asymmetric)
+
+    def plant_model(self):
+        """The VehicleModel the simulated plant runs (named by `model`, never wrapped)."""
         return get_model(self.model)
 
-    def theta_true(self) -> np.ndarray:
-        """The plant's parameters before any fault (the model's theta_true +
-        true_parameters)."""
-        model = self.vehicle()
+    def plant_theta(self) -> np.ndarray:
+        """The plant's parameters before any fault (its model's theta_true +
+        true_parameters): what the fault injector starts from."""
+        model = self.plant_model()
         return _with_overrides(model, model.theta_true, self.true_parameters)
+
+    def theta_true(self) -> np.ndarray:
+        """The plant's parameters before any fault as the FDI's model writes them
+        (`plant_theta`; with asymmetric actuators, the reverse coefficients equal to the
+        forward ones, as the model's published thrust curve has them)."""
+        return self.vehicle().from_plant_parameters(self.plant_theta())
 
     def theta_initial_estimate(self) -> np.ndarray:
         """The estimator's initial parameters (the model's + initial_estimate)."""
@@ -444,6 +460,11 @@ class Scenario:
     def theta_nominal(self) -> np.ndarray:
         """The fault-free reference parameters (theta_true() + nominal)."""
         return _with_overrides(self.vehicle(), self.theta_true(), self.nominal)
+
+
+def fdi_model(model, asymmetric_actuators=False):
+    """`model`, or it with forward and reverse actuator coefficients."""
+    return asymmetric(model) if asymmetric_actuators else model
 
 
 def _with_overrides(model, base, overrides):
@@ -684,9 +705,22 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
                                               f"as inputs.{first} (a sum of sinusoids), got "
                                               f"{got}")
 
+    plant_names = s.plant_model().index
+    for name in s.true_parameters:
+        if name not in plant_names:  # a reverse copy: the FDI's, not the plant's
+            raise error(f"true_parameters.{name}", f"{name!r} is a parameter of the FDI's "
+                                                   "asymmetric actuator model, not of the "
+                                                   "plant: name the plant's")
     for i, fault in enumerate(s.faults):
         non_negative(f"faults[{i}].time", fault.time)
         non_negative(f"faults[{i}].ramp", fault.ramp)
+        for section in ("scale", "offset"):
+            for name in getattr(fault, section):
+                if name not in plant_names:
+                    raise error(f"faults[{i}].{section}.{name}",
+                                f"{name!r} is a parameter of the FDI's asymmetric actuator "
+                                "model, not of the plant: a fault on the plant's "
+                                f"{name.removesuffix('_rev')!r} changes both its copies")
     # A scale whose every parameter is 0 then is a silent no-op (a column of A scaled
     # whole, zeros included, is not: its non-zero entries change).
     theta = s.theta_true()  # as the faults leave it, in time order (fdi.faults)
@@ -907,7 +941,9 @@ def load_scenario_text(text, source="<string>") -> Scenario:
                     "sinusoids), got one list", source=source, field=f"inputs.{k}",
                     line=None if mark is None else mark.line + 1)
     schema = scenario_schema(name, summed)
-    walker = _walker(get_model(name), marks=marks, raw=True)
+    actuator = document.get("actuator") if isinstance(document, dict) else None
+    wrapped = isinstance(actuator, dict) and actuator.get("asymmetric") is True
+    walker = _walker(fdi_model(get_model(name), wrapped), marks=marks, raw=True)
     try:
         walker.walk(document, schema, "")
     except Failure as f:

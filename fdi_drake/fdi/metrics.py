@@ -73,7 +73,7 @@ def _seconds(value):
 def _schedule(scenario):
     faults = [ParameterFault(time=f.time, scale=dict(f.scale), offset=dict(f.offset),
                              ramp=f.ramp) for f in scenario.faults]
-    return FaultSchedule(scenario.vehicle().index, scenario.theta_true(), faults)
+    return FaultSchedule(scenario.plant_model().index, scenario.plant_theta(), faults)
 
 
 def fault_times(scenario, end_time=math.inf) -> list[float]:
@@ -87,8 +87,10 @@ def changed_parameters(scenario, t) -> frozenset:
     schedule = _schedule(scenario)
     started = sum(1 for f in schedule.faults if f.time < t)
     theta = schedule.theta(math.inf, num_started=started)
-    names = scenario.vehicle().parameter_names
-    return frozenset(names[i] for i in np.flatnonzero(theta != schedule.theta_healthy))
+    names, model = scenario.plant_model().parameter_names, scenario.vehicle()
+    # named as the FDI's model names them (a thruster's reverse copies change with it)
+    return frozenset(fdi_name for i in np.flatnonzero(theta != schedule.theta_healthy)
+                     for fdi_name in model.fault_parameters(names[i]))
 
 
 def set_label(names, parameter_names) -> str:
@@ -266,7 +268,8 @@ def run_metrics(scenario, logs, methods=(), *, detection_window=DEFAULT_DETECTIO
         detection.append({"time": f, "detected": first is not None,
                           "delay_s": _seconds(None if first is None else first - f),
                           "signals": signals})
-    theta_hat, theta = logs["theta_hat"][1], logs["theta_pa"][1]
+    theta_hat = logs["theta_hat"][1]
+    theta = scenario.vehicle().from_plant_parameters(logs["theta_pa"][1].T).T
     error_at_end = (parameter_error(theta_hat[-1], theta[-1]) if len(theta_hat) and len(theta)
                     else math.nan)
     return {

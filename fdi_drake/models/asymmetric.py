@@ -90,6 +90,10 @@ class AsymmetricActuators(VehicleModel):
         theta_base = np.asarray(theta_base, dtype=float)
         return np.concatenate([theta_base, theta_base[self._a]])
 
+    def from_plant_parameters(self, theta) -> np.ndarray:
+        """A plant of the base model's parameters: `with_reverse`."""
+        return self.with_reverse(theta)
+
     def fault_parameters(self, name) -> tuple[str, ...]:
         """The parameters a fault on `name` changes: a base actuator parameter and its
         reverse copy; any other just itself."""

@@ -129,6 +129,15 @@ class VehicleModel:
     def index(self) -> dict[str, int]:
         return {name: i for i, name in enumerate(self.parameter_names)}
 
+    def from_plant_parameters(self, theta) -> np.ndarray:
+        """The plant's parameters (its model's) as this model writes them: the same for a
+        model that is its plant's (``models.asymmetric`` adds reverse copies)."""
+        return np.asarray(theta, dtype=float)
+
+    def fault_parameters(self, name) -> tuple[str, ...]:
+        """The parameters of this model that a fault on the plant's `name` changes."""
+        return (name,)
+
     def block(self, name) -> ParameterBlock:
         return next(b for b in self.blocks if b.name == name)
 

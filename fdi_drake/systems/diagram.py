@@ -103,7 +103,7 @@ class FdiDiagram:
 def fault_schedule(scenario: Scenario) -> FaultSchedule:
     faults = [ParameterFault(time=f.time, scale=dict(f.scale), offset=dict(f.offset),
                              ramp=f.ramp) for f in scenario.faults]
-    return FaultSchedule(scenario.vehicle().index, scenario.theta_true(), faults)
+    return FaultSchedule(scenario.plant_model().index, scenario.plant_theta(), faults)
 
 
 def make_estimator(scenario: Scenario, model=None):
@@ -214,8 +214,10 @@ def sampled_measurements(builder, q_port, v_port, commands, period):
 
 
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
-    """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal."""
-    model = scenario.vehicle()
+    """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal.
+    The plant runs the scenario's model (`Scenario.plant_model`); the FDI systems the
+    model they use (`Scenario.vehicle`: the same, or with asymmetric actuators)."""
+    model = scenario.plant_model()
     builder = DiagramBuilder()
     control_input, input_sinusoids = add_control_input(builder, scenario.inputs, model.nu)
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
@@ -256,7 +258,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     if sampled:
         seen = sampled_measurements(builder, measured_q, measured_v, commands,
                                     scenario.sensors.period)
-    fdi = add_fdi_systems(builder, model, scenario, seen["q"], seen["v"], seen["xi"])
+    fdi = add_fdi_systems(builder, scenario.vehicle(), scenario, seen["q"], seen["v"],
+                          seen["xi"])
     detector = fdi.detector
 
     parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
