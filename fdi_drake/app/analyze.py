@@ -10,16 +10,25 @@ diagram, scenario.yaml), without the true parameters.
 
 import dataclasses
 
-from .recorded_log import RecordedLog, check_sampled, read_log, write_csv
-from .scenario import Scenario
+from .recorded_log import (
+    LogError,
+    RecordedLog,
+    check_sampled,
+    read_log,
+    require_water_track,
+    write_csv,
+)
+from .scenario import Scenario, ScenarioError
 
 
 def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:
     """The scenario as the analysis runs it: the log's duration, no faults, sensors or
     current (those are the simulated vehicle's, and the log already has them); but the
-    sensors' sampling (``sensors.sampled``, `period`), which says how to play the log."""
+    sensors' sampling (``sensors.sampled``, `period`), which says how to play the log,
+    and ``sensors.water_track``, whether to play its water-track velocity."""
     sensors = type(scenario.sensors)(period=scenario.sensors.period,
-                                     sampled=scenario.sensors.sampled)
+                                     sampled=scenario.sensors.sampled,
+                                     water_track=scenario.sensors.water_track)
     return dataclasses.replace(scenario, duration=log.duration, faults=[], sensors=sensors,
                                current=type(scenario.current)())
 
@@ -35,6 +44,11 @@ def analyze(scenario: Scenario, log: RecordedLog, progress=None):
 
     if scenario.sensors.sampled:  # LogError if it is not sampled so
         check_sampled(log, scenario.sensors.period)
+    if scenario.sensors.water_track:  # the scenario's, so the command's one-line error
+        try:
+            require_water_track(log, scenario.vehicle())
+        except LogError as e:
+            raise ScenarioError(str(e)) from None
     scenario = analysis_scenario(scenario, log)
     fdi = build_replay_diagram(scenario, log)
     result = simulate(scenario, progress=progress, fdi=fdi)

@@ -3,9 +3,11 @@
 Two formats, both named after the model's labels (``VehicleModel.q_labels`` etc.):
 
 - CSV with a header ``t, q_<label>..., v_<label>..., xi_<label>...`` (any column order,
-  extra columns ignored), one row per sample;
+  extra columns ignored), one row per sample; optionally a water-track velocity (a DVL's
+  velocity relative to the water) in ``vw_<v label>...``: all of them or none;
 - the ``logs.npz`` of a run (``fdi-drake run``): its ``q``, ``v`` and ``xi`` signals (the
-  measured ``q_measured``/``v_measured`` when the run had sensors), on their own times.
+  measured ``q_measured``/``v_measured`` when the run had sensors), on their own times,
+  and ``v_water`` (``v_water_measured``) when it had ``sensors.water_track``.
 
 Every problem is a :class:`LogError` whose message is one line naming the file and what is
 wrong (missing columns, times not strictly increasing, NaN, too few samples, a log of
@@ -25,12 +27,14 @@ class LogError(ValueError):
 
 @dataclass
 class RecordedLog:
-    """Samples of the measured signals: `t` (n,), `q` (n, nq), `v` (n, nv), `xi` (n, nu)."""
+    """Samples of the measured signals: `t` (n,), `q` (n, nq), `v` (n, nv), `xi` (n, nu),
+    and `v_water` (n, nv) or None: the velocity relative to the water, when measured."""
     t: np.ndarray
     q: np.ndarray
     v: np.ndarray
     xi: np.ndarray
     source: str = "<log>"
+    v_water: np.ndarray | None = None
 
     @property
     def duration(self) -> float:
@@ -43,15 +47,33 @@ def column_names(model) -> list[str]:
             + [f"xi_{s}" for s in model.xi_labels])
 
 
+def water_column_names(model) -> list[str]:
+    """The optional water-track columns: vw_<v label>."""
+    return [f"vw_{s}" for s in model.v_labels]
+
+
+def require_water_track(log: RecordedLog, model) -> RecordedLog:
+    """`log` if it has a water-track velocity (``sensors.water_track`` plays it), else a
+    LogError naming the columns it lacks."""
+    if log.v_water is None:
+        raise LogError(f"{log.source}: sensors.water_track needs a water-track velocity, "
+                       f"and the log has none (columns {', '.join(water_column_names(model))})")
+    return log
+
+
 def write_csv(path, model, log: RecordedLog):
     """Write `log` as CSV (``repr`` of each float64, which reads back exactly), through a
     temporary file beside `path`, so an interrupted write leaves no half-written log."""
     path = Path(path)
     partial = path.with_name(f".{path.name}.partial")
-    data = np.column_stack([log.t, log.q, log.v, log.xi])
+    columns, header = [log.t, log.q, log.v, log.xi], column_names(model)
+    if log.v_water is not None:
+        columns.append(log.v_water)
+        header = header + water_column_names(model)
+    data = np.column_stack(columns)
     try:
         with open(partial, "w", newline="") as f:
-            f.write(", ".join(column_names(model)) + "\n")
+            f.write(", ".join(header) + "\n")
             for row in data:
                 f.write(",".join(repr(float(x)) for x in row) + "\n")
         partial.replace(path)
@@ -62,14 +84,16 @@ def write_csv(path, model, log: RecordedLog):
 def _check(log: RecordedLog, model) -> RecordedLog:
     src = log.source
     t = log.t
-    for name, values, width in (("q", log.q, model.nq), ("v", log.v, model.nv),
-                                ("xi", log.xi, model.nu)):
+    signals = [("q", log.q, model.nq), ("v", log.v, model.nv), ("xi", log.xi, model.nu)]
+    if log.v_water is not None:
+        signals.append(("v_water", log.v_water, model.nv))
+    for name, values, width in signals:
         if values.ndim != 2 or values.shape != (len(t), width):
             raise LogError(f"{src}: {name} has shape {values.shape}, expected ({len(t)}, {width}) "
                            f"for model {model.name}")
     if len(t) < 2:
         raise LogError(f"{src}: {len(t)} sample(s); at least 2 are needed")
-    for name, values in (("t", t), ("q", log.q), ("v", log.v), ("xi", log.xi)):
+    for name, values in [("t", t)] + [(name, values) for name, values, _ in signals]:
         bad = ~np.isfinite(values.reshape(len(t), -1)).all(axis=1)
         if bad.any():
             row = int(np.flatnonzero(bad)[0])
@@ -118,6 +142,14 @@ def read_csv(path, model) -> RecordedLog:
         hint = f" (it looks like a log of model {other})" if other else ""
         shown = ", ".join(missing[:6]) + (" ..." if len(missing) > 6 else "")
         raise LogError(f"{src}: missing column(s) {shown} for model {model.name}{hint}")
+    water = water_column_names(model)
+    present = [c for c in water if c in header]
+    if present and len(present) < len(water):
+        absent = [c for c in water if c not in header]
+        raise LogError(f"{src}: missing water-track column(s) {', '.join(absent)} (it has "
+                       f"{', '.join(present)}: all of {', '.join(water)} or none)")
+    if present:
+        wanted = wanted + water
     columns = [header.index(c) for c in wanted]
     try:  # numpy's C parser: a day-long log (10^6 rows) in bounded memory
         data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=columns, ndmin=2,
@@ -127,9 +159,11 @@ def read_csv(path, model) -> RecordedLog:
         data, widths_ok = None, False
     if not widths_ok or not _rows_have_width(path, len(header)):
         _raise_first_bad_row(path, src, header, columns)
-    nq, nv = model.nq, model.nv
+    nq, nv, nu = model.nq, model.nv, model.nu
+    xi_end = 1 + nq + nv + nu
     return _check(RecordedLog(data[:, 0], data[:, 1:1 + nq], data[:, 1 + nq:1 + nq + nv],
-                              data[:, 1 + nq + nv:], src), model)
+                              data[:, 1 + nq + nv:xi_end], src,
+                              data[:, xi_end:] if present else None), model)
 
 
 def _rows_have_width(path, width):
@@ -153,7 +187,8 @@ def _raise_first_bad_row(path, src, header, columns):
                                f"{len(header)}")
             for c in columns:
                 if not _is_float(row[c]):
-                    raise LogError(f"{src}: line {r + 2}: {row[c].strip()!r} is not a number")
+                    raise LogError(f"{src}: line {r + 2}, column {header[c]}: "
+                                   f"{row[c].strip()!r} is not a number")
     raise LogError(f"{src}: not a CSV log of numbers")
 
 
@@ -196,15 +231,24 @@ def read_npz(path, model) -> RecordedLog:
                 if npz[f"{k}_t"].shape != t.shape or not np.array_equal(npz[f"{k}_t"], t):
                     raise LogError(f"{src}: {k} and xi are not sampled at the same times")
             q, v, xi = (np.array(npz[k], dtype=float) for k in (q_key, v_key, "xi"))
+            w_key = "v_water_measured" if "v_water_measured" in keys else "v_water"
+            v_water = None
+            if w_key in keys:  # a run with sensors.water_track
+                if f"{w_key}_t" not in keys or not np.array_equal(npz[f"{w_key}_t"], t):
+                    raise LogError(f"{src}: {w_key} and xi are not sampled at the same times")
+                v_water = np.array(npz[w_key], dtype=float)
     except (OSError, ValueError) as e:
         if isinstance(e, LogError):
             raise
         raise LogError(f"{src}: not a readable .npz file ({e})") from None
-    for name, values, width in (("q", q, model.nq), ("v", v, model.nv), ("xi", xi, model.nu)):
+    signals = [("q", q, model.nq), ("v", v, model.nv), ("xi", xi, model.nu)]
+    if v_water is not None:
+        signals.append(("v_water", v_water, model.nv))
+    for name, values, width in signals:
         if values.ndim != 2 or values.shape[1] != width:
             raise LogError(f"{src}: {name} has {values.shape[-1] if values.ndim else 0} "
                            f"columns, model {model.name} has {width}")
-    return _check(RecordedLog(t, q, v, xi, src), model)
+    return _check(RecordedLog(t, q, v, xi, src, v_water), model)
 
 
 def read_log(path, model) -> RecordedLog:

@@ -173,13 +173,21 @@ class Sensors:
     last two samples, a period late, with the commands of that period
     (``systems.sampled_signal``). ``fdi-drake analyze`` then plays a log's samples
     through the same systems instead of its spline, so a run's exported log replays bit
-    for bit (README, "FDI on recorded logs")."""
+    for bit (README, "FDI on recorded logs").
+
+    `water_track` (default false): the vehicle also measures its velocity relative to the
+    water (a DVL's water track: the plant's ``v_water``, with Gaussian noise of
+    `noise_std.v` per channel from a stream of its own), and the NS-AID estimator and the
+    nominal model put their drag on it, as the plant does in a current (README,
+    "Water-track velocity"); ``fdi-drake analyze`` then needs a log with the columns
+    ``vw_<v label>``."""
 
     seed: int = 1
     period: float = 0.1  # s
     noise_std: SensorChannels = field(default_factory=SensorChannels)
     bias: SensorChannels = field(default_factory=SensorChannels)
     sampled: bool = False
+    water_track: bool = False  # measured water-relative velocity: the FDI's drag acts on it
 
     def enabled(self) -> bool:
         return any(x != 0.0 for c in (self.noise_std, self.bias) for x in (*c.q, *c.v))
@@ -739,9 +747,14 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
 def scenario_warnings(scenario, source="<scenario>") -> list[str]:
     """One-line notes on a valid scenario that will not do all it says: faults at or after
-    the end of the run (they never take effect). Not errors: a study's file is often run
+    the end of the run (they never take effect), a water track a baseline estimator
+    ignores. Not errors: a study's file is often run
     shortened, its later faults then simply not reached."""
     notes = []
+    if scenario.sensors.water_track and scenario.estimator.method != "nsaid":
+        notes.append(f"{source}: sensors.water_track: the {scenario.estimator.method} "
+                     f"estimator does not take the water track (its drag stays on v); "
+                     f"only the nominal model's does")
     for i, fault in enumerate(scenario.faults):
         if fault.time >= scenario.duration:
             notes.append(f"{source}: faults[{i}].time: {fault.time:g} s is not before the end "

@@ -26,6 +26,19 @@ symmetry of M: dv^T M(dtheta) psi2 = psi2^T M(dtheta) dv).
 `reference_nsaid_rates` writes them with numpy from the structure; a model's
 `nsaid_rates` is the fast (compiled) form of the same, and tests check the two agree.
 
+Water-track velocity (a DVL's velocity relative to the water, v_r): the plant in a current
+has its drag on v_r and its mass and Coriolis terms on v (`plant_rates`), so
+
+    W_pa(vdot, v, v_r, q, xi) = [w_mass(vdot) + A(v) w_mass(v),  w_other(v_r, q, xi)]
+
+(`regressor_water`) has W_pa theta_pa = 0 along its motion, current or not. This needs of
+a model that w_other depends on v only through its drag columns, and that its
+`acceleration(..., v_relative=v_r)` puts exactly those on v_r (both built-in models do:
+their restoring and actuator columns are functions of q and xi alone). With a measured
+v_r the laws are the same derivation with w_other(v_r, q, xi) and the observer's force at
+(v, v_r) (`reference_nsaid_rates` with `v_r`; `nsaid_rates_water` their fast form from
+two calls of `nsaid_rates`), and Vdot = -alpha dv^T M dv holds on a plant in a current.
+
 A new model is a subclass of `VehicleModel` filling in the attributes and methods below,
 and an instance of it that a scenario's ``model:`` names (``fdi_drake.models.registry``):
 in the user's own package, declared as an entry point in the group ``fdi_drake.models``
@@ -166,6 +179,12 @@ class VehicleModel:
         w_m = self.w_mass(vdot) + self.coriolis_operator(v) @ self.w_mass(v)
         return np.hstack([w_m, self.w_other(v, q, xi)])
 
+    def regressor_water(self, vdot, v, v_r, q, xi) -> np.ndarray:
+        """W_pa with the drag on the velocity relative to the water `v_r` (module
+        docstring): W_pa theta_pa = 0 along the plant's motion in a current."""
+        w_m = self.w_mass(vdot) + self.coriolis_operator(v) @ self.w_mass(v)
+        return np.hstack([w_m, self.w_other(v_r, q, xi)])
+
     def mass_matrix(self, theta) -> np.ndarray:
         """M(theta) (nv, nv), from theta_M."""
         raise NotImplementedError
@@ -214,6 +233,12 @@ class VehicleModel:
         return (np.asarray(self.acceleration(theta, q, v, xi))
                 - alpha * (np.asarray(v_obs, float) - np.asarray(v, float)))
 
+    def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs) -> np.ndarray:
+        """`observer_acceleration` with the drag on the measured water-relative velocity
+        `v_r` (module docstring, "Water-track velocity")."""
+        return (np.asarray(self.acceleration(theta, q, v, xi, v_relative=v_r))
+                - alpha * (np.asarray(v_obs, float) - np.asarray(v, float)))
+
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat) -> np.ndarray:
         """(vhat_dot, theta_hat_dot) (nv + p): the compiled form of
         `reference_nsaid_rates`; the base class falls back to the reference."""
@@ -228,6 +253,56 @@ class VehicleModel:
             raise EstimatorDiverged("NS-AID state is not finite")
         return np.asarray(self.nsaid_rates(gain_vector, q, v, xi, state[:self.nv],
                                            state[self.nv:]), dtype=float)
+
+    def nsaid_rates_water(self, gain_vector, q, v, v_r, xi, vhat, theta_hat) -> np.ndarray:
+        """`reference_nsaid_rates` with the drag on the measured water-relative velocity
+        `v_r`, composed from the model's fast forms (two `nsaid_rates`, one
+        `acceleration`): with dv = vhat - v,
+
+        - the non-mass laws gamma_k w_other(v_r)^T dv are those of `nsaid_rates` at v_r
+          with vhat = v_r + dv (w_other's only v is v_r; the mass law's A is not used);
+        - the mass law is that of `nsaid_rates` at v, whose psi2 is still water's,
+          plus gamma_M w_mass(dv)^T (psi2 - psi2 at v), psi2 = M^-1 (force at v, v_r);
+        - vhat_dot = psi2 - alpha dv.
+        """
+        nv = self.nv
+        gain_vector = np.asarray(gain_vector, dtype=float)
+        v, v_r = np.asarray(v, dtype=float), np.asarray(v_r, dtype=float)
+        vhat = np.asarray(vhat, dtype=float)
+        alpha, dv = gain_vector[0], vhat - v
+        at_v = np.asarray(self.nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat), float)
+        rates = np.array(self.nsaid_rates(gain_vector, q, v_r, xi, v_r + dv, theta_hat),
+                         dtype=float)
+        psi2 = np.asarray(self.acceleration(theta_hat, q, v, xi, v_relative=v_r), float)
+        rates[:nv] = psi2 - alpha * dv
+        m = self.blocks[0].slice
+        mass = slice(nv + m.start, nv + m.stop)
+        gain = gain_vector[1] * (1.0 if self.gain_weights is None
+                                 else np.asarray(self.gain_weights, float)[m])
+        rates[mass] = at_v[mass] + gain * (self.w_mass(dv).T @ (psi2 - alpha * dv - at_v[:nv]))
+        return rates
+
+    def nsaid_state_rates_water(self, gain_vector, q, v, v_r, xi, state) -> np.ndarray:
+        """`nsaid_state_rates` with the drag on the measured `v_r` (`nsaid_rates_water`)."""
+        state = np.asarray(state, dtype=float)
+        if not math.isfinite(state.sum()):
+            raise EstimatorDiverged("NS-AID state is not finite")
+        return self.nsaid_rates_water(gain_vector, q, v, v_r, xi, state[:self.nv],
+                                      state[self.nv:])
+
+    def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
+                                            noise_std) -> np.ndarray:
+        """`nsaid_state_rates_water` compensated for independent noise of std `noise_std`
+        in both the measured v and v_r: the second differences of
+        ``fdi.nsaid.noise_compensated_rates`` in v and in v_r (independent noise: no cross
+        term), 4 nv + 2 evaluations of the laws."""
+        in_v = noise_compensated_rates(
+            lambda v_m: self.nsaid_state_rates_water(gain_vector, q, v_m, v_r, xi, state),
+            v, noise_std)
+        in_v_r = noise_compensated_rates(
+            lambda v_rm: self.nsaid_state_rates_water(gain_vector, q, v, v_rm, xi, state),
+            v_r, noise_std)
+        return in_v + in_v_r - self.nsaid_state_rates_water(gain_vector, q, v, v_r, xi, state)
 
     def nsaid_compensated_state_rates(self, gain_vector, q, v, xi, state,
                                       noise_std) -> np.ndarray:
@@ -290,6 +365,8 @@ class VehicleModel:
         self.acceleration(theta, q, v, xi, v)
         self.observer_acceleration(theta, float(gains[0]), q, v, xi, v)
         self.nsaid_rates(gains, q, v, xi, v, theta)
+        self.observer_acceleration_water(theta, float(gains[0]), q, v, v, xi, v)
+        self.nsaid_rates_water(gains, q, v, v, xi, v, theta)
         return time.perf_counter() - start
 
     def normalize_q(self, q) -> np.ndarray:
@@ -297,18 +374,23 @@ class VehicleModel:
         return np.asarray(q, dtype=float)
 
 
-def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat):
-    """The NS-AID laws from the model's structure (module docstring), in numpy."""
+def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat, v_r=None):
+    """The NS-AID laws from the model's structure (module docstring), in numpy; with
+    `v_r` (a measured water-relative velocity) the drag on it: the observer's force at
+    (v, v_r) and w_other(v_r, q, xi)."""
     gain_vector = np.asarray(gain_vector, dtype=float)
     alpha = gain_vector[0]
     v, vhat = np.asarray(v, float), np.asarray(vhat, float)
     dv = vhat - v
-    vhat_dot = np.asarray(model.observer_acceleration(theta_hat, alpha, q, v, xi, vhat))
+    vhat_dot = np.asarray(
+        model.observer_acceleration(theta_hat, alpha, q, v, xi, vhat) if v_r is None else
+        model.observer_acceleration_water(theta_hat, alpha, q, v, v_r, xi, vhat))
+    v_r = v if v_r is None else np.asarray(v_r, float)
     m = model.blocks[0].slice
     theta_dot = np.empty(model.num_parameters)
     theta_dot[m] = (model.w_mass(v).T @ (model.coriolis_operator(v).T @ dv)
                     + model.w_mass(dv).T @ (vhat_dot + alpha * dv))
-    theta_dot[m.stop:] = model.w_other(v, q, xi).T @ dv
+    theta_dot[m.stop:] = model.w_other(v_r, q, xi).T @ dv
     for k, b in enumerate(model.blocks):
         theta_dot[b.slice] *= gain_vector[1 + k]
     if model.gain_weights is not None:

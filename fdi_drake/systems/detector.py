@@ -31,7 +31,11 @@ class NominalModelDetector(LeafSystem):
     `statistic` (``fdi_drake.fdi.detection.Statistic``, default instantaneous) says what is
     thresholded: the norms themselves, or their windowed RMS or CUSUM.
 
-    Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu), ``dv`` (nv, from the estimator).
+    With `water_track`, the drag of the nominal observer acts on a measured velocity
+    relative to the water (input ``v_water``), as the plant's does in a current.
+
+    Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu), ``dv`` (nv, from the estimator);
+    ``v_water`` (nv) with `water_track`.
     Output ports: ``dv_nominal`` = vnom - v (nv); ``fault_signals`` = the two
     thresholded values: instantaneous, [||dv||, ||dv_nominal||] now; rms and cusum, the
     statistic the last sample thresholded (state only, like ``detection``);
@@ -47,7 +51,7 @@ class NominalModelDetector(LeafSystem):
 
     def __init__(self, model, theta_nominal, alpha, velocity_error_threshold,
                  nominal_error_threshold, arm_time, hold_time=30.0, sample_period=0.1,
-                 v0=None, statistic=None):
+                 v0=None, statistic=None, water_track=False):
         super().__init__()
         self.model = model
         nv = model.nv
@@ -60,6 +64,7 @@ class NominalModelDetector(LeafSystem):
         self._v = self.DeclareVectorInputPort("v", nv)
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
         self._dv = self.DeclareVectorInputPort("dv", nv)
+        self._v_water = self.DeclareVectorInputPort("v_water", nv) if water_track else None
         self.DeclareContinuousState(BasicVector(np.array(v0, dtype=float)))
         self._detection = self.DeclareDiscreteState(np.array(INITIAL_DETECTION))
         self.statistic = statistic if statistic is not None else Statistic()
@@ -88,10 +93,14 @@ class NominalModelDetector(LeafSystem):
                                          prerequisites_of_calc={self.xd_ticket()})
 
     def DoCalcTimeDerivatives(self, context, derivatives):
-        derivatives.SetFromVector(self.model.observer_acceleration(
-            self._theta, self._alpha, input_array(self._q, context),
-            input_array(self._v, context), input_array(self._xi, context),
-            continuous_state_array(context)))
+        q, v = input_array(self._q, context), input_array(self._v, context)
+        xi, v_obs = input_array(self._xi, context), continuous_state_array(context)
+        if self._v_water is None:
+            rates = self.model.observer_acceleration(self._theta, self._alpha, q, v, xi, v_obs)
+        else:
+            rates = self.model.observer_acceleration_water(
+                self._theta, self._alpha, q, v, input_array(self._v_water, context), xi, v_obs)
+        derivatives.SetFromVector(rates)
 
     def _dv_nominal(self, context):
         return continuous_state_array(context) - input_array(self._v, context)

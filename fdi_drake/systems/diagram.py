@@ -20,6 +20,7 @@ from pydrake.systems.primitives import (
 
 from ..fdi.detection import Statistic
 from ..fdi.faults import FaultSchedule, ParameterFault
+from ..app.recorded_log import require_water_track
 from ..app.scenario import Scenario
 from . import (
     CurrentSource,
@@ -35,6 +36,7 @@ from . import (
     add_sensors,
     seed_random_source,
 )
+from .sensors import WaterTrackSensor, add_water_track
 from .log_playback import LogPlayback
 from .sampled_signal import add_sampled_signal
 
@@ -77,6 +79,7 @@ class FdiDiagram:
     loggers: dict[str, VectorLogSink]
     sensors: Sensors | None = None  # None: the FDI systems see the plant's exact q, v
     current: CurrentSource | None = None  # None: still water (the plant has no current input)
+    water_track: WaterTrackSensor | None = None  # the water track's noise (sensors.water_track)
     #: (random system, seed) pairs: `seed_random_sources` gives each its seed's noise.
     random_sources: list = field(default_factory=list)
     #: with sums of sinusoids: the Sine of all K x nu terms that control_input sums
@@ -101,13 +104,14 @@ def fault_schedule(scenario: Scenario) -> FaultSchedule:
     return FaultSchedule(scenario.vehicle().index, scenario.theta_true(), faults)
 
 
-def make_estimator(scenario: Scenario, model=None):
+def make_estimator(scenario: Scenario, model=None, water_track=False):
     """The scenario's `estimator.method` for `model` (default: the scenario's): NS-AID or
-    one of the baselines (RLS, EKF), all with the ports q, v, xi -> vhat, theta_hat, dv."""
+    one of the baselines (RLS, EKF), all with the ports q, v, xi -> vhat, theta_hat, dv
+    (`water_track`: NS-AID also has the input v_water; the baselines have none)."""
     model = scenario.vehicle() if model is None else model
     theta0, est = scenario.theta_initial_estimate(), scenario.estimator
     if est.method == "nsaid":
-        return NsAidEstimator(model, theta0, scenario.nsaid_gains())
+        return NsAidEstimator(model, theta0, scenario.nsaid_gains(), water_track=water_track)
     fixed = est.fixed_indices(model)
     if est.method == "rls":
         return RlsEstimator(model, theta0, fixed, scenario.gains.alpha, est.sample_period,
@@ -119,7 +123,8 @@ def make_estimator(scenario: Scenario, model=None):
                         scenario.measurement_noise_std())
 
 
-def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port) -> FdiSystems:
+def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port,
+                    v_water_port=None) -> FdiSystems:
     """Add the FDI systems of `settings` (a scenario: estimator, gains, detection,
     isolation, log_period) for `model` to `builder` and connect them to the caller's
     output ports `q_port`, `v_port`, `xi_port` (measured q, v and the commands).
@@ -128,14 +133,17 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port)
     and reads the outputs of the returned systems (``estimator``: vhat, theta_hat, dv;
     ``detector``: detection, fault_signals; ``isolator``: report, flags). Nothing here
     needs a plant or a fault injector, so logged signals can drive it as well.
+    `v_water_port` (a measured water-relative velocity, or None): the drag of NS-AID and
+    of the nominal model acts on it (the baselines ignore it).
     """
-    estimator = builder.AddNamedSystem("estimator", make_estimator(settings, model))
+    water = v_water_port is not None
+    estimator = builder.AddNamedSystem("estimator", make_estimator(settings, model, water))
     d = settings.detection
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
         model, settings.theta_nominal(), settings.gains.alpha, d.velocity_error_threshold,
         d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
         sample_period=settings.log_period,
-        statistic=Statistic.from_settings(d, settings.log_period)))
+        statistic=Statistic.from_settings(d, settings.log_period), water_track=water))
     iso = settings.isolation
     latched = iso.nominal == "latched"
     isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
@@ -146,6 +154,9 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port)
         builder.Connect(v_port, system.GetInputPort("v"))
         builder.Connect(xi_port, system.GetInputPort("xi"))
     builder.Connect(estimator.GetOutputPort("dv"), detector.GetInputPort("dv"))
+    for system in (estimator, detector) if water else ():
+        if system.HasInputPort("v_water"):
+            builder.Connect(v_water_port, system.GetInputPort("v_water"))
     builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
     builder.Connect(detector.GetOutputPort("detection"), isolator.GetInputPort("detection"))
     return FdiSystems(estimator=estimator, detector=detector, isolator=isolator)
@@ -181,21 +192,26 @@ def add_control_input(builder, inputs, nu):
     return total, terms
 
 
-def sampled_measurements(builder, q_port, v_port, commands, period):
+def sampled_measurements(builder, q_port, v_port, commands, period, v_water_port=None):
     """What the FDI systems of a digital vehicle (``sensors.sampled``) see: the samples
-    of q and v every `period`, interpolated a period late, and the commands of that
-    period from `commands` (the SampledSignal of xi) ({"q", "v", "xi"}: output ports)."""
+    of q and v (and v_water, if given) every `period`, interpolated a period late, and
+    the commands of that period from `commands` (the SampledSignal of xi) ({"q", "v",
+    "xi"} and "v_water": output ports)."""
     # q and v through one SampledSignal (its interpolation is one Python call per
     # evaluation), joined and split by C++ systems.
-    sizes = [q_port.size(), v_port.size()]
+    ports = [q_port, v_port] + ([] if v_water_port is None else [v_water_port])
+    sizes = [port.size() for port in ports]
     join = builder.AddNamedSystem("measurements", Multiplexer(sizes))
-    builder.Connect(q_port, join.get_input_port(0))
-    builder.Connect(v_port, join.get_input_port(1))
+    for i, port in enumerate(ports):
+        builder.Connect(port, join.get_input_port(i))
     sampled = add_sampled_signal(builder, "q_v", join.get_output_port(0), period)
     split = builder.AddNamedSystem("sampled_q_v_split", Demultiplexer(sizes))
     builder.Connect(sampled.GetOutputPort("interpolated"), split.get_input_port(0))
-    return {"q": split.get_output_port(0), "v": split.get_output_port(1),
+    seen = {"q": split.get_output_port(0), "v": split.get_output_port(1),
             "xi": commands.GetOutputPort("delayed")}
+    if v_water_port is not None:
+        seen["v_water"] = split.get_output_port(2)
+    return seen
 
 
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
@@ -205,7 +221,9 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     control_input, input_sinusoids = add_control_input(builder, scenario.inputs, model.nu)
     injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
     with_current = scenario.current.enabled()
-    plant = builder.AddNamedSystem("plant", VehiclePlant(model, with_current=with_current))
+    water_track = scenario.sensors.water_track
+    plant = builder.AddNamedSystem("plant", VehiclePlant(model, with_current=with_current,
+                                                         water_track=water_track))
 
     xi = control_input.get_output_port(0)
     sampled = scenario.sensors.sampled  # a digital vehicle: commands sent every period
@@ -233,10 +251,17 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     # The loggers log the measurement itself: with sampled sensors, at each t_k exactly
     # the sample taken then (SampledSignal), so a run's log holds all its FDI saw.
     seen = {"q": measured_q, "v": measured_v, "xi": xi}
+    water_sensor = None
+    if water_track:  # a DVL's water track: the FDI's drag acts on it
+        seen["v_water"], water_sensor = add_water_track(
+            builder, plant.GetOutputPort("v_water"), scenario.sensors)
+        if water_sensor is not None:
+            random_sources.append(water_sensor)
     if sampled:
         seen = sampled_measurements(builder, measured_q, measured_v, commands,
-                                    scenario.sensors.period)
-    fdi = add_fdi_systems(builder, model, scenario, seen["q"], seen["v"], seen["xi"])
+                                    scenario.sensors.period, seen.get("v_water"))
+    fdi = add_fdi_systems(builder, model, scenario, seen["q"], seen["v"], seen["xi"],
+                          seen.get("v_water"))
     detector = fdi.detector
 
     parts = dict(control_input=control_input, fault_injector=injector, plant=plant,
@@ -250,6 +275,11 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     if current is not None:
         parts["current"] = current
         signals["current"] = ("current", "current")
+    if water_track:
+        signals["v_water"] = ("plant", "v_water")
+        if water_sensor is not None:
+            parts["water_track"] = water_sensor[0]
+            signals["v_water_measured"] = ("water_track", "v_water")
     if detector.HasOutputPort("sampled_residuals"):  # a statistic with memory
         signals["sampled_residuals"] = ("detector", "sampled_residuals")
     loggers = add_loggers(builder, dict(parts, plant_state_split=split), signals,
@@ -291,14 +321,22 @@ def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     sampled = scenario.sensors.sampled
     period = scenario.sensors.period if sampled else None
     playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
-    ports = {name: playback.GetOutputPort(name) for name in ("q", "v", "xi")}
+    water_track = scenario.sensors.water_track
+    if water_track:
+        require_water_track(log, model)
+    names = ("q", "v", "xi") + (("v_water",) if water_track else ())
+    ports = {name: playback.GetOutputPort(name) for name in names}
     if sampled:  # the samples seen as the vehicle's FDI saw them (build_fdi_diagram)
         commands = add_sampled_signal(builder, "xi", ports["xi"], period)
-        ports = sampled_measurements(builder, ports["q"], ports["v"], commands, period)
-    fdi = add_fdi_systems(builder, model, scenario, ports["q"], ports["v"], ports["xi"])
+        ports = sampled_measurements(builder, ports["q"], ports["v"], commands, period,
+                                     ports.get("v_water"))
+    fdi = add_fdi_systems(builder, model, scenario, ports["q"], ports["v"], ports["xi"],
+                          ports.get("v_water"))
     parts = dict(playback=playback, estimator=fdi.estimator, detector=fdi.detector,
                  isolator=fdi.isolator)
     signals = dict(REPLAYED_SIGNALS)
+    if water_track:
+        signals["v_water"] = ("playback", "v_water")
     if fdi.detector.HasOutputPort("sampled_residuals"):
         signals["sampled_residuals"] = ("detector", "sampled_residuals")
     loggers = add_loggers(builder, parts, signals, scenario.log_period)

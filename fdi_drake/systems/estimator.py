@@ -19,7 +19,7 @@ class NsAidEstimator(LeafSystem):
     """Nullspace-based adaptive identifier, eqs. (24)-(30) as corrected in the notes, by
     the model's `nsaid_rates`.
 
-    Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu).
+    Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu); ``v_water`` (nv) with `water_track`.
     Output ports: ``vhat`` (nv), ``theta_hat`` (p) (state only), ``dv`` = vhat - v (nv).
     Continuous state: [vhat, theta_hat] (`estimator_state_view`); vhat(0) should equal
     v(0) (paper Sec. V-B). With `gains.dead_zone`, `gains.leakage` or `gains.projection`
@@ -28,10 +28,13 @@ class NsAidEstimator(LeafSystem):
     `nsaid_compensated_state_rates` (their mean bias under that noise in the measured v
     removed: ``fdi_drake.fdi.nsaid.noise_compensated_rates``). With `gains.held`, those
     parameters stay at their initial estimates (the free scale held: ``fdi.nsaid.hold``).
-    `gains` defaults to the model's.
+    `gains` defaults to the model's. With `water_track`, an input port ``v_water`` (nv):
+    a measured velocity relative to the water (a DVL's water track), on which the drag
+    of the laws acts (the model's `nsaid_state_rates_water`), as the plant's does in a
+    current.
     """
 
-    def __init__(self, model, theta_hat0=None, gains=None, vhat0=None):
+    def __init__(self, model, theta_hat0=None, gains=None, vhat0=None, water_track=False):
         super().__init__()
         self.model = model
         theta_hat0 = model.theta_initial_estimate if theta_hat0 is None else theta_hat0
@@ -49,6 +52,7 @@ class NsAidEstimator(LeafSystem):
         self._q = self.DeclareVectorInputPort("q", model.nq)
         self._v = self.DeclareVectorInputPort("v", nv)
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
+        self._v_water = self.DeclareVectorInputPort("v_water", nv) if water_track else None
         self.DeclareContinuousState(
             BasicVector(np.concatenate([vhat0, theta_hat0]).astype(float)))
         state_only = {self.xc_ticket()}
@@ -63,7 +67,9 @@ class NsAidEstimator(LeafSystem):
         v = input_array(self._v, context)
         q, xi = input_array(self._q, context), input_array(self._xi, context)
         try:  # the model checks the state is finite in the same (compiled) call
-            if self._noise_std is None:
+            if self._v_water is not None:
+                rates = self._water_rates(context, q, v, xi, x)
+            elif self._noise_std is None:
                 rates = self.model.nsaid_state_rates(self.gains, q, v, xi, x)
             else:
                 rates = self.model.nsaid_compensated_state_rates(self.gains, q, v, xi, x,
@@ -79,6 +85,13 @@ class NsAidEstimator(LeafSystem):
         if self._held:
             rates = hold(np.array(rates, dtype=float), self._nv, self._held)
         derivatives.SetFromVector(rates)
+
+    def _water_rates(self, context, q, v, xi, x):
+        v_water = input_array(self._v_water, context)
+        if self._noise_std is None:
+            return self.model.nsaid_state_rates_water(self.gains, q, v, v_water, xi, x)
+        return self.model.nsaid_compensated_state_rates_water(self.gains, q, v, v_water, xi,
+                                                              x, self._noise_std)
 
     def _calc_vhat(self, context, output: BasicVector):
         output.SetFromVector(continuous_state_array(context)[:self._nv])

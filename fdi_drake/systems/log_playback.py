@@ -9,8 +9,9 @@ from ..fdi.interpolation import HermiteSpline
 
 
 class LogPlayback(LeafSystem):
-    """Outputs ``q`` (nq), ``v`` (nv) and ``xi`` (nu): a recorded log's samples (`log`
-    has `t` (n,) and `q`, `v`, `xi` (n, width)), held outside the log. The log plays from
+    """Outputs ``q`` (nq), ``v`` (nv) and ``xi`` (nu), and ``v_water`` (nv) when the log
+    has a water-track velocity: a recorded log's samples (`log` has `t` (n,) and `q`,
+    `v`, `xi`, `v_water` (n, width)), held outside the log. The log plays from
     t = 0 at its first sample (`start_time` is that sample's time stamp). Between samples:
 
     - `sample_period` None: a cubic Hermite spline (``fdi.interpolation.HermiteSpline``);
@@ -29,14 +30,16 @@ class LogPlayback(LeafSystem):
         self.sample_period = None if sample_period is None else float(sample_period)
         # [q, v, xi] in one table: the three ports are read at the same times, so the last
         # evaluation is kept (the outputs depend on time alone).
-        samples = np.column_stack([log.q, log.v, log.xi])
+        signals = ["q", "v", "xi"] + ([] if getattr(log, "v_water", None) is None
+                                      else ["v_water"])
+        samples = np.column_stack([getattr(log, name) for name in signals])
         if self.sample_period is None:
             self._spline = HermiteSpline(self._t, samples)
         else:
             self._samples = samples
         self._last = (None, None)
         start = 0
-        for name in ("q", "v", "xi"):
+        for name in signals:
             width = np.shape(getattr(log, name))[1]
             self.DeclareVectorOutputPort(name, width, self._make_calc(start, start + width),
                                          prerequisites_of_calc={self.time_ticket()})

@@ -22,12 +22,15 @@ class VehiclePlant(LeafSystem):
     velocity, m/s): the drag then acts on the velocity relative to the water (the model's
     `relative_velocity`). Without it the plant is the still-water model, at no cost.
     Output ports: ``q`` (nq) and ``v`` (nv, over ground): state only, so the plant has no
-    direct feedthrough; ``x`` = [q, v] (nq + nv), the state itself, computed in C++ (no
+    direct feedthrough from xi or theta_pa; ``x`` = [q, v] (nq + nv), the state itself, computed in C++ (no
     Python call per evaluation: what the FDI systems read, through a Demultiplexer).
+    With `water_track`, also ``v_water`` (nv): the velocity relative to the water (the
+    model's `relative_velocity` of the current; v itself without one), what a DVL's
+    water track measures.
     Continuous state: [q, v] (`plant_state_view`).
     """
 
-    def __init__(self, model, q0=None, v0=None, with_current=False):
+    def __init__(self, model, q0=None, v0=None, with_current=False, water_track=False):
         super().__init__()
         self.model = model
         q0 = model.q0 if q0 is None else q0
@@ -44,6 +47,12 @@ class VehiclePlant(LeafSystem):
                                      prerequisites_of_calc={self.xc_ticket()})
         self.DeclareVectorOutputPort("v", nv, self._calc_v,
                                      prerequisites_of_calc={self.xc_ticket()})
+        if water_track:
+            tickets = {self.xc_ticket()}
+            if self._current is not None:  # direct feedthrough from the current only
+                tickets.add(self.input_port_ticket(self._current.get_index()))
+            self.DeclareVectorOutputPort("v_water", nv, self._calc_v_water,
+                                         prerequisites_of_calc=tickets)
 
     def DoCalcTimeDerivatives(self, context, derivatives):
         x = continuous_state_array(context)
@@ -57,3 +66,9 @@ class VehiclePlant(LeafSystem):
 
     def _calc_v(self, context, output: BasicVector):
         output.SetFromVector(context.get_continuous_state_vector().value()[self._nq:])
+
+    def _calc_v_water(self, context, output: BasicVector):
+        x = continuous_state_array(context)
+        q, v = x[:self._nq], x[self._nq:]
+        output.SetFromVector(v if self._current is None else np.asarray(
+            self.model.relative_velocity(q, v, input_array(self._current, context)), float))

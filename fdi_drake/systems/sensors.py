@@ -8,6 +8,7 @@ from pydrake.systems.primitives import (
     AffineSystem,
     ConstantVectorSource,
     Demultiplexer,
+    MatrixGain,
     RandomSource,
 )
 
@@ -50,6 +51,50 @@ class Sensors(Diagram):
             builder.Connect(split.get_output_port(i), add.get_input_port(1))
             builder.ExportOutput(add.get_output_port(0), name)
         builder.BuildInto(self)
+
+
+class WaterTrackSensor(Diagram):
+    """A measured water-relative velocity (a DVL's water track): the plant's ``v_water``
+    plus `noise_std` times a unit Gaussian sample held over each period, from a random
+    source of its own (seeded apart from the q, v sensors': `water_track_seed`). C++
+    primitives, as `Sensors`: ``noise`` -> ``error`` (diag(noise_std)) -> ``add``.
+
+    Input port: ``v_water`` (nv). Output port: ``v_water`` (as measured).
+    Discrete state: the held noise sample (nv).
+    """
+
+    def __init__(self, noise_std, period=0.1):
+        super().__init__()
+        std = np.asarray(noise_std, dtype=float)
+        builder = DiagramBuilder()
+        self.noise = builder.AddNamedSystem(
+            "noise", RandomSource(RandomDistribution.kGaussian, len(std), period))
+        error = builder.AddNamedSystem("error", MatrixGain(np.diag(std)))
+        builder.Connect(self.noise.get_output_port(0), error.get_input_port(0))
+        add = builder.AddNamedSystem("add", Adder(2, len(std)))
+        builder.Connect(error.get_output_port(0), add.get_input_port(1))
+        builder.ExportInput(add.get_input_port(0), "v_water")
+        builder.ExportOutput(add.get_output_port(0), "v_water")
+        builder.BuildInto(self)
+
+
+def water_track_seed(sensors_seed) -> int:
+    """The water-track noise's seed for the sensors' `sensors_seed`: its own stream (the
+    same seed in both sources would draw the water track's noise equal to the q noise's
+    first channels), the same for the same seed."""
+    return int(np.random.SeedSequence([int(sensors_seed), 0x57a7e4]).generate_state(1)[0])
+
+
+def add_water_track(builder, v_water_port, settings):
+    """The measured water track behind the plant's `v_water_port` (``sensors.water_track``):
+    with noise (the sensors' noise_std.v, a period of sensors.period), (its output port,
+    (the WaterTrackSensor, its seed)); without, (`v_water_port`, None)."""
+    std = np.asarray(settings.noise_std.v, dtype=float)
+    if not np.any(std != 0.0):
+        return v_water_port, None
+    sensor = builder.AddNamedSystem("water_track", WaterTrackSensor(std, settings.period))
+    builder.Connect(v_water_port, sensor.GetInputPort("v_water"))
+    return sensor.GetOutputPort("v_water"), (sensor, water_track_seed(settings.seed))
 
 
 def add_sensors(builder, q_port, v_port, settings):

@@ -141,6 +141,25 @@ class BlueROV2Heavy(VehicleModel):
             _f64(gain_vector), self.gain_weights, _f64(q), _f64(v), _f64(xi), state[:6],
             state[6:], _f64(noise_std))
 
+    # With a water-track velocity v_r: one compiled call, not the base class's three.
+    def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs):
+        return kernels.observer_acceleration_water(_f64(theta), float(alpha), _f64(q),
+                                                   _f64(v), _f64(v_r), _f64(xi), _f64(v_obs))
+
+    def nsaid_rates_water(self, gain_vector, q, v, v_r, xi, vhat, theta_hat):
+        return kernels.nsaid_rates_water(_f64(gain_vector), self.gain_weights, _f64(q),
+                                         _f64(v), _f64(v_r), _f64(xi), _f64(vhat),
+                                         _f64(theta_hat))
+
+    def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
+                                            noise_std):
+        state = _f64(state)
+        if not math.isfinite(state.sum()):
+            raise EstimatorDiverged("NS-AID state is not finite")
+        return kernels.nsaid_compensated_rates_water(
+            _f64(gain_vector), self.gain_weights, _f64(q), _f64(v), _f64(v_r), _f64(xi),
+            state[:6], state[6:], _f64(noise_std))
+
     def normalize_q(self, q):
         q = np.array(q, dtype=float)
         q[3:7] /= np.linalg.norm(q[3:7])

@@ -196,6 +196,12 @@ def observer_acceleration(theta, alpha, q, v, xi, v_obs):
 
 
 @njit(cache=True)
+def observer_acceleration_water(theta, alpha, q, v, v_r, xi, v_obs):
+    """`observer_acceleration` with the drag on a measured water-relative velocity v_r."""
+    return acceleration(theta, q, v, xi, v_r) - alpha * (v_obs - v)
+
+
+@njit(cache=True)
 def nsaid_compensated_rates(gains, weights, q, v, xi, vhat, theta_hat, noise_std):
     """`nsaid_rates` less their mean bias under noise of std `noise_std` (6) in the
     measured v: fdi_drake.fdi.nsaid.noise_compensated_rates, compiled."""
@@ -213,15 +219,55 @@ def nsaid_compensated_rates(gains, weights, q, v, xi, vhat, theta_hat, noise_std
 
 
 @njit(cache=True)
+def nsaid_compensated_rates_water(gains, weights, q, v, v_r, xi, vhat, theta_hat, noise_std):
+    """`nsaid_rates_water` less their mean bias under independent noise of std
+    `noise_std` (6) in both the measured v and v_r (``fdi_drake.models.base``,
+    `nsaid_compensated_state_rates_water`), compiled."""
+    rates = nsaid_rates_water(gains, weights, q, v, v_r, xi, vhat, theta_hat)
+    correction = np.zeros_like(rates)
+    for i in range(6):
+        if noise_std[i] > 0.0:
+            up, down = v.copy(), v.copy()
+            up[i] += noise_std[i]
+            down[i] -= noise_std[i]
+            correction += (nsaid_rates_water(gains, weights, q, up, v_r, xi, vhat, theta_hat)
+                           + nsaid_rates_water(gains, weights, q, down, v_r, xi, vhat,
+                                               theta_hat)
+                           - 2.0 * rates)
+            up, down = v_r.copy(), v_r.copy()
+            up[i] += noise_std[i]
+            down[i] -= noise_std[i]
+            correction += (nsaid_rates_water(gains, weights, q, v, up, xi, vhat, theta_hat)
+                           + nsaid_rates_water(gains, weights, q, v, down, xi, vhat,
+                                               theta_hat)
+                           - 2.0 * rates)
+    return rates - 0.5 * correction
+
+
+@njit(cache=True)
 def nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat):
     """(vhat_dot, theta_hat_dot) (6 + 85) of the NS-AID laws (`model` docstring).
 
     gains = [alpha, gamma_M, gamma_Dl, gamma_Dq, gamma_G, gamma_a]; weights (85) the fixed
     per-parameter factors on them (parameters.GAIN_WEIGHTS).
     """
+    return _nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat, v)
+
+
+@njit(cache=True)
+def nsaid_rates_water(gains, weights, q, v, v_r, xi, vhat, theta_hat):
+    """`nsaid_rates` with the drag on a measured water-relative velocity v_r: the
+    observer's force at (v, v_r), the drag laws on v_r (``fdi_drake.models.base``,
+    "Water-track velocity")."""
+    return _nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat, v_r)
+
+
+@njit(cache=True)
+def _nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat, v_relative):
+    """The laws with the drag on `v_relative` (v itself: the paper's)."""
     alpha = gains[0]
     dv = vhat - v
-    psi2 = acceleration(theta_hat, q, v, xi, v)    # = vhat_dot + alpha dv
+    psi2 = acceleration(theta_hat, q, v, xi, v_relative)    # = vhat_dot + alpha dv
     out = np.empty(6 + 85)
     out[0:6] = psi2 - alpha * dv
     # psi1 = A(nu)^T dv = (dv_lin x omega + dv_ang x v_lin, dv_ang x omega)
@@ -245,8 +291,9 @@ def nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat):
             out[k] = g * s
             k += 1
     for i in range(6):
-        out[6 + _DL + i] = gains[2] * v[i] * dv[i]
-        out[6 + _DQ + i] = gains[3] * abs(v[i]) * v[i] * dv[i]
+        vr = v_relative[i]
+        out[6 + _DL + i] = gains[2] * vr * dv[i]
+        out[6 + _DQ + i] = gains[3] * abs(vr) * vr * dv[i]
     # restoring: W_g = [[-k, 0], [0, S(k)]], so W_g^T dv = (-k . dv_lin, dv_ang x k)
     kd = down_in_body(q)
     gg = gains[4]

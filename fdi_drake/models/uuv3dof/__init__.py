@@ -123,6 +123,20 @@ class Uuv3Dof(VehicleModel):
         # The estimator's hot path passes float64 arrays: straight to the kernel.
         return kernels.nsaid_state_rates(gain_vector, q, v, xi, state)
 
+    # With a water-track velocity v_r: one compiled call, not the base class's three.
+    def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs):
+        return kernels.observer_acceleration_water(_array(theta), float(alpha), _array(q),
+                                                   _array(v), _array(v_r), _array(xi),
+                                                   _array(v_obs))
+
+    def nsaid_rates_water(self, gain_vector, q, v, v_r, xi, vhat, theta_hat):
+        return kernels.nsaid_rates_water(_array(gain_vector), _array(q), _array(v),
+                                         _array(v_r), _array(xi), _array(vhat),
+                                         _array(theta_hat))
+
+    def nsaid_state_rates_water(self, gain_vector, q, v, v_r, xi, state):
+        return kernels.nsaid_state_rates_water(gain_vector, q, v, v_r, xi, state)
+
     def regressor_signals(self, v, q, xi):
         return regressor_signals.regressor_signals(_floats(v), _floats(q), _floats(xi))
 

@@ -136,8 +136,8 @@ def plant_rates(theta, q, v, xi, v_relative):
 
 
 @njit(cache=True)
-def _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs):
-    f1, f2, f3 = _generalized_force(theta, q, v, xi, v)
+def _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs, v_relative):
+    f1, f2, f3 = _generalized_force(theta, q, v, xi, v_relative)
     _solve_mass_into(out, theta, f1, f2, f3)
     out[0] = out[0] - alpha * (v_obs[0] - v[0])
     out[1] = out[1] - alpha * (v_obs[1] - v[1])
@@ -148,7 +148,15 @@ def _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs):
 def observer_acceleration(theta, alpha, q, v, xi, v_obs):
     """eq. (24) with theta held: M^-1 (force at the measured v) - alpha (v_obs - v)."""
     out = np.empty(3)
-    _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs)
+    _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs, v)
+    return out
+
+
+@njit(cache=True)
+def observer_acceleration_water(theta, alpha, q, v, v_r, xi, v_obs):
+    """`observer_acceleration` with the drag on a measured water-relative velocity v_r."""
+    out = np.empty(3)
+    _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs, v_r)
     return out
 
 
@@ -156,13 +164,27 @@ def observer_acceleration(theta, alpha, q, v, xi, v_obs):
 def nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat):
     """(vhat_dot, theta_hat_dot) (3 + 34) of the NS-AID laws (module docstring);
     gain_vector = [alpha, gamma_M, gamma_D1, gamma_D2, gamma_D3, gamma_G, gamma_a]."""
+    return _nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat, v)
+
+
+@njit(cache=True)
+def nsaid_rates_water(gain_vector, q, v, v_r, xi, vhat, theta_hat):
+    """`nsaid_rates` with the drag on a measured water-relative velocity v_r: the
+    observer's force at (v, v_r), the drag laws (|v_r,i| W_sym(v_r))^T dv
+    (``fdi_drake.models.base``, "Water-track velocity")."""
+    return _nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat, v_r)
+
+
+@njit(cache=True)
+def _nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat, v_relative):
+    """The laws with the drag on `v_relative` (v itself: the paper's)."""
     alpha, g_m = gain_vector[0], gain_vector[1]
     g_d1, g_d2, g_d3 = gain_vector[2], gain_vector[3], gain_vector[4]
     g_g, g_a = gain_vector[5], gain_vector[6]
     v1, v2, v3 = v[0], v[1], v[2]
     e1, e2, e3 = vhat[0] - v1, vhat[1] - v2, vhat[2] - v3  # dv, eq. (6)
     r = np.empty(37)
-    _observer_acceleration_into(r, theta_hat, alpha, q, v, xi, vhat)  # eq. (24)
+    _observer_acceleration_into(r, theta_hat, alpha, q, v, xi, vhat, v_relative)  # eq. (24)
     a1, a2, a3 = r[0], r[1], r[2]
     # Mass parameters, eq. (25) corrected (notes section 1).
     psi1_1, psi1_2 = -v3 * e2 + v2 * e3, v3 * e1 - v1 * e3
@@ -171,7 +193,8 @@ def nsaid_rates(gain_vector, q, v, xi, vhat, theta_hat):
     r[4] = g_m * (v2 * psi1_1 + v1 * psi1_2 + e2 * psi2_1 + e1 * psi2_2)
     r[5] = g_m * (v2 * psi1_2 + e2 * psi2_2)
     r[6] = g_m * (e3 * psi2_3)
-    # Drag, eqs. (26)-(28): (|v_i| W_sym(v))^T dv.
+    # Drag, eqs. (26)-(28): (|v_i| W_sym(v))^T dv, v the velocity the drag acts on.
+    v1, v2, v3 = v_relative[0], v_relative[1], v_relative[2]
     w1, w2, w3 = v1 * e1, v2 * e1 + v1 * e2, v3 * e1 + v1 * e3
     w4, w5, w6 = v2 * e2, v3 * e2 + v2 * e3, v3 * e3
     k1, k2, k3 = g_d1 * abs(v1), g_d2 * abs(v2), g_d3 * abs(v3)
@@ -201,3 +224,11 @@ def nsaid_state_rates(gain_vector, q, v, xi, state):
     if not math.isfinite(state.sum()):
         raise EstimatorDiverged("NS-AID state is not finite")
     return nsaid_rates(gain_vector, q, v, xi, state[:3], state[3:])
+
+
+@njit(cache=True)
+def nsaid_state_rates_water(gain_vector, q, v, v_r, xi, state):
+    """`nsaid_state_rates` with the drag on a measured water-relative velocity v_r."""
+    if not math.isfinite(state.sum()):
+        raise EstimatorDiverged("NS-AID state is not finite")
+    return nsaid_rates_water(gain_vector, q, v, v_r, xi, state[:3], state[3:])
