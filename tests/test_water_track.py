@@ -3,6 +3,7 @@ its noisy sensor, the FDI systems' drag on it, the recorded-log columns ``vw_*``
 their playback, and the one-line errors."""
 
 import copy
+import dataclasses
 import json
 import subprocess
 import sys
@@ -20,7 +21,12 @@ from fdi_drake.app.recorded_log import (
     water_column_names,
     write_csv,
 )
-from fdi_drake.app.scenario import Scenario, load_scenario, load_scenario_text, scenario_warnings
+from fdi_drake.app.scenario import (
+    Scenario,
+    load_scenario,
+    load_scenario_text,
+    scenario_warnings,
+)
 from fdi_drake.models import get_model
 from fdi_drake.systems import NominalModelDetector, NsAidEstimator, VehiclePlant
 from fdi_drake.systems.diagram import build_fdi_diagram, build_replay_diagram, make_simulator
@@ -122,19 +128,28 @@ def test_still_water_without_noise_the_water_track_changes_nothing():
         np.testing.assert_array_equal(on[name][1], off[name][1], err_msg=name)
 
 
-def test_in_a_current_the_nominal_model_with_the_water_track_stays_exact():
-    """Fault-free plant in a 0.2 m/s current, exact sensors: the nominal observer with the
-    drag on v_water follows the plant (dv_nominal at the integrator's error), without it
-    the current is a residual; NS-AID's velocity error likewise."""
-    on, off = run_logs(scenario()), run_logs(scenario(water_track=False))
+@pytest.mark.parametrize("study, current", [("paper_3dof", (0.2, 0.0)),
+                                           ("bluerov2_heavy", (0.2, 0.1, 0.0))])
+def test_in_a_current_the_nominal_model_with_the_water_track_stays_exact(study, current):
+    """Fault-free plant (the noise-free study's) in a 0.2 m/s current, exact sensors: the
+    nominal observer with the drag on v_water follows the plant (dv_nominal at the
+    integrator's error), without it the current is a residual."""
+    def run(water_track):
+        s = dataclasses.replace(load_scenario(ROOT / "scenarios" / f"{study}.yaml"),
+                                duration=20.0, faults=[])
+        s.current.velocity = list(current)
+        s.sensors.water_track = water_track
+        return run_logs(s)
+    on, off = run(True), run(False)
     late = on["dv_nominal"][0] > 5.0
     nominal_on = np.abs(on["dv_nominal"][1][late]).max()
     nominal_off = np.abs(off["dv_nominal"][1][late]).max()
-    assert nominal_off > 1e-2
+    assert nominal_off > 1e-3
     assert nominal_on < 1e-3 * nominal_off
-    # the relative velocity logged is the plant's: v - R(pitch) c
+    # the relative velocity logged is the plant's: v - R(q) c
+    model = get_model("uuv3dof" if study == "paper_3dof" else study)
     q, v = on["q"][1], on["v"][1]
-    expected = np.array([MODEL.relative_velocity(a, b, [0.2, 0.0]) for a, b in zip(q, v)])
+    expected = np.array([model.relative_velocity(a, b, current) for a, b in zip(q, v)])
     np.testing.assert_allclose(on["v_water"][1], expected, atol=1e-12)
 
 

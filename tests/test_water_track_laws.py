@@ -194,3 +194,23 @@ def test_noise_compensation_removes_the_mean_bias_of_independent_noise():
     bias_plain = np.abs(plain[theta] - truth[theta]).max()
     bias_compensated = np.abs(compensated[theta] - truth[theta]).max()
     assert bias_compensated < 0.2 * bias_plain
+
+
+def test_a_model_without_water_kernels_gets_the_composed_form():
+    """The 1-DOF mass-damper of the tests (no compiled forms): the base class's laws from
+    two nsaid_rates calls equal the reference, and by hand: with dv = vhat - v,
+    m^ vhat_dot = a^ xi - d1^ v_r - d2^ |v_r| v_r - m^ alpha dv, the drag laws on v_r."""
+    from _fake_models import MASS_DAMPER as model
+    gains = np.array([1.5, 0.7, 3.0, 2.0])  # alpha, gamma_M, gamma_D, gamma_a
+    theta_hat = np.array([2.0, 0.5, 0.3, 4.0])
+    q, v, v_r, xi, vhat = [0.0], np.array([0.4]), np.array([-0.6]), [0.5], np.array([0.5])
+    rates = model.nsaid_rates_water(gains, q, v, v_r, xi, vhat, theta_hat)
+    np.testing.assert_allclose(rates, reference_nsaid_rates(model, gains, q, v, xi, vhat,
+                                                            theta_hat, v_r=v_r), atol=1e-14)
+    dv = 0.1
+    vhat_dot = (4.0 * 0.5 - 0.5 * -0.6 - 0.3 * 0.6 * -0.6) / 2.0 - 1.5 * dv
+    np.testing.assert_allclose(rates, [
+        vhat_dot,
+        0.7 * dv * (vhat_dot + 1.5 * dv),       # mass: w_mass(dv)^T psi2 (A = 0)
+        3.0 * -0.6 * dv, 3.0 * 0.6 * -0.6 * dv,  # drag on v_r
+        2.0 * -0.5 * dv], rtol=1e-13)

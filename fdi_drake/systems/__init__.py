@@ -9,9 +9,16 @@ from .isolator import QsFiIsolator
 from .plant import VehiclePlant, plant_state_view
 from .rls_estimator import RlsEstimator
 from .sampled_signal import SampledSignal, add_sampled_signal
-from .sensors import Sensors, add_sensors, seed_random_source
+from .sensors import (
+    Sensors,
+    WaterTrackSensor,
+    add_sensors,
+    add_water_track,
+    seed_random_source,
+)
 
 __all__ = ["CurrentSource", "EkfEstimator", "FaultInjector", "NominalModelDetector",
            "NsAidEstimator", "QsFiIsolator", "RlsEstimator", "SampledSignal", "Sensors",
-           "VehiclePlant", "add_current", "add_sampled_signal", "add_sensors",
-           "estimator_state_view", "plant_state_view", "seed_random_source"]
+           "VehiclePlant", "WaterTrackSensor", "add_current", "add_sampled_signal",
+           "add_sensors", "add_water_track", "estimator_state_view", "plant_state_view",
+           "seed_random_source"]
