@@ -188,6 +188,9 @@ def test_scenario_key_default_off_and_checked():
     assert any("sensors.water_track" in note and "rls" in note
                for note in scenario_warnings(baseline))
     assert not scenario_warnings(s)
+    rov = load_scenario_text("model: bluerov2_heavy\nsensors: {water_track: true}\n"
+                             "isolation: {method: fast}")
+    assert rov.sensors.water_track and len(rov.sensors.noise_std.v) == 6
 
 
 # ------------------------------------------------------------------ recorded logs
@@ -308,3 +311,11 @@ def test_sampled_run_with_the_water_track_exported_and_analysed_replays_bit_for_
     summary = json.loads((tmp_path / "an" / "summary.json").read_text())
     assert summary["log"].endswith("log.csv")
     assert load_scenario(path).sensors.water_track
+
+
+def test_a_baseline_estimator_ignores_the_water_track_and_the_nominal_model_takes_it():
+    s = scenario()
+    s.estimator.method = "rls"
+    fdi = build_fdi_diagram(s)
+    assert not fdi.estimator.HasInputPort("v_water")
+    assert fdi.detector.HasInputPort("v_water")
