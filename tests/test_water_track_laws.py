@@ -214,3 +214,25 @@ def test_a_model_without_water_kernels_gets_the_composed_form():
         0.7 * dv * (vhat_dot + 1.5 * dv),       # mass: w_mass(dv)^T psi2 (A = 0)
         3.0 * -0.6 * dv, 3.0 * 0.6 * -0.6 * dv,  # drag on v_r
         2.0 * -0.5 * dv], rtol=1e-13)
+
+
+@pytest.mark.parametrize("name, drag_blocks", [("uuv3dof", ("D1", "D2", "D3")),
+                                               ("bluerov2_heavy", ("Dl", "Dq"))])
+def test_w_other_depends_on_v_only_through_the_drag_columns(name, drag_blocks):
+    """The model-interface requirement of the water-track laws: the restoring and actuator
+    columns of w_other are functions of q and xi alone, and the drag blocks are exactly
+    what `acceleration` puts on v_relative (the force changes with v_r by their columns)."""
+    model = get_model(name)
+    rng = np.random.default_rng(21)
+    q, v, v_r, xi, _, theta, _ = random_case(model, rng)
+    m = model.blocks[0].stop
+    drag = np.zeros(model.num_parameters - m, dtype=bool)
+    for b in drag_blocks:
+        drag[model.block(b).start - m:model.block(b).stop - m] = True
+    a, b = model.w_other(v, q, xi), model.w_other(v_r, q, xi)
+    np.testing.assert_array_equal(a[:, ~drag], b[:, ~drag])
+    assert np.abs(a[:, drag] - b[:, drag]).max() > 1e-3
+    # M (vdot at v_r - vdot at v) = -(w_other(v_r) - w_other(v)) theta_other
+    change = model.mass_matrix(theta) @ (model.acceleration(theta, q, v, xi, v_relative=v_r)
+                                         - model.acceleration(theta, q, v, xi))
+    np.testing.assert_allclose(change, -(b - a) @ theta[m:], atol=1e-10 * np.abs(change).max())
