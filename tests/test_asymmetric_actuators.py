@@ -182,3 +182,20 @@ def test_the_diagram_runs_the_plant_on_its_model_and_the_fdi_on_the_wrapped_one(
     assert result.logs["theta_pa"][1].shape[1] == 34
     assert result.logs["theta_hat"][1].shape[1] == 43
     assert result.fdi.plant.get_input_port(1).size() == 34
+
+
+@pytest.mark.parametrize("trial", range(5))
+def test_water_track_laws_equal_the_reference(model, trial):
+    rng = np.random.default_rng(60 + trial)
+    theta_hat = random_theta(model, rng)
+    q, v, xi = random_state(model, rng)
+    v_r = v + 0.2 * rng.normal(size=model.nv)
+    vhat = v + 0.1 * rng.normal(size=model.nv)
+    gains = rng.uniform(0.1, 10.0, size=len(model.gain_names))
+    fast = model.nsaid_rates_water(gains, q, v, v_r, xi, vhat, theta_hat)
+    reference = reference_nsaid_rates(model, gains, q, v, xi, vhat, theta_hat, v_r=v_r)
+    np.testing.assert_allclose(fast, reference, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(
+        model.observer_acceleration_water(theta_hat, gains[0], q, v, v_r, xi, vhat),
+        model.acceleration(theta_hat, q, v, xi, v_relative=v_r) - gains[0] * (vhat - v),
+        atol=1e-12)

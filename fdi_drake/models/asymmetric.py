@@ -155,6 +155,22 @@ class AsymmetricActuators(VehicleModel):
         r_0 = np.asarray(base.nsaid_rates(gain_vector, q, v, zero, vhat, reverse), dtype=float)
         return _combined_rates(r_f, r_r, r_0, self.nv + self._a.start, self.nv + self._a.stop)
 
+    def nsaid_rates_water(self, gain_vector, q, v, v_r, xi, vhat, theta_hat):
+        """`nsaid_rates` with the drag on a measured water-relative `v_r`: the same
+        composition of the base model's own water-track laws (whose actuators enter the
+        same way)."""
+        forward, reverse = self._split(theta_hat)
+        xi_f, xi_r, zero = self._parts(xi)
+        base, gain_vector = self.base, np.asarray(gain_vector, dtype=float)
+        r_f, r_r, r_0 = (np.asarray(base.nsaid_rates_water(gain_vector, q, v, v_r, x, vhat, t),
+                                    dtype=float)
+                         for x, t in ((xi_f, forward), (xi_r, reverse), (zero, reverse)))
+        return _combined_rates(r_f, r_r, r_0, self.nv + self._a.start, self.nv + self._a.stop)
+
+    def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs):
+        return (np.asarray(self.acceleration(theta, q, v, xi, v_relative=v_r))
+                - alpha * (np.asarray(v_obs, float) - np.asarray(v, float)))
+
     def normalize_q(self, q):
         return self.base.normalize_q(q)
 
