@@ -199,3 +199,29 @@ def test_water_track_laws_equal_the_reference(model, trial):
         model.observer_acceleration_water(theta_hat, gains[0], q, v, v_r, xi, vhat),
         model.acceleration(theta_hat, q, v, xi, v_relative=v_r) - gains[0] * (vhat - v),
         atol=1e-12)
+
+
+@pytest.mark.parametrize("water", [False, True])
+def test_noise_compensated_laws_are_the_generic_compensation_of_the_composed_laws(model,
+                                                                                  water):
+    # the composed form (three compensated base calls) against the base class's generic
+    # compensation of the wrapper's own laws (2 nv + 1 evaluations each)
+    from fdi_drake.fdi.nsaid import noise_compensated_rates
+    from fdi_drake.models.base import VehicleModel
+
+    rng = np.random.default_rng(70)
+    theta_hat = random_theta(model, rng)
+    q, v, xi = random_state(model, rng)
+    v_r = v + 0.2 * rng.normal(size=model.nv)
+    state = np.concatenate([v + 0.1 * rng.normal(size=model.nv), theta_hat])
+    gains = rng.uniform(0.1, 10.0, size=len(model.gain_names))
+    noise = rng.uniform(0.001, 0.02, size=model.nv)
+    if water:
+        fast = model.nsaid_compensated_state_rates_water(gains, q, v, v_r, xi, state, noise)
+        generic = VehicleModel.nsaid_compensated_state_rates_water(model, gains, q, v, v_r,
+                                                                   xi, state, noise)
+    else:
+        fast = model.nsaid_compensated_state_rates(gains, q, v, xi, state, noise)
+        generic = noise_compensated_rates(
+            lambda v_m: model.nsaid_state_rates(gains, q, v_m, xi, state), v, noise)
+    np.testing.assert_allclose(fast, generic, rtol=1e-8, atol=1e-8)

@@ -34,9 +34,12 @@ r the base model's `nsaid_rates` (the other blocks' laws do not depend on xi or 
 Tests check these against `reference_nsaid_rates` of the wrapped structure.
 """
 
+import math
+
 import numba
 import numpy as np
 
+from ..fdi.nsaid import EstimatorDiverged
 from .base import ParameterBlock, VehicleModel
 
 REVERSE_SUFFIX = "_rev"
@@ -166,6 +169,32 @@ class AsymmetricActuators(VehicleModel):
                                     dtype=float)
                          for x, t in ((xi_f, forward), (xi_r, reverse), (zero, reverse)))
         return _combined_rates(r_f, r_r, r_0, self.nv + self._a.start, self.nv + self._a.stop)
+
+    # Noise compensation (fdi.nsaid.noise_compensated_rates) is linear in the laws it
+    # corrects, and the composition above is linear in the three base evaluations: the
+    # compensated laws are the composition of the base model's compensated laws.
+    def _compensated(self, rates_of_base, xi, state):
+        state = np.asarray(state, dtype=float)
+        if not math.isfinite(state.sum()):
+            raise EstimatorDiverged("NS-AID state is not finite")
+        nv = self.nv
+        forward, reverse = self._split(state[nv:])
+        xi_f, xi_r, zero = self._parts(xi)
+        r_f, r_r, r_0 = (np.asarray(rates_of_base(x, np.concatenate([state[:nv], t])),
+                                    dtype=float)
+                         for x, t in ((xi_f, forward), (xi_r, reverse), (zero, reverse)))
+        return _combined_rates(r_f, r_r, r_0, nv + self._a.start, nv + self._a.stop)
+
+    def nsaid_compensated_state_rates(self, gain_vector, q, v, xi, state, noise_std):
+        base = self.base
+        return self._compensated(lambda x, s: base.nsaid_compensated_state_rates(
+            gain_vector, q, v, x, s, noise_std), xi, state)
+
+    def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
+                                            noise_std):
+        base = self.base
+        return self._compensated(lambda x, s: base.nsaid_compensated_state_rates_water(
+            gain_vector, q, v, v_r, x, s, noise_std), xi, state)
 
     def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs):
         return (np.asarray(self.acceleration(theta, q, v, xi, v_relative=v_r))
