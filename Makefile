@@ -16,7 +16,8 @@ STAMP := $(VENV)/.installed
 	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
 	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
 	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled \
-	docs-paper docs-bluerov2 docs-bluerov2-noisy
+	docs-paper docs-bluerov2 docs-bluerov2-noisy real-logs-3dof calibrate-real-3dof \
+	montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 montecarlo-real-bluerov2
 
 venv: $(STAMP)
 
@@ -191,3 +192,53 @@ baselines-bluerov2: venv
 	done
 	$(COMPARE) table $(ROV_BASELINES_DOCS)/nsaid $(ROV_BASELINES_DOCS)/rls \
 		$(ROV_BASELINES_DOCS)/ekf --out $(ROV_BASELINES_DOCS)/metrics.md
+
+# "A real vehicle" (issue 16; README, "A plant that is not its model"): each study on a
+# plant with a 0.15 s thruster lag, 0.8 reverse thrust and a 0.2 m/s gusty current, the
+# FDI told a 0.18 s lag, asymmetric thrust, the water track, the scale held.
+# real-logs-X: the vehicle's healthy trial logs (fault-free runs of calibration seeds
+# 1001-1004, exported as the CSV a vehicle writes; results/ only). calibrate-real-X: the
+# calibration from those logs alone (fdi-drake calibrate --logs; the scenario with its
+# per-parameter tolerances emptied, as for the other calibrations): paste the fragment
+# (nominal, detection, isolation) into the scenario. montecarlo-real-X: evaluation seeds
+# 1..20, with and without the study's faults.
+REAL_3DOF := scenarios/paper_3dof_real.yaml
+REAL_ROV := scenarios/bluerov2_heavy_real.yaml
+REAL_SEEDS := 1001 1002 1003 1004
+
+define real_logs
+	mkdir -p results/real/$(2)
+	for s in $(REAL_SEEDS); do \
+		$(FDI) run $(1) --seed $$s --without-faults --quiet \
+			--out results/real/$(2)/healthy_$$s && \
+		$(FDI) export results/real/$(2)/healthy_$$s/logs.npz --scenario $(1) \
+			--out results/real/$(2)/healthy_$$s.csv || exit 1; \
+	done
+endef
+
+define real_calibration
+	$(PY) tools/without_tolerances.py $(1) > results/real/$(2)/untuned.yaml
+	$(FDI) calibrate results/real/$(2)/untuned.yaml --workers 2 \
+		--logs $(foreach s,$(REAL_SEEDS),results/real/$(2)/healthy_$(s).csv) \
+		--out docs/real/$(2)/calibration
+endef
+
+real-logs-3dof: venv
+	$(call real_logs,$(REAL_3DOF),paper_3dof)
+
+calibrate-real-3dof: real-logs-3dof
+	$(call real_calibration,$(REAL_3DOF),paper_3dof)
+
+montecarlo-real-3dof: venv
+	$(FDI) montecarlo $(REAL_3DOF) --seeds 20 --estimators nsaid --fault-free \
+		--methods relative+gate --workers 2 --out docs/real/paper_3dof/montecarlo
+
+real-logs-bluerov2: venv
+	$(call real_logs,$(REAL_ROV),bluerov2)
+
+calibrate-real-bluerov2: real-logs-bluerov2
+	$(call real_calibration,$(REAL_ROV),bluerov2)
+
+montecarlo-real-bluerov2: venv
+	$(FDI) montecarlo $(REAL_ROV) --seeds 20 --estimators nsaid --fault-free \
+		--methods relative+gate --workers 2 --out docs/real/bluerov2/montecarlo
