@@ -225,3 +225,27 @@ def test_noise_compensated_laws_are_the_generic_compensation_of_the_composed_law
         generic = noise_compensated_rates(
             lambda v_m: model.nsaid_state_rates(gains, q, v_m, xi, state), v, noise)
     np.testing.assert_allclose(fast, generic, rtol=1e-8, atol=1e-8)
+
+
+def test_the_python_composition_equals_the_compiled_one(model):
+    # a base model without compiled kernels gets the same laws composed in Python
+    slow = AsymmetricActuators(model.base)
+    slow._fused = None
+    rng = np.random.default_rng(80)
+    for _ in range(3):
+        theta_hat = random_theta(model, rng)
+        q, v, xi = random_state(model, rng)
+        v_r = v + 0.2 * rng.normal(size=model.nv)
+        vhat = v + 0.1 * rng.normal(size=model.nv)
+        state = np.concatenate([vhat, theta_hat])
+        gains = rng.uniform(0.1, 10.0, size=len(model.gain_names))
+        noise = rng.uniform(0.001, 0.02, size=model.nv)
+        for name, args in (("nsaid_rates", (gains, q, v, xi, vhat, theta_hat)),
+                           ("nsaid_rates_water", (gains, q, v, v_r, xi, vhat, theta_hat)),
+                           ("nsaid_state_rates", (gains, q, v, xi, state)),
+                           ("nsaid_compensated_state_rates", (gains, q, v, xi, state, noise)),
+                           ("nsaid_compensated_state_rates_water",
+                            (gains, q, v, v_r, xi, state, noise)),
+                           ("acceleration", (theta_hat, q, v, xi))):
+            np.testing.assert_allclose(getattr(model, name)(*args), getattr(slow, name)(*args),
+                                       rtol=1e-9, atol=1e-9, err_msg=name)

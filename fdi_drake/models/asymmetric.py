@@ -81,6 +81,11 @@ class AsymmetricActuators(VehicleModel):
         if getattr(base, "pitch_only", None) is not None:
             self.pitch_only = tuple(base.pitch_only) + tuple(
                 self.reverse_names[n] for n in base.pitch_only if n in self.reverse_names)
+        # The base model's compiled laws, composed in compiled code (`_fused_kernels`):
+        # else the composition runs in Python (a few us of overhead per call each).
+        compiled = base.compiled_kernels()
+        self._fused = (None if compiled is None else
+                       _fused_kernels(compiled, a.start, a.stop, p, base.nv))
         hint = getattr(base, "parameter_hint", None)
         if hint:
             self.parameter_hint = f"{hint}, and each actuator's reverse <name>_rev"
@@ -136,6 +141,10 @@ class AsymmetricActuators(VehicleModel):
     # ---------------------------------------------------------------- fast forms
 
     def acceleration(self, theta, q, v, xi, v_relative=None):
+        if self._fused is not None:
+            v = _f64(v)
+            return self._fused["acceleration"](_f64(theta), _f64(q), v, _f64(xi),
+                                               v if v_relative is None else _f64(v_relative))
         forward, reverse = self._split(theta)
         xi_f, xi_r, zero = self._parts(xi)
         base = self.base
@@ -150,6 +159,10 @@ class AsymmetricActuators(VehicleModel):
         return self.base.relative_velocity(q, v, current)
 
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
+        if self._fused is not None:
+            v = _f64(v)
+            return self._fused["laws"](_f64(gain_vector), _f64(q), v, v, _f64(xi), _f64(vhat),
+                                       _f64(theta_hat))
         forward, reverse = self._split(theta_hat)
         xi_f, xi_r, zero = self._parts(xi)
         base, gain_vector = self.base, np.asarray(gain_vector, dtype=float)
@@ -162,6 +175,9 @@ class AsymmetricActuators(VehicleModel):
         """`nsaid_rates` with the drag on a measured water-relative `v_r`: the same
         composition of the base model's own water-track laws (whose actuators enter the
         same way)."""
+        if self._fused is not None:
+            return self._fused["laws"](_f64(gain_vector), _f64(q), _f64(v), _f64(v_r),
+                                       _f64(xi), _f64(vhat), _f64(theta_hat))
         forward, reverse = self._split(theta_hat)
         xi_f, xi_r, zero = self._parts(xi)
         base, gain_vector = self.base, np.asarray(gain_vector, dtype=float)
@@ -185,13 +201,33 @@ class AsymmetricActuators(VehicleModel):
                          for x, t in ((xi_f, forward), (xi_r, reverse), (zero, reverse)))
         return _combined_rates(r_f, r_r, r_0, nv + self._a.start, nv + self._a.stop)
 
+    def nsaid_state_rates(self, gain_vector, q, v, xi, state):
+        if self._fused is None:
+            return super().nsaid_state_rates(gain_vector, q, v, xi, state)
+        v = _f64(v)
+        return self._fused["state_laws"](_f64(gain_vector), _f64(q), v, v, _f64(xi),
+                                         _f64(state))
+
+    def nsaid_state_rates_water(self, gain_vector, q, v, v_r, xi, state):
+        if self._fused is None:
+            return super().nsaid_state_rates_water(gain_vector, q, v, v_r, xi, state)
+        return self._fused["state_laws"](_f64(gain_vector), _f64(q), _f64(v), _f64(v_r),
+                                         _f64(xi), _f64(state))
+
     def nsaid_compensated_state_rates(self, gain_vector, q, v, xi, state, noise_std):
+        if self._fused is not None and "compensated" in self._fused:
+            return self._fused["compensated"](_f64(gain_vector), _f64(q), _f64(v), _f64(xi),
+                                              _f64(state), _f64(noise_std))
         base = self.base
         return self._compensated(lambda x, s: base.nsaid_compensated_state_rates(
             gain_vector, q, v, x, s, noise_std), xi, state)
 
     def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
                                             noise_std):
+        if self._fused is not None and "compensated_water" in self._fused:
+            return self._fused["compensated_water"](
+                _f64(gain_vector), _f64(q), _f64(v), _f64(v_r), _f64(xi), _f64(state),
+                _f64(noise_std))
         base = self.base
         return self._compensated(lambda x, s: base.nsaid_compensated_state_rates_water(
             gain_vector, q, v, v_r, x, s, noise_std), xi, state)
@@ -236,6 +272,74 @@ def _combined_rates(r_f, r_r, r_0, a_start, a_stop):
     for k in range(n_a):
         out[n + k] = r_r[a_start + k]
     return out
+
+
+def _f64(x):
+    return np.asarray(x, dtype=np.float64)
+
+
+def _fused_kernels(kernels, a_start, a_stop, p, nv):
+    """The composition of the module docstring in compiled code, over the base model's
+    `CompiledKernels`: {"acceleration", "laws", "state_laws", and "compensated" /
+    "compensated_water" where the base model has them} (closures over its kernels,
+    compiled on first call)."""
+    laws, acc = kernels.laws, kernels.acceleration
+    lo, hi = nv + a_start, nv + a_stop
+
+    @numba.njit
+    def fused_acceleration(theta, q, v, xi, v_r):
+        forward, reverse = _split_parameters(theta, a_start, a_stop, p)
+        xi_f, xi_r, zero = _split_commands(xi)
+        return (acc(forward, q, v, xi_f, v_r) + acc(reverse, q, v, xi_r, v_r)
+                - acc(reverse, q, v, zero, v_r))
+
+    @numba.njit
+    def fused_laws(gains, q, v, v_r, xi, vhat, theta):
+        forward, reverse = _split_parameters(theta, a_start, a_stop, p)
+        xi_f, xi_r, zero = _split_commands(xi)
+        return _combined_rates(laws(gains, q, v, v_r, xi_f, vhat, forward),
+                               laws(gains, q, v, v_r, xi_r, vhat, reverse),
+                               laws(gains, q, v, v_r, zero, vhat, reverse), lo, hi)
+
+    @numba.njit
+    def fused_state_laws(gains, q, v, v_r, xi, state):
+        if not math.isfinite(state.sum()):
+            raise EstimatorDiverged("NS-AID state is not finite")
+        return fused_laws(gains, q, v, v_r, xi, state[:nv], state[nv:])
+
+    fused = {"acceleration": fused_acceleration, "laws": fused_laws,
+             "state_laws": fused_state_laws}
+    if kernels.compensated is not None:
+        compensated = kernels.compensated
+
+        @numba.njit
+        def fused_compensated(gains, q, v, xi, state, noise_std):
+            if not math.isfinite(state.sum()):
+                raise EstimatorDiverged("NS-AID state is not finite")
+            vhat = state[:nv]
+            forward, reverse = _split_parameters(state[nv:], a_start, a_stop, p)
+            xi_f, xi_r, zero = _split_commands(xi)
+            return _combined_rates(compensated(gains, q, v, xi_f, vhat, forward, noise_std),
+                                   compensated(gains, q, v, xi_r, vhat, reverse, noise_std),
+                                   compensated(gains, q, v, zero, vhat, reverse, noise_std),
+                                   lo, hi)
+        fused["compensated"] = fused_compensated
+    if kernels.compensated_water is not None:
+        compensated_water = kernels.compensated_water
+
+        @numba.njit
+        def fused_compensated_water(gains, q, v, v_r, xi, state, noise_std):
+            if not math.isfinite(state.sum()):
+                raise EstimatorDiverged("NS-AID state is not finite")
+            vhat = state[:nv]
+            forward, reverse = _split_parameters(state[nv:], a_start, a_stop, p)
+            xi_f, xi_r, zero = _split_commands(xi)
+            return _combined_rates(
+                compensated_water(gains, q, v, v_r, xi_f, vhat, forward, noise_std),
+                compensated_water(gains, q, v, v_r, xi_r, vhat, reverse, noise_std),
+                compensated_water(gains, q, v, v_r, zero, vhat, reverse, noise_std), lo, hi)
+        fused["compensated_water"] = fused_compensated_water
+    return fused
 
 
 def asymmetric(base: VehicleModel) -> AsymmetricActuators:

@@ -366,6 +366,12 @@ class VehicleModel:
                 scales[block.slice] = size[block.slice] * math.sqrt(np.mean(reduced ** 2))
         return scales
 
+    def compiled_kernels(self):
+        """The model's compiled laws as plain numba functions, for compiled code that
+        composes them (``models.asymmetric``), or None (the default: composed in Python).
+        A `CompiledKernels` of functions with the signatures of its fields."""
+        return None
+
     def warm_up(self) -> float:
         """Call every fast form once (numba compiles, or loads its cache, on the first
         call), so a run's timing starts after it; the seconds it took."""
@@ -388,6 +394,22 @@ class VehicleModel:
     def normalize_q(self, q) -> np.ndarray:
         """q with any unit-norm part (a quaternion) renormalised; identity by default."""
         return np.asarray(q, dtype=float)
+
+
+@dataclass(frozen=True)
+class CompiledKernels:
+    """A model's compiled (numba) laws, `VehicleModel.compiled_kernels`:
+
+    - laws(gains, q, v, v_r, xi, vhat, theta): `nsaid_rates_water` (v_r = v: `nsaid_rates`);
+    - acceleration(theta, q, v, xi, v_r): `acceleration` with the drag on v_r;
+    - compensated(gains, q, v, xi, vhat, theta, noise_std) and
+      compensated_water(gains, q, v, v_r, xi, vhat, theta, noise_std): the
+      noise-compensated laws, or None where the model has no compiled form of them.
+    """
+    laws: object
+    acceleration: object
+    compensated: object = None
+    compensated_water: object = None
 
 
 def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat, v_r=None):

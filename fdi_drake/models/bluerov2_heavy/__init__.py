@@ -163,6 +163,11 @@ class BlueROV2Heavy(VehicleModel):
             _f64(gain_vector), self.gain_weights, _f64(q), _f64(v), _f64(v_r), _f64(xi),
             state[:6], state[6:], _f64(noise_std))
 
+    def compiled_kernels(self):
+        if getattr(self, "_compiled", None) is None:
+            self._compiled = kernels.bound_kernels(self.gain_weights)
+        return self._compiled
+
     def normalize_q(self, q):
         q = np.array(q, dtype=float)
         q[3:7] /= np.linalg.norm(q[3:7])

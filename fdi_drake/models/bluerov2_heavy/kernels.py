@@ -310,3 +310,28 @@ def _nsaid_rates(gains, weights, q, v, xi, vhat, theta_hat, v_relative):
     for i in range(85):
         out[6 + i] *= weights[i]
     return out
+
+
+def bound_kernels(weights):
+    """The compiled laws with the model's fixed gain weights bound (`CompiledKernels`:
+    what compiled code composing them calls, ``models.asymmetric``). Closures: compiled
+    on first use in each process (numba cannot cache them)."""
+    from ..base import CompiledKernels
+
+    weights = np.ascontiguousarray(weights, dtype=np.float64)
+
+    @njit
+    def laws(gains, q, v, v_r, xi, vhat, theta_hat):
+        return nsaid_rates_water(gains, weights, q, v, v_r, xi, vhat, theta_hat)
+
+    @njit
+    def compensated(gains, q, v, xi, vhat, theta_hat, noise_std):
+        return nsaid_compensated_rates(gains, weights, q, v, xi, vhat, theta_hat, noise_std)
+
+    @njit
+    def compensated_water(gains, q, v, v_r, xi, vhat, theta_hat, noise_std):
+        return nsaid_compensated_rates_water(gains, weights, q, v, v_r, xi, vhat, theta_hat,
+                                             noise_std)
+
+    return CompiledKernels(laws=laws, acceleration=acceleration, compensated=compensated,
+                           compensated_water=compensated_water)

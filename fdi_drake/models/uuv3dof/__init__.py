@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..base import ParameterBlock, VehicleModel
+from ..base import CompiledKernels, ParameterBlock, VehicleModel
 from . import dynamics, kernels, regressor_signals
 from .parameters import (
     INDEX,
@@ -145,6 +145,9 @@ class Uuv3Dof(VehicleModel):
 
     def regressor_from_signals(self, vdot, signals):
         return regressor_signals.regressor_from_signals(vdot, signals)
+
+    def compiled_kernels(self):
+        return CompiledKernels(laws=kernels.nsaid_rates_water, acceleration=kernels.acceleration)
 
     def acceleration_jacobian_v(self, theta, q, v, xi):
         """d vdot / d v (3 x 3), analytic (``fdi_drake.fdi.ekf``'s derivation)."""
