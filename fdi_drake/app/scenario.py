@@ -112,7 +112,7 @@ class Inputs:
 
     Each field is one list of nu numbers (one sinusoid per command) or, for sums of
     sinusoids, a list of K rows of nu numbers each (all three fields then have K rows):
-    xi_j(t) = sum_k amplitude[k][j] sin(frequency[k][j] t + phase[k][j]). A file with rows
+    `xi_j(t) = sum_k amplitude[k][j] sin(frequency[k][j] t + phase[k][j])`. A file with rows
     loads into `scenario_schema(model, summed_inputs=True)`, whose fields are typed so."""
 
     # one per command (the model's nu); defaults: the model's default_inputs
