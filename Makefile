@@ -16,7 +16,7 @@ STAMP := $(VENV)/.installed
 	sweep isolability-noisy noisy-docs calibrate-deadzone montecarlo-deadzone \
 	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
 	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled \
-	docs-paper docs-bluerov2 docs-bluerov2-noisy
+	docs-paper docs-bluerov2 docs-bluerov2-noisy docs
 
 venv: $(STAMP)
 
@@ -39,6 +39,12 @@ test: venv
 
 test-fast: venv
 	$(PY) -m pytest -q -m "not slow"
+
+# The documentation site (mkdocs.yml: docs/ with the Material theme and the API reference
+# from the docstrings) into site/ (gitignored); --strict fails on any warning: a broken
+# link or anchor, a page outside the navigation, an API object that does not resolve.
+docs: venv
+	$(VENV)/bin/mkdocs build --strict --site-dir site
 
 # diagrams/paper_3dof.dot and .svg (named after the scenario's `name`).
 diagram: venv
