@@ -12,9 +12,9 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def example():
-    """The code of the README's first python block after '### In Python'."""
+    """The code of the README's first python block after its heading '## In Python'."""
     text = (ROOT / "README.md").read_text()
-    section = text[text.index("### In Python"):]
+    section = text[text.index("## In Python"):]
     return section.split("```python\n", 1)[1].split("```", 1)[0]
 
 
