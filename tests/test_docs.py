@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -91,3 +92,15 @@ def test_strict_build_passes(tmp_path):
     example = re.sub(r"<[^>]+>", "", (tmp_path / "getting-started.html").read_text())
     assert "fdi = build_fdi_diagram(scenario)" in example
     assert (tmp_path / "api" / "app.html").exists()
+
+
+def test_make_docs_builds_strictly_into_the_gitignored_site():
+    dry = subprocess.run(["make", "-n", "-o", ".venv/.installed", "docs"], cwd=ROOT,
+                         capture_output=True, text=True)
+    if dry.returncode != 0:
+        pytest.skip("no make")
+    assert dry.stdout.split()[-4:] == ["build", "--strict", "--site-dir", "site"], dry.stdout
+    ignored = subprocess.run(["git", "check-ignore", "-q", "site/index.html"], cwd=ROOT)
+    if ignored.returncode == 128:
+        pytest.skip("not a git checkout")
+    assert ignored.returncode == 0
