@@ -44,7 +44,7 @@ test-fast: venv
 # from the docstrings) into site/ (gitignored); --strict fails on any warning: a broken
 # link or anchor, a page outside the navigation, an API object that does not resolve.
 docs: venv
-	$(VENV)/bin/mkdocs build --strict --site-dir site
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --site-dir site
 
 # diagrams/paper_3dof.dot and .svg (named after the scenario's `name`).
 diagram: venv
