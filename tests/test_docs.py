@@ -104,3 +104,11 @@ def test_make_docs_builds_strictly_into_the_gitignored_site():
     if ignored.returncode == 128:
         pytest.skip("not a git checkout")
     assert ignored.returncode == 0
+
+
+def test_test_group_has_the_docs_group():
+    import tomllib
+
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    assert set(extras["docs"]) <= set(extras["test"])
