@@ -78,7 +78,7 @@ detection:
 isolation:
   method: relative      # exhaustive | fast | relative
   eps: 0.05
-  k_max: 5
+  k_max: 8             # the study's faults change up to 7 parameters with reverse copies
   period: 10.0          # s; evaluations at t = period, 2 period, ...
   nominal: given        # given (the nominal above) | latched (theta_hat at latch_time)
   latch_time: 1000.0    # s; used with nominal: latched
