@@ -53,7 +53,8 @@ from .engine import run_tasks
 from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
 from ..fdi.isolation_report import thin_for_replay
 from .output import json_text, staged_folder
-from .scenario import Scenario, load_scenario_text, scenario_to_yaml, with_seed
+from .scenario import (Scenario, ScenarioError, load_scenario_text, scenario_to_yaml,
+                       with_seed)
 
 CALIBRATION_SEED_BASE = 1000  # run j (1-based) uses seed 1000 + j; evaluation uses 1..N
 BLOCK_S = 300.0  # s of armed time per block maximum
@@ -296,6 +297,25 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
 def rounded(x, digits=4):
     """`digits` significant digits, as a plain float for YAML."""
     return float(f"{x:.{digits}g}")
+
+
+def merge_fragment(scenario: Scenario, fragment, source="<calibration fragment>") -> Scenario:
+    """`scenario` with a calibration fragment in it, as if pasted under its sections: each
+    key of a fragment section (``detection``, ``isolation``, ``nominal``: a mapping)
+    replaces the scenario's key of that section, the section's other keys stay; any other
+    top-level key replaces the scenario's. The result is loaded and validated anew
+    (ScenarioError naming `source` for a fragment the scenario cannot take)."""
+    if not isinstance(fragment, dict):
+        raise ScenarioError(f"a calibration fragment is a mapping, got "
+                            f"{type(fragment).__name__}", source=source)
+    document = yaml.safe_load(scenario_to_yaml(scenario))
+    for key, value in fragment.items():
+        mine = document.get(key)
+        if isinstance(mine, dict) and isinstance(value, dict):
+            document[key] = {**mine, **value}
+        else:
+            document[key] = value
+    return load_scenario_text(yaml.safe_dump(document, sort_keys=False), source)
 
 
 # --------------------------------------------------------------------------- outputs

@@ -435,6 +435,53 @@ def cmd_calibrate(args):
     return 0
 
 
+def cmd_sweep(args):
+    scenario = load_scenario(args.scenario)
+    out = _check_out_dir(args.out)
+    import time
+
+    from . import campaign, mismatch_sweep as sweep
+    from .montecarlo import MonteCarloError, check_seeds
+
+    try:
+        axes = sweep.check_axes(scenario, args.lags, args.reverse_ratios,
+                                args.current_speeds, args.noise_levels)
+        told = sweep.check_told_lag(args.told_lag)
+        k = sweep.check_calibration_seeds(scenario, args.calibration_seeds)
+        seeds = check_seeds(args.seeds)
+        rate = sweep.check_false_alarms_per_hour(args.false_alarms_per_hour)
+        workers = campaign.check_workers(args.workers)
+        rows = sweep.sweep_rows(scenario, axes, told)
+    except (sweep.SweepError, MonteCarloError, campaign.CampaignError) as e:
+        raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
+    _check_scheduler(args)
+    if not args.quiet:
+        print(f"fdi-drake: sweep of {args.scenario}: {len(rows)} rows x ({k} healthy trial "
+              f"runs, {2 * k} log replays, {seeds} evaluation seeds with and without the "
+              f"faults), runs of {scenario.duration:g} s, "
+              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              file=sys.stderr)
+    start = time.perf_counter()
+    results = sweep.run_sweep(rows, calibration_runs=k, seeds=seeds,
+                              false_alarms_per_hour=rate, workers=workers,
+                              scheduler=args.scheduler, progress=not args.quiet)
+    settings = {"scenario_file": str(args.scenario),
+                "axes": {a: list(v) for a, v in axes.items()}, "told_lag": told,
+                "calibration_seeds": k, "seeds": seeds, "false_alarms_per_hour": rate,
+                "estimator": scenario.estimator.method,
+                "methods": [sweep.own_method(scenario)],
+                "wall_time_s": round(time.perf_counter() - start, 1)}
+    sweep.write_sweep(results, out, settings, sweep.base_values(scenario))
+    if not args.quiet:
+        diverged = sum(len(r["divergences"]["trial_runs"])
+                       + len(r["divergences"]["evaluation_runs"]) for r in results)
+        failed = sum(1 for r in results if r["calibration"]["error"])
+        print(f"fdi-drake: {len(rows)} rows in {settings['wall_time_s']:g} s; "
+              f"{failed} calibrations failed, {diverged} runs diverged; wrote {out}",
+              file=sys.stderr)
+    return 0
+
+
 def _version():
     """The installed package's version (its metadata: pyproject.toml's `version`)."""
     from importlib.metadata import PackageNotFoundError, version
@@ -505,6 +552,8 @@ def _calibrate_from_logs(args, scenario, out, rate):
 
 
 def make_parser():
+    from .mismatch_sweep import DEFAULT_VALUES as sweep_defaults
+
     parser = argparse.ArgumentParser(
         prog="fdi-drake",
         description="Model-based fault detection and isolation (NS-AID, MB-FD, QS-FI) "
@@ -613,6 +662,35 @@ def make_parser():
                      help="target false-alarm rate (default: 0.01)")
     _add_engine_arguments(cal)
     cal.set_defaults(func=cmd_calibrate)
+    sw = sub.add_parser("sweep", help="model mismatch one at a time (plant lag, reverse "
+                                      "thrust, current, noise), each row calibrated from "
+                                      "its own healthy trial logs, then Monte Carlo")
+    sw.add_argument("scenario", help="scenario YAML file (the base row)")
+    sw.add_argument("--out", required=True, help="output folder (rows.json, sweep.md, "
+                                                 "sweep.png)")
+    for option, axis, what in (("--lags", "lag", "plant thruster lags, s"),
+                               ("--reverse-ratios", "reverse_ratio",
+                                "plant reverse thrust ratios"),
+                               ("--current-speeds", "current_speed",
+                                "current velocities [U, 0], m/s"),
+                               ("--noise-levels", "noise_level",
+                                "factors on the scenario's sensors.noise_std")):
+        default = sweep_defaults[axis]
+        sw.add_argument(option, nargs="*", default=[f"{x:g}" for x in default], metavar="X",
+                        help=f"{what} (default: {' '.join(f'{x:g}' for x in default)}; "
+                             "no values: leave the axis out)")
+    sw.add_argument("--told-lag", default="both", metavar="WHICH",
+                    help="rows with a plant lag: the FDI told it (yes), not (no) or both "
+                         "variants (default both)")
+    sw.add_argument("--calibration-seeds", default="4", metavar="K",
+                    help="healthy trial runs per row, seeds 1001..1000+K (default 4)")
+    sw.add_argument("--seeds", default="3", metavar="N",
+                    help="evaluation seeds 1..N per row, with and without the faults "
+                         "(default 3)")
+    sw.add_argument("--false-alarms-per-hour", default="0.01", metavar="RATE",
+                    help="calibration target (default: 0.01)")
+    _add_engine_arguments(sw)
+    sw.set_defaults(func=cmd_sweep)
     return parser
 
 

@@ -232,6 +232,11 @@ def _run_task(scenario_yaml, seed, estimator, noise_level, current_speed, case_n
             "current_speed": current_speed, "fault_case": case_name, **run}
 
 
+#: One run of a Monte Carlo task (the worker), for campaigns that batch the runs of
+#: several scenarios on one engine (``mismatch_sweep``).
+run_task = _run_task
+
+
 def montecarlo_tasks(scenario: Scenario, *, seeds, estimators, methods, noise_levels=None,
                      current_speeds=None, fault_cases=None,
                      detection_window=mx.DEFAULT_DETECTION_WINDOW) -> list[tuple]:
@@ -626,6 +631,7 @@ __all__ = [
     "montecarlo_tasks",
     "run_montecarlo",
     "run_scenario",
+    "run_task",
     "summarize",
     "write_montecarlo",
 ]

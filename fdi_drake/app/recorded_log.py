@@ -210,6 +210,23 @@ def read_npz(path, model) -> RecordedLog:
     return _check(RecordedLog(t, q, v, xi, src), model)
 
 
+def run_log(logs, model, source="<run>") -> RecordedLog:
+    """The measured signals of a run's logs (``RunResult.logs``: ``{signal: (times,
+    values)}``) as `read_npz` reads them from the run's logs.npz, copied into memory:
+    what ``fdi-drake export`` would write, without the files (a campaign's trial logs)."""
+    q_key = "q_measured" if "q_measured" in logs else "q"
+    v_key = "v_measured" if "v_measured" in logs else "v"
+    missing = [k for k in (q_key, v_key, "xi") if k not in logs]
+    if missing:
+        raise LogError(f"{source}: missing signal(s) {', '.join(missing)}")
+    t = np.array(logs["xi"][0], dtype=float)
+    for k in (q_key, v_key):
+        if not np.array_equal(logs[k][0], t):
+            raise LogError(f"{source}: {k} and xi are not sampled at the same times")
+    q, v, xi = (np.array(logs[k][1], dtype=float) for k in (q_key, v_key, "xi"))
+    return _check(RecordedLog(t, q, v, xi, source), model)
+
+
 def read_log(path, model) -> RecordedLog:
     """A CSV or logs.npz log, checked against `model` (LogError otherwise)."""
     path = Path(path)
