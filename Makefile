@@ -73,6 +73,11 @@ sweep: venv
 	$(FDI) montecarlo $(NOISY) --seeds 3 --estimators nsaid --fault-free \
 		--current-speeds 0 0.05 0.1 0.2 --methods relative+gate --out docs/noisy/current_speeds
 
+# The model-mismatch sweep of issue 16 (README, "Sweep"); an example, not a target yet:
+# mismatch-sweep: venv
+# 	$(FDI) sweep $(NOISY) --calibration-seeds 4 --seeds 3 --told-lag both \
+# 		--out docs/mismatch/paper_3dof_noisy
+
 # NS-AID with a dead zone (robust adaptation), calibrated on its own.
 DEADZONE := scenarios/paper_3dof_noisy_deadzone.yaml
 

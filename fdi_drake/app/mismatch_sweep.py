@@ -310,8 +310,9 @@ class _Bar:
     """One tqdm bar over the runs of every step."""
 
     def __init__(self, total, progress):
-        from tqdm import tqdm
         import sys
+
+        from tqdm import tqdm
 
         self.bar = tqdm(total=total, desc="sweep", file=sys.stderr, disable=not progress,
                         unit="run", dynamic_ncols=True)
@@ -365,6 +366,8 @@ def run_sweep(rows, *, calibration_runs=DEFAULT_CALIBRATION_SEEDS, seeds=DEFAULT
             _row_calibration,
             [(t, [r["log"] for r in runs if r["error"] is None], false_alarms_per_hour)
              for t, runs in zip(texts, per_row)], on_result=bar.step(2 * k), **engine)
+        for run in trials:  # the logs are the calibrations' now: free them
+            del run["log"]
         calibrated = []
         for row, result in zip(rows, calibrations):
             if "error" not in result:
@@ -515,7 +518,7 @@ def figure(results, base):
 
     swept = [a for a in AXES if any(r["settings"]["axis"] == a for r in results)]
     columns = max(1, len(swept))
-    fig, axes = plt.subplots(len(_PANELS), columns, figsize=(3.4 * columns + 0.6, 7.6),
+    fig, axes = plt.subplots(len(_PANELS), columns, figsize=(max(4.5, 3.4 * columns), 7.6),
                              squeeze=False, constrained_layout=True)
     for j, axis in enumerate(swept):
         points = [(r["settings"]["value"], r) for r in results if r["settings"]["axis"] == axis]
@@ -544,8 +547,8 @@ def figure(results, base):
                 ax.set_ylabel(label, fontsize=9)
             if i == 0 and j == 0 and variants != ["-"]:
                 ax.legend(fontsize=7)
-    fig.suptitle("Each row calibrated on its own healthy runs, one mismatch at a time",
-                 fontsize=10)
+    fig.suptitle("Mismatch sweep: one mismatch at a time,\neach row calibrated on its own "
+                 "healthy runs", fontsize=10)
     return fig
 
 
