@@ -286,3 +286,52 @@ def test_tiny_sweep_calibrates_each_row_on_its_own_logs(tmp_path):
     table = (out / "sweep.md").read_text()
     assert "| 1 | as the scenario | - | " in table
     assert f"| 2 | plant lag 0.1 s | no | {b['velocity_error_threshold']:g} / " in table
+
+
+def _result(name, axis, value, told, calibration, evaluation_errors, false_alarms):
+    """A row of run_sweep's results, by hand: one evaluation aggregate."""
+    entry = {"false_alarms_per_hour": false_alarms,
+             "detection_delay_s": {"median": 2.5, "mean": 3.0, "max": 4.0},
+             "missed_detection_rate": 0.0, "component_correct_at_end_rate": 0.5,
+             "component_wrong_report_rate": 0.125}
+    return {"settings": {"name": name, "axis": axis, "value": value, "told_lag": told,
+                         "fdi_time_constant": [0.12] if told == "yes" else []},
+            "trial_runs": [{"seed": 1001}, {"seed": 1002}], "calibration": calibration,
+            "metrics": {"results": {"nsaid": {"relative+gate": entry}}},
+            "divergences": {"trial_runs": [],
+                            "evaluation_runs": [{"seed": 1, "fault_case": "scenario",
+                                                 "error": e} for e in evaluation_errors],
+                            "evaluation_total": 2}}
+
+
+def test_table_and_figure_show_failed_calibrations_and_divergences():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    calibrated = {"error": None, "velocity_error_threshold": 93.5,
+                  "nominal_error_threshold": 268.0, "supported_false_alarms_per_hour": 0.83}
+    results = [
+        _result("base", None, None, "-", calibrated, [], 0.0),
+        _result("plant lag 0.1 s, told the lag", "lag", 0.1, "yes", calibrated, [], 0.25),
+        _result("plant lag 0.3 s, not told the lag", "lag", 0.3, "no",
+                {"error": "logs: no log gives a converged estimate"},
+                ["simulation stopped at t = 260 s: diverged"], 4.0)]
+    settings = {"scenario_file": "s.yaml", "false_alarms_per_hour": 0.01,
+                "calibration_seeds": 2, "seeds": 1, "estimator": "nsaid",
+                "methods": ["relative+gate"], "told_lag": "both"}
+    table = sweep.markdown(results, settings)
+    assert ("| 1 | as the scenario | - | 93.5 / 268 | 0.83 | 0 | 2.5 s / 4 s | 0 % | 50 % | "
+            "12 % | 0 / 2 trial, 0 / 2 evaluation |") in table
+    assert "| 2 | plant lag 0.1 s | yes (0.12 s) | 93.5 / 268 | 0.83 | 0.25 |" in table
+    assert ("| 3 | plant lag 0.3 s | no | not calibrated | - | 4 | 2.5 s / 4 s | 0 % | 50 % | "
+            "12 % | 0 / 2 trial, 1 / 2 evaluation |") in table
+    assert ("- row 3 (plant lag 0.3 s, not told the lag): calibration failed, evaluated with "
+            "the scenario's settings: logs: no log gives a converged estimate") in table
+    assert "- row 3: evaluation seed 1 (scenario): simulation stopped at t = 260 s" in table
+    fig = sweep.figure(results, {"lag": 0.0, "reverse_ratio": 1.0, "current_speed": 0.0,
+                                 "noise_level": 1.0})
+    told, not_told = fig.axes[0].get_lines()  # false alarms: the base at lag 0 in both
+    assert list(told.get_xdata()) == [0.0, 0.1] and list(told.get_ydata()) == [0.0, 0.25]
+    assert list(not_told.get_xdata()) == [0.0, 0.3] and list(not_told.get_ydata()) == [0, 4]
+    plt.close(fig)

@@ -524,7 +524,8 @@ def figure(results, base):
         points = [(r["settings"]["value"], r) for r in results if r["settings"]["axis"] == axis]
         if base[axis] is not None:
             points += [(base[axis], r) for r in results if r["settings"]["axis"] is None]
-        variants = sorted({r["settings"]["told_lag"] for _, r in points} - {"-"}) or ["-"]
+        present = {r["settings"]["told_lag"] for _, r in points}
+        variants = [v for v in ("yes", "no") if v in present] or ["-"]
         for i, (key, label, part) in enumerate(_PANELS):
             ax = axes[i][j]
             for v, variant in enumerate(variants):
