@@ -313,7 +313,9 @@ def test_table_and_figure_show_failed_calibrations_and_divergences():
                   "nominal_error_threshold": 268.0, "supported_false_alarms_per_hour": 0.83}
     results = [
         _result("base", None, None, "-", calibrated, [], 0.0),
-        _result("plant lag 0.1 s, told the lag", "lag", 0.1, "yes", calibrated, [], 0.25),
+        _result("plant lag 0.1 s, told the lag", "lag", 0.1, "yes",
+                {**calibrated, "stopped_early": {"seed 1002": "stopped at t = 900 s"}}, [],
+                0.25),
         _result("plant lag 0.3 s, not told the lag", "lag", 0.3, "no",
                 {"error": "logs: no log gives a converged estimate"},
                 ["simulation stopped at t = 260 s: diverged"], 4.0)]
@@ -329,6 +331,9 @@ def test_table_and_figure_show_failed_calibrations_and_divergences():
     assert ("- row 3 (plant lag 0.3 s, not told the lag): calibration failed, evaluated with "
             "the scenario's settings: logs: no log gives a converged estimate") in table
     assert "- row 3: evaluation seed 1 (scenario): simulation stopped at t = 260 s" in table
+    assert ("- row 2: the calibration's replay of seed 1002 stopped early: stopped at t = "
+            "900 s") in table
+    assert "row 1:" not in table
     fig = sweep.figure(results, {"lag": 0.0, "reverse_ratio": 1.0, "current_speed": 0.0,
                                  "noise_level": 1.0})
     told, not_told = fig.axes[0].get_lines()  # false alarms: the base at lag 0 in both

@@ -268,7 +268,7 @@ def own_method(scenario: Scenario) -> str:
 def _trial_run(scenario_yaml, seed):
     """Worker: one healthy trial run of a row (its faults removed, `seed` for its noise
     and current); its measured log as the exported form, or why it stopped."""
-    from .recorded_log import run_log
+    from .recorded_log import LogError, run_log
     from .run import simulate  # Drake's systems: built here, in the worker
     from .scenario import with_seed
 
@@ -278,10 +278,15 @@ def _trial_run(scenario_yaml, seed):
     result = simulate(scenario)
     try:
         log = run_log(result.logs, scenario.vehicle(), f"seed {seed}")
+    except LogError:
+        if result.error is None:
+            raise
+        log = None  # stopped before it logged two samples: nothing to keep
     finally:
         result.logs.close()
     return {"seed": int(seed), "error": result.error, "log": log,
-            "duration_s": log.duration, "wall_time_s": round(time.perf_counter() - start, 2)}
+            "duration_s": 0.0 if log is None else log.duration,
+            "wall_time_s": round(time.perf_counter() - start, 2)}
 
 
 def _row_calibration(scenario_yaml, logs, false_alarms_per_hour):
@@ -481,6 +486,8 @@ def markdown(results, settings) -> str:
             thresholds = (f"{c['velocity_error_threshold']:g} / "
                           f"{c['nominal_error_threshold']:g}")
             supported = _fmt(c["supported_false_alarms_per_hour"])
+        for log, error in (c.get("stopped_early") or {}).items():
+            notes.append(f"- row {i}: the calibration's replay of {log} stopped early: {error}")
         for d in r["divergences"]["trial_runs"]:
             notes.append(f"- row {i}: trial run seed {d['seed']} (left out): {d['error']}")
         for d in r["divergences"]["evaluation_runs"]:
