@@ -162,7 +162,7 @@ calibrate-bluerov2: venv
 # the zero ones again at +-0.5 (72 cases, ~5 min), how far the misses are the tolerances.
 isolability-bluerov2: venv
 	mkdir -p results
-	$(PY) -c "import dataclasses, sys; from fdi_drake.app.scenario import load_scenario, \
+	$(PY) -c "import dataclasses, sys; from fdi_drake.config.scenario import load_scenario, \
 	scenario_to_yaml; s = load_scenario('$(ROV)'); \
 	sys.stdout.write(scenario_to_yaml(dataclasses.replace(s, duration=4000.0)))" \
 		> results/bluerov2_isolability.yaml
@@ -174,7 +174,7 @@ isolability-bluerov2: venv
 		--offsets 0.5 -0.5 --fault-time 2000 --methods relative+gate --workers 2
 
 # The parameters that are 0 in the BlueROV2's plant (the offset cases).
-ROV_ZEROS = $(shell $(PY) -c "from fdi_drake.app.scenario import load_scenario; \
+ROV_ZEROS = $(shell $(PY) -c "from fdi_drake.config.scenario import load_scenario; \
 	s = load_scenario('$(ROV)'); \
 	print(' '.join(n for n, v in zip(s.vehicle().parameter_names, s.theta_true()) if v == 0))")
 

@@ -84,6 +84,7 @@ nav:
       - Models: api/models.md
       - FDI algorithms: api/fdi.md
       - Drake systems: api/systems.md
+      - Scenarios: api/config.md
       - Application: api/app.md
   - Code layout: layout.md
   - Committed result tables:

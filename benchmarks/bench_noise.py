@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import load_scenario  # noqa: E402
+from fdi_drake.config.scenario import load_scenario  # noqa: E402
 
 
 def configurations(duration):

@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import Actuator, load_scenario  # noqa: E402
+from fdi_drake.config.scenario import Actuator, load_scenario  # noqa: E402
 
 STUDIES = {"paper_3dof": ("paper_3dof", "paper_3dof_noisy", "paper_3dof_real"),
            "bluerov2": ("bluerov2_heavy", "bluerov2_heavy_noisy", "bluerov2_heavy_real")}

@@ -1,5 +1,5 @@
 # The paper's 3-DOF UUV study, every knob written out with its default value.
-# Load with fdi_drake.app.scenario.load_scenario(); every field is optional, and an
+# Load with fdi_drake.config.scenario.load_scenario(); every field is optional, and an
 # empty file gives exactly this study (minus the faults below).
 
 name: paper_3dof

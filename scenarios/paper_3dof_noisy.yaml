@@ -1,6 +1,6 @@
 # The paper's 3-DOF UUV study (scenarios/paper_3dof.yaml: same faults, every knob
 # written out) measured by DVL-grade sensors: zero-order-held Gaussian noise on q and v.
-# Still water (no current). Load with fdi_drake.app.scenario.load_scenario().
+# Still water (no current). Load with fdi_drake.config.scenario.load_scenario().
 
 name: paper_3dof_noisy
 duration: 3600.0        # s, simulated time

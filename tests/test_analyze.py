@@ -13,7 +13,7 @@ from fdi_drake.app.analyze import analyze
 from fdi_drake.app.figures import FIGURES
 from fdi_drake.app.recorded_log import RecordedLog, read_log, write_csv
 from fdi_drake.app.run import simulate, write_outputs
-from fdi_drake.app.scenario import load_scenario, load_scenario_text
+from fdi_drake.config.scenario import load_scenario, load_scenario_text
 from fdi_drake.models import get_model
 from fdi_drake.systems.diagram import build_replay_diagram
 

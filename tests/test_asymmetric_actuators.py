@@ -147,7 +147,7 @@ def test_lyapunov_rate_is_minus_alpha_dv_m_dv(model, trial):
 # ----------------------------------------------------------------------------- scenarios
 
 def test_a_scenario_with_asymmetric_actuators():
-    from fdi_drake.app.scenario import ScenarioError, load_scenario_text
+    from fdi_drake.config.scenario import ScenarioError, load_scenario_text
     from fdi_drake.fdi.metrics import changed_parameters
 
     text = ("actuator: {asymmetric: true}\n"
@@ -172,7 +172,7 @@ def test_a_scenario_with_asymmetric_actuators():
 
 
 def test_the_diagram_runs_the_plant_on_its_model_and_the_fdi_on_the_wrapped_one():
-    from fdi_drake.app.scenario import load_scenario_text
+    from fdi_drake.config.scenario import load_scenario_text
     from fdi_drake.app.run import simulate
 
     s = load_scenario_text("duration: 3\nactuator: {asymmetric: true}\n"

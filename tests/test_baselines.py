@@ -15,7 +15,7 @@ from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
 from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
 from fdi_drake.app.run import simulate
-from fdi_drake.app.scenario import (Scenario, ScenarioError, load_scenario, load_scenario_text,
+from fdi_drake.config.scenario import (Scenario, ScenarioError, load_scenario, load_scenario_text,
                                     validate)
 from fdi_drake.systems import EkfEstimator, NsAidEstimator, RlsEstimator
 
@@ -400,7 +400,7 @@ def test_baselines_in_the_paper_study_detect_and_isolate_both_faults(method):
     from pathlib import Path
 
     from fdi_drake.app.run import simulate
-    from fdi_drake.app.scenario import load_scenario
+    from fdi_drake.config.scenario import load_scenario
 
     scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios/paper_3dof.yaml")
     scenario.estimator.method = method

@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from fdi_drake.app.run import simulate
-from fdi_drake.app.scenario import load_scenario
+from fdi_drake.config.scenario import load_scenario
 from fdi_drake.fdi.metrics import changed_parameters, run_metrics
 from fdi_drake.systems.diagram import build_fdi_diagram
 

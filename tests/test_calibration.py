@@ -9,7 +9,7 @@ import yaml
 
 from fdi_drake.app import calibration
 from fdi_drake.app.cli import main
-from fdi_drake.app.scenario import load_scenario_text
+from fdi_drake.config.scenario import load_scenario_text
 from fdi_drake.app.summary import detections
 
 # 300 s runs armed from 100 s: 200 s of armed time each, so the test stays short.

@@ -33,7 +33,7 @@ from fdi_drake.app.cli import main
 from fdi_drake.fdi.detection import DETECTION_FIELDS
 from fdi_drake.systems.diagram import LOGGED_SIGNALS
 from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
-from fdi_drake.app.scenario import Detection, Fault, Isolation, Scenario, load_scenario
+from fdi_drake.config.scenario import Detection, Fault, Isolation, Scenario, load_scenario
 
 from _helpers import NOMINAL, scaled
 

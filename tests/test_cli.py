@@ -70,7 +70,7 @@ def test_quiet_run_prints_nothing(tmp_path):
 def test_trial_run_with_its_own_seed_and_without_faults(tmp_path):
     # A healthy trial log (calibrate --logs): the faults removed, the noise of seed 1003.
     from fdi_drake.app.run import simulate
-    from fdi_drake.app.scenario import load_scenario, with_seed
+    from fdi_drake.config.scenario import load_scenario, with_seed
 
     text = ("duration: 4\nsensors: {noise_std: {v: [0.01, 0.01, 0.01]}}\n"
             "faults: [{time: 1, scale: {a11: 0.5}}]\n")
@@ -143,7 +143,7 @@ def test_diverging_run_stops_with_a_clear_error_and_keeps_its_logs(tmp_path):
 
 def test_diverging_bluerov2_ekf_stops_with_a_one_line_error(tmp_path):
     # A relative P(0) of 100 x each parameter's size: the estimate blows up in ~2 s.
-    from fdi_drake.app.scenario import load_scenario, scenario_to_yaml
+    from fdi_drake.config.scenario import load_scenario, scenario_to_yaml
 
     s = load_scenario(ROOT / "scenarios" / "bluerov2_heavy.yaml")
     s.duration, s.faults = 10.0, []

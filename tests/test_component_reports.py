@@ -3,7 +3,7 @@
 import importlib.util
 from pathlib import Path
 
-from fdi_drake.app.scenario import load_scenario
+from fdi_drake.config.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 _spec = importlib.util.spec_from_file_location("component_reports",

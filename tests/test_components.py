@@ -12,7 +12,7 @@ from fdi_drake.fdi.components import (
 )
 from fdi_drake.fdi.isolation import IsolationResult
 from fdi_drake.fdi.isolation_report import persistent
-from fdi_drake.app.scenario import Isolation
+from fdi_drake.config.scenario import Isolation
 from fdi_drake.models import MODELS, get_model
 
 from _helpers import NOMINAL, scaled

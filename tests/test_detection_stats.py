@@ -20,7 +20,7 @@ from fdi_drake.fdi.detection import (
     statistic_values,
     update_detection,
 )
-from fdi_drake.app.scenario import Scenario, ScenarioError, load_scenario_text
+from fdi_drake.config.scenario import Scenario, ScenarioError, load_scenario_text
 from fdi_drake.app.summary import detections
 
 ZERO = (0.0, 0.0, 0.0)

@@ -10,7 +10,7 @@ from fdi_drake.fdi.detection import DETECTION_FIELDS, INITIAL_DETECTION, alarm_o
 from fdi_drake.fdi.faults import FaultSchedule, ParameterFault
 from fdi_drake.fdi.isolation import unexplained
 from fdi_drake.fdi.isolation_report import averaged_estimates, evaluate_with_history, history_length
-from fdi_drake.app.scenario import Isolation
+from fdi_drake.config.scenario import Isolation
 from fdi_drake.models.uuv3dof.parameters import INDEX, PAPER_TRUE
 from fdi_drake.fdi.settling import direction_rate, is_settled
 
@@ -78,7 +78,7 @@ def test_gate_waits_the_settle_time_after_the_detector_was_last_unsettled():
     assert not is_settled(80.0, 40.0, theta, theta, window=50.0, rate_tol=1e-3,
                           settle_time=10.0)
     # and through the isolator's evaluation
-    from fdi_drake.app.scenario import Isolation
+    from fdi_drake.config.scenario import Isolation
     from fdi_drake.fdi.isolation_report import evaluate
     settings = Isolation(method="relative", gate=True, gate_window=50.0, settle_time=100.0)
     assert evaluate(settings, 100.0, theta, theta, theta, 40.0).status == "undecided"
@@ -171,7 +171,7 @@ def test_gate_with_averaging_compares_averaged_estimates():
 def test_persistence_reports_a_result_once_enough_evaluations_agree():
     from fdi_drake.fdi.isolation import IsolationResult
     from fdi_drake.fdi.isolation_report import persistent
-    from fdi_drake.app.scenario import Isolation
+    from fdi_drake.config.scenario import Isolation
 
     settings = Isolation(persistence=3)
     fault = IsolationResult(np.array([0, 1, 0]), 1)

@@ -15,7 +15,7 @@ from fdi_drake.app.figures import (  # noqa: E402
     figure_parameter_estimates,
     figure_velocity_errors,
 )
-from fdi_drake.app.scenario import Detection, Fault, Scenario, new_scenario  # noqa: E402
+from fdi_drake.config.scenario import Detection, Fault, Scenario, new_scenario  # noqa: E402
 from fdi_drake.fdi.detection import DETECTION_FIELDS, INITIAL_DETECTION  # noqa: E402
 from fdi_drake.fdi.isolation import UNEXPLAINED  # noqa: E402
 

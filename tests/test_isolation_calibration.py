@@ -10,7 +10,7 @@ from fdi_drake.fdi.detection import INITIAL_DETECTION
 from fdi_drake.fdi.isolation_calibration import calibrate_isolation, estimate_spread
 from fdi_drake.fdi.isolation_report import replay
 from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE, PARAMETER_NAMES
-from fdi_drake.app.scenario import Detection, Scenario, load_scenario_text, scenario_to_yaml
+from fdi_drake.config.scenario import Detection, Scenario, load_scenario_text, scenario_to_yaml
 from fdi_drake.fdi.settling import direction_rate
 
 PERIOD = 10.0

@@ -12,7 +12,7 @@ from fdi_drake.app.analyze import export_csv
 from fdi_drake.app.cli import main
 from fdi_drake.app.logstore import write_npz
 from fdi_drake.app.recorded_log import RecordedLog, write_csv
-from fdi_drake.app.scenario import load_scenario, load_scenario_text
+from fdi_drake.config.scenario import load_scenario, load_scenario_text
 from fdi_drake.models import get_model
 
 # The DVL-grade 3-DOF as a digital vehicle (sensors.sampled: its log replays bit for bit)

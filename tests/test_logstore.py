@@ -13,7 +13,7 @@ import pytest
 from fdi_drake.app import logstore
 from fdi_drake.app.logstore import LogStore, decimated, distinct_rows, read_npz, write_npz
 from fdi_drake.app.run import simulate
-from fdi_drake.app.scenario import load_scenario
+from fdi_drake.config.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 

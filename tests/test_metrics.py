@@ -18,7 +18,7 @@ from fdi_drake.fdi.metrics import (
     run_metrics,
 )
 from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS
-from fdi_drake.app.scenario import Detection, Fault, Scenario
+from fdi_drake.config.scenario import Detection, Fault, Scenario
 
 from _helpers import NOMINAL, scaled
 

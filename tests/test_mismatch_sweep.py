@@ -11,7 +11,7 @@ from fdi_drake.app.calibration import merge_fragment
 from fdi_drake.app.cli import main
 from fdi_drake.app.logstore import LogStore, write_npz
 from fdi_drake.app.recorded_log import LogError, read_log, run_log
-from fdi_drake.app.scenario import (ScenarioError, load_scenario, load_scenario_text,
+from fdi_drake.config.scenario import (ScenarioError, load_scenario, load_scenario_text,
                                     scenario_to_yaml)
 from fdi_drake.models import get_model
 

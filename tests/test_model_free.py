@@ -7,7 +7,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource
 
 from fdi_drake.app.run import simulate, write_outputs
-from fdi_drake.app.scenario import (
+from fdi_drake.config.scenario import (
     Fault,
     ScenarioError,
     load_scenario_text,

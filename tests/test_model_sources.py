@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from fdi_drake.app.cli import main
-from fdi_drake.app.scenario import ScenarioError, load_scenario_text, scenario_to_yaml
+from fdi_drake.config.scenario import ScenarioError, load_scenario_text, scenario_to_yaml
 from fdi_drake.models import ModelError, UnknownModel, VehicleModel, get_model, model_names
 from fdi_drake.models.registry import forget_entry_points, installed_models
 from fdi_drake.models.uuv3dof import MODEL as UUV3DOF

@@ -30,7 +30,7 @@ from fdi_drake.app.montecarlo import (
     run_scenario,
 )
 from fdi_drake.models.uuv3dof.parameters import PAPER_TRUE, PARAMETER_NAMES
-from fdi_drake.app.scenario import (
+from fdi_drake.config.scenario import (
     Detection,
     Fault,
     Scenario,

@@ -13,7 +13,7 @@ import yaml
 from fdi_drake.app import calibration
 from fdi_drake.fdi.detection import Statistic, replay_statistic
 from fdi_drake.app.montecarlo import FAULT_FREE_CASE, SCENARIO_CASE, _run_task
-from fdi_drake.app.scenario import load_scenario, scenario_to_yaml
+from fdi_drake.config.scenario import load_scenario, scenario_to_yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 NOISY = ROOT / "scenarios" / "paper_3dof_noisy.yaml"

@@ -10,7 +10,7 @@ import pytest
 from fdi_drake.fdi.isolation_report import replay
 from fdi_drake.models.uuv3dof.parameters import PARAMETER_NAMES
 from fdi_drake.app.run import simulate
-from fdi_drake.app.scenario import load_scenario
+from fdi_drake.config.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 ACTUATOR_FAULT = {"a11", "a31"}

@@ -9,7 +9,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from fdi_drake.app.analyze import analysis_scenario
 from fdi_drake.app.recorded_log import RecordedLog
-from fdi_drake.app.scenario import (
+from fdi_drake.config.scenario import (
     ScenarioError,
     Scenario,
     load_scenario_text,
@@ -421,7 +421,7 @@ def test_bad_sections_are_one_line_errors_naming_the_field(text, field, problem)
 
 
 def test_validate_catches_sections_built_in_python():
-    from fdi_drake.app.scenario import validate
+    from fdi_drake.config.scenario import validate
 
     s = Scenario()
     s.plant.input_limit = [0.0]

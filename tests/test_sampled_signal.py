@@ -14,7 +14,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput, RandomSource, Sine
 
 from fdi_drake.app.recorded_log import LogError, RecordedLog, check_sampled, write_csv
-from fdi_drake.app.scenario import ScenarioError, load_scenario_text
+from fdi_drake.config.scenario import ScenarioError, load_scenario_text
 from fdi_drake.models import get_model
 from fdi_drake.systems import seed_random_source
 from fdi_drake.systems.diagram import build_fdi_diagram, build_replay_diagram

@@ -1,4 +1,4 @@
-"""Tests of fdi_drake.app.scenario: defaults, the shipped scenario files, and user errors."""
+"""Tests of fdi_drake.config.scenario: defaults, the shipped scenario files, and user errors."""
 
 import dataclasses
 import math
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fdi_drake.models.uuv3dof import parameters
-from fdi_drake.app.scenario import (
+from fdi_drake.config.scenario import (
     ISOLATION_METHODS,
     Fault,
     Scenario,

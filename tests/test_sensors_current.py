@@ -16,7 +16,7 @@ from fdi_drake.models.uuv3dof import dynamics as uuv3dof
 from fdi_drake.app.cli import main
 from fdi_drake.systems.diagram import LOGGED_SIGNALS, build_fdi_diagram, make_simulator
 from fdi_drake.models.uuv3dof.parameters import PAPER_TRUE
-from fdi_drake.app.scenario import Fault, Scenario, load_scenario
+from fdi_drake.config.scenario import Fault, Scenario, load_scenario
 from fdi_drake.models.uuv3dof import MODEL
 from fdi_drake.systems import CurrentSource, Sensors, VehiclePlant, seed_random_source
 

@@ -7,7 +7,7 @@ import pytest
 import yaml
 from pydrake.systems.primitives import MatrixGain, Sine
 
-from fdi_drake.app.scenario import (
+from fdi_drake.config.scenario import (
     Scenario,
     ScenarioError,
     load_scenario,
@@ -96,7 +96,7 @@ def test_bad_rows_are_one_line_errors(text, expected):
 
 
 def test_python_built_rows_are_validated():
-    from fdi_drake.app.scenario import new_scenario, scenario_schema, validate
+    from fdi_drake.config.scenario import new_scenario, scenario_schema, validate
 
     inputs = scenario_schema("uuv3dof", summed_inputs=True).__dataclass_fields__["inputs"].type
     good = new_scenario(summed_inputs=True, inputs=inputs(

@@ -17,7 +17,7 @@ from fdi_drake.fdi.detection import DETECTION_FIELDS
 from fdi_drake.systems.diagram import build_fdi_diagram, make_simulator
 from fdi_drake.fdi.faults import FaultSchedule, ParameterFault
 from fdi_drake.models.uuv3dof.parameters import INDEX, PAPER_INITIAL_ESTIMATE, PAPER_TRUE
-from fdi_drake.app.scenario import Fault, Isolation, Scenario, load_scenario_text
+from fdi_drake.config.scenario import Fault, Isolation, Scenario, load_scenario_text
 from fdi_drake.systems import (
     FaultInjector,
     NominalModelDetector,

@@ -21,7 +21,7 @@ from fdi_drake.app.recorded_log import (
     water_column_names,
     write_csv,
 )
-from fdi_drake.app.scenario import (
+from fdi_drake.config.scenario import (
     Scenario,
     load_scenario,
     load_scenario_text,

@@ -46,7 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import Fault, load_scenario  # noqa: E402
+from fdi_drake.config.scenario import Fault, load_scenario  # noqa: E402
 from fdi_drake.fdi.isolation import relative_scale  # noqa: E402
 from fdi_drake.fdi.isolation_calibration import DEFAULT_MARGIN, _round_up  # noqa: E402
 from fdi_drake.fdi.detection import last_unsettled_time  # noqa: E402

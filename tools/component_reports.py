@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import load_scenario, with_seed  # noqa: E402
+from fdi_drake.config.scenario import load_scenario, with_seed  # noqa: E402
 from fdi_drake.fdi.components import changed_components  # noqa: E402
 from fdi_drake.fdi.isolation_report import GATED  # noqa: E402
 from fdi_drake.fdi.metrics import (changed_parameters, fault_times,  # noqa: E402

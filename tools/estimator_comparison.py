@@ -22,7 +22,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whichever is installed
 
-from fdi_drake.app.scenario import (ScenarioError, load_scenario,  # noqa: E402
+from fdi_drake.config.scenario import (ScenarioError, load_scenario,  # noqa: E402
                                     scenario_to_yaml, validate)
 
 

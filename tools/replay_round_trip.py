@@ -23,7 +23,7 @@ sys.path.insert(0, str(ROOT))
 from fdi_drake.app.analyze import analyze  # noqa: E402
 from fdi_drake.app.recorded_log import read_log, write_csv  # noqa: E402
 from fdi_drake.app.run import simulate, write_outputs  # noqa: E402
-from fdi_drake.app.scenario import load_scenario  # noqa: E402
+from fdi_drake.config.scenario import load_scenario  # noqa: E402
 
 
 def reports(summary):

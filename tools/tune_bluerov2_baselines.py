@@ -45,7 +45,7 @@ from calibrate_bluerov2_isolation import half_thrust, unchanged_deviations  # no
 from estimator_comparison import calibrated_scenario  # noqa: E402
 from fdi_drake.app.engine import run_tasks  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import (load_scenario, load_scenario_text,  # noqa: E402
+from fdi_drake.config.scenario import (load_scenario, load_scenario_text,  # noqa: E402
                                     scenario_to_yaml, with_seed)
 from fdi_drake.fdi.isolation_report import evaluation_inputs, tolerances  # noqa: E402
 from fdi_drake.fdi.metrics import parameter_error  # noqa: E402

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fdi_drake.app.logstore import read_npz  # noqa: E402
-from fdi_drake.app.scenario import load_scenario  # noqa: E402
+from fdi_drake.config.scenario import load_scenario  # noqa: E402
 from fdi_drake.fdi import isolation_report as report  # noqa: E402
 from fdi_drake.fdi.detection import last_unsettled_time  # noqa: E402
 from fdi_drake.fdi.settling import is_settled, quiet_long_enough  # noqa: E402

@@ -13,7 +13,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from fdi_drake.app.scenario import load_scenario, scenario_to_yaml  # noqa: E402
+from fdi_drake.config.scenario import load_scenario, scenario_to_yaml  # noqa: E402
 
 
 def main():

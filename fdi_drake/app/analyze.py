@@ -18,7 +18,7 @@ from .recorded_log import (
     require_water_track,
     write_csv,
 )
-from .scenario import Scenario, ScenarioError
+from ..config.scenario import Scenario, ScenarioError
 
 
 def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:

@@ -53,7 +53,7 @@ from .engine import run_tasks
 from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
 from ..fdi.isolation_report import thin_for_replay
 from .output import json_text, staged_folder
-from .scenario import (Scenario, ScenarioError, load_scenario_text, scenario_to_yaml,
+from ..config.scenario import (Scenario, ScenarioError, load_scenario_text, scenario_to_yaml,
                        with_seed)
 
 CALIBRATION_SEED_BASE = 1000  # run j (1-based) uses seed 1000 + j; evaluation uses 1..N

@@ -65,7 +65,7 @@ import numpy as np
 from ..fdi import isolation
 from ..fdi.isolation_report import GATED, method_settings, replay
 from .output import json_text, staged_folder
-from .scenario import Fault, Scenario, load_scenario_text, parameter_hint, scenario_to_yaml
+from ..config.scenario import Fault, Scenario, load_scenario_text, parameter_hint, scenario_to_yaml
 from .summary import detections
 
 DEFAULT_FACTORS: tuple[float, ...] = (0.7, 1.3)

@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 
 from .engine import EngineError
-from .scenario import ScenarioError, load_scenario, scenario_warnings, validate, with_seed
+from ..config.scenario import ScenarioError, load_scenario, scenario_warnings, validate, with_seed
 
 EXIT_USAGE = 2      # the user's mistake: bad scenario, bad arguments
 EXIT_FAILED = 1     # the run itself failed (diverged); what it logged is still written
@@ -180,7 +180,7 @@ def cmd_diagram(args):
     from ..systems.diagram import build_fdi_diagram
     from .output import staged_folder
     from .run import render_diagram
-    from .scenario import Scenario
+    from ..config.scenario import Scenario
 
     scenario = scenario or Scenario()
     stem = args.name if args.name is not None else diagram_stem(scenario, args.scenario)

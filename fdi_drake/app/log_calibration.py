@@ -39,7 +39,7 @@ from .calibration import (BLOCK_S, MIN_BLOCKS, CalibrationError, calibration_fra
                           calibration_logs, calibration_scenario, fit_lines, rounded)
 from .engine import run_tasks
 from .recorded_log import LogError, check_sampled
-from .scenario import Scenario, load_scenario_text, scenario_to_yaml, validate
+from ..config.scenario import Scenario, load_scenario_text, scenario_to_yaml, validate
 
 NOMINAL_SOURCES = ("identified", "given")
 NOMINAL_DIGITS = 6  # significant digits of the identified nominal in the fragment

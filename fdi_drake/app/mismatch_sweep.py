@@ -46,7 +46,7 @@ from . import montecarlo
 from .calibration import (CALIBRATION_SEED_BASE, MIN_BLOCKS, blocks_per_run,
                           calibration_seeds, merge_fragment)
 from .output import json_text, staged_folder
-from .scenario import Scenario, ScenarioError, load_scenario_text, scenario_to_yaml, validate
+from ..config.scenario import Scenario, ScenarioError, load_scenario_text, scenario_to_yaml, validate
 
 AXES = ("lag", "reverse_ratio", "current_speed", "noise_level")
 DEFAULT_VALUES = {"lag": (0.0, 0.1, 0.2, 0.3), "reverse_ratio": (1.0, 0.9, 0.8, 0.7),
@@ -270,7 +270,7 @@ def _trial_run(scenario_yaml, seed):
     and current); its measured log as the exported form, or why it stopped."""
     from .recorded_log import LogError, run_log
     from .run import simulate  # Drake's systems: built here, in the worker
-    from .scenario import with_seed
+    from ..config.scenario import with_seed
 
     scenario = load_scenario_text(scenario_yaml, "<sweep trial run>")
     scenario = with_seed(dataclasses.replace(scenario, faults=[]), seed)

@@ -35,7 +35,7 @@ import yaml
 from ..fdi import metrics as mx
 from .campaign import check_methods
 from .output import json_text, staged_folder
-from .scenario import (
+from ..config.scenario import (
     ESTIMATOR_METHODS,
     Fault,
     Scenario,
@@ -63,7 +63,7 @@ class MonteCarloError(ValueError):
 
 @dataclass(frozen=True)
 class FaultCase:
-    """A named list of faults (``fdi_drake.app.scenario.Fault``) replacing the scenario's."""
+    """A named list of faults (``fdi_drake.config.scenario.Fault``) replacing the scenario's."""
 
     name: str
     faults: tuple = ()

@@ -10,7 +10,7 @@ from pathlib import Path
 from ..systems.diagram import FdiDiagram, build_fdi_diagram, make_simulator
 from .logstore import LogStore, write_npz
 from .output import json_text, staged_folder
-from .scenario import Scenario, scenario_to_yaml
+from ..config.scenario import Scenario, scenario_to_yaml
 from .summary import summarize
 
 #: Failures of a run that are the model's, not the program's: reported, logs kept.

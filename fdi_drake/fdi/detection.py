@@ -88,7 +88,7 @@ def update_detection(d, t, signals, thresholds, arm_time, hold_time, nominal_cha
 # Normalising matters: the 3-DOF's pitch-rate channel's noise is a third of the others',
 # so a fault showing in it would drown in a plain norm.
 
-#: Choices of ``detection.statistic`` (mirrored in ``fdi_drake.app.scenario``).
+#: Choices of ``detection.statistic`` (mirrored in ``fdi_drake.config.scenario``).
 STATISTICS = ("instantaneous", "rms", "cusum")
 NUM_SIGNALS = 2  # velocity error (dv), nominal-model error (dv_nominal)
 
@@ -115,7 +115,7 @@ class Statistic:
 
     @classmethod
     def from_settings(cls, detection, sample_period):
-        """From a scenario's detection section (``fdi_drake.app.scenario.Detection``)."""
+        """From a scenario's detection section (``fdi_drake.config.scenario.Detection``)."""
         return cls(
             kind=detection.statistic,
             window_samples=max(1, round(detection.window / sample_period)),

@@ -2,7 +2,7 @@
 
 Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on a run's
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
-a scenario's ``isolation`` section (``fdi_drake.app.scenario.Isolation``) or any object with
+a scenario's ``isolation`` section (``fdi_drake.config.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
 gate_rate_tol; rel_tols, zero_floors, average_window, settle_time and after_detection are
 optional).

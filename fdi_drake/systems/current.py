@@ -48,7 +48,7 @@ class CurrentSource(Diagram):
 
 
 def add_current(builder, current_port, settings):
-    """Add the scenario's current (``fdi_drake.app.scenario.Current``) and connect it to
+    """Add the scenario's current (``fdi_drake.config.scenario.Current``) and connect it to
     `current_port` (the plant's); returns the CurrentSource."""
     current = builder.AddNamedSystem("current", CurrentSource(
         settings.velocity, settings.std, settings.time_constant))

@@ -22,8 +22,7 @@ from pydrake.systems.primitives import (
 
 from ..fdi.detection import Statistic
 from ..fdi.faults import FaultSchedule, ParameterFault
-from ..app.recorded_log import require_water_track
-from ..app.scenario import Scenario
+from ..config.scenario import Scenario
 from . import (
     CurrentSource,
     EkfEstimator,
@@ -343,8 +342,8 @@ def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     period = scenario.sensors.period if sampled else None
     playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
     water_track = scenario.sensors.water_track
-    if water_track:
-        require_water_track(log, model)
+    if water_track and log.v_water is None:  # analyze says so first, naming the columns
+        raise ValueError(f"{log.source}: sensors.water_track needs a water-track velocity")
     names = ("q", "v", "xi") + (("v_water",) if water_track else ())
     ports = {name: playback.GetOutputPort(name) for name in names}
     if sampled:  # the samples seen as the vehicle's FDI saw them (build_fdi_diagram)

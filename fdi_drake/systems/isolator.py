@@ -22,7 +22,7 @@ class QsFiIsolator(LeafSystem):
     """Quotient-space fault isolation (Algorithms 1-2, corrected per the notes), run as a
     periodic discrete update on theta_hat against the nominal theta*.
 
-    `settings` is a scenario's isolation section (``fdi_drake.app.scenario.Isolation``:
+    `settings` is a scenario's isolation section (``fdi_drake.config.scenario.Isolation``:
     method, eps, k_max, period, gate...). The nominal is `theta_nominal`, or with
     `latch_time` theta_hat latched then (until then every report is undecided) except
     where `theta_nominal` (if given) is 0: those are structural zeros (a thruster that

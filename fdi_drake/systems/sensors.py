@@ -98,7 +98,7 @@ def add_water_track(builder, v_water_port, settings):
 
 
 def add_sensors(builder, q_port, v_port, settings):
-    """Add the scenario's sensors (``fdi_drake.app.scenario.Sensors``) behind the plant's
+    """Add the scenario's sensors (``fdi_drake.config.scenario.Sensors``) behind the plant's
     `q_port` and `v_port`: returns (sensors, noise source or None). Seed the sensors with
     ``seed_random_source(sensors, diagram, root_context, settings.seed)``
     (``make_simulator`` does)."""

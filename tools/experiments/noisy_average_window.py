@@ -36,7 +36,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 from calibrate_bluerov2_isolation import half_thrust, payload  # noqa: E402
 from fdi_drake.app.calibration import calibration_scenario  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.app.scenario import load_scenario, with_seed  # noqa: E402
+from fdi_drake.config.scenario import load_scenario, with_seed  # noqa: E402
 from fdi_drake.fdi.isolation import UNEXPLAINED  # noqa: E402
 from fdi_drake.fdi.isolation_calibration import calibrate_isolation  # noqa: E402
 from fdi_drake.fdi.isolation_report import replay, thin_for_replay  # noqa: E402

@@ -3,9 +3,9 @@
 A file is parsed by `parse_yaml` (a SafeLoader that rejects duplicate keys and remembers
 each key's line), walked against the schema by `Walker` (field paths, types, finiteness,
 "did you mean" suggestions from `suggest`), and every problem is a `CheckError` (or a
-subclass, e.g. ``fdi_drake.app.scenario.ScenarioError``) whose ``str()`` is one line:
+subclass, e.g. ``fdi_drake.config.scenario.ScenarioError``) whose ``str()`` is one line:
 ``<file>: <field path>: <problem> (line N)``. The meaning of the fields (ranges, names
-of parameters) is the caller's: see ``fdi_drake.app.scenario``.
+of parameters) is the caller's: see ``fdi_drake.config.scenario``.
 """
 
 import dataclasses

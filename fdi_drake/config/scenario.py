@@ -546,7 +546,7 @@ def new_scenario(model_name=DEFAULT_MODEL, summed_inputs=False, **fields) -> Sce
 
 class ScenarioError(CheckError):
     """A user's mistake in a scenario: a one-line message naming the file and the field
-    (``fdi_drake.app.yamlcheck.CheckError``)."""
+    (``fdi_drake.config.yamlcheck.CheckError``)."""
 
 
 # --------------------------------------------------------------------------- schema walk
