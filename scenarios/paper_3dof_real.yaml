@@ -15,7 +15,14 @@ seed: 0                 # for reproducibility of any random parts
 # Parameter overrides by name (see fdi_drake.models.uuv3dof.parameters.PARAMETER_NAMES):
 true_parameters: {}     # on parameters.PAPER_TRUE (the plant before any fault)
 initial_estimate: {}    # on parameters.PAPER_INITIAL_ESTIMATE (the estimator's start)
-nominal: {}             # on the true parameters (the fault-free reference for FDI)
+nominal: {m11: 1.0, m12: 0.0, m22: 0.982024, m33: 1.0, d1_11: 2.19931, d1_12: 0.0, d1_13: 0.0,
+    d1_22: 2.07302, d1_23: 0.0, d1_33: 1.73892, d2_11: 3.51135, d2_12: 0.0, d2_13: 0.0,
+    d2_22: 3.74087, d2_23: 0.0, d2_33: 3.66189, d3_11: 4.63625, d3_12: 0.0, d3_13: 0.0,
+    d3_22: 4.15413, d3_23: 0.0, d3_33: 3.74794, net_weight: 0.227641, buoy_x: 0.788349,
+    buoy_z: 1.07073, a11: 5.6427, a12: 5.52761, a13: 0.0, a21: 0.0, a22: 0.0, a23: 5.36042,
+    a31: 4.7828, a32: -5.81859, a33: 4.66558, a11_rev: 4.24527, a12_rev: 4.40927,
+    a13_rev: 0.0, a21_rev: 0.0, a22_rev: 0.0, a23_rev: 4.9272, a31_rev: 5.31238, a32_rev: -3.87833,
+    a33_rev: 4.9324}
 
 # NS-AID gains, paper Sec. V-C.
 gains:
@@ -51,30 +58,29 @@ faults:
     offset: {}
     ramp: 0.0
 
-# MB-FD: model-based fault detection, calibrated for this noise. The thresholds, the
-# per-channel noise levels and (below) the isolation tolerances and gate rate come from
-#   fdi-drake calibrate scenarios/paper_3dof_noisy.yaml --hours 10 \
-#       --false-alarms-per-hour 0.01 --out docs/noisy/calibration
-# on 12 fault-free runs with the calibration seeds 1001..1012 (make calibrate), never the
-# evaluation seeds 1..N of the Monte Carlo study: docs/noisy/calibration/calibration.yaml.
+# MB-FD and (below) QS-FI, and the nominal above, from the vehicle's healthy logs alone:
+# 4 fault-free trial runs of calibration seeds 1001-1004, exported as CSV (make
+# real-logs-3dof), then `fdi-drake calibrate --logs` on them (make calibrate-real-3dof:
+# docs/real/paper_3dof/calibration/calibration.yaml, pasted here). The nominal is the
+# identified healthy model (NS-AID's armed estimate, median over the logs); the nominal
+# channel's noise levels are 10-30 x the velocity channel's: the identified model with a
+# 0.03 s lag error and a gusty current predicts the motion far worse than NS-AID tracks it.
 detection:
-  velocity_error_threshold: 93.47  # on the velocity-error CUSUM
-  nominal_error_threshold: 268.1   # on the nominal-error CUSUM (per channel)
+  velocity_error_threshold: 99.14
+  nominal_error_threshold: 32.78
   arm_time: 600.0                  # s; detections are only reported after this
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
-  statistic: cusum                 # instantaneous | rms | cusum: what is thresholded
+  statistic: cusum
   window: 5.0                      # s; the rms statistic's window (unused by cusum)
-  velocity_error_scale: [0.01309, 0.01338, 0.007929]  # per-channel noise levels of dv
-  nominal_error_scale: [0.008573, 0.0082, 0.00649]    # ... and of dv_nominal
-  cusum_drift: 18.0                # subtracted per sample from the normalised square
-  cusum_cap: 2.0                   # the CUSUM is held at most this x its threshold
+  velocity_error_scale: [0.02155, 0.02012, 0.01595]
+  nominal_error_scale: [0.1308, 0.1798, 0.2875]
+  cusum_drift: 18.0
+  cusum_cap: 2.0
 
-# QS-FI: the relative method behind the settling gate, with per-parameter tolerances
-# of 1.5 x the largest fault-free deviation seen in calibration (the smallest change of
-# each parameter that can be isolated at this noise) and the gate's rate from the same
-# runs; the estimate is averaged over 30 s before it is isolated, and a result is only
-# reported once 4 consecutive evaluations agree: on faulty runs of the calibration seeds
-# 1001-1004 the smallest persistence without a wrong report is 2, doubled for margin.
+# QS-FI: the relative method behind the settling gate, per-parameter tolerances 1.5 x the
+# largest deviation from the identified nominal on the healthy logs, the gate's rate from
+# the same logs; the estimate averaged over 30 s, a result reported once 4 consecutive
+# evaluations agree (the noisy study's choices, taken as they are).
 isolation:
   method: relative      # exhaustive | fast | relative
   eps: 0.05
@@ -86,11 +92,17 @@ isolation:
   zero_floor: 0.1       # relative method: bound for zero nominals not in zero_floors
   gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
-  gate_rate_tol: 0.000811  # 1/s: max rate of the estimate's direction over the window
+  gate_rate_tol: 0.00115
   average_window: 30.0  # s; isolate the estimate averaged over this long
   persistence: 4        # report a result once 4 consecutive evaluations agree (40 s)
-  rel_tols: {}
-  zero_floors: {}
+  rel_tols: {m11: 0.0551, m22: 0.0909, m33: 0.0551, d1_11: 0.152, d1_22: 0.147, d1_33: 0.27,
+      d2_11: 0.12, d2_22: 0.156, d2_33: 0.463, d3_11: 0.0927, d3_22: 0.0959, d3_33: 0.227,
+      net_weight: 0.382, buoy_x: 0.256, buoy_z: 0.155, a11: 0.0985, a12: 0.193, a23: 0.106,
+      a31: 0.424, a32: 0.169, a33: 0.165, a11_rev: 0.127, a12_rev: 0.213, a23_rev: 0.104,
+      a31_rev: 0.506, a32_rev: 0.428, a33_rev: 0.251}
+  zero_floors: {m12: 0.0201, d1_12: 0.119, d1_13: 0.122, d1_23: 0.095, d2_12: 0.101, d2_13: 0.179,
+      d2_23: 0.313, d3_12: 0.143, d3_13: 0.133, d3_23: 0.23, a13: 0.183, a21: 0.166,
+      a22: 0.25, a13_rev: 0.21, a21_rev: 0.283, a22_rev: 0.22}
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:
