@@ -62,9 +62,10 @@ faults:
 # 4 fault-free trial runs of calibration seeds 1001-1004, exported as CSV (make
 # real-logs-3dof), then `fdi-drake calibrate --logs` on them (make calibrate-real-3dof:
 # docs/real/paper_3dof/calibration/calibration.yaml, pasted here). The nominal is the
-# identified healthy model (NS-AID's armed estimate, median over the logs); the nominal
-# channel's noise levels are 10-30 x the velocity channel's: the identified model with a
-# 0.03 s lag error and a gusty current predicts the motion far worse than NS-AID tracks it.
+# identified healthy model (NS-AID's armed estimate, median over the logs). On these logs
+# the nominal-model residual's levels (nominal_error_scale) are 6-18 x NS-AID's
+# (velocity_error_scale): a fixed model, even the identified one, predicts this plant's
+# motion far less well than the adapting estimate tracks it.
 detection:
   velocity_error_threshold: 99.14
   nominal_error_threshold: 32.78
