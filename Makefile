@@ -212,10 +212,11 @@ baselines-bluerov2: venv
 # calibration from those logs alone (fdi-drake calibrate --logs; the scenario with its
 # per-parameter tolerances emptied, as for the other calibrations): paste the fragment
 # (nominal, detection, isolation) into the scenario. montecarlo-real-X: evaluation seeds
-# 1..20, with and without the study's faults.
+# 1..REAL_MC_SEEDS (20), with and without the study's faults.
 REAL_3DOF := scenarios/paper_3dof_real.yaml
 REAL_ROV := scenarios/bluerov2_heavy_real.yaml
 REAL_SEEDS := 1001 1002 1003 1004
+REAL_MC_SEEDS := 20
 
 define real_logs
 	mkdir -p results/real/$(2)
@@ -241,7 +242,7 @@ calibrate-real-3dof: real-logs-3dof
 	$(call real_calibration,$(REAL_3DOF),paper_3dof)
 
 montecarlo-real-3dof: venv
-	$(FDI) montecarlo $(REAL_3DOF) --seeds 20 --estimators nsaid --fault-free \
+	$(FDI) montecarlo $(REAL_3DOF) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
 		--methods relative+gate --workers 2 --out docs/real/paper_3dof/montecarlo
 
 real-logs-bluerov2: venv
@@ -251,5 +252,5 @@ calibrate-real-bluerov2: real-logs-bluerov2
 	$(call real_calibration,$(REAL_ROV),bluerov2)
 
 montecarlo-real-bluerov2: venv
-	$(FDI) montecarlo $(REAL_ROV) --seeds 20 --estimators nsaid --fault-free \
+	$(FDI) montecarlo $(REAL_ROV) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
 		--methods relative+gate --workers 2 --out docs/real/bluerov2/montecarlo
