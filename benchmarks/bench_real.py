@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from fdi_drake.app.run import simulate  # noqa: E402
-from fdi_drake.config.scenario import Actuator, load_scenario  # noqa: E402
+from fdi_drake.config.scenario import load_scenario  # noqa: E402
 
 STUDIES = {"paper_3dof": ("paper_3dof", "paper_3dof_noisy", "paper_3dof_real"),
            "bluerov2": ("bluerov2_heavy", "bluerov2_heavy_noisy", "bluerov2_heavy_real")}
@@ -32,9 +32,7 @@ STUDIES = {"paper_3dof": ("paper_3dof", "paper_3dof_noisy", "paper_3dof_real"),
 def configurations(vehicle, duration):
     noise_free, noisy, real = (load_scenario(ROOT / "scenarios" / f"{name}.yaml")
                                for name in STUDIES[vehicle])
-    plain_fdi = dataclasses.replace(real, actuator=Actuator(), sensors=dataclasses.replace(
-        real.sensors, water_track=False))
-    plain_fdi.gains = dataclasses.replace(real.gains, hold_scale=False)
+    plain_fdi = dataclasses.replace(noisy, plant=real.plant, current=real.current)
     configs = {"noise-free study": noise_free, "noisy study": noisy,
                "real plant, the noisy study's FDI": plain_fdi, "real (the _real scenario)": real}
     return {name: dataclasses.replace(s, duration=duration) for name, s in configs.items()}
