@@ -239,6 +239,22 @@ class AsymmetricActuators(VehicleModel):
     def normalize_q(self, q):
         return self.base.normalize_q(q)
 
+    def warm_up(self) -> float:
+        """The base class's warm-up and the state forms the estimator calls: the compiled
+        closures cannot be cached on disk, so they compile here, before a run's clock."""
+        import time
+        start = time.perf_counter()
+        super().warm_up()
+        gains = self.gain_vector(self.default_gains)
+        q, v = np.asarray(self.q0, dtype=float), np.asarray(self.v0, dtype=float) + 0.1
+        xi, noise = np.full(self.nu, 0.1), np.full(self.nv, 1e-3)
+        state = np.concatenate([v, np.asarray(self.theta_true, dtype=float)])
+        self.nsaid_state_rates(gains, q, v, xi, state)
+        self.nsaid_state_rates_water(gains, q, v, v, xi, state)
+        self.nsaid_compensated_state_rates(gains, q, v, xi, state, noise)
+        self.nsaid_compensated_state_rates_water(gains, q, v, v, xi, state, noise)
+        return time.perf_counter() - start
+
 
 # Small compiled helpers: the wrapper runs at every derivative evaluation of the estimator,
 # where numpy's per-call overhead (a few us per ufunc) would cost more than the kernels.
