@@ -104,3 +104,4 @@ nav:
       - "BlueROV2 baselines: NS-AID": bluerov2/baselines/nsaid/metrics.md
       - "BlueROV2 baselines: RLS": bluerov2/baselines/rls/metrics.md
       - "BlueROV2 baselines: EKF": bluerov2/baselines/ekf/metrics.md
+      - "Real 3-DOF: Monte Carlo": real/paper_3dof/montecarlo/metrics.md
