@@ -265,7 +265,7 @@ def test_playback_outputs_v_water_and_the_replay_wires_it():
     # a log without it: named, and the FDI without the water track unchanged
     plain = RecordedLog(t, np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)))
     assert "v_water" not in ports(LogPlayback(plain))[1]
-    with pytest.raises(LogError, match="vw_surge"):
+    with pytest.raises(ValueError, match="vw_surge"):
         build_replay_diagram(scenario(current=(0.0, 0.0)), plain)
     assert not build_replay_diagram(scenario(water_track=False), log).estimator.HasInputPort(
         "v_water")

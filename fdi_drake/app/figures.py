@@ -105,7 +105,7 @@ def figure_parameter_estimates(scenario, logs):
         theta_true = np.broadcast_to(reference, (len(t), len(reference)))
     else:
         _, theta_true = decimated(logs, "theta_pa")
-        theta_true = scenario.vehicle().from_plant_parameters(theta_true.T).T
+        theta_true = scenario.vehicle().from_plant_parameters(theta_true)
     model = scenario.vehicle()
     panels = _parameter_panels(model)
     rows = (len(panels) + 1) // 2  # one panel per parameter block (or part), two columns

@@ -269,7 +269,7 @@ def run_metrics(scenario, logs, methods=(), *, detection_window=DEFAULT_DETECTIO
                           "delay_s": _seconds(None if first is None else first - f),
                           "signals": signals})
     theta_hat = logs["theta_hat"][1]
-    theta = scenario.vehicle().from_plant_parameters(logs["theta_pa"][1].T).T
+    theta = scenario.vehicle().from_plant_parameters(logs["theta_pa"][1])
     error_at_end = (parameter_error(theta_hat[-1], theta[-1]) if len(theta_hat) and len(theta)
                     else math.nan)
     return {

@@ -93,10 +93,11 @@ class AsymmetricActuators(VehicleModel):
     # ---------------------------------------------------------------- parameters
 
     def with_reverse(self, theta_base) -> np.ndarray:
-        """The base model's parameters with the reverse copies equal to the forward ones
-        (the base model's own, symmetric actuators)."""
+        """The base model's parameters (along the last axis: one vector, or one per row)
+        with the reverse copies equal to the forward ones (the base model's own,
+        symmetric actuators)."""
         theta_base = np.asarray(theta_base, dtype=float)
-        return np.concatenate([theta_base, theta_base[self._a]])
+        return np.concatenate([theta_base, theta_base[..., self._a]], axis=-1)
 
     def from_plant_parameters(self, theta) -> np.ndarray:
         """A plant of the base model's parameters: `with_reverse`."""

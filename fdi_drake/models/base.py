@@ -143,8 +143,9 @@ class VehicleModel:
         return {name: i for i, name in enumerate(self.parameter_names)}
 
     def from_plant_parameters(self, theta) -> np.ndarray:
-        """The plant's parameters (its model's) as this model writes them: the same for a
-        model that is its plant's (``models.asymmetric`` adds reverse copies)."""
+        """The plant's parameters (its model's; along the last axis) as this model writes
+        them: the same array for a model that is its plant's (``models.asymmetric`` adds
+        reverse copies)."""
         return np.asarray(theta, dtype=float)
 
     def fault_parameters(self, name) -> tuple[str, ...]:

@@ -342,8 +342,10 @@ def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     period = scenario.sensors.period if sampled else None
     playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
     water_track = scenario.sensors.water_track
-    if water_track and log.v_water is None:  # analyze says so first, naming the columns
-        raise ValueError(f"{log.source}: sensors.water_track needs a water-track velocity")
+    if water_track and log.v_water is None:  # (analyze says so first, as a LogError)
+        columns = ", ".join(f"vw_{label}" for label in model.v_labels)
+        raise ValueError(f"{log.source}: sensors.water_track needs a water-track velocity, "
+                         f"and the log has none (columns {columns})")
     names = ("q", "v", "xi") + (("v_water",) if water_track else ())
     ports = {name: playback.GetOutputPort(name) for name in names}
     if sampled:  # the samples seen as the vehicle's FDI saw them (build_fdi_diagram)
