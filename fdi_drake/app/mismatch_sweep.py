@@ -73,16 +73,8 @@ class SweepError(ValueError):
 
 
 def _numbers(values, setting):
-    out = []
-    for v in values:
-        try:
-            x = float(v)
-        except (TypeError, ValueError):
-            raise SweepError(setting, f"expected a number, got {v!r}") from None
-        if not math.isfinite(x):
-            raise SweepError(setting, f"must be finite, got {v!r}")
-        out.append(x)
-    return tuple(dict.fromkeys(out))
+    """Distinct finite floats; an axis given no values is left out (not an error)."""
+    return montecarlo.finite_numbers(values, setting, error=SweepError, required=False)
 
 
 def check_axes(scenario: Scenario, lags=DEFAULT_VALUES["lag"],

@@ -89,24 +89,29 @@ def check_seeds(seeds) -> int:
     return n
 
 
-def _numbers(values, setting):
+def finite_numbers(values, setting, error=None, required=True):
+    """`values` as distinct finite floats in order, or `error` (MonteCarloError by
+    default: any class taking (setting, problem)) naming `setting`; none given is an
+    error unless not `required`."""
+    error = MonteCarloError if error is None else error
     out = []
     for v in values:
         try:
             x = float(v)
         except (TypeError, ValueError):
-            raise MonteCarloError(setting, f"expected a number, got {v!r}") from None
+            raise error(setting, f"expected a number, got {v!r}") from None
         if not math.isfinite(x):
-            raise MonteCarloError(setting, f"must be finite, got {v!r}")
+            raise error(setting, f"must be finite, got {v!r}")
         out.append(x)
-    if not out:
-        raise MonteCarloError(setting, "no values given")
+    if required and not out:
+        raise error(setting, "no values given")
     return tuple(dict.fromkeys(out))
+
 
 
 def check_noise_levels(scenario: Scenario, levels) -> tuple[float, ...]:
     """Factors >= 0 on the scenario's ``sensors.noise_std``, deduplicated in order."""
-    levels = _numbers(levels, "noise_levels")
+    levels = finite_numbers(levels, "noise_levels")
     for x in levels:
         if x < 0:
             raise MonteCarloError("noise_levels", f"must be >= 0, got {x:g}")
@@ -119,7 +124,7 @@ def check_noise_levels(scenario: Scenario, levels) -> tuple[float, ...]:
 
 def check_current_speeds(speeds) -> tuple[float, ...]:
     """World-frame x current speeds (m/s), deduplicated in order."""
-    return _numbers(speeds, "current_speeds")
+    return finite_numbers(speeds, "current_speeds")
 
 
 def check_estimators(estimators=None) -> tuple[str, ...]:
@@ -137,7 +142,7 @@ def check_estimators(estimators=None) -> tuple[str, ...]:
 
 
 def check_detection_window(window) -> float:
-    (x,) = _numbers([window], "detection_window")
+    (x,) = finite_numbers([window], "detection_window")
     if x <= 0:
         raise MonteCarloError("detection_window", f"must be > 0, got {x:g}")
     return x
