@@ -1,6 +1,9 @@
 """Helpers shared by several test modules (imported as ``_helpers``: pytest puts this
 folder on sys.path)."""
 
+import os
+import subprocess
+
 import numpy as np
 
 from fdi_drake.models.uuv3dof.parameters import INDEX, NUM_PARAMETERS, PAPER_TRUE
@@ -33,3 +36,14 @@ def random_theta(rng):
     theta[INDEX["m12"]] = 0.3 * rng.uniform(-1, 1)
     theta[INDEX["m33"]] = 0.5 + rng.random()
     return theta
+
+
+def make_dry_run(root, *targets):
+    """`make -n -o .venv/.installed TARGETS` in root: the recipe commands, not run (the
+    virtual environment's set-up left out). Run outside the make that may be running the
+    tests (`make test`): its MAKELEVEL would make the dry run print "Entering directory"
+    lines among the commands."""
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("MAKELEVEL", "MAKEFLAGS", "MFLAGS")}
+    return subprocess.run(["make", "--no-print-directory", "-n", "-o", ".venv/.installed",
+                           *targets], cwd=root, capture_output=True, text=True, env=env)

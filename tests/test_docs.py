@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 import yaml
+from _helpers import make_dry_run
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
@@ -95,8 +96,7 @@ def test_strict_build_passes(tmp_path):
 
 
 def test_make_docs_builds_strictly_into_the_gitignored_site():
-    dry = subprocess.run(["make", "-n", "-o", ".venv/.installed", "docs"], cwd=ROOT,
-                         capture_output=True, text=True)
+    dry = make_dry_run(ROOT, "docs")
     if dry.returncode != 0:
         pytest.skip("no make")
     assert dry.stdout.split()[-4:] == ["build", "--strict", "--site-dir", "site"], dry.stdout

@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from _helpers import make_dry_run
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY_TARGETS = ("run", "run-bluerov2", "run-bluerov2-noisy")
@@ -19,8 +20,8 @@ pytestmark = pytest.mark.skipif(shutil.which("make") is None, reason="no make")
 
 def dry_run(*targets):
     """The shell commands `make -n TARGETS` prints, continuation lines joined."""
-    result = subprocess.run(["make", "-n", "-o", ".venv/.installed", *targets], cwd=ROOT,
-                            capture_output=True, text=True, check=True)
+    result = make_dry_run(ROOT, *targets)
+    assert result.returncode == 0, result.stderr
     return result.stdout.replace("\\\n", " ").splitlines()
 
 
