@@ -195,6 +195,28 @@ def cmd_diagram(args):
     return 0
 
 
+def cmd_explain(args):
+    """The run's evaluations per time bin by cause (``explain.explain_run``), on stdout."""
+    import math
+
+    from . import explain
+
+    bin_width, start = _number(args.bin, "--bin"), _number(args.start, "--from")
+    if not (math.isfinite(bin_width) and bin_width > 0):
+        raise UsageError(f"--bin: expected a number of seconds > 0, got {args.bin!r}")
+    if not math.isfinite(start):
+        raise UsageError(f"--from: expected a finite number of seconds, got {args.start!r}")
+    try:
+        counts = explain.explain_run(args.run, bin_width, start)
+    except explain.RunFolderError as e:
+        raise UsageError(str(e)) from None
+    if args.json:
+        print(explain.as_json(counts, bin_width, start))
+    else:
+        print("\n".join(explain.table(counts) + [""] + explain.advice(counts)).rstrip())
+    return 0
+
+
 def cmd_models(args):
     """One line per model: its name, where it comes from, nq nv nu and its number of
     parameters (or why it does not load)."""
@@ -592,6 +614,17 @@ def make_parser():
     diagram.add_argument("--name", help="file stem (default: the scenario's name, else its "
                                         "file's stem)")
     diagram.set_defaults(func=cmd_diagram)
+    explain = sub.add_parser("explain", help="why a run's isolator reports are undecided: "
+                                             "its evaluations per time bin by cause")
+    explain.add_argument("run", metavar="RUN_DIR",
+                         help="a run's --out folder (logs.npz, scenario.yaml)")
+    explain.add_argument("--bin", default="1000", metavar="S",
+                         help="bin width, s (default 1000)")
+    explain.add_argument("--from", dest="start", default="0", metavar="S",
+                         help="first time counted, s (default 0)")
+    explain.add_argument("--json", action="store_true",
+                         help="print the counts as JSON instead of the table")
+    explain.set_defaults(func=cmd_explain)
     models = sub.add_parser("models", help="the models a scenario can name: built-in, "
                                            "from installed packages, or package.module:NAME")
     models.add_argument("names", nargs="*", metavar="MODEL",
