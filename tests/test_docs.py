@@ -112,3 +112,15 @@ def test_test_group_has_the_docs_group():
     extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"][
         "optional-dependencies"]
     assert set(extras["docs"]) <= set(extras["test"])
+
+
+def test_cli_reference_has_every_command():
+    import argparse
+
+    from fdi_drake.app.cli import make_parser
+
+    sub = next(a for a in make_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    page = (DOCS / "cli.md").read_text()
+    for command in sub.choices:
+        assert f"<!-- fdi-drake-help: {command} -->" in page, command
+        assert f"| `fdi-drake {command}` |" in page, command
