@@ -158,3 +158,24 @@ def test_runs_that_stop_before_arming_are_left_out_and_none_left_is_an_error():
                        match=r"^detection\.arm_time: every calibration run stopped before it "
                              r"\(seed 1001: estimate is not finite\)$"):
         calibration.calibration_fragment(scenario, [early], 0.05)
+
+
+def _settling_run(key, settle_at, error=None):
+    """A run whose estimate direction is 0.5 off until `settle_at`, then [1, 0]."""
+    times = np.arange(0.0, 2000.0, 10.0)
+    theta = np.where((times < settle_at)[:, None], [1.0, 0.6], [1.0, 0.0])
+    return {key[0]: key[1], "isolation_logs": {"theta_hat": (times, theta)}, "error": error}
+
+
+def test_arm_time_warning_names_the_latest_settling_run():
+    runs = [_settling_run(("seed", 1001), 400.0), _settling_run(("seed", 1002), 730.0),
+            _settling_run(("source", "a.csv"), 900.0, error="diverged")]
+    settled = calibration.estimate_settled_times(runs)
+    assert settled == {"1001": 400.0, "1002": 730.0}  # the stopped run left out
+    numbers = {"estimate_settled_s": settled}
+    assert calibration.arm_time_warning(numbers, 730.0) is None
+    warning = calibration.arm_time_warning(numbers, 600.0)
+    assert warning.startswith("detection.arm_time 600 s is before the estimate settled on "
+                              "1002 (730 s")
+    assert "arm_time: 800" in warning and "\n" not in warning
+    assert calibration.arm_time_warning({}, 0.0) is None

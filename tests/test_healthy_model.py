@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from fdi_drake.fdi.healthy_model import (armed_mean, identified_nominal,
+from fdi_drake.fdi.healthy_model import (armed_mean, identified_nominal, settled_time,
                                          supported_false_alarm_rate, to_common_scale)
 
 # A nominal with a structural zero (entry 2), scale fixed by entry 0 (= 2.0).
@@ -63,3 +63,32 @@ def test_supported_rate_is_the_rule_of_three():
     for hours in (0.0, -1.0, math.nan):
         with pytest.raises(ValueError, match="armed hours"):
             supported_false_alarm_rate(hours)
+
+
+def test_settled_time_is_when_the_direction_stays_near_the_converged_one():
+    # Late half (t >= 4.5): direction [1, 0] wandering by 0.01 in the second entry, two
+    # rows at twice the scale (directions only). Early: 0.05 off at t = 2 (outside twice the
+    # wander), 0.015 at t = 3 (inside): settled at t = 3.
+    times = np.arange(10.0)
+    theta = np.array([[0.0, 1.0], [1.0, 1.0], [1.0, 0.05], [1.0, 0.015], [1.0, 0.0],
+                      [1.0, 0.0], [2.0, 0.02], [1.0, -0.01], [1.0, 0.01], [2.0, -0.02]])
+    t, wander = settled_time(times, theta, floor=0.0)
+    assert t == 3.0
+    # between unit vectors at angle atan(0.01): sqrt(2 - 2 cos)
+    assert wander == pytest.approx(math.sqrt(2.0 - 2.0 / math.sqrt(1.0001)), rel=1e-9)
+    # With 4 x the wander allowed the t = 2 row is inside too.
+    assert settled_time(times, theta, factor=6.0, floor=0.0)[0] == 2.0
+    # The default floor (5 %) takes in the t = 2 row (0.05 off the direction [1, 0]: a
+    # distance of sqrt(2 - 2 / sqrt(1.0025)) = 0.04998), not the t = 1 one.
+    assert settled_time(times, theta)[0] == 2.0
+    # Settled from the start: the first time.
+    assert settled_time(times[4:], theta[4:], floor=0.0)[0] == 4.0
+
+
+def test_settled_time_refuses_a_log_without_a_late_estimate():
+    times = np.arange(4.0)
+    theta = np.array([[1.0, 0.0], [1.0, 0.0], [np.nan, 0.0], [1.0, 0.0]])
+    with pytest.raises(ValueError, match="not finite and non-zero"):
+        settled_time(times, theta)
+    with pytest.raises(ValueError, match="late_fraction"):
+        settled_time(times, np.ones((4, 2)), late_fraction=1.0)

@@ -51,6 +51,7 @@ import yaml
 from ..fdi.detection import Statistic, detector_samples, replay_statistic
 from .engine import run_tasks
 from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
+from ..fdi.healthy_model import SETTLED_FACTOR, SETTLED_FLOOR, settled_time
 from ..fdi.isolation_report import thin_for_replay
 from .output import json_text, staged_folder
 from ..config.scenario import (Scenario, ScenarioError, load_scenario_text, scenario_to_yaml,
@@ -291,7 +292,42 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     isolation_logs = [r["isolation_logs"] for r in runs if "isolation_logs" in r]
     if isolation_logs:
         fragment["isolation"] = calibrate_isolation(scenario, isolation_logs)
+    numbers["estimate_settled_s"] = estimate_settled_times(runs)
     return fragment, numbers
+
+
+def estimate_settled_times(runs):
+    """{run: when its estimate settled (``fdi.healthy_model.settled_time``, s)} over the
+    runs that carry the isolator's estimate and did not stop early: the check on
+    ``detection.arm_time`` (`arm_time_warning`)."""
+    settled = {}
+    for run in runs:
+        if "isolation_logs" not in run or run.get("error"):
+            continue
+        times, theta_hat = run["isolation_logs"]["theta_hat"]
+        try:
+            settled[_run_key(run)] = settled_time(times, theta_hat)[0]
+        except ValueError:
+            continue
+    return settled
+
+
+def arm_time_warning(numbers, arm_time):
+    """A line when ``detection.arm_time`` comes before the estimate settled on one of the
+    runs or logs (``numbers["estimate_settled_s"]``), else None: the calibration then
+    counts the convergence itself as healthy residuals, and the thresholds rise with it
+    (or alarms fire between arming and convergence)."""
+    settled = numbers.get("estimate_settled_s") or {}
+    if not settled:
+        return None
+    latest = max(settled, key=settled.get)
+    if settled[latest] <= arm_time:
+        return None
+    suggested = 100.0 * math.ceil(settled[latest] / 100.0)
+    return (f"detection.arm_time {arm_time:g} s is before the estimate settled on "
+            f"{latest} ({settled[latest]:g} s: its direction then stays within "
+            f"{SETTLED_FACTOR:g} x its late wander, or {SETTLED_FLOOR:g}): the convergence counts as healthy "
+            f"residuals; arm later (e.g. arm_time: {suggested:g}) and calibrate again")
 
 
 def rounded(x, digits=4):

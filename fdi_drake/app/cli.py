@@ -454,7 +454,17 @@ def cmd_calibrate(args):
               f"nominal_error {d['nominal_error_threshold']:g} (largest seen "
               f"{numbers['velocity_error']['largest']:.4g}, "
               f"{numbers['nominal_error']['largest']:.4g}); wrote {out}", file=sys.stderr)
+    _warn_arm_time(numbers, scenario)
     return 0
+
+
+def _warn_arm_time(numbers, scenario):
+    """The calibration's check on detection.arm_time, printed even with --quiet."""
+    from .calibration import arm_time_warning
+
+    warning = arm_time_warning(numbers, scenario.detection.arm_time)
+    if warning:
+        print(f"fdi-drake: warning: {warning}", file=sys.stderr)
 
 
 def cmd_sweep(args):
@@ -570,6 +580,7 @@ def _calibrate_from_logs(args, scenario, out, rate):
         print(f"fdi-drake: {log_calibration.support_statement(numbers)}", file=sys.stderr)
         print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
+    _warn_arm_time(numbers, scenario)
     return 0
 
 

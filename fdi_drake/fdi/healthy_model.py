@@ -30,11 +30,19 @@ import math
 
 import numpy as np
 
-__all__ = ["CONFIDENCE", "armed_mean", "identified_nominal", "supported_false_alarm_rate",
-           "to_common_scale"]
+__all__ = ["CONFIDENCE", "SETTLED_FACTOR", "SETTLED_FLOOR", "armed_mean", "identified_nominal",
+           "settled_time", "supported_false_alarm_rate", "to_common_scale"]
 
 #: Confidence of the supported false-alarm rate (the rule of three's 95 %).
 CONFIDENCE = 0.95
+
+#: `settled_time`: the estimate has settled once its direction stays within this many
+#: times its late wander of the converged direction,
+SETTLED_FACTOR = 2.0
+#: or within this distance, whichever is larger: a noise-free estimate converges on for
+#: ever (the paper's study: 3 % off the converged direction at its 600 s arm time, 0.2 %
+#: at 1200 s), and 5 % is below the tightest calibrated isolation tolerance.
+SETTLED_FLOOR = 0.05
 
 
 def armed_mean(times, theta_hat, start):
@@ -48,6 +56,35 @@ def armed_mean(times, theta_hat, start):
     if not np.isfinite(armed).all():
         raise ValueError(f"the estimate is not finite after {start:g} s")
     return armed.mean(axis=0)
+
+
+def settled_time(times, theta_hat, late_fraction=0.5, factor=SETTLED_FACTOR,
+                 floor=SETTLED_FLOOR):
+    """When a healthy log's estimate has settled, a check on ``detection.arm_time``: an
+    alarm-free arming needs the estimator converged, and convergence shows on the
+    estimate alone. Its direction u = theta_hat / |theta_hat| is compared with the
+    converged one (the direction of the mean over the last `late_fraction` of the log;
+    directions, since W theta = 0 leaves the scale free); the late part's largest
+    distance is the wander that stays; the estimate has settled at the first sample from
+    which the distance stays within `factor` times that wander, or within `floor`.
+    Returns (that time, the wander). ValueError for a log without a finite late estimate."""
+    times = np.asarray(times, dtype=float)
+    theta_hat = np.asarray(theta_hat, dtype=float).reshape(len(times), -1)
+    if not 0.0 < late_fraction < 1.0:
+        raise ValueError(f"late_fraction must be in (0, 1), got {late_fraction!r}")
+    late = times >= times[0] + (1.0 - late_fraction) * (times[-1] - times[0])
+    norms = np.linalg.norm(theta_hat, axis=1)
+    if not (np.isfinite(theta_hat[late]).all() and (norms[late] > 0.0).all()):
+        raise ValueError("the estimate is not finite and non-zero in the log's late part")
+    converged = theta_hat[late].mean(axis=0)
+    converged = converged / np.linalg.norm(converged)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        distance = np.linalg.norm(theta_hat / norms[:, None] - converged, axis=1)
+    wander = float(distance[late].max())
+    outside = ~(distance <= max(factor * wander, floor))  # NaN (a zero estimate) counts as outside
+    if not outside.any():
+        return float(times[0]), wander
+    return float(times[min(np.flatnonzero(outside)[-1] + 1, len(times) - 1)]), wander
 
 
 def to_common_scale(theta, reference, scale_index):
