@@ -504,6 +504,87 @@ def cmd_sweep(args):
     return 0
 
 
+def cmd_calibrate_isolation(args):
+    """Isolation tolerances and settle time from runs with other faults
+    (``calibrate_isolation``: the runs; ``fdi.other_fault_calibration``: the choice)."""
+    import math
+    import time
+
+    from . import calibrate_isolation as iso
+    from .campaign import CampaignError, check_workers
+    from ..fdi.other_fault_calibration import choose_settle_time, tolerance_fragment
+
+    scenario = load_scenario(args.scenario)
+    if scenario.isolation.method != "relative" or not scenario.isolation.gate:
+        raise UsageError(f"{args.scenario}: isolation.method must be relative with gate: "
+                         "true (the tolerances are the relative method's, the settle time "
+                         "the gate's)")
+    out = _check_out_dir(args.out)
+    settle_times = sorted({_number(t, "--settle-times") for t in args.settle_times})
+    if not all(math.isfinite(t) and t >= 0.0 for t in settle_times):
+        raise UsageError("--settle-times: expected finite numbers of seconds >= 0")
+    if args.cases is not None and args.fault_time is not None:
+        raise UsageError("--fault-time: only without --cases (a case file gives its "
+                         "faults' times)")
+    base = iso.calibration_base(scenario)
+    if args.cases is not None:
+        cases = iso.load_cases(args.cases, base)
+    else:
+        try:
+            cases = iso.default_cases(base, None if args.fault_time is None
+                                      else _number(args.fault_time, "--fault-time"))
+        except ValueError as e:
+            option = "--fault-time" if args.fault_time is not None else args.scenario
+            raise UsageError(f"{option}: {e}") from None
+    try:
+        workers = min(check_workers(args.workers), len(cases))
+    except CampaignError as e:
+        raise UsageError(f"--workers: {e.problem}") from None
+    _check_scheduler(args)
+    say = (lambda text: None) if args.quiet else (
+        lambda text: print(f"fdi-drake: {text}", file=sys.stderr))
+    say(f"calibrating the isolation of {args.scenario} on {len(cases)} runs: "
+        + "; ".join(f"{label} ({case.duration:g} s)" for label, case in cases.items())
+        + ", " + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"))
+    start = time.perf_counter()
+    runs = iso.run_cases(cases, workers=workers, scheduler=args.scheduler,
+                         progress=not args.quiet)
+    stopped = [f"{label}: {r['error']}" for label, r in runs.items() if r["error"]]
+    if stopped:
+        print(f"fdi-drake: error: a calibration run stopped ({'; '.join(stopped)}); "
+              "nothing written", file=sys.stderr)
+        return EXIT_FAILED
+    tables = iso.tables_of(cases, runs)
+    for label, table in tables.items():
+        say(f"{label}: {len(table.times)} evaluations after arming, wall "
+            f"{runs[label]['wall_time_s']:.1f} s")
+
+    def held_out_line(settle_time, row):
+        say(f"settle_time {settle_time:g} s: " + "; ".join(
+            f"{label} held out: {r.wrong} wrong of {r.decided}, {r.named:.2f} named"
+            for label, r in row.items()))
+
+    pooled = not args.no_pooling
+    logs = {label: r["logs"] for label, r in runs.items()}
+    try:
+        chosen, held_out = choose_settle_time(base, cases, logs, tables, settle_times,
+                                              pooled, held_out_line)
+        if chosen is None:
+            raise ValueError(f"no settle time of {', '.join(f'{t:g}' for t in settle_times)}"
+                             " s gives the held-out runs no wrong report")
+        fragment, per_case = tolerance_fragment(base, tables, chosen, pooled=pooled)
+    except ValueError as e:
+        print(f"fdi-drake: error: {e}; nothing written", file=sys.stderr)
+        return EXIT_FAILED
+    iso.write_isolation_calibration(
+        out, fragment, scenario_source=args.scenario, scenario=base, cases=cases,
+        held_out=held_out, per_case=per_case,
+        wall_time_s=round(time.perf_counter() - start, 1))
+    say(f"settle_time {chosen:g} s; tolerances of {len(fragment['rel_tols'])} non-zero and "
+        f"{len(fragment['zero_floors'])} zero parameters; wrote {out}")
+    return 0
+
+
 def _version():
     """The installed package's version (its metadata: pyproject.toml's `version`)."""
     from importlib.metadata import PackageNotFoundError, version
@@ -575,6 +656,7 @@ def _calibrate_from_logs(args, scenario, out, rate):
 
 def make_parser():
     from .mismatch_sweep import DEFAULT_VALUES as sweep_defaults
+    from ..fdi.other_fault_calibration import DEFAULT_SETTLE_TIMES as settle_time_defaults
 
     parser = argparse.ArgumentParser(
         prog="fdi-drake",
@@ -695,6 +777,28 @@ def make_parser():
                      help="target false-alarm rate (default: 0.01)")
     _add_engine_arguments(cal)
     cal.set_defaults(func=cmd_calibrate)
+    ci = sub.add_parser("calibrate-isolation",
+                        help="isolation tolerances and settle time from runs with other "
+                             "faults than the scenario's (held-out choice of settle time)")
+    ci.add_argument("scenario", help="scenario YAML file (relative method with the gate; "
+                                     "its faults are never run)")
+    ci.add_argument("--out", required=True,
+                    help="output folder (calibration.yaml, isolation_tolerances.json)")
+    ci.add_argument("--cases", metavar="FILE",
+                    help="YAML list of {name, faults, duration} runs with other faults "
+                         "(default: each thruster the scenario's faults leave unchanged at "
+                         "half thrust; the fault-free run is always made)")
+    ci.add_argument("--fault-time", metavar="T",
+                    help="without --cases: the default cases' fault time, s (default: the "
+                         "scenario's first fault's)")
+    ci.add_argument("--settle-times", nargs="+", metavar="S",
+                    default=[f"{t:g}" for t in settle_time_defaults],
+                    help="settle-time candidates, s (default 0 100 ... 1000)")
+    ci.add_argument("--no-pooling", action="store_true",
+                    help="a tolerance per parameter (default: symmetric thrusters' entries "
+                         "share theirs)")
+    _add_engine_arguments(ci)
+    ci.set_defaults(func=cmd_calibrate_isolation)
     sw = sub.add_parser("sweep", help="model mismatch one at a time (plant lag, reverse "
                                       "thrust, current, noise), each row calibrated from "
                                       "its own healthy trial logs, then Monte Carlo")

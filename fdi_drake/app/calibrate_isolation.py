@@ -1,0 +1,201 @@
+"""``fdi-drake calibrate-isolation SCENARIO --out DIR``: isolation tolerances and settle
+time from runs with OTHER faults than the scenario's (``fdi.other_fault_calibration``).
+
+The calibration runs (the *cases*) are the scenario without faults and, by default, one
+run per thruster component of the model (``VehicleModel.components`` made of the
+actuator block's entries) that the scenario's own faults do not touch, that thruster at
+half thrust from the scenario's first fault time. A YAML file can list the faulted cases
+instead (``--cases``: ``{name, faults, duration}`` each, `duration` optional). The
+scenario's own faults are never run.
+
+Every case runs with the scenario's per-parameter tolerances (``isolation.rel_tols``,
+``zero_floors``) emptied: the relative method's scale fit weights by them, and the result
+should not depend on the last calibration's. The runs go to the campaign engine
+(``engine.run_tasks``) and come back thinned (``thin_for_replay``); the held-out replays
+run here.
+
+Writes DIR/calibration.yaml (the fragment: ``isolation: {settle_time, rel_tols,
+zero_floors}``, to paste into the scenario) and DIR/isolation_tolerances.json (the
+margin, the fragment, the held-out table per settle-time candidate, each case's faults
+and largest deviations).
+"""
+
+import dataclasses
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ..config.scenario import Fault, ScenarioError, load_scenario_text, scenario_to_yaml
+from ..fdi.components import changed_components
+from ..fdi.isolation_calibration import DEFAULT_MARGIN
+from ..fdi.isolation_report import thin_for_replay
+from ..fdi.metrics import changed_parameters
+from ..fdi.other_fault_calibration import evaluation_deviations, thruster_components
+from .engine import run_tasks
+from .output import json_text, staged_folder
+
+FAULT_FREE = "fault-free"
+#: The default cases' thrust factor.
+HALF = 0.5
+OUTPUT_FILES = ("calibration.yaml", "isolation_tolerances.json")
+
+
+def calibration_base(scenario):
+    """The scenario every case is made from: its per-parameter tolerances emptied."""
+    return dataclasses.replace(scenario, isolation=dataclasses.replace(
+        scenario.isolation, rel_tols={}, zero_floors={}))
+
+
+def component_fault(scenario, component, time, factor=HALF) -> Fault:
+    """A fault scaling every plant parameter of the model's `component` by `factor` at
+    `time` (e.g. a thruster at half thrust: its column of A x0.5)."""
+    parts = dict(scenario.vehicle().component_list)
+    if component not in parts:
+        raise ValueError(f"{scenario.model} has no component {component!r} (it has "
+                         f"{', '.join(parts)})")
+    plant = set(scenario.plant_model().parameter_names)
+    return Fault(time=float(time), scale={p: float(factor) for p in parts[component]
+                                          if p in plant})
+
+
+def default_cases(scenario, fault_time=None) -> dict:
+    """{label: scenario}: the fault-free run, then per thruster component the scenario's
+    faults do not touch, that thruster at half thrust at `fault_time` (default: the
+    scenario's first fault's time). ValueError when there is no time or no thruster."""
+    if fault_time is None:
+        if not scenario.faults:
+            raise ValueError("the scenario has no faults to take a fault time from: give "
+                             "--fault-time")
+        fault_time = min(f.time for f in scenario.faults)
+    if not 0.0 <= fault_time < scenario.duration:
+        raise ValueError(f"{fault_time:g} s is not within the scenario's "
+                         f"{scenario.duration:g} s")
+    model = scenario.vehicle()
+    touched = changed_components(changed_parameters(scenario, math.inf), model.component_list)
+    thrusters = [name for name in thruster_components(model) if name not in touched]
+    if not thrusters:
+        raise ValueError(f"{scenario.model} has no thruster component that the scenario's "
+                         "faults leave unchanged: give --cases")
+    cases = {FAULT_FREE: dataclasses.replace(scenario, faults=[])}
+    for name in thrusters:
+        cases[f"{name} x{HALF:g}"] = dataclasses.replace(
+            scenario, faults=[component_fault(scenario, name, fault_time)])
+    return cases
+
+
+def load_cases(path, scenario) -> dict:
+    """{label: scenario}: the fault-free run, then the cases of the YAML file `path`, a
+    list of ``{name, faults, duration}`` (faults as in a scenario, at least one;
+    duration: s, default the scenario's). Mistakes raise ScenarioError naming the file
+    and the case."""
+    source = str(path)
+    try:
+        document = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ScenarioError("no such case file", source=source) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ScenarioError(f"cannot read case file: {e}", source=source) from None
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"invalid YAML: {' '.join(str(e).split())}",
+                            source=source) from None
+    if not isinstance(document, list) or not document:
+        raise ScenarioError("expected a non-empty list of {name, faults, duration} cases",
+                            source=source)
+    base = yaml.safe_load(scenario_to_yaml(scenario))
+    cases = {FAULT_FREE: dataclasses.replace(scenario, faults=[])}
+    for i, item in enumerate(document):
+        where = f"cases[{i}]"
+        if not isinstance(item, dict) or set(item) - {"name", "faults", "duration"}:
+            raise ScenarioError("expected a mapping with keys name, faults and duration",
+                                source=source, field=where)
+        name = str(item.get("name", f"case {i + 1}"))
+        if name in cases:
+            raise ScenarioError(f"duplicate case name {name!r}" + (
+                " (the fault-free run is always made)" if name == FAULT_FREE else ""),
+                source=source, field=f"{where}.name")
+        if not item.get("faults"):
+            raise ScenarioError("a case needs faults (the fault-free run is always made)",
+                                source=source, field=f"{where}.faults")
+        text = yaml.safe_dump({**base, "faults": item["faults"],
+                               "duration": item.get("duration", scenario.duration)},
+                              sort_keys=False)
+        case = load_scenario_text(text, f"{source}: {where}")
+        for j, fault in enumerate(case.faults):
+            if fault.time >= case.duration:
+                raise ScenarioError(f"{fault.time:g} s is not before the end of the case "
+                                    f"({case.duration:g} s)", source=source,
+                                    field=f"{where}.faults[{j}].time")
+        cases[name] = case
+    return cases
+
+
+def _case_run(scenario_yaml):
+    """Worker: one calibration run; its logs thinned for replay, its stop message."""
+    from .run import simulate  # Drake's systems: built here, in the worker
+
+    start = time.perf_counter()
+    result = simulate(load_scenario_text(scenario_yaml, "<calibration case>"))
+    return {"logs": thin_for_replay(result.logs), "error": result.error,
+            "wall_time_s": round(time.perf_counter() - start, 2)}
+
+
+def run_cases(cases, *, workers=None, scheduler=None, progress=True) -> dict:
+    """{label: _case_run's result} of every case, on the campaign engine."""
+    labels = list(cases)
+    results = run_tasks(_case_run, [(scenario_to_yaml(cases[k]),) for k in labels],
+                        workers=workers, scheduler=scheduler,
+                        description="isolation calibration runs", progress=progress)
+    return dict(zip(labels, results))
+
+
+def tables_of(cases, runs) -> dict:
+    """{label: EvaluationTable} of the runs' thinned logs."""
+    return {label: evaluation_deviations(cases[label], runs[label]["logs"])
+            for label in cases}
+
+
+def case_summary(scenario) -> dict:
+    """A case as the JSON shows it: its duration and faults."""
+    return {"duration": scenario.duration,
+            "faults": [dataclasses.asdict(f) for f in scenario.faults]}
+
+
+def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario, cases,
+                                held_out, per_case, wall_time_s=None):
+    """DIR/calibration.yaml and DIR/isolation_tolerances.json (module docstring)."""
+    names = scenario.vehicle().parameter_names
+    header = [f"fdi-drake calibrate-isolation: isolation tolerances for {scenario_source}"
+              + (f" ({scenario.name})" if scenario.name else ""),
+              f"runs: {', '.join(cases)} (the scenario's own faults never run)",
+              f"each tolerance is {DEFAULT_MARGIN:g} x the largest deviation from the scaled "
+              "nominal while unchanged, where the gate is open after arming; symmetric "
+              "thrusters' entries pooled",
+              "settle_time: the smallest candidate with no wrong report in any held-out "
+              "faulted run",
+              "paste into the scenario:"]
+    numbers = {
+        "scenario_file": str(scenario_source), "margin": DEFAULT_MARGIN,
+        "tolerances": fragment,
+        "held_out": {f"{t:g}": {label: {"wrong": r.wrong, "decided": r.decided,
+                                        "named": round(r.named, 3)}
+                                for label, r in row.items()}
+                     for t, row in held_out.items()},
+        "cases": {label: case_summary(case) for label, case in cases.items()},
+        "largest_deviation_per_case": {
+            label: dict(zip(names, np.round(v, 4).tolist())) for label, v in per_case.items()},
+    }
+    if wall_time_s is not None:
+        numbers["wall_time_s"] = wall_time_s
+    with staged_folder(out_dir) as folder:
+        (folder / "calibration.yaml").write_text(
+            "".join(f"# {line}\n" for line in header)
+            + yaml.safe_dump({"isolation": fragment}, sort_keys=False))
+        (folder / "isolation_tolerances.json").write_text(json_text(numbers))
+
+
+__all__ = ["FAULT_FREE", "HALF", "OUTPUT_FILES", "calibration_base", "case_summary",
+           "component_fault", "default_cases", "load_cases", "run_cases", "tables_of",
+           "write_isolation_calibration"]

@@ -1,0 +1,247 @@
+"""Isolation tolerances and settle time from runs with other faults: the math
+(fdi_drake.fdi.other_fault_calibration: which evaluations count, the symmetric thrusters'
+shared tolerances, the held-out choice of settle time) and the cases
+(fdi_drake.app.calibrate_isolation), without simulations."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fdi_drake.app import calibrate_isolation as iso
+from fdi_drake.config.scenario import Fault, ScenarioError, load_scenario
+from fdi_drake.fdi import other_fault_calibration as ofc
+from fdi_drake.fdi.other_fault_calibration import EvaluationTable, HeldOut
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = load_scenario(ROOT / "scenarios" / "bluerov2_heavy.yaml")
+MODEL = STUDY.vehicle()
+NAMES = MODEL.parameter_names
+N = len(NAMES)
+PAPER = load_scenario(ROOT / "scenarios" / "paper_3dof_gated.yaml")
+
+
+def names_of(groups):
+    return sorted(sorted(NAMES[i] for i in g) for g in groups)
+
+
+def old_thruster_classes(names, nominal):
+    """The rule tools/calibrate_bluerov2_isolation.py had, written out for the BlueROV2:
+    one row of A, one thruster group (T1-T4 horizontal, T5-T8 vertical), all zero or
+    all non-zero in the nominal."""
+    groups = {}
+    for i, name in enumerate(names):
+        if name[0] == "a" and len(name) == 3 and name[1:].isdigit():
+            key = (name[1], int(name[2]) > 4, nominal[i] == 0.0)
+            groups.setdefault(key, []).append(i)
+    return list(groups.values())
+
+
+def test_symmetric_thrusters_of_the_bluerov2_are_the_horizontal_and_the_vertical_four():
+    nominal = STUDY.theta_nominal()
+    assert ofc.thruster_classes(MODEL, nominal) == [["t1", "t2", "t3", "t4"],
+                                                    ["t5", "t6", "t7", "t8"]]
+    groups = ofc.pooled_groups(MODEL, nominal)
+    # exactly the old script's groups: 6 rows x 2 thruster groups, each of 4 entries
+    assert names_of(groups) == names_of(old_thruster_classes(NAMES, nominal))
+    assert len(groups) == 12 and all(len(g) == 4 for g in groups)
+    assert ["a35", "a36", "a37", "a38"] in names_of(groups)     # Z of the verticals
+    assert ["a15", "a16", "a17", "a18"] in names_of(groups)     # X of the verticals: 0
+    for g in groups:
+        assert len({nominal[i] == 0.0 for i in g}) == 1
+
+
+def test_thruster_classes_follow_the_nominal_columns_not_the_names():
+    nominal = PAPER.theta_nominal()   # A = [[5, 5, 0], [0, 0, 5], [5, -5, 5]]
+    model = PAPER.vehicle()
+    assert list(ofc.thruster_components(model)) == ["t1", "t2", "t3"]
+    assert ofc.thruster_classes(model, nominal) == [["t1", "t2"], ["t3"]]
+    names = model.parameter_names
+    pooled = sorted(sorted(names[i] for i in g) for g in ofc.pooled_groups(model, nominal))
+    assert pooled == [["a11", "a12"], ["a21", "a22"], ["a31", "a32"]]   # t3 alone: none
+    # t2's X entry 1 % off: no longer symmetric; within SYMMETRY_RTOL (0.1 %) it still is
+    index = model.index
+    off = nominal.copy()
+    off[index["a12"]] *= 1.01
+    assert ofc.thruster_classes(model, off) == [["t1"], ["t2"], ["t3"]]
+    off[index["a12"]] = 5.0 * (1 + 0.5 * ofc.SYMMETRY_RTOL)
+    assert ofc.thruster_classes(model, off) == [["t1", "t2"], ["t3"]]
+    # an entry that is zero in one column and 1e-4 x the largest in the other: one class,
+    # but the zero and the non-zero entry do not share a tolerance
+    near = nominal.copy()
+    near[index["a21"]] = 5e-4
+    assert ofc.thruster_classes(model, near) == [["t1", "t2"], ["t3"]]
+    pooled = sorted(sorted(names[i] for i in g) for g in ofc.pooled_groups(model, near))
+    assert pooled == [["a11", "a12"], ["a31", "a32"]]
+
+
+def test_gate_open_needs_the_longer_quiet_time_and_a_slow_direction():
+    settings = dataclasses.replace(STUDY.isolation, gate_window=50.0, gate_rate_tol=1e-3)
+    rates = np.array([1e-4, 1e-4, 1e-4, 2e-3])
+    quiet = np.array([40.0, 60.0, 950.0, 950.0])
+    np.testing.assert_array_equal(ofc.gate_open(settings, rates, quiet, 0.0),
+                                  [False, True, True, False])
+    np.testing.assert_array_equal(ofc.gate_open(settings, rates, quiet, 900.0),
+                                  [False, False, True, False])
+
+
+def _table(rows, quiet):
+    m = len(rows)
+    return EvaluationTable(np.arange(m) * 10.0, np.zeros(m), np.asarray(quiet, float),
+                           np.asarray(rows, float))
+
+
+def test_fragment_takes_the_largest_open_deviation_shared_in_a_thruster_class():
+    a35, a37, m11 = NAMES.index("a35"), NAMES.index("a37"), NAMES.index("m11")
+    base = np.full(N, 0.01)
+    early, late, changed = base.copy(), base.copy(), base.copy()
+    early[m11] = 0.5                      # 100 s after an onset: shut by a 900 s settle time
+    late[a37] = 0.1                       # open: a35..a38 all get 1.5 x 0.1
+    changed[m11] = np.nan                 # a changed parameter does not count
+    tables = {"run": _table([early, late, changed], [100.0, 1000.0, 1000.0])}
+    fragment, per_case = ofc.tolerance_fragment(STUDY, tables, 900.0)
+    assert fragment["settle_time"] == 900.0
+    tols = fragment["rel_tols"]
+    assert tols["a35"] == tols["a36"] == tols["a37"] == tols["a38"] == 0.151  # rounded up
+    assert tols["m11"] == 0.0151
+    assert per_case["run"][a35] == 0.01 and per_case["run"][a37] == 0.1
+    zero = STUDY.theta_nominal() == 0.0
+    assert set(tols) == {n for i, n in enumerate(NAMES) if not zero[i]}
+    assert set(fragment["zero_floors"]) == {n for i, n in enumerate(NAMES) if zero[i]}
+    loose, _ = ofc.tolerance_fragment(STUDY, tables, 0.0)   # now the early row counts
+    assert loose["rel_tols"]["m11"] == 0.751
+    alone, _ = ofc.tolerance_fragment(STUDY, tables, 900.0, pooled=False)
+    assert alone["rel_tols"]["a37"] == 0.151 and alone["rel_tols"]["a35"] == 0.0151
+    # a 0.001 deviation gives the floor, not 0.0015
+    tiny = {"run": _table([np.full(N, 0.001)], [1000.0])}
+    assert ofc.tolerance_fragment(STUDY, tiny, 0.0)[0]["rel_tols"]["m11"] == ofc.MIN_TOLERANCE
+
+
+def test_fragment_pools_the_runs_and_names_a_parameter_never_seen_unchanged():
+    m11, m22 = NAMES.index("m11"), NAMES.index("m22")
+    one, other = np.full(N, 0.01), np.full(N, 0.01)
+    one[m11], other[m11] = 0.1234, np.nan   # m11 changed in the other run
+    other[m22] = 0.3111
+    tables = {"a": _table([one], [1000.0]), "b": _table([other], [1000.0])}
+    fragment, per_case = ofc.tolerance_fragment(STUDY, tables, 0.0)
+    # 1.5 x 0.1234 = 0.1851 and 1.5 x 0.3111 = 0.46665, rounded up to 3 digits
+    assert fragment["rel_tols"]["m11"] == 0.186 and fragment["rel_tols"]["m22"] == 0.467
+    assert np.isnan(per_case["b"][m11])
+    only_a, per_case = ofc.tolerance_fragment(STUDY, tables, 0.0, labels=["a"])
+    assert list(per_case) == ["a"] and only_a["rel_tols"]["m22"] == 0.0151
+    with pytest.raises(ValueError, match="while unchanged.*for m11"):
+        ofc.tolerance_fragment(STUDY, {"b": tables["b"]}, 0.0)
+    # a run whose gate never opens adds nothing (and is no error while another saw all)
+    shut = {"a": tables["a"], "c": _table([np.full(N, 9.0)], [10.0])}
+    fragment, per_case = ofc.tolerance_fragment(STUDY, shut, 0.0)
+    assert fragment["rel_tols"]["m11"] == 0.186 and np.isnan(per_case["c"]).all()
+
+
+def test_settle_time_is_the_smallest_with_no_wrong_held_out_report(monkeypatch):
+    cases = {"fault-free": dataclasses.replace(STUDY, faults=[]), "T6": STUDY, "T7": STUDY}
+    wrong = {("T6", 0.0): 5, ("T7", 0.0): 0, ("T6", 100.0): 0, ("T7", 100.0): 2}
+    decided = {("T6", 200.0): 0}          # no decided report: no evidence, not a pass
+    monkeypatch.setattr(ofc, "tolerance_fragment",
+                        lambda scenario, tables, t, labels, pooled: ({"settle_time": t},
+                                                                     labels))
+    held = {}
+
+    def reports(scenario, case, logs, fragment):
+        held.setdefault(fragment["settle_time"], []).append(logs)
+        t = fragment["settle_time"]
+        return HeldOut(wrong.get((logs, t), 0), decided.get((logs, t), 10), 1.0)
+
+    monkeypatch.setattr(ofc, "held_out_reports", reports)
+    logs = {label: label for label in cases}
+    rows = []
+    chosen, table = ofc.choose_settle_time(STUDY, cases, logs, None,
+                                           (0.0, 100.0, 200.0, 300.0),
+                                           progress=lambda t, row: rows.append(t))
+    assert chosen == 300.0
+    assert held[0.0] == ["T6", "T7"]        # only the faulted runs are held out
+    assert rows == [0.0, 100.0, 200.0, 300.0]
+    assert table[100.0]["T7"] == (2, 10, 1.0) and set(table) == {0.0, 100.0, 200.0, 300.0}
+    wrong[("T6", 300.0)] = 1
+    assert ofc.choose_settle_time(STUDY, cases, logs, None, (0.0, 100.0, 200.0, 300.0))[0] \
+        is None
+
+
+def test_held_out_fragments_leave_the_held_out_run_out(monkeypatch):
+    cases = {"fault-free": dataclasses.replace(STUDY, faults=[]), "T6": STUDY, "T7": STUDY}
+    seen = []
+    monkeypatch.setattr(ofc, "tolerance_fragment",
+                        lambda scenario, tables, t, labels, pooled: (seen.append(labels)
+                                                                     or {}, None))
+    monkeypatch.setattr(ofc, "held_out_reports", lambda *a: HeldOut(0, 1, 1.0))
+    ofc.choose_settle_time(STUDY, cases, {k: k for k in cases}, None, (0.0,))
+    assert seen == [["fault-free", "T7"], ["fault-free", "T6"]]
+
+
+# --------------------------------------------------------------------------- cases
+
+
+def half(column, time):
+    """A BlueROV2 thruster at half thrust, written out: its column of A x0.5."""
+    return Fault(time=time, scale={f"a{r}{column}": 0.5 for r in range(1, 7)})
+
+
+def test_the_bluerov2_case_file_is_the_old_scripts_case_list():
+    cases = iso.load_cases(ROOT / "scenarios" / "cases" / "bluerov2_heavy_isolation.yaml",
+                           iso.calibration_base(STUDY))
+    payload = Fault(time=4000.0, scale={
+        **{f"m{i}{i}": 1.1 for i in range(1, 7)},
+        **{f"{d}{i}": 1.5 for d in ("dl", "dq") for i in range(1, 7)}})
+    assert {k: (c.duration, c.faults) for k, c in cases.items()} == {
+        "fault-free": (6000.0, []),
+        "T6 half, payload +10 % / +50 %": (6000.0, [half(6, 2000.0), payload]),
+        "T7 half": (4000.0, [half(7, 2000.0)]),
+        "T8 half": (4000.0, [half(8, 2000.0)])}
+    for case in cases.values():  # every case without the study's own tolerances
+        assert case.isolation.rel_tols == {} and case.isolation.zero_floors == {}
+        assert case.isolation.settle_time == STUDY.isolation.settle_time
+
+
+def test_default_cases_halve_each_thruster_the_scenario_leaves_alone():
+    assert iso.component_fault(STUDY, "t6", 2000.0) == half(6, 2000.0)
+    cases = iso.default_cases(STUDY)     # the study faults T5 and the payload (mass, drag)
+    assert list(cases) == ["fault-free"] + [f"t{j} x0.5" for j in (1, 2, 3, 4, 6, 7, 8)]
+    assert cases["t7 x0.5"].faults == [half(7, 2000.0)] and cases["fault-free"].faults == []
+    assert iso.default_cases(STUDY, 500.0)["t1 x0.5"].faults == [half(1, 500.0)]
+    paper = iso.default_cases(PAPER)     # T1 at 1200 s, then drag
+    assert list(paper) == ["fault-free", "t2 x0.5", "t3 x0.5"]
+    assert paper["t3 x0.5"].faults == [Fault(1200.0, {"a13": 0.5, "a23": 0.5, "a33": 0.5})]
+    with pytest.raises(ValueError, match="--fault-time"):
+        iso.default_cases(dataclasses.replace(PAPER, faults=[]))
+    with pytest.raises(ValueError, match="not within"):
+        iso.default_cases(PAPER, 3600.0)
+    every = dataclasses.replace(PAPER, faults=[Fault(100.0, {f"a{r}{c}": 0.5 for r in (1, 2, 3)
+                                                             for c in (1, 2, 3)})])
+    with pytest.raises(ValueError, match="give --cases"):
+        iso.default_cases(every)
+    with pytest.raises(ValueError, match="no component 't9'"):
+        iso.component_fault(PAPER, "t9", 100.0)
+
+
+@pytest.mark.parametrize("text, match", [
+    ("- name: x\n  faults: []\n", r"cases\[0\]\.faults: a case needs faults"),
+    ("- name: fault-free\n  faults: [{time: 100, scale: {a12: 0.5}}]\n",
+     "duplicate case name 'fault-free' .the fault-free run is always made"),
+    ("- {name: x, faults: [{time: 100, scale: {a12: 0.5}}]}\n"
+     "- {name: x, faults: [{time: 200, scale: {a12: 0.5}}]}\n", r"cases\[1\]\.name: duplicate"),
+    ("- {name: x, seed: 3, faults: [{time: 100, scale: {a12: 0.5}}]}\n",
+     "keys name, faults and duration"),
+    ("- {name: x, duration: 500, faults: [{time: 600, scale: {a12: 0.5}}]}\n",
+     r"faults\[0\]\.time: 600 s is not before the end of the case \(500 s\)"),
+    ("- {name: x, faults: [{time: 100, scale: {a99: 0.5}}]}\n", "a99"),
+    ("{name: x}\n", "non-empty list"),
+    ("- [\n", "invalid YAML"),
+])
+def test_case_file_mistakes_are_one_line_errors(tmp_path, text, match):
+    path = tmp_path / "cases.yaml"
+    path.write_text(text)
+    with pytest.raises(ScenarioError, match=match) as e:
+        iso.load_cases(path, PAPER)
+    assert "\n" not in str(e.value) and str(path) in str(e.value)
+    with pytest.raises(ScenarioError, match="no such case file"):
+        iso.load_cases(tmp_path / "missing.yaml", PAPER)
