@@ -245,3 +245,102 @@ def test_case_file_mistakes_are_one_line_errors(tmp_path, text, match):
     assert "\n" not in str(e.value) and str(path) in str(e.value)
     with pytest.raises(ScenarioError, match="no such case file"):
         iso.load_cases(tmp_path / "missing.yaml", PAPER)
+
+
+# --------------------------------------------------------------------------- the command
+
+SHORT_3DOF = """\
+duration: 1200.0
+faults:
+  - {time: 900.0, scale: {a11: 0.5, a21: 0.5, a31: 0.5}}
+detection: {arm_time: 600.0}
+isolation: {method: relative, gate: true}
+"""
+
+# T2's column changed before arming: its entries are never unchanged in these runs
+SHORT_CASES = """\
+- name: t2 half
+  faults: [{time: 300.0, scale: {a12: 0.5, a22: 0.5, a32: 0.5}}]
+- name: t2 x0.6
+  faults: [{time: 300.0, scale: {a12: 0.6, a22: 0.6, a32: 0.6}}]
+"""
+
+
+def test_calibrate_isolation_writes_the_fragment_from_the_other_fault_runs(tmp_path, capsys):
+    import json
+
+    import yaml
+
+    from fdi_drake.app.calibration import merge_fragment
+    from fdi_drake.app.cli import main
+
+    source, cases = tmp_path / "short.yaml", tmp_path / "cases.yaml"
+    source.write_text(SHORT_3DOF)
+    cases.write_text(SHORT_CASES)
+    out = tmp_path / "iso"
+    assert main(["calibrate-isolation", str(source), "--cases", str(cases), "--out", str(out),
+                 "--settle-times", "200", "0", "--workers", "1", "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
+    assert sorted(p.name for p in out.iterdir()) == sorted(iso.OUTPUT_FILES)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cases.yaml", "iso", "short.yaml"]
+    text = (out / "calibration.yaml").read_text()
+    assert text.startswith("# fdi-drake calibrate-isolation")
+    fragment = yaml.safe_load(text)
+    assert list(fragment) == ["isolation"]
+    tols = fragment["isolation"]
+    assert list(tols) == ["settle_time", "rel_tols", "zero_floors"]
+    scenario = load_scenario(source)
+    names, nominal = scenario.vehicle().parameter_names, scenario.theta_nominal()
+    assert set(tols["rel_tols"]) == {n for n, x in zip(names, nominal) if x != 0.0}
+    assert set(tols["zero_floors"]) == {n for n, x in zip(names, nominal) if x == 0.0}
+    merged = merge_fragment(scenario, fragment)     # pastes into the scenario
+    assert merged.isolation.rel_tols == tols["rel_tols"]
+
+    numbers = json.loads((out / "isolation_tolerances.json").read_text())
+    assert numbers["tolerances"] == tols and numbers["margin"] == 1.5
+    assert list(numbers["held_out"]) == ["0", "200"]          # candidates, ascending
+    passed = [float(t) for t, row in numbers["held_out"].items()
+              if all(r["wrong"] == 0 and r["decided"] > 0 for r in row.values())]
+    assert tols["settle_time"] == min(passed)
+    assert set(numbers["held_out"]["0"]) == {"t2 half", "t2 x0.6"}  # faulted runs only
+    assert numbers["cases"]["t2 x0.6"]["faults"][0]["scale"]["a22"] == 0.6
+    largest = numbers["largest_deviation_per_case"]
+    assert list(largest) == ["fault-free", "t2 half", "t2 x0.6"]
+    # T2's entries changed in both faulted runs: they count only in the fault-free one
+    # (a22 is 0 in the plant: scaled, it did not change, and counts everywhere)
+    for case in ("t2 half", "t2 x0.6"):
+        assert [largest[case][p] for p in ("a12", "a32")] == [None] * 2
+        assert largest[case]["a11"] is not None and largest[case]["a22"] is not None
+    assert all(largest["fault-free"][p] is not None for p in names)
+    # T1 and T2 are symmetric (A's columns [5, 0, 5], [5, 0, -5]): a11 and a12 share the
+    # largest of a11 in every run and a12 in the fault-free one
+    shared = max(max(largest[c]["a11"] for c in largest), largest["fault-free"]["a12"])
+    assert tols["rel_tols"]["a11"] == tols["rel_tols"]["a12"] == pytest.approx(
+        max(0.01, 1.5 * shared), rel=0.011, abs=2e-4)   # rounded up to 3 digits
+
+
+@pytest.mark.parametrize("extra, scenario_text, message", [
+    (["--fault-time", "100", "--cases", "c.yaml"], SHORT_3DOF,
+     "--fault-time: only without --cases"),
+    (["--settle-times", "-5"], SHORT_3DOF, "--settle-times: expected finite numbers"),
+    (["--settle-times", "x"], SHORT_3DOF, "--settle-times: expected a number, got 'x'"),
+    (["--fault-time", "5000"], SHORT_3DOF, "--fault-time: 5000 s is not within"),
+    ([], SHORT_3DOF.replace("method: relative", "method: exhaustive"),
+     "isolation.method must be relative with gate: true"),
+    ([], SHORT_3DOF.replace("faults:\n  - {time: 900.0, scale: {a11: 0.5, a21: 0.5, a31: 0.5}}",
+                            "faults: []"), "give --fault-time"),
+    (["--cases", "missing.yaml"], SHORT_3DOF, "no such case file"),
+    (["--workers", "0"], SHORT_3DOF, "--workers: must be"),
+])
+def test_calibrate_isolation_mistakes_are_one_line_and_write_nothing(tmp_path, capsys, extra,
+                                                                    scenario_text, message):
+    from fdi_drake.app.cli import main
+
+    source = tmp_path / "short.yaml"
+    source.write_text(scenario_text)
+    out = tmp_path / "iso"
+    extra = [str(tmp_path / a) if a.endswith(".yaml") else a for a in extra]
+    assert main(["calibrate-isolation", str(source), "--out", str(out), *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fdi-drake: error: ") and message in err and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == [source]
