@@ -141,13 +141,15 @@ docs-bluerov2-noisy: run-bluerov2-noisy
 		results/bluerov2_noisy/isolation_flags.png docs/bluerov2/noisy/
 
 # The calibrations behind the three scenarios' detection and isolation settings (paste the
-# fragments into them): noise-free, one fault-free run and the other-fault runs of
-# tools/calibrate_bluerov2_isolation.py; at DVL-grade noise (continuous and sampled), 5 h
+# fragments into them): noise-free, one fault-free run and `fdi-drake calibrate-isolation`'s
+# runs with other faults (scenarios/cases/bluerov2_heavy_isolation.yaml; ~4 runs of 4000-6000
+# s, hours of CPU); at DVL-grade noise (continuous and sampled), 5 h
 # of fault-free runs of the study with its per-parameter tolerances emptied (the relative
 # method's scale fit reads them: so the calibration does not depend on its own last result).
 calibrate-bluerov2: venv
 	$(FDI) calibrate $(ROV) --hours 1.25 --workers 1 --out docs/bluerov2/calibration
-	$(PY) tools/calibrate_bluerov2_isolation.py --out docs/bluerov2/isolation_calibration
+	$(FDI) calibrate-isolation $(ROV) --cases scenarios/cases/bluerov2_heavy_isolation.yaml \
+		--workers 1 --out docs/bluerov2/isolation_calibration
 	mkdir -p results
 	$(PY) tools/without_tolerances.py $(ROV_NOISY) > results/bluerov2_heavy_noisy.yaml
 	$(FDI) calibrate results/bluerov2_heavy_noisy.yaml --hours 5 \

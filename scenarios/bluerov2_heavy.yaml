@@ -103,9 +103,10 @@ detection:
 # subsets per evaluation; the payload fault changes 15 parameters, so k_max 20), with the
 # settling gate. gate_rate_tol: the largest direction rate of the fault-free run after
 # arming (`fdi-drake calibrate`, as above). settle_time and the per-parameter tolerances
-# are from `python tools/calibrate_bluerov2_isolation.py` (docs/bluerov2/isolation_calibration/),
-# on calibration runs with OTHER faults than the study's: none; T6, T7, T8 each at half
-# thrust (2000 s); T6's run then a payload of mass +10 %, drag +50 % (4000 s). A tolerance
+# are from `fdi-drake calibrate-isolation` (docs/bluerov2/isolation_calibration/), on
+# calibration runs with OTHER faults than the study's (scenarios/cases/
+# bluerov2_heavy_isolation.yaml): none; T6, T7, T8 each at half thrust (2000 s); T6's run
+# then a payload of mass +10 %, drag +50 % (4000 s). A tolerance
 # is 1.5 x the parameter's largest deviation from the scaled nominal while it had not
 # changed, where the gate is open after arming; the entries of A in one row and one
 # thruster group (horizontal, vertical) share theirs (the runs fault 3 of the 8 symmetric

@@ -117,7 +117,7 @@ def assert_components(result, start, end, truth, at_least):
 
 
 def test_study_holds_the_committed_isolation_calibration():
-    """settle_time and the tolerances are tools/calibrate_bluerov2_isolation.py's fragment,
+    """settle_time and the tolerances are `fdi-drake calibrate-isolation`'s fragment,
     committed with its held-out table (re-made by make calibrate-bluerov2)."""
     scenario = load_scenario(STUDY)
     committed = json.loads((DOCS / "isolation_calibration" / "isolation_tolerances.json")

@@ -41,14 +41,15 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whichever is installed
 sys.path.insert(0, str(ROOT / "tools"))
 
-from calibrate_bluerov2_isolation import half_thrust, unchanged_deviations  # noqa: E402
 from estimator_comparison import calibrated_scenario  # noqa: E402
+from fdi_drake.app.calibrate_isolation import component_fault  # noqa: E402
 from fdi_drake.app.engine import run_tasks  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
 from fdi_drake.config.scenario import (load_scenario, load_scenario_text,  # noqa: E402
                                     scenario_to_yaml, with_seed)
 from fdi_drake.fdi.isolation_report import evaluation_inputs, tolerances  # noqa: E402
 from fdi_drake.fdi.metrics import parameter_error  # noqa: E402
+from fdi_drake.fdi.other_fault_calibration import unchanged_deviations  # noqa: E402
 
 BASELINES = ROOT / "scenarios" / "bluerov2_heavy_baselines.yaml"
 FAULT_TIME = 2000.0
@@ -66,7 +67,7 @@ def tuning_scenario(base, method, value, seed):
     its tuned setting at `value`, and `seed` for the sensor noise and the current."""
     setting, _ = SETTINGS[method]
     return with_seed(dataclasses.replace(
-        base, faults=[half_thrust(6, FAULT_TIME)],
+        base, faults=[component_fault(base, "t6", FAULT_TIME)],
         estimator=dataclasses.replace(base.estimator, method=method, **{setting: value})),
         seed)
 

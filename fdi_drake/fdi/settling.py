@@ -33,7 +33,7 @@ def is_settled(t, last_unsettled_time, theta_now, theta_window_ago, window, rate
     that is longer, and theta_hat's direction moved at less than `rate_tol` per second over
     the window. (`settle_time`: after a fault, parameters that did not change drift with
     the re-converging ones for a long time at rates the direction test cannot tell from
-    convergence; see tools/calibrate_bluerov2_isolation.py.)"""
+    convergence; see fdi_drake.fdi.other_fault_calibration.)"""
     if not quiet_long_enough(t - last_unsettled_time, window, settle_time) \
             or theta_window_ago is None:
         return False

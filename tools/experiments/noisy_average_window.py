@@ -9,7 +9,8 @@ the scenario's rel_tols/zero_floors emptied first), then the isolator is REPLAYE
 (fdi_drake.fdi.isolation_report.replay) with those settings on runs simulated once:
 
 * calibration-type faulted runs, seeds 1001 and 1002: the study's faults replaced by the
-  calibration's other faults (tools/calibrate_bluerov2_isolation.py): T6 at half thrust
+  noise-free study's calibration case with other faults (scenarios/cases/
+  bluerov2_heavy_isolation.yaml, `fdi-drake calibrate-isolation`): T6 at half thrust
   at 2000 s, a payload mass x1.1 / drag x1.5 at 4000 s;
 * the fault-free runs 1001-1004 (in-sample: the tolerances come from them) and 1005-1006
   (fault-free, held out of the calibration; not evaluation seeds).
@@ -33,7 +34,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
 
-from calibrate_bluerov2_isolation import half_thrust, payload  # noqa: E402
+from fdi_drake.app.calibrate_isolation import load_cases  # noqa: E402
 from fdi_drake.app.calibration import calibration_scenario  # noqa: E402
 from fdi_drake.app.run import simulate  # noqa: E402
 from fdi_drake.config.scenario import load_scenario, with_seed  # noqa: E402
@@ -43,6 +44,8 @@ from fdi_drake.fdi.isolation_report import replay, thin_for_replay  # noqa: E402
 from fdi_drake.fdi.metrics import changed_parameters  # noqa: E402
 
 STUDY = ROOT / "scenarios" / "bluerov2_heavy_noisy.yaml"
+CASES = ROOT / "scenarios" / "cases" / "bluerov2_heavy_isolation.yaml"
+T6_PAYLOAD = "T6 half, payload +10 % / +50 %"
 CACHE = ROOT / "results" / "exp"
 CAL_SEEDS = (1001, 1002, 1003, 1004)
 HELD_OUT_FREE = (1005, 1006)
@@ -50,8 +53,8 @@ FAULTED_SEEDS = (1001, 1002)
 
 
 def faulted_case(study, seed):
-    return with_seed(dataclasses.replace(
-        study, faults=[half_thrust(6, 2000.0), payload(4000.0, 1.1, 1.5)]), seed)
+    faults = load_cases(CASES, study)[T6_PAYLOAD].faults
+    return with_seed(dataclasses.replace(study, faults=faults), seed)
 
 
 def run_once(label, scenario):
