@@ -1,0 +1,95 @@
+"""The thrusters' lag identified from the velocity error of healthy logs (plain numpy)."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fdi_drake.fdi.actuator_lag import identified_lag, lag_scores, velocity_error_power
+
+
+def test_velocity_error_power_is_the_armed_mean_square_per_channel():
+    times = [0.0, 1.0, 2.0, 3.0]
+    dv = [[1.0, 2.0], [3.0, 4.0], [5.0, -6.0], [7.0, 8.0]]
+    # from t = 2: surge (25 + 49) / 2, heave (36 + 64) / 2
+    np.testing.assert_allclose(velocity_error_power(times, dv, 2.0), [37.0, 50.0])
+
+
+def test_velocity_error_power_rejects_bad_shapes_and_empty_windows():
+    with pytest.raises(ValueError, match="one row per time"):
+        velocity_error_power([0.0, 1.0], [[1.0], [2.0], [3.0]], 0.0)
+    with pytest.raises(ValueError, match="no sample at or after start_time 5 s"):
+        velocity_error_power([0.0, 1.0], [[1.0], [2.0]], 5.0)
+
+
+def test_scores_are_unit_free_sums_over_channels():
+    powers = [[2.0, 30.0], [1.0, 10.0], [4.0, 20.0]]
+    # each channel divided by its least: [2, 1, 4] + [3, 1, 2]
+    np.testing.assert_allclose(lag_scores(powers), [5.0, 2.0, 6.0])
+    np.testing.assert_allclose(lag_scores(np.array(powers) * [1e-6, 1e3]), [5.0, 2.0, 6.0])
+
+
+def test_lag_is_the_vertex_of_the_parabola_through_the_least_score():
+    # parabola through (0, 3), (1, 1), (2, 2): 1.5 t^2 - 3.5 t + 3, vertex 7/6
+    assert identified_lag([0.0, 1.0, 2.0], [[3.0], [1.0], [2.0]]) == pytest.approx(7.0 / 6.0)
+    # a fourth candidate further out does not enter
+    assert identified_lag([0.0, 1.0, 2.0, 3.0], [[3.0], [1.0], [2.0], [50.0]]) \
+        == pytest.approx(7.0 / 6.0)
+
+
+def test_noise_plus_lag_error_gives_back_the_plant_lag():
+    # each channel sigma^2 + k^2 (tau - 0.15)^2, on uneven candidates
+    lags = np.array([0.10, 0.13, 0.18, 0.22])
+    sigma2, k2 = np.array([1e-4, 4e-4, 2.5e-5]), np.array([0.5, 2.0, 0.1])
+    powers = sigma2 + k2 * (lags[:, None] - 0.15) ** 2
+    assert identified_lag(lags, powers) == pytest.approx(0.15, abs=1e-12)
+
+
+def test_a_minimum_at_the_edge_of_the_scan_is_refused():
+    with pytest.raises(ValueError, match=r"at the smallest lag scanned \(0.1 s\): scan beyond"):
+        identified_lag([0.1, 0.2, 0.3], [[1.0], [2.0], [3.0]])
+    with pytest.raises(ValueError, match=r"at the largest lag scanned \(0.3 s\)"):
+        identified_lag([0.1, 0.2, 0.3], [[3.0], [2.0], [1.0]])
+
+
+def test_bad_candidates_and_powers_are_refused():
+    with pytest.raises(ValueError, match="at least 3 finite candidates in increasing order"):
+        identified_lag([0.1, 0.2], [[2.0], [1.0]])
+    with pytest.raises(ValueError, match="in increasing order"):
+        identified_lag([0.1, 0.3, 0.2], [[2.0], [1.0], [3.0]])
+    with pytest.raises(ValueError, match="powers has 2 rows for 3 lags"):
+        identified_lag([0.1, 0.2, 0.3], [[2.0], [1.0]])
+    with pytest.raises(ValueError, match="finite positive mean squares"):
+        identified_lag([0.1, 0.2, 0.3], [[2.0], [0.0], [3.0]])
+
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENARIO = str(ROOT / "scenarios" / "paper_3dof_real.yaml")
+
+
+def _tool():
+    path = ROOT / "tools" / "identify_actuator_lag.py"
+    spec = importlib.util.spec_from_file_location("identify_actuator_lag", path)
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    return tool
+
+
+@pytest.mark.parametrize("lags", [["0.1", "0.2"], ["0.2", "0.1", "0.3"], ["-0.1", "0.1", "0.2"],
+                                  ["0.1", "nan", "0.3"]])
+def test_tool_refuses_bad_candidate_lags_with_exit_2(lags, capsys):
+    with pytest.raises(SystemExit) as stop:
+        _tool().main([SCENARIO, "--logs", "x.csv", "--lags", *lags])
+    assert stop.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1].endswith("--lags: at least 3 finite lags >= 0 s in increasing order")
+
+
+def test_tool_names_a_missing_log_with_exit_2(tmp_path, capsys):
+    missing = tmp_path / "none.csv"
+    with pytest.raises(SystemExit) as stop:
+        _tool().main([SCENARIO, "--logs", str(missing),
+                      "--lags", "0.1", "0.15", "0.2"])
+    assert stop.value.code == 2
+    assert capsys.readouterr().err.strip().splitlines()[-1].endswith(f"{missing}: no such file")
