@@ -1,4 +1,5 @@
-"""The thrusters' lag identified from the velocity error of healthy logs (plain numpy)."""
+"""The thrusters' lag identified from the velocity error of healthy logs (the numpy module;
+the tool on a simulated healthy log, slow)."""
 
 import importlib.util
 from pathlib import Path
@@ -93,3 +94,32 @@ def test_tool_names_a_missing_log_with_exit_2(tmp_path, capsys):
                       "--lags", "0.1", "0.15", "0.2"])
     assert stop.value.code == 2
     assert capsys.readouterr().err.strip().splitlines()[-1].endswith(f"{missing}: no such file")
+
+
+@pytest.mark.slow
+def test_tool_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
+    # A healthy log of the real 3-DOF (plant lag 0.15 s, the FDI told 0.18 s), exported
+    # as a vehicle's logger would give it, then scanned. It must be long enough for NS-AID
+    # to converge: armed from 100 s of a 400 s log, the pitch channel's least error is
+    # at 0.10 s and the tool says 0.114 s; armed from 600 s of 1800 s it says 0.144 s.
+    import dataclasses
+
+    from fdi_drake.app.cli import main as cli
+    from fdi_drake.config.scenario import load_scenario, scenario_to_yaml
+
+    study = load_scenario(SCENARIO)
+    healthy = dataclasses.replace(study, duration=1800.0)   # armed from 600 s
+    scenario = tmp_path / "healthy.yaml"
+    scenario.write_text(scenario_to_yaml(healthy))
+    run, log = tmp_path / "run", tmp_path / "healthy.csv"
+    assert cli(["run", str(scenario), "--seed", "1001", "--without-faults", "--quiet",
+                "--out", str(run)]) == 0
+    assert cli(["export", str(run / "logs.npz"), "--scenario", str(scenario),
+                "--out", str(log)]) == 0
+    capsys.readouterr()
+    _tool().main([str(scenario), "--logs", str(log), "--lags", "0.10", "0.15", "0.20"])
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0] == "lag (s) | velocity error rms per channel | score"
+    assert lines[2].endswith("| 3.000")         # 0.15 s: every channel's least error
+    lag = float(lines[-1].removeprefix("identified lag: ").removesuffix(" s"))
+    assert abs(lag - 0.15) < 0.03
