@@ -35,11 +35,13 @@ docs-paper: run
 	cp results/paper_3dof/velocity_errors.png results/paper_3dof/parameter_estimates.png \
 		results/paper_3dof/isolation_flags.png docs/
 
+# The tests on every core (pytest-xdist), a test file's tests on one worker (its
+# module fixtures computed once).
 test: venv
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n auto --dist loadfile
 
 test-fast: venv
-	$(PY) -m pytest -q -m "not slow"
+	$(PY) -m pytest -q -n auto --dist loadfile -m "not slow"
 
 # The documentation site (mkdocs.yml: docs/ with the Material theme and the API reference
 # from the docstrings) into site/ (gitignored); --strict fails on any warning: a broken

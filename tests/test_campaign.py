@@ -380,28 +380,43 @@ def test_real_campaign_in_two_workers():
         assert {**fast, "method": "exhaustive"} == exhaustive
 
 
+#: Every CAMPAIGN_STRIDE-th case of the committed paper campaign is re-simulated by the
+#: test below (6 of 42: both factors, every block); `make isolability` re-makes them all.
+CAMPAIGN_STRIDE = 7
+
+
 @pytest.mark.slow
 def test_paper_campaign_every_single_fault_is_isolated_and_docs_are_current():
-    # Issue 3, item 3, in full: each of the 21 non-zero parameters x 0.7 and x 1.3 at
-    # 1200 s of the 3600 s paper run. relative+gate isolates every one by the end of the
-    # run and never reports a wrong set; and the table committed in docs/isolability/ (and
-    # quoted in the README) is what the campaign gives today (wall times aside).
+    # Issue 3, item 3: each of the 21 non-zero parameters x 0.7 and x 1.3 at 1200 s of the
+    # 3600 s paper run. In the table committed in docs/isolability/ (and quoted in the
+    # docs) relative+gate isolates every one by the end of the run and never reports a
+    # wrong set; a sixth of its cases, re-simulated, give their committed rows exactly
+    # (wall times aside). The whole campaign takes 42 runs of 3600 s: too long for the
+    # test suite (about 5 min on 2 free cores), so the rows of the other cases rest on
+    # the same code re-made by `make isolability`.
     committed = json.loads((ROOT / "docs" / "isolability" / "campaign.json").read_text())
     settings = committed["settings"]
     scenario = load_scenario(ROOT / settings["scenario_file"])
     cases = campaign_cases(scenario, settings["parameters"], settings["factors"],
                            settings["fault_time"])
     assert len(cases) == 42 and set(settings["parameters"]) == set(default_parameters(scenario))
-    rows = run_campaign(scenario, cases, settings["methods"], workers=2)
-    for row in rows:
+    methods = settings["methods"]
+    assert [(r["parameter"], r["factor"], r["method"]) for r in committed["rows"]] == [
+        (c.parameter, c.factor, m) for c in cases for m in methods]
+    for row in committed["rows"]:
         if row["method"] == "relative+gate":
             assert row["isolated"] and row["final_correct"], row
             assert row["wrong_reports"] == 0, row
+    checked = cases[::CAMPAIGN_STRIDE]
+    assert {c.factor for c in checked} == set(settings["factors"])
+    rows = run_campaign(scenario, checked, methods, workers=2)
 
     def decisive(row):
         return {k: v for k, v in row.items() if k != "wall_time_s"}
 
-    assert [decisive(r) for r in rows] == [decisive(r) for r in committed["rows"]]
+    expected = [r for i, c in enumerate(cases) if i % CAMPAIGN_STRIDE == 0
+                for r in committed["rows"][i * len(methods):(i + 1) * len(methods)]]
+    assert [decisive(r) for r in rows] == [decisive(r) for r in expected]
 
 
 # ----------------------------------------------------------------------- command line

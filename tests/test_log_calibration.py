@@ -163,7 +163,16 @@ def test_calibration_from_the_runs_logs_equals_the_simulated_calibration(tmp_pat
     given = tmp_path / "given"
     assert main(["calibrate", str(source), "--logs", str(csv), str(other_npz), "--nominal",
                  "given", "--workers", "1", "--quiet", "--out", str(given)]) == 0
-    assert capsys.readouterr().err == ""
+    # Armed at 100 s for speed, before the estimates settle (370 s on the CSV's run): the
+    # one line --quiet still prints.
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 1 and err[0].startswith(
+        f"fdi-drake: warning: detection.arm_time 100 s is before the estimate settled on "
+        f"{csv} (370 s: ")
+    assert err[0].endswith("arm later (e.g. arm_time: 400) and calibrate again")
+    assert json.loads((given / "calibration.json").read_text())["estimate_settled_s"] == {
+        str(csv): 370.0, str(other_npz): sim_numbers["estimate_settled_s"]["1002"]}
+    assert sim_numbers["estimate_settled_s"]["1001"] == 370.0  # the same run, simulated
     fragment = yaml.safe_load((given / "calibration.yaml").read_text())
     assert set(fragment) == {"detection", "isolation"}
     assert fragment == simulated
