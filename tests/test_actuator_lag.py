@@ -1,12 +1,12 @@
 """The thrusters' lag identified from the velocity error of healthy logs (the numpy module;
-the tool on a simulated healthy log, slow)."""
+`fdi-drake identify-lag` on a simulated healthy log, slow)."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from fdi_drake.app.cli import main as cli
 from fdi_drake.fdi.actuator_lag import identified_lag, lag_scores, velocity_error_power
 
 
@@ -69,42 +69,31 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = str(ROOT / "scenarios" / "paper_3dof_real.yaml")
 
 
-def _tool():
-    path = ROOT / "tools" / "identify_actuator_lag.py"
-    spec = importlib.util.spec_from_file_location("identify_actuator_lag", path)
-    tool = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(tool)
-    return tool
-
-
 @pytest.mark.parametrize("lags", [["0.1", "0.2"], ["0.2", "0.1", "0.3"], ["-0.1", "0.1", "0.2"],
                                   ["0.1", "nan", "0.3"]])
-def test_tool_refuses_bad_candidate_lags_with_exit_2(lags, capsys):
-    with pytest.raises(SystemExit) as stop:
-        _tool().main([SCENARIO, "--logs", "x.csv", "--lags", *lags])
-    assert stop.value.code == 2
+def test_command_refuses_bad_candidate_lags_with_exit_2(lags, capsys):
+    assert cli(["identify-lag", SCENARIO, "--logs", "x.csv", "--lags", *lags]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].endswith("--lags: at least 3 finite lags >= 0 s in increasing order")
+    assert err == ["fdi-drake: error: --lags: at least 3 finite lags >= 0 s in increasing "
+                   "order"]
 
 
-def test_tool_names_a_missing_log_with_exit_2(tmp_path, capsys):
+def test_command_names_a_missing_log_with_exit_2(tmp_path, capsys):
     missing = tmp_path / "none.csv"
-    with pytest.raises(SystemExit) as stop:
-        _tool().main([SCENARIO, "--logs", str(missing),
-                      "--lags", "0.1", "0.15", "0.2"])
-    assert stop.value.code == 2
-    assert capsys.readouterr().err.strip().splitlines()[-1].endswith(f"{missing}: no such file")
+    assert cli(["identify-lag", SCENARIO, "--logs", str(missing),
+                "--lags", "0.1", "0.15", "0.2"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].endswith(f"{missing}: no such file")
 
 
 @pytest.mark.slow
-def test_tool_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
+def test_command_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
     # A healthy log of the real 3-DOF (plant lag 0.15 s, the FDI told 0.18 s), exported
     # as a vehicle's logger would give it, then scanned. It must be long enough for NS-AID
     # to converge: armed from 100 s of a 400 s log, the pitch channel's least error is
     # at 0.10 s and the tool says 0.114 s; armed from 600 s of 1800 s it says 0.144 s.
     import dataclasses
 
-    from fdi_drake.app.cli import main as cli
     from fdi_drake.config.scenario import load_scenario, scenario_to_yaml
 
     study = load_scenario(SCENARIO)
@@ -117,8 +106,11 @@ def test_tool_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
     assert cli(["export", str(run / "logs.npz"), "--scenario", str(scenario),
                 "--out", str(log)]) == 0
     capsys.readouterr()
-    _tool().main([str(scenario), "--logs", str(log), "--lags", "0.10", "0.15", "0.20"])
-    lines = capsys.readouterr().out.strip().splitlines()
+    assert cli(["identify-lag", str(scenario), "--logs", str(log), "--lags", "0.10", "0.15",
+                "0.20", "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ""
+    lines = captured.out.strip().splitlines()
     assert lines[0] == "lag (s) | velocity error rms per channel | score"
     assert lines[2].endswith("| 3.000")         # 0.15 s: every channel's least error
     lag = float(lines[-1].removeprefix("identified lag: ").removesuffix(" s"))

@@ -217,6 +217,50 @@ def cmd_explain(args):
     return 0
 
 
+def cmd_identify_lag(args):
+    """The candidate lags' velocity errors and the identified lag (``lag_identification``),
+    on stdout; progress on stderr."""
+    import math
+
+    import numpy as np
+
+    from ..fdi.actuator_lag import identified_lag, lag_scores
+
+    scenario = load_scenario(args.scenario)
+    lags = [_number(v, "--lags") for v in args.lags]
+    if len(lags) < 3 or any(not math.isfinite(v) or v < 0 for v in lags) \
+            or any(b <= a for a, b in zip(lags, lags[1:])):
+        raise UsageError("--lags: at least 3 finite lags >= 0 s in increasing order")
+    logs = [_read_log(path, scenario) for path in args.logs]
+    arm = scenario.detection.arm_time
+    for log in logs:
+        if log.duration <= arm:
+            raise UsageError(f"{log.source}: {log.duration:g} s long, it does not reach "
+                             f"detection.arm_time = {arm:g} s: nothing of it is armed")
+    from . import lag_identification  # Drake loads here, after the checks
+
+    def progress(lag, log):
+        if not args.quiet:
+            print(f"fdi-drake: lag {lag:g} s: replaying {log.source}", file=sys.stderr)
+
+    try:
+        powers = lag_identification.armed_powers(scenario, logs, lags, progress)
+    except lag_identification.LagScanError as e:
+        print(f"fdi-drake: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    print("lag (s) | velocity error rms per channel | score")
+    for lag, power, score in zip(lags, powers, lag_scores(powers)):
+        print(f"{lag:7.3f} | " + " ".join(f"{v:.5f}" for v in np.sqrt(power))
+              + f" | {score:.3f}")
+    try:
+        lag = identified_lag(lags, powers)
+    except ValueError as e:
+        print(f"fdi-drake: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    print(f"identified lag: {lag:.3f} s")
+    return 0
+
+
 def cmd_models(args):
     """One line per model: its name, where it comes from, nq nv nu and its number of
     parameters (or why it does not load)."""
@@ -718,6 +762,18 @@ def make_parser():
     explain.add_argument("--json", action="store_true",
                          help="print the counts as JSON instead of the table")
     explain.set_defaults(func=cmd_explain)
+    lag = sub.add_parser("identify-lag", help="the thrusters' lag from healthy logs: the "
+                                              "candidate under which NS-AID's velocity "
+                                              "error is least")
+    lag.add_argument("scenario", help="the vehicle's scenario (its model and actuator:)")
+    lag.add_argument("--logs", nargs="+", required=True, metavar="LOG",
+                     help="healthy logs (CSV or a run's logs.npz), each reaching "
+                          "detection.arm_time")
+    lag.add_argument("--lags", nargs="+", required=True, metavar="S",
+                     help="candidate lags, s, increasing (at least 3; the least error must "
+                          "not be at an end)")
+    lag.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    lag.set_defaults(func=cmd_identify_lag)
     models = sub.add_parser("models", help="the models a scenario can name: built-in, "
                                            "from installed packages, or package.module:NAME")
     models.add_argument("names", nargs="*", metavar="MODEL",

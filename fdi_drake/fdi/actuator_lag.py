@@ -11,7 +11,7 @@ The lag shows in the healthy logs: a told lag e s off leaves a thrust error of a
 e x d(thrust)/dt that no parameter follows, so NS-AID's velocity error dv grows with e.
 Near the plant's lag tau_0 each channel's mean square is sigma_c^2 + k_c^2 (tau - tau_0)^2
 (sensor noise plus the lag error): quadratic in the told lag tau. Replay the logs with a
-few candidate lags (`tools/identify_actuator_lag.py`), make each channel unit-free by
+few candidate lags (`fdi-drake identify-lag`, ``fdi_drake.app.lag_identification``), make each channel unit-free by
 dividing by its smallest mean square over the candidates, sum the channels, and take the
 vertex of the parabola through the least sum and its two neighbours.
 """
