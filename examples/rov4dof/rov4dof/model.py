@@ -259,7 +259,7 @@ def _nsaid_rates(gains, v, xi, vhat, theta_hat):
     """base.reference_nsaid_rates for this structure: vhat_dot = M^-1 (force) - alpha dv;
     m_ii' = gamma_M w_i (psi1_i v_i + psi2_i dv_i), psi1 = A(v)^T dv, psi2 = vhat_dot +
     alpha dv; dl_i' = gamma_Dl w_i v_i dv_i, dq_i' = gamma_Dq w_i |v_i| v_i dv_i,
-    (W - B)' = -gamma_G dv_z, a_ij' = -gamma_a w_ij xi_j dv_i."""
+    (W - B)' = -gamma_G w_G dv_z, a_ij' = -gamma_a w_ij xi_j dv_i (w: GAIN_WEIGHTS)."""
     alpha, g_m, g_dl, g_dq, g_g, g_a = gains
     dv = [vhat[i] - v[i] for i in range(4)]
     psi2 = _acceleration(theta_hat, v, xi, v)
@@ -271,7 +271,7 @@ def _nsaid_rates(gains, v, xi, vhat, theta_hat):
     rates += [g_m * w[i] * (psi1[i] * v[i] + psi2[i] * dv[i]) for i in range(4)]
     rates += [g_dl * w[4 + i] * v[i] * dv[i] for i in range(4)]
     rates += [g_dq * w[8 + i] * abs(v[i]) * v[i] * dv[i] for i in range(4)]
-    rates += [-g_g * dv[2]]
+    rates += [-g_g * w[12] * dv[2]]
     rates += [-g_a * w[13 + 4 * i + j] * xi[j] * dv[i] for i in range(4) for j in range(4)]
     return rates
 
