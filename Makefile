@@ -35,13 +35,13 @@ docs-paper: run
 	cp results/paper_3dof/velocity_errors.png results/paper_3dof/parameter_estimates.png \
 		results/paper_3dof/isolation_flags.png docs/
 
-# The tests on every core (pytest-xdist), a test file's tests on one worker (its
-# module fixtures computed once).
+# The tests on every core (pytest-xdist; worksteal: a worker that runs out takes tests
+# from the other, so one long file does not leave a core idle at the end).
 test: venv
-	$(PY) -m pytest -q -n auto --dist loadfile
+	$(PY) -m pytest -q -n auto --dist worksteal
 
 test-fast: venv
-	$(PY) -m pytest -q -n auto --dist loadfile -m "not slow"
+	$(PY) -m pytest -q -n auto --dist worksteal -m "not slow"
 
 # The documentation site (mkdocs.yml: docs/ with the Material theme and the API reference
 # from the docstrings) into site/ (gitignored); --strict fails on any warning: a broken

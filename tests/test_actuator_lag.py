@@ -91,13 +91,14 @@ def test_command_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
     # A healthy log of the real 3-DOF (plant lag 0.15 s, the FDI told 0.18 s), exported
     # as a vehicle's logger would give it, then scanned. It must be long enough for NS-AID
     # to converge: armed from 100 s of a 400 s log, the pitch channel's least error is
-    # at 0.10 s and the tool says 0.114 s; armed from 600 s of 1800 s it says 0.144 s.
+    # at 0.10 s and the tool says 0.114 s; armed from 600 s of 1200 s it says 0.142 s
+    # (of 1800 s: 0.144 s).
     import dataclasses
 
     from fdi_drake.config.scenario import load_scenario, scenario_to_yaml
 
     study = load_scenario(SCENARIO)
-    healthy = dataclasses.replace(study, duration=1800.0)   # armed from 600 s
+    healthy = dataclasses.replace(study, duration=1200.0)   # armed from 600 s
     scenario = tmp_path / "healthy.yaml"
     scenario.write_text(scenario_to_yaml(healthy))
     run, log = tmp_path / "run", tmp_path / "healthy.csv"

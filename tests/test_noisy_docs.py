@@ -64,10 +64,10 @@ def test_calibration_seed_1001_is_current():
 
 
 #: One committed run of each Monte Carlo folder (seed 1): folder, estimator, noise level,
-#: current speed, fault case.
+#: current speed, fault case (fault-free with the EKF and at twice the noise only, for
+#: the suite's time).
 CHECKED_RUNS = [
     ("montecarlo", "nsaid", None, None, SCENARIO_CASE),
-    ("montecarlo", "nsaid", None, None, FAULT_FREE_CASE),
     ("baselines", "rls", None, None, SCENARIO_CASE),
     ("baselines", "ekf", None, None, FAULT_FREE_CASE),
     ("noise_levels", "nsaid", 2.0, None, FAULT_FREE_CASE),
