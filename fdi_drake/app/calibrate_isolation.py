@@ -23,7 +23,6 @@ and largest deviations).
 import dataclasses
 import math
 import time
-from pathlib import Path
 
 import numpy as np
 import yaml
@@ -35,6 +34,7 @@ from ..fdi.isolation_report import thin_for_replay
 from ..fdi.metrics import changed_parameters
 from ..fdi.other_fault_calibration import evaluation_deviations, thruster_components
 from .engine import run_tasks
+from .montecarlo import read_case_list
 from .output import json_text, staged_folder
 
 FAULT_FREE = "fault-free"
@@ -92,30 +92,10 @@ def load_cases(path, scenario) -> dict:
     duration: s, default the scenario's). Mistakes raise ScenarioError naming the file
     and the case."""
     source = str(path)
-    try:
-        document = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ScenarioError("no such case file", source=source) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ScenarioError(f"cannot read case file: {e}", source=source) from None
-    except yaml.YAMLError as e:
-        raise ScenarioError(f"invalid YAML: {' '.join(str(e).split())}",
-                            source=source) from None
-    if not isinstance(document, list) or not document:
-        raise ScenarioError("expected a non-empty list of {name, faults, duration} cases",
-                            source=source)
     base = yaml.safe_load(scenario_to_yaml(scenario))
     cases = {FAULT_FREE: dataclasses.replace(scenario, faults=[])}
-    for i, item in enumerate(document):
-        where = f"cases[{i}]"
-        if not isinstance(item, dict) or set(item) - {"name", "faults", "duration"}:
-            raise ScenarioError("expected a mapping with keys name, faults and duration",
-                                source=source, field=where)
-        name = str(item.get("name", f"case {i + 1}"))
-        if name in cases:
-            raise ScenarioError(f"duplicate case name {name!r}" + (
-                " (the fault-free run is always made)" if name == FAULT_FREE else ""),
-                source=source, field=f"{where}.name")
+    for where, name, item in read_case_list(path, "case", ("name", "faults", "duration"),
+                                            reserved=FAULT_FREE):
         if not item.get("faults"):
             raise ScenarioError("a case needs faults (the fault-free run is always made)",
                                 source=source, field=f"{where}.faults")

@@ -158,34 +158,49 @@ def default_fault_cases(scenario: Scenario, fault_free=False) -> list[FaultCase]
     return cases
 
 
+def read_case_list(path, kind, keys, reserved=None):
+    """The items of a YAML case file (a non-empty list of mappings with some of `keys`,
+    "name" first) as (where, name, item) triples: ``cases[i]``, the item's name (default
+    ``case i+1``), the mapping. `kind` names the file in messages ("fault-case"); a name
+    may not repeat, nor be `reserved` (a name the caller always adds itself). Mistakes
+    raise ScenarioError naming the file and the case."""
+    source = str(path)
+    try:
+        document = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ScenarioError(f"no such {kind} file", source=source) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ScenarioError(f"cannot read {kind} file: {e}", source=source) from None
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"invalid YAML: {' '.join(str(e).split())}",
+                            source=source) from None
+    if not isinstance(document, list) or not document:
+        raise ScenarioError(f"expected a non-empty list of {{{', '.join(keys)}}} cases",
+                            source=source)
+    listed = ", ".join(keys[:-1]) + " and " + keys[-1]
+    items, names = [], set()
+    for i, item in enumerate(document):
+        where = f"cases[{i}]"
+        if not isinstance(item, dict) or set(item) - set(keys):
+            raise ScenarioError(f"expected a mapping with keys {listed}", source=source,
+                                field=where)
+        name = str(item.get("name", f"case {i + 1}"))
+        if name in names or name == reserved:
+            raise ScenarioError(f"duplicate case name {name!r}" + (
+                f" (the {reserved} run is always made)" if name == reserved else ""),
+                source=source, field=f"{where}.name")
+        names.add(name)
+        items.append((where, name, item))
+    return items
+
+
 def load_fault_cases(path, scenario: Scenario) -> list[FaultCase]:
     """Fault cases from a YAML file: a list of ``{name: ..., faults: [...]}``, each fault
     as in a scenario's ``faults`` (``faults: []`` is a fault-free case). Mistakes raise
     ScenarioError naming the file and the case."""
     source = str(path)
-    try:
-        document = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ScenarioError("no such fault-case file", source=source) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ScenarioError(f"cannot read fault-case file: {e}", source=source) from None
-    except yaml.YAMLError as e:
-        raise ScenarioError(f"invalid YAML: {' '.join(str(e).split())}",
-                            source=source) from None
-    if not isinstance(document, list) or not document:
-        raise ScenarioError("expected a non-empty list of {name, faults} cases",
-                            source=source)
-    cases, names = [], set()
-    for i, item in enumerate(document):
-        where = f"cases[{i}]"
-        if not isinstance(item, dict) or set(item) - {"name", "faults"}:
-            raise ScenarioError("expected a mapping with keys name and faults",
-                                source=source, field=where)
-        name = str(item.get("name", f"case {i + 1}"))
-        if name in names:
-            raise ScenarioError(f"duplicate case name {name!r}", source=source,
-                                field=f"{where}.name")
-        names.add(name)
+    cases = []
+    for where, name, item in read_case_list(path, "fault-case", ("name", "faults")):
         text = yaml.safe_dump({"duration": scenario.duration,
                                "faults": item.get("faults") or []})
         faults = load_scenario_text(text, f"{source}: {where}").faults
