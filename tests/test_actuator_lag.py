@@ -86,6 +86,38 @@ def test_command_names_a_missing_log_with_exit_2(tmp_path, capsys):
     assert len(err) == 1 and err[0].endswith(f"{missing}: no such file")
 
 
+def test_command_refuses_a_fragment_in_a_missing_folder_before_reading_logs(tmp_path, capsys):
+    fragment = tmp_path / "no" / "lag.yaml"
+    assert cli(["identify-lag", SCENARIO, "--logs", "x.csv", "--lags", "0.1", "0.15",
+                "0.2", "--fragment", str(fragment)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"fdi-drake: error: --fragment {fragment}: its folder does not exist"]
+    assert not (tmp_path / "no").exists()
+
+
+def test_fragment_tells_the_scenario_the_lag_and_keeps_the_scan(tmp_path):
+    import yaml
+
+    from fdi_drake.app.calibration import merge_fragment
+    from fdi_drake.app.lag_identification import write_fragment
+    from fdi_drake.config.scenario import load_scenario
+
+    lags = [0.10, 0.14, 0.18]
+    powers = [[4e-4, 9e-4], [1e-4, 1e-4], [2e-4, 3e-4]]
+    path = tmp_path / "lag.yaml"
+    write_fragment(path, 0.14666, lags, powers, ["a.csv", "b.csv"])
+    text = path.read_text()
+    assert yaml.safe_load(text) == {"actuator": {"time_constant": [0.147]}}
+    # scores: [4 + 9, 1 + 1, 2 + 3]; the rms per channel: sqrt of the mean squares
+    assert "#   0.100: 0.02000 0.03000 | 13.000" in text
+    assert "#   0.140: 0.01000 0.01000 | 2.000" in text
+    assert "from 2 healthy log(s): a.csv, b.csv" in text
+    merged = merge_fragment(load_scenario(SCENARIO), yaml.safe_load(text), str(path))
+    assert merged.actuator.time_constant == [0.147]
+    assert merged.actuator.asymmetric            # the section's other keys stay
+    assert [p.name for p in tmp_path.iterdir()] == ["lag.yaml"]   # no staging file left
+
+
 @pytest.mark.slow
 def test_command_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
     # A healthy log of the real 3-DOF (plant lag 0.15 s, the FDI told 0.18 s), exported
@@ -107,8 +139,9 @@ def test_command_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
     assert cli(["export", str(run / "logs.npz"), "--scenario", str(scenario),
                 "--out", str(log)]) == 0
     capsys.readouterr()
+    fragment = tmp_path / "lag.yaml"
     assert cli(["identify-lag", str(scenario), "--logs", str(log), "--lags", "0.10", "0.15",
-                "0.20", "--quiet"]) == 0
+                "0.20", "--quiet", "--fragment", str(fragment)]) == 0
     captured = capsys.readouterr()
     assert captured.err == ""
     lines = captured.out.strip().splitlines()
@@ -116,3 +149,5 @@ def test_command_finds_the_plant_lag_in_a_healthy_log(tmp_path, capsys):
     assert lines[2].endswith("| 3.000")         # 0.15 s: every channel's least error
     lag = float(lines[-1].removeprefix("identified lag: ").removesuffix(" s"))
     assert abs(lag - 0.15) < 0.03
+    import yaml
+    assert yaml.safe_load(fragment.read_text()) == {"actuator": {"time_constant": [lag]}}

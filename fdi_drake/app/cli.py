@@ -231,6 +231,8 @@ def cmd_identify_lag(args):
     if len(lags) < 3 or any(not math.isfinite(v) or v < 0 for v in lags) \
             or any(b <= a for a, b in zip(lags, lags[1:])):
         raise UsageError("--lags: at least 3 finite lags >= 0 s in increasing order")
+    if args.fragment and not Path(args.fragment).resolve().parent.is_dir():
+        raise UsageError(f"--fragment {args.fragment}: its folder does not exist")
     logs = [_read_log(path, scenario) for path in args.logs]
     arm = scenario.detection.arm_time
     for log in logs:
@@ -258,6 +260,10 @@ def cmd_identify_lag(args):
         print(f"fdi-drake: {e}", file=sys.stderr)
         return EXIT_FAILED
     print(f"identified lag: {lag:.3f} s")
+    if args.fragment:
+        lag_identification.write_fragment(args.fragment, lag, lags, powers, args.logs)
+        if not args.quiet:
+            print(f"fdi-drake: wrote {args.fragment}", file=sys.stderr)
     return 0
 
 
@@ -772,6 +778,9 @@ def make_parser():
     lag.add_argument("--lags", nargs="+", required=True, metavar="S",
                      help="candidate lags, s, increasing (at least 3; the least error must "
                           "not be at an end)")
+    lag.add_argument("--fragment", metavar="FILE",
+                     help="also write the scenario fragment `actuator: {time_constant: "
+                          "[LAG]}` to FILE (its folder must exist)")
     lag.add_argument("--quiet", action="store_true", help="no progress on stderr")
     lag.set_defaults(func=cmd_identify_lag)
     models = sub.add_parser("models", help="the models a scenario can name: built-in, "

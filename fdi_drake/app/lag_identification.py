@@ -12,11 +12,14 @@ calibrate on the same logs. One replay at a time, in this process.
 """
 
 import dataclasses
+import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
 from ..config.scenario import Scenario
-from ..fdi.actuator_lag import velocity_error_power
+from ..fdi.actuator_lag import lag_scores, velocity_error_power
 
 
 class LagScanError(Exception):
@@ -53,3 +56,31 @@ def armed_powers(scenario: Scenario, logs, lags, progress=None):
                 result.logs.close()
         rows.append(sums / count)
     return np.array(rows)
+
+
+def fragment_text(lag, lags, powers, sources) -> str:
+    """The scenario fragment that tells the FDI the identified lag, with the scan behind
+    it as comments (what ``calibrate``'s fragments carry)."""
+    lines = [f"# fdi-drake identify-lag: the thrusters' lag from {len(sources)} healthy "
+             f"log(s): {', '.join(str(s) for s in sources)}",
+             "# candidate lag (s): velocity error rms per channel | score (each channel over its least, summed)"]
+    for candidate, power, score in zip(lags, powers, lag_scores(powers)):
+        lines.append(f"#   {candidate:.3f}: " + " ".join(f"{v:.5f}" for v in np.sqrt(power))
+                     + f" | {score:.3f}")
+    lines += ["# paste into the scenario (or merge: calibration.merge_fragment):",
+              "actuator:", f"  time_constant: [{lag:.3f}]", ""]
+    return "\n".join(lines)
+
+
+def write_fragment(path, lag, lags, powers, sources):
+    """`fragment_text` into `path`, whole or not at all (a temporary file beside it,
+    renamed)."""
+    path = Path(path)
+    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.resolve().parent)
+    try:
+        with os.fdopen(handle, "w") as f:
+            f.write(fragment_text(lag, lags, powers, sources))
+        os.replace(staging, path)
+    finally:
+        if os.path.exists(staging):
+            os.unlink(staging)
