@@ -70,6 +70,7 @@ def test_fragment_normalises_each_channel_and_keeps_a_margin():
     np.testing.assert_allclose(d["nominal_error_scale"], scale_n, rtol=0.03)
     for signal in calibration.SIGNALS:
         s = numbers[signal]
+        assert list(s["held_out_ratio"]) == [str(r["seed"]) for r in runs]
         assert s["threshold"] >= calibration.MARGIN * s["largest"]
         assert s["largest"] == max(s["run_maxima"])
         assert d[f"{signal}_threshold"] == pytest.approx(s["threshold"], rel=1e-3)
@@ -77,6 +78,21 @@ def test_fragment_normalises_each_channel_and_keeps_a_margin():
     assert pasted.statistic == "cusum" and pasted.velocity_error_scale == d["velocity_error_scale"]
     with pytest.raises(calibration.CalibrationError, match="false_alarms_per_hour"):
         calibration.calibration_fragment(scenario, runs, 1.5)
+
+
+def test_held_out_ratio_is_each_runs_largest_over_the_threshold_of_the_others():
+    # three runs of block maxima; run 2 holds an excursion the other two never show
+    blocks = [[1.0, 2.0, 1.5], [1.2, 1.8, 1.1], [1.0, 9.0, 1.4]]
+    largest = [2.0, 1.8, 9.0]
+    ratios = calibration.held_out_ratios(blocks, largest, 300.0, 0.05)
+    for i, ratio in enumerate(ratios):
+        others = [m for j, run in enumerate(blocks) if j != i for m in run]
+        fitted = calibration.rate_threshold(others, 300.0, 0.05)
+        margin = calibration.MARGIN * max(x for j, x in enumerate(largest) if j != i)
+        assert ratio == pytest.approx(largest[i] / max(fitted, margin))
+    assert ratios[2] > 1.0 > max(ratios[:2])   # only the run with the excursion crosses
+    # a run whose others give fewer than 2 block maxima cannot be held out
+    assert calibration.held_out_ratios([[1.0], [2.0]], [1.0, 2.0], 300.0, 0.05) == [None, None]
 
 
 def test_calibrate_reaches_its_target_on_held_out_seeds(tmp_path, capsys):

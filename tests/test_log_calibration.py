@@ -129,6 +129,20 @@ def test_the_statement_says_what_the_hours_show_and_what_is_extrapolated():
     assert "extrapolation" not in high
 
 
+def test_the_held_out_statement_names_the_logs_that_crossed():
+    numbers = {"velocity_error": {"held_out_ratio": {"a.csv": 0.5, "b.csv": 0.81}},
+               "nominal_error": {"held_out_ratio": {"a.csv": 1.7, "b.csv": 0.4}}}
+    line = log_calibration.held_out_statement(numbers)
+    assert line.startswith("held out, each log's largest value over the threshold from "
+                           "the others: velocity_error up to 0.81 x; nominal_error up to "
+                           "1.7 x (crossed by 1 of 2: a.csv)")
+    assert "do not pin the statistic's tail" in line
+    quiet = {"velocity_error": {"held_out_ratio": {"a.csv": 0.5}},
+             "nominal_error": {"held_out_ratio": {"a.csv": None}}}
+    line = log_calibration.held_out_statement(quiet)
+    assert line.endswith("velocity_error up to 0.5 x; nominal_error: no log can be held out")
+
+
 def _fault_free_runs(scenario, seeds, folder):
     """Fault-free runs as ``calibration.run_calibration``'s workers make them (the same
     `calibration_scenario` and `calibration_logs`), each also written as a run's logs.npz."""

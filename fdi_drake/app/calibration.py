@@ -167,6 +167,33 @@ def rate_threshold(block_maxima, block_s, false_alarms_per_hour):
     return mu_hour - beta * math.log(-math.log1p(-false_alarms_per_hour))
 
 
+def signal_threshold(block_maxima, largest, block_s, false_alarms_per_hour):
+    """(threshold, its source): the Gumbel fit's level for the rate, at least MARGIN x the
+    largest value seen (`largest`)."""
+    fitted = rate_threshold(block_maxima, block_s, false_alarms_per_hour)
+    if fitted >= MARGIN * largest:
+        return fitted, "gumbel fit"
+    return MARGIN * largest, f"{MARGIN:g} x largest"
+
+
+def held_out_ratios(block_maxima_per_run, largest_per_run, block_s, false_alarms_per_hour):
+    """Per run: its largest value over the threshold the other runs give
+    (`signal_threshold`), or None where the others give fewer than 2 block maxima or a
+    threshold <= 0. A ratio at or above 1 is a false alarm the calibration did not see
+    coming: its runs do not yet pin the statistic's tail."""
+    ratios = []
+    for i, largest in enumerate(largest_per_run):
+        others = [m for j, run in enumerate(block_maxima_per_run) if j != i for m in run]
+        other_largest = [x for j, x in enumerate(largest_per_run) if j != i]
+        if len(others) < 2 or not other_largest:
+            ratios.append(None)
+            continue
+        threshold, _ = signal_threshold(others, max(other_largest), block_s,
+                                        false_alarms_per_hour)
+        ratios.append(float(largest / threshold) if threshold > 0.0 else None)
+    return ratios
+
+
 def _armed(run, arm_time):
     return np.asarray(run["times"]) >= arm_time
 
@@ -230,6 +257,7 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     block = min(BLOCK_S, max(armed_s))
     maxima = {s: [] for s in SIGNALS}
     run_maxima = {s: [] for s in SIGNALS}
+    run_block_maxima = {s: [] for s in SIGNALS}   # per run, for the held-out check
     for run, run_armed_s in zip(runs, armed_s):
         times = np.asarray(run["times"])
         values = replay_statistic(statistic, times, run["dv"], run["dv_nominal"], d.arm_time)
@@ -241,10 +269,10 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         for j, signal in enumerate(SIGNALS):
             armed_values = values[armed, j]
             run_maxima[signal].append(float(armed_values.max()))
-            for b in range(per_block):
-                in_block = armed_values[block_index == b]
-                if len(in_block):
-                    maxima[signal].append(float(in_block.max()))
+            own = [float(armed_values[block_index == b].max()) for b in range(per_block)
+                   if np.any(block_index == b)]
+            maxima[signal] += own
+            run_block_maxima[signal].append(own)
     if not run_maxima[SIGNALS[0]]:
         stopped = "; ".join(f"{_run_name(r)}: {r['error']}" for r in runs if r.get("error"))
         raise CalibrationError("detection.arm_time", "every calibration run stopped before "
@@ -263,18 +291,22 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         "velocity_error_scale": v_scale, "nominal_error_scale": n_scale,
         "stopped_early": {_run_key(r): r["error"] for r in runs if r.get("error")}})
     thresholds = {}
+    used = [_run_key(r) for r in runs if _armed(r, d.arm_time).any()]
     for signal in SIGNALS:
         largest = max(run_maxima[signal])
         mu, beta = gumbel_fit(maxima[signal])
         fitted = rate_threshold(maxima[signal], block, false_alarms_per_hour)
-        thresholds[signal] = max(fitted, MARGIN * largest)
-        source = "gumbel fit" if fitted >= MARGIN * largest else f"{MARGIN:g} x largest"
+        thresholds[signal], source = signal_threshold(maxima[signal], largest, block,
+                                                      false_alarms_per_hour)
         if thresholds[signal] <= 0.0:
             thresholds[signal], source = never_above_zero_threshold(d, signal)
+        held_out = held_out_ratios(run_block_maxima[signal], run_maxima[signal], block,
+                                   false_alarms_per_hour)
         numbers[signal] = {"largest": largest, "run_maxima": run_maxima[signal],
                            "gumbel_mu": mu, "gumbel_beta": beta,
                            "fitted_threshold": fitted, "threshold": thresholds[signal],
-                           "from": source}
+                           "from": source,
+                           "held_out_ratio": dict(zip(used, held_out))}
     detection = {"statistic": d.statistic,
                  "velocity_error_threshold": rounded(thresholds["velocity_error"]),
                  "nominal_error_threshold": rounded(thresholds["nominal_error"])}

@@ -709,6 +709,7 @@ def _calibrate_from_logs(args, scenario, out, rate):
               f"{numbers['velocity_error']['largest']:.4g}, "
               f"{numbers['nominal_error']['largest']:.4g})", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.support_statement(numbers)}", file=sys.stderr)
+        print(f"fdi-drake: {log_calibration.held_out_statement(numbers)}", file=sys.stderr)
         print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
     _warn_arm_time(numbers, scenario)

@@ -35,8 +35,9 @@ import numpy as np
 
 from ..fdi.healthy_model import CONFIDENCE, armed_mean, identified_nominal
 from ..fdi.healthy_model import supported_false_alarm_rate
-from .calibration import (BLOCK_S, MIN_BLOCKS, CalibrationError, calibration_fragment,
-                          calibration_logs, calibration_scenario, fit_lines, rounded)
+from .calibration import (BLOCK_S, MIN_BLOCKS, SIGNALS, CalibrationError,
+                          calibration_fragment, calibration_logs, calibration_scenario,
+                          fit_lines, rounded)
 from .engine import run_tasks
 from .recorded_log import LogError, check_sampled
 from ..config.scenario import Scenario, load_scenario_text, scenario_to_yaml, validate
@@ -188,6 +189,30 @@ def support_statement(numbers) -> str:
             "logs)")
 
 
+def held_out_statement(numbers) -> str:
+    """One line: each signal's worst held-out log (its largest value over the threshold
+    the other logs give, ``calibration.held_out_ratios``), and which logs crossed it."""
+    parts, crossed_any = [], False
+    for signal in SIGNALS:
+        ratios = {log: r for log, r in numbers[signal]["held_out_ratio"].items()
+                  if r is not None}
+        if not ratios:
+            parts.append(f"{signal}: no log can be held out")
+            continue
+        crossed = [log for log, r in ratios.items() if r >= 1.0]
+        crossed_any = crossed_any or bool(crossed)
+        part = f"{signal} up to {max(ratios.values()):.3g} x"
+        if crossed:
+            part += f" (crossed by {len(crossed)} of {len(ratios)}: {', '.join(crossed)})"
+        parts.append(part)
+    line = ("held out, each log's largest value over the threshold from the others: "
+            + "; ".join(parts))
+    if crossed_any:
+        line += (": the logs do not pin the statistic's tail; expect more false alarms "
+                 "than the target until more healthy logs are added")
+    return line
+
+
 def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     """The comment header of calibration.yaml for a calibration from logs."""
     n = numbers
@@ -209,5 +234,6 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
         lines.append("nominal: the scenario's (--nominal given)")
     lines += fit_lines(n)
     lines.append("what the data support: " + support_statement(n))
+    lines.append(held_out_statement(n))
     lines.append("paste into the scenario:")
     return "".join(f"# {line}\n" for line in lines)
