@@ -5,7 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
-from fdi_drake.fdi import isolation
+from fdi_drake.fdi import isolation, isolation_result, qsfi_exhaustive, qsfi_fast, qsfi_subsets
 from fdi_drake.fdi.isolation import (
     METHODS,
     IsolationResult,
@@ -227,13 +227,13 @@ def test_exhaustive_matches_reference_loop():
 
 
 def test_exhaustive_chunking_and_uncached_combinations(monkeypatch):
-    monkeypatch.setattr(isolation, "_CACHE_ENTRIES", 12)
+    monkeypatch.setattr(qsfi_exhaustive, "_CACHE_ENTRIES", 12)
     for n, k in [(6, 1), (7, 3), (9, 4), (5, 5), (8, 2)]:
-        chunks = list(isolation._combination_chunks(n, k, 5))
+        chunks = list(qsfi_exhaustive._combination_chunks(n, k, 5))
         assert all(c.shape[0] == k and 0 < c.shape[1] <= 5 for c in chunks)
         got = np.concatenate(chunks, axis=1).T
         np.testing.assert_array_equal(got, list(itertools.combinations(range(n), k)))
-    monkeypatch.setattr(isolation, "_CHUNK_ENTRIES", 7)
+    monkeypatch.setattr(qsfi_exhaustive, "_CHUNK_ENTRIES", 7)
     rng = np.random.default_rng(5)
     for _ in range(40):
         x, h, eps, k_max, _ = _random_case(rng, 6, 9, 4)
@@ -243,8 +243,8 @@ def test_exhaustive_chunking_and_uncached_combinations(monkeypatch):
 def _chunked(x, h, eps, k_max):
     """The numpy (chunked) form of exhaustive."""
     x, h = np.asarray(x, float), np.asarray(h, float)
-    problem = isolation._Problem(x, h, eps, np.abs(x).max(), np.abs(h).max())
-    return isolation._isolate_exhaustive_chunked(problem, k_max)
+    problem = qsfi_subsets._Problem(x, h, eps, np.abs(x).max(), np.abs(h).max())
+    return qsfi_exhaustive._isolate_exhaustive_chunked(problem, k_max)
 
 
 def test_compiled_exhaustive_equals_the_chunked_numpy_form():
@@ -347,8 +347,8 @@ def test_fast_matches_exhaustive_larger_noisy():
 @pytest.mark.parametrize("u_max, depth", [(2, 3), (10**6, 0)])
 def test_fast_exact_whatever_the_splitting(monkeypatch, u_max, depth):
     # Splitting arcs is only for speed: forcing it everywhere, or never, changes nothing.
-    monkeypatch.setattr(isolation, "_U_MAX", u_max)
-    monkeypatch.setattr(isolation, "_DEPTH", depth)
+    monkeypatch.setattr(qsfi_fast, "_U_MAX", u_max)
+    monkeypatch.setattr(qsfi_fast, "_DEPTH", depth)
     rng = np.random.default_rng(13)
     for _ in range(150):
         x, h, eps, k_max, _ = _random_case(rng, 3, 12, 4)
@@ -383,7 +383,7 @@ def test_relative_sees_small_parameter_fault(name):
 
 @pytest.mark.parametrize("scale", [0.01, 0.7, 3.7, 1e4, -2.3])
 def test_relative_no_fault_for_scaled_copy(scale):
-    assert isolate(PAPER_TRUE, scale * PAPER_TRUE, "relative") == isolation._no_fault(34)
+    assert isolate(PAPER_TRUE, scale * PAPER_TRUE, "relative") == isolation_result._no_fault(34)
 
 
 def test_relative_scale_invariant():
