@@ -1,5 +1,6 @@
-"""The package's layers: the Drake systems, the FDI math and the models never import the
-application (fdi_drake.app); the scenario schema they read lives in fdi_drake.config."""
+"""The package's layout: the Drake systems, the FDI math and the models never import the
+application (fdi_drake.app); the scenario schema they read lives in fdi_drake.config; no
+module is over 500 lines without a reason in its docstring."""
 
 import ast
 from pathlib import Path
@@ -38,3 +39,36 @@ def test_the_check_sees_relative_imports():
     # a relative import of the application, as diagram.py once had, is caught
     sample = PACKAGE / "systems" / "diagram.py"
     assert "fdi_drake.config.scenario" in imported_modules(sample)
+
+
+#: A module longer than this must say why in its docstring (issue 18, item 5).
+MAX_MODULE_LINES = 500
+
+
+def size_problem(source, name):
+    """Why `source` (a module's text) is too long, or None: over MAX_MODULE_LINES lines
+    with no docstring line starting "Size:" (the reason it is not split)."""
+    lines = len(source.splitlines())
+    if lines <= MAX_MODULE_LINES:
+        return None
+    docstring = ast.get_docstring(ast.parse(source)) or ""
+    if any(line.strip().startswith("Size:") for line in docstring.splitlines()):
+        return None
+    return f"{name}: {lines} lines, over {MAX_MODULE_LINES} without a 'Size:' reason in its docstring"
+
+
+def test_no_module_over_500_lines_without_a_size_reason():
+    problems = [size_problem(path.read_text(), str(path.relative_to(PACKAGE)))
+                for path in sorted(PACKAGE.rglob("*.py"))]
+    assert [p for p in problems if p] == []
+
+
+def test_the_size_check_reads_the_docstring():
+    body = "x = 1\n" * MAX_MODULE_LINES
+    assert size_problem('"""Short."""\n' + "x = 1\n" * (MAX_MODULE_LINES - 1), "m") is None
+    assert size_problem('"""Long."""\n' + body, "m") == (
+        f"m: {MAX_MODULE_LINES + 1} lines, over {MAX_MODULE_LINES} without a 'Size:' reason "
+        "in its docstring")
+    assert size_problem('"""Long.\n\nSize: one table, read whole.\n"""\n' + body, "m") is None
+    # a "Size:" in a comment or a later string is no reason
+    assert size_problem('"""Long."""\n# Size: no\n' + body, "m") is not None

@@ -1,4 +1,8 @@
-"""The command line: ``fdi-drake run SCENARIO.yaml --out DIR`` and friends."""
+"""The command line: ``fdi-drake run SCENARIO.yaml --out DIR`` and friends.
+
+Size: the parser and a handler per subcommand in one file; to be split into modules per
+command (issue 18, item 5).
+"""
 
 import argparse
 import dataclasses

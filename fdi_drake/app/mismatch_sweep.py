@@ -33,6 +33,9 @@ Each row then goes through what a user with that vehicle would do:
 Each step is one batch of tasks on the campaign engine (``engine.run_tasks``) over all
 rows, under one progress bar counting every run and log replay. :func:`write_sweep`
 writes rows.json, sweep.md and sweep.png.
+
+Size: the axes and their checks, the per-row calibration and runs, the table and figure
+in one file; to be split (issue 18, item 5).
 """
 
 import dataclasses

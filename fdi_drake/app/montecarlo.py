@@ -21,6 +21,9 @@ figures. Used by ``fdi-drake montecarlo`` and from Python::
 
     runs = run_montecarlo(scenario, seeds=5, estimators=("nsaid",), workers=2)
     write_montecarlo(summarize(runs, scenario), runs, "results/mc")
+
+Size: the settings checks, the runs, the summary, its table and figures in one file; to
+be split as campaign.py was (issue 18, item 5).
 """
 
 import dataclasses
