@@ -208,23 +208,28 @@ baselines-bluerov2: venv
 	$(COMPARE) table $(ROV_BASELINES_DOCS)/nsaid $(ROV_BASELINES_DOCS)/rls \
 		$(ROV_BASELINES_DOCS)/ekf --out $(ROV_BASELINES_DOCS)/metrics.md
 
-# "A real vehicle" (issue 16; README, "A plant that is not its model"): each study on a
-# plant with a 0.15 s thruster lag, 0.8 reverse thrust and a 0.2 m/s gusty current, the
-# FDI told a 0.18 s lag, asymmetric thrust, the water track, the scale held.
-# real-logs-X: the vehicle's healthy trial logs (fault-free runs of calibration seeds
-# 1001-1004, exported as the CSV a vehicle writes; results/ only). calibrate-real-X: the
-# calibration from those logs alone (fdi-drake calibrate --logs; the scenario with its
-# per-parameter tolerances emptied, as for the other calibrations): paste the fragment
-# (nominal, detection, isolation) into the scenario. montecarlo-real-X: evaluation seeds
-# 1..REAL_MC_SEEDS (20), with and without the study's faults.
+# "A real vehicle" (issue 16; docs/plant-mismatch.md): each study on a plant with a 0.15 s
+# thruster lag, 0.8 reverse thrust and a 0.2 m/s gusty current, the FDI with asymmetric
+# thrust, the water track, the scale held, and told a lag.
+# real-logs-X: the vehicle's healthy trial logs (fault-free runs of calibration seeds,
+# exported as the CSV a vehicle writes; results/ only). calibrate-real-X: from those logs
+# alone, the 3-DOF's thruster lag (fdi-drake identify-lag on the first log: lag.yaml, to
+# paste into the scenario's actuator:), then the calibration (fdi-drake calibrate --logs
+# on the scenario with that lag and its per-parameter tolerances emptied, as for the other
+# calibrations): paste the fragment (nominal, detection, isolation) into the scenario.
+# montecarlo-real-X: evaluation seeds 1..REAL_MC_SEEDS, with and without the study's
+# faults. The 3-DOF calibrates on 12 logs (10 h armed): on 4 (3.3 h) its nominal-error
+# threshold was crossed on 2 of 3 fault-free evaluation hours (docs/plant-mismatch.md).
 REAL_3DOF := scenarios/paper_3dof_real.yaml
 REAL_ROV := scenarios/bluerov2_heavy_real.yaml
-REAL_SEEDS := 1001 1002 1003 1004
+REAL_3DOF_SEEDS := 1001 1002 1003 1004 1005 1006 1007 1008 1009 1010 1011 1012
+REAL_ROV_SEEDS := 1001 1002 1003 1004
 REAL_MC_SEEDS := 20
+REAL_3DOF_LAGS := 0.10 0.14 0.18 0.22
 
 define real_logs
 	mkdir -p results/real/$(2)
-	for s in $(REAL_SEEDS); do \
+	for s in $(3); do \
 		$(FDI) run $(1) --seed $$s --without-faults --quiet \
 			--out results/real/$(2)/healthy_$$s && \
 		$(FDI) export results/real/$(2)/healthy_$$s/logs.npz --scenario $(1) \
@@ -232,28 +237,33 @@ define real_logs
 	done
 endef
 
+# $(4): fragments merged into the scenario before it is calibrated (the identified lag).
 define real_calibration
-	$(PY) tools/without_tolerances.py $(1) > results/real/$(2)/untuned.yaml
+	$(PY) tools/without_tolerances.py $(1) $(4) > results/real/$(2)/untuned.yaml
 	$(FDI) calibrate results/real/$(2)/untuned.yaml --workers 2 \
-		--logs $(foreach s,$(REAL_SEEDS),results/real/$(2)/healthy_$(s).csv) \
+		--logs $(foreach s,$(3),results/real/$(2)/healthy_$(s).csv) \
 		--out docs/real/$(2)/calibration
 endef
 
 real-logs-3dof: venv
-	$(call real_logs,$(REAL_3DOF),paper_3dof)
+	$(call real_logs,$(REAL_3DOF),paper_3dof,$(REAL_3DOF_SEEDS))
 
 calibrate-real-3dof: real-logs-3dof
-	$(call real_calibration,$(REAL_3DOF),paper_3dof)
+	mkdir -p docs/real/paper_3dof
+	$(FDI) identify-lag $(REAL_3DOF) --quiet --lags $(REAL_3DOF_LAGS) \
+		--logs results/real/paper_3dof/healthy_$(firstword $(REAL_3DOF_SEEDS)).csv \
+		--fragment docs/real/paper_3dof/lag.yaml
+	$(call real_calibration,$(REAL_3DOF),paper_3dof,$(REAL_3DOF_SEEDS),docs/real/paper_3dof/lag.yaml)
 
 montecarlo-real-3dof: venv
 	$(FDI) montecarlo $(REAL_3DOF) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
 		--methods relative+gate --workers 2 --out docs/real/paper_3dof/montecarlo
 
 real-logs-bluerov2: venv
-	$(call real_logs,$(REAL_ROV),bluerov2)
+	$(call real_logs,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS))
 
 calibrate-real-bluerov2: real-logs-bluerov2
-	$(call real_calibration,$(REAL_ROV),bluerov2)
+	$(call real_calibration,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS))
 
 montecarlo-real-bluerov2: venv
 	$(FDI) montecarlo $(REAL_ROV) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \

@@ -1,11 +1,13 @@
 # "A real vehicle": the paper's 3-DOF UUV study (scenarios/paper_3dof_noisy.yaml: same
 # inputs, faults, DVL-grade sensors) on a plant that is not its model, as real vehicles
 # are (issue 16): thrusters that lag their commands by 0.15 s and push 0.8 x as hard in
-# reverse, a 0.2 m/s current with Gauss-Markov gusts. The FDI is told a lag 20 % off the
-# plant's (0.18 s, a datasheet value), models forward and reverse thrust separately
-# (actuator.asymmetric), reads the DVL's water track (sensors.water_track), holds the
-# free scale of W theta = 0 (gains.hold_scale), and is calibrated on the vehicle's own
-# healthy logs only (detection, isolation and nominal below: `make calibrate-real`).
+# reverse, a 0.2 m/s current with Gauss-Markov gusts. The FDI starts from a lag 20 % off
+# the plant's (0.18 s, a datasheet value) and is told the one identified from the
+# vehicle's first healthy log (0.147 s: `fdi-drake identify-lag`), models forward and
+# reverse thrust separately (actuator.asymmetric), reads the DVL's water track
+# (sensors.water_track), holds the free scale of W theta = 0 (gains.hold_scale), and is
+# calibrated on the vehicle's own healthy logs only (the lag, detection, isolation and
+# nominal below: `make calibrate-real-3dof`).
 
 name: paper_3dof_real
 duration: 3600.0        # s, simulated time
@@ -15,14 +17,15 @@ seed: 0                 # for reproducibility of any random parts
 # Parameter overrides by name (see fdi_drake.models.uuv3dof.parameters.PARAMETER_NAMES):
 true_parameters: {}     # on parameters.PAPER_TRUE (the plant before any fault)
 initial_estimate: {}    # on parameters.PAPER_INITIAL_ESTIMATE (the estimator's start)
-nominal: {m11: 1.0, m12: 0.0, m22: 0.982024, m33: 1.0, d1_11: 2.19931, d1_12: 0.0, d1_13: 0.0,
-    d1_22: 2.07302, d1_23: 0.0, d1_33: 1.73892, d2_11: 3.51135, d2_12: 0.0, d2_13: 0.0,
-    d2_22: 3.74087, d2_23: 0.0, d2_33: 3.66189, d3_11: 4.63625, d3_12: 0.0, d3_13: 0.0,
-    d3_22: 4.15413, d3_23: 0.0, d3_33: 3.74794, net_weight: 0.227641, buoy_x: 0.788349,
-    buoy_z: 1.07073, a11: 5.6427, a12: 5.52761, a13: 0.0, a21: 0.0, a22: 0.0, a23: 5.36042,
-    a31: 4.7828, a32: -5.81859, a33: 4.66558, a11_rev: 4.24527, a12_rev: 4.40927,
-    a13_rev: 0.0, a21_rev: 0.0, a22_rev: 0.0, a23_rev: 4.9272, a31_rev: 5.31238, a32_rev: -3.87833,
-    a33_rev: 4.9324}
+nominal: {m11: 1.0, m12: 0.0, m22: 0.974136, m33: 1.0, d1_11: 1.91594, d1_12: 0.0,
+    d1_13: 0.0, d1_22: 1.93996, d1_23: 0.0, d1_33: 2.10793, d2_11: 2.92592,
+    d2_12: 0.0, d2_13: 0.0, d2_22: 2.88786, d2_23: 0.0, d2_33: 2.96937,
+    d3_11: 3.97344, d3_12: 0.0, d3_13: 0.0, d3_22: 3.89857, d3_23: 0.0,
+    d3_33: 3.95549, net_weight: 0.19352, buoy_x: 0.793367, buoy_z: 0.958315,
+    a11: 4.93432, a12: 4.81179, a13: 0.0, a21: 0.0, a22: 0.0, a23: 4.87817,
+    a31: 4.74388, a32: -4.7956, a33: 5.05582, a11_rev: 3.8533, a12_rev: 3.87988,
+    a13_rev: 0.0, a21_rev: 0.0, a22_rev: 0.0, a23_rev: 3.78673, a31_rev: 4.32037,
+    a32_rev: -4.13217, a33_rev: 3.94217}
 
 # NS-AID gains, paper Sec. V-C.
 gains:
@@ -59,22 +62,21 @@ faults:
     ramp: 0.0
 
 # MB-FD and (below) QS-FI, and the nominal above, from the vehicle's healthy logs alone:
-# 4 fault-free trial runs of calibration seeds 1001-1004, exported as CSV (make
-# real-logs-3dof), then `fdi-drake calibrate --logs` on them (make calibrate-real-3dof:
-# docs/real/paper_3dof/calibration/calibration.yaml, pasted here). The nominal is the
-# identified healthy model (NS-AID's armed estimate, median over the logs). On these logs
-# the nominal-model residual's levels (nominal_error_scale) are 6-18 x NS-AID's
-# (velocity_error_scale): a fixed model, even the identified one, predicts this plant's
-# motion far less well than the adapting estimate tracks it.
+# 12 fault-free trial runs of calibration seeds 1001-1012 (10 h armed), exported as CSV
+# (make real-logs-3dof), then `fdi-drake calibrate --logs` on them with the identified lag
+# (make calibrate-real-3dof: docs/real/paper_3dof/calibration/calibration.yaml, pasted
+# here). The nominal is the identified healthy model (NS-AID's armed estimate, median over
+# the logs). Both thresholds are 1.2 x the largest value the logs show (the Gumbel fit's
+# 0.01 per hour is below that); 10 h support a rate down to 0.3 per hour, no lower.
 detection:
-  velocity_error_threshold: 99.14
-  nominal_error_threshold: 32.78
+  velocity_error_threshold: 53.57
+  nominal_error_threshold: 6.091
   arm_time: 600.0                  # s; detections are only reported after this
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
   statistic: cusum
   window: 5.0                      # s; the rms statistic's window (unused by cusum)
-  velocity_error_scale: [0.02155, 0.02012, 0.01595]
-  nominal_error_scale: [0.1308, 0.1798, 0.2875]
+  velocity_error_scale: [0.01357, 0.01389, 0.009053]
+  nominal_error_scale: [0.03123, 0.03264, 0.07221]
   cusum_drift: 18.0
   cusum_cap: 2.0
 
@@ -93,17 +95,19 @@ isolation:
   zero_floor: 0.1       # relative method: bound for zero nominals not in zero_floors
   gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
-  gate_rate_tol: 0.00115
+  gate_rate_tol: 0.00104
   average_window: 30.0  # s; isolate the estimate averaged over this long
   persistence: 4        # report a result once 4 consecutive evaluations agree (40 s)
-  rel_tols: {m11: 0.0551, m22: 0.0909, m33: 0.0551, d1_11: 0.152, d1_22: 0.147, d1_33: 0.27,
-      d2_11: 0.12, d2_22: 0.156, d2_33: 0.463, d3_11: 0.0927, d3_22: 0.0959, d3_33: 0.227,
-      net_weight: 0.382, buoy_x: 0.256, buoy_z: 0.155, a11: 0.0985, a12: 0.193, a23: 0.106,
-      a31: 0.424, a32: 0.169, a33: 0.165, a11_rev: 0.127, a12_rev: 0.213, a23_rev: 0.104,
-      a31_rev: 0.506, a32_rev: 0.428, a33_rev: 0.251}
-  zero_floors: {m12: 0.0201, d1_12: 0.119, d1_13: 0.122, d1_23: 0.095, d2_12: 0.101, d2_13: 0.179,
-      d2_23: 0.313, d3_12: 0.143, d3_13: 0.133, d3_23: 0.23, a13: 0.183, a21: 0.166,
-      a22: 0.25, a13_rev: 0.21, a21_rev: 0.283, a22_rev: 0.22}
+  rel_tols: {m11: 0.0483, m22: 0.0949, m33: 0.0483, d1_11: 0.16, d1_22: 0.145,
+      d1_33: 0.256, d2_11: 0.117, d2_22: 0.113, d2_33: 0.483, d3_11: 0.115,
+      d3_22: 0.102, d3_33: 0.192, net_weight: 0.333, buoy_x: 0.174,
+      buoy_z: 0.168, a11: 0.0802, a12: 0.194, a23: 0.117, a31: 0.475, a32: 0.103,
+      a33: 0.126, a11_rev: 0.15, a12_rev: 0.143, a23_rev: 0.191, a31_rev: 0.521,
+      a32_rev: 0.138, a33_rev: 0.306}
+  zero_floors: {m12: 0.0364, d1_12: 0.141, d1_13: 0.0997, d1_23: 0.123, d2_12: 0.132,
+      d2_13: 0.118, d2_23: 0.142, d3_12: 0.156, d3_13: 0.148, d3_23: 0.129,
+      a13: 0.18, a21: 0.248, a22: 0.299, a13_rev: 0.273, a21_rev: 0.275,
+      a22_rev: 0.257}
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:
@@ -146,5 +150,5 @@ plant:
 
 # What the FDI knows of its actuators.
 actuator:
-  time_constant: [0.18]           # s: the datasheet's lag, 20 % off the plant's
+  time_constant: [0.147]          # s: identified from the first healthy log (the datasheet's 0.18 s, 20 % off the plant's, told the FDI to identify it)
   asymmetric: true                # forward and reverse coefficients, both estimated
