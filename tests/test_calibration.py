@@ -71,6 +71,8 @@ def test_fragment_normalises_each_channel_and_keeps_a_margin():
     for signal in calibration.SIGNALS:
         s = numbers[signal]
         assert list(s["held_out_ratio"]) == [str(r["seed"]) for r in runs]
+        assert list(s["block_maxima"]) == list(s["held_out_ratio"])
+        assert max(max(b) for b in s["block_maxima"].values()) <= s["largest"]
         assert s["threshold"] >= calibration.MARGIN * s["largest"]
         assert s["largest"] == max(s["run_maxima"])
         assert d[f"{signal}_threshold"] == pytest.approx(s["threshold"], rel=1e-3)

@@ -306,7 +306,9 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
                            "gumbel_mu": mu, "gumbel_beta": beta,
                            "fitted_threshold": fitted, "threshold": thresholds[signal],
                            "from": source,
-                           "held_out_ratio": dict(zip(used, held_out))}
+                           "held_out_ratio": dict(zip(used, held_out)),
+                           # per run, so another tail fit needs no replay
+                           "block_maxima": dict(zip(used, run_block_maxima[signal]))}
     detection = {"statistic": d.statistic,
                  "velocity_error_threshold": rounded(thresholds["velocity_error"]),
                  "nominal_error_threshold": rounded(thresholds["nominal_error"])}
