@@ -320,7 +320,7 @@ def cmd_isolability(args):
         print(f"fdi-drake: isolability of {args.scenario}: {len(cases)} cases ({kinds}, fault at "
               f"{cases[0].fault_time:g} s of {scenario.duration:g} s), methods "
               f"{', '.join(methods)}, "
-              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              + _where(args, workers),
               file=sys.stderr)
     start = time.perf_counter()
     rows = campaign.run_campaign(base, cases, methods, workers,
@@ -433,6 +433,11 @@ def _check_scheduler(args):
     probe_scheduler(args.scheduler)
 
 
+def _where(args, workers):
+    """Where a campaign runs, for its first progress line."""
+    return f"on {args.scheduler}" if args.scheduler else f"{workers} workers"
+
+
 def _add_engine_arguments(parser):
     parser.add_argument("--workers", metavar="N",
                         help="worker processes of a local Dask cluster (default: the number "
@@ -535,7 +540,7 @@ def cmd_sweep(args):
         print(f"fdi-drake: sweep of {args.scenario}: {len(rows)} rows x ({k} healthy trial "
               f"runs, {2 * k} log replays, {seeds} evaluation seeds with and without the "
               f"faults), runs of {scenario.duration:g} s, "
-              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              + _where(args, workers),
               file=sys.stderr)
     start = time.perf_counter()
     results = sweep.run_sweep(rows, calibration_runs=k, seeds=seeds,
@@ -599,7 +604,7 @@ def cmd_calibrate_isolation(args):
         lambda text: print(f"fdi-drake: {text}", file=sys.stderr))
     say(f"calibrating the isolation of {args.scenario} on {len(cases)} runs: "
         + "; ".join(f"{label} ({case.duration:g} s)" for label, case in cases.items())
-        + ", " + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"))
+        + ", " + _where(args, workers))
     start = time.perf_counter()
     runs = iso.run_cases(cases, workers=workers, scheduler=args.scheduler,
                          progress=not args.quiet)
@@ -636,6 +641,74 @@ def cmd_calibrate_isolation(args):
         wall_time_s=round(time.perf_counter() - start, 1))
     say(f"settle_time {chosen:g} s; tolerances of {len(fragment['rel_tols'])} non-zero and "
         f"{len(fragment['zero_floors'])} zero parameters; wrote {out}")
+    return 0
+
+
+def cmd_tune_baseline(args):
+    """A baseline estimator's setting scored on calibration runs with another fault
+    (``baseline_tuning``: the runs; ``fdi.baseline_tuning``: the criterion and choice)."""
+    import time
+
+    from . import baseline_tuning as tune
+    from .campaign import CampaignError, check_workers
+
+    scenario = load_scenario(args.scenario)
+    method = args.estimator
+    if method not in tune.ESTIMATORS:
+        raise UsageError(f"--estimator: expected {' or '.join(tune.ESTIMATORS)} (the "
+                         f"baselines), got {method!r}")
+    values = [_number(v, "--values") for v in args.values]
+    seeds = [_seed(s, "--seeds") for s in args.seeds]
+    checks = (("--values", lambda: tune.check_values(method, values)),
+              ("--seeds", lambda: tune.check_seeds(seeds)))
+    for option, check in checks:
+        try:
+            check()
+        except ValueError as e:
+            raise UsageError(f"{option}: {e}") from None
+    try:
+        fault_time = tune.fault_time_of(scenario, None if args.fault_time is None
+                                        else _number(args.fault_time, "--fault-time"))
+    except ValueError as e:
+        raise UsageError(f"{'--fault-time' if args.fault_time else args.scenario}: "
+                         f"{e}") from None
+    try:
+        component = tune.fault_component(scenario, args.fault)
+    except ValueError as e:
+        raise UsageError(f"{'--fault' if args.fault else args.scenario}: {e}") from None
+    out = _check_out_dir(args.out)
+    runs = len(values) * len(seeds)
+    try:
+        workers = min(check_workers(args.workers), runs)
+    except CampaignError as e:
+        raise UsageError(f"--workers: {e.problem}") from None
+    _check_scheduler(args)
+    setting = tune.tuned_setting(scenario, method)
+    if not args.quiet:
+        print(f"fdi-drake: tuning {method} {setting} on {args.scenario}: {len(values)} "
+              f"values x seeds {', '.join(map(str, seeds))}, {component} at half at "
+              f"{fault_time:g} s, runs of {scenario.duration:g} s, "
+              + _where(args, workers),
+              file=sys.stderr)
+    start = time.perf_counter()
+    numbers = tune.run_tuning(scenario, method, values, seeds, component=component,
+                              fault_time=fault_time, workers=workers,
+                              scheduler=args.scheduler, progress=not args.quiet)
+    numbers["scenario_file"] = str(args.scenario)
+    numbers["wall_time_s"] = round(time.perf_counter() - start, 1)
+    tune.write_tuning(out, numbers)
+    for v in numbers["values"]:
+        print(f"{setting} {v['value']:g}: criterion {v['criterion']:.4f}, ratio off the "
+              f"truth's by {v['ratio_offset']:.3f}")
+    if numbers["chosen"] is None:
+        print(f"fdi-drake: error: every value's runs stopped or diverged; nothing chosen "
+              f"(wrote {out})", file=sys.stderr)
+        return EXIT_FAILED
+    print(f"chosen: {setting} {numbers['chosen']:g}")
+    print(f"paste into the scenario: {tune.fragment_line(numbers)}")
+    if not args.quiet:
+        print(f"fdi-drake: {runs} runs in {numbers['wall_time_s']:g} s; wrote {out}",
+              file=sys.stderr)
     return 0
 
 
@@ -682,7 +755,7 @@ def _calibrate_from_logs(args, scenario, out, rate):
             else "once (the given nominal)"
         print(f"fdi-drake: calibrating {args.scenario} ({scenario.detection.statistic}) from "
               f"{len(logs)} log(s), {hours:.4g} h in all, each replayed {passes}, "
-              + (f"on {args.scheduler}" if args.scheduler else f"{workers} workers"),
+              + _where(args, workers),
               file=sys.stderr)
     start = time.perf_counter()
     try:
@@ -866,6 +939,26 @@ def make_parser():
                          "share theirs)")
     _add_engine_arguments(ci)
     ci.set_defaults(func=cmd_calibrate_isolation)
+    tb = sub.add_parser("tune-baseline",
+                        help="a baseline estimator's setting (RLS forgetting factor, EKF "
+                             "random walk q) scored on calibration runs with a fault the "
+                             "scenario does not have")
+    tb.add_argument("scenario", help="scenario YAML file (its faults are never run)")
+    tb.add_argument("--estimator", required=True, metavar="NAME",
+                    help="rls (tunes forgetting_factor) or ekf (process_noise_theta_relative "
+                         "when the scenario sets it, else process_noise_theta)")
+    tb.add_argument("--values", nargs="+", required=True, metavar="V",
+                    help="the setting's candidate values")
+    tb.add_argument("--seeds", nargs="+", required=True, metavar="S",
+                    help="calibration seeds (1001 and up) for the sensor noise and current")
+    tb.add_argument("--fault", metavar="COMPONENT",
+                    help="the model's component at half (default: the first thruster the "
+                         "scenario's faults leave unchanged)")
+    tb.add_argument("--fault-time", metavar="T",
+                    help="the fault's time, s (default: the scenario's first fault's)")
+    tb.add_argument("--out", required=True, help="output folder (tuning.json, tuning.md)")
+    _add_engine_arguments(tb)
+    tb.set_defaults(func=cmd_tune_baseline)
     sw = sub.add_parser("sweep", help="model mismatch one at a time (plant lag, reverse "
                                       "thrust, current, noise), each row calibrated from "
                                       "its own healthy trial logs, then Monte Carlo")
