@@ -121,6 +121,15 @@ def test_cli_reference_has_every_command():
 
     sub = next(a for a in make_parser()._actions if isinstance(a, argparse._SubParsersAction))
     page = (DOCS / "cli.md").read_text()
+    # the marks the site hook replaces (one it does not match stays an empty comment)
+    import importlib.util
+
+    pytest.importorskip("mkdocs")
+    spec = importlib.util.spec_from_file_location("site_hooks", DOCS / "hooks" / "site_hooks.py")
+    hooks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hooks)
+    marked = hooks.HELP_MARK.findall(page)
     for command in sub.choices:
         assert f"<!-- fdi-drake-help: {command} -->" in page, command
+        assert command in marked, command
         assert f"| `fdi-drake {command}` |" in page, command

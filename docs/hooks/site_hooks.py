@@ -21,7 +21,7 @@ from mkdocs.structure.files import File
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))  # this checkout's fdi_drake, whatever else is installed
 REPOSITORY_FILES = ("diagrams/paper_3dof.svg",)
-HELP_MARK = re.compile(r"^<!-- fdi-drake-help: ?([a-z]*) -->$", re.MULTILINE)
+HELP_MARK = re.compile(r"^<!-- fdi-drake-help: ?([a-z-]*) -->$", re.MULTILINE)
 HELP_WIDTH = "88"
 
 
