@@ -173,10 +173,10 @@ integrator:
   use_error_control: false
   min_step_size: 1.0e-6
 
-# The baselines' settings, from tools/tune_bluerov2_baselines.py: calibration seeds
-# 1001-1002 with T6 (not the comparison's T5) at half thrust at 2000 s; criterion, fixed
-# before the runs, the worst of the normalised parameter errors at 2000, 3000 and 4000 s
-# (noise before the fault, lag after it), averaged over the seeds.
+# The baselines' settings, from `fdi-drake tune-baseline` (--fault t6 --fault-time 2000):
+# calibration seeds 1001-1002 with T6 (not the comparison's T5) at half thrust at 2000 s;
+# criterion, fixed before the runs, the worst of the normalised parameter errors at 2000,
+# 3000 and 4000 s (noise before the fault, lag after it), averaged over the seeds.
 # RLS: forgetting factor 0.9995 per update (a memory of ~200 s): 0.995 (the 3-DOF's, 20 s)
 # 0.325, 0.998 0.138, 0.999 0.108, 0.9995 0.088, 0.9998 0.249 (at 3000 s its T6 entries are
 # 0.05 of the latched ones, the truth 0.5: one fit across the fault).

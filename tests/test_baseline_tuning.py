@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fdi_drake.app import baseline_tuning as tb
-from fdi_drake.config.scenario import load_scenario, load_scenario_text
+from fdi_drake.config.scenario import load_scenario, load_scenario_text, scenario_to_yaml
 from fdi_drake.fdi import baseline_tuning as tuning
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -132,7 +132,7 @@ def test_tune_baseline_scores_each_value_from_its_runs_and_a_diverging_one_infin
     # the criterion by hand, from the same run's own logs
     run = tb.tuning_scenario(scenario, "ekf", "process_noise_theta", 0.003, 1001,
                              tb.component_fault(scenario, "t2", 150.0))
-    result = simulate(load_scenario_text(tb.scenario_to_yaml(run)))
+    result = simulate(load_scenario_text(scenario_to_yaml(run)))
     times, theta_hat = result.logs["theta_hat"]
     _, truth = result.logs["theta_pa"]
     errors = []

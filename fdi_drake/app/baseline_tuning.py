@@ -182,7 +182,7 @@ def run_tuning(base, method, values, seeds, *, component, fault_time, workers=No
 def fragment_line(numbers) -> str:
     """The fragment to paste, one YAML line (``estimator: {method: ..., setting: ...}``)."""
     return yaml.safe_dump(numbers["fragment"], sort_keys=False,
-                          default_flow_style=None).strip()
+                          default_flow_style=None, width=1 << 20).strip()
 
 
 def table_lines(numbers) -> list[str]:
