@@ -82,7 +82,8 @@ def test_the_ekf_tunes_the_relative_random_walk_where_the_scenario_uses_it():
     assert tb.tuned_setting(PAPER, "ekf") == "process_noise_theta"
     assert tb.tuned_setting(PAPER, "rls") == "forgetting_factor"
     # latched at 1900 s, before its 2000 s fault: the ratio is against the latched estimate
-    assert tb.reference_time(rov, 2000.0) == 1900.0 and tb.reference_time(rov, 1800.0) == 1800.0
+    assert tb.reference_time(rov, 2000.0) == 1900.0
+    assert tb.reference_time(rov, 1800.0) == 1800.0
 
 
 # ------------------------------------------------------------------ the command
@@ -153,7 +154,8 @@ NO_FAULTS = NOISY_SHORT.replace(
 @pytest.mark.parametrize("changed, scenario_text, message", [
     ({"--estimator": ["nsaid"]}, NOISY_SHORT, "--estimator: expected rls or ekf"),
     ({"--values": ["x"]}, NOISY_SHORT, "--values: expected a number, got 'x'"),
-    ({"--values": ["0.99", "1.5"]}, NOISY_SHORT, "--values: RLS forgetting factors must be in"),
+    ({"--values": ["0.99", "1.5"]}, NOISY_SHORT,
+     "--values: RLS forgetting factors must be in"),
     ({"--estimator": ["ekf"], "--values": ["0"]}, NOISY_SHORT, "--values: EKF random walks q"),
     ({"--values": ["0.99", "0.99"]}, NOISY_SHORT, "--values: each value once"),
     ({"--seeds": ["1001", "3"]}, NOISY_SHORT, "--seeds: calibration seeds only"),

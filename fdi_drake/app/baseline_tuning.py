@@ -18,7 +18,6 @@ import dataclasses
 import math
 import time
 
-import yaml
 
 from ..config.scenario import load_scenario_text, scenario_to_yaml, with_seed
 from ..fdi import baseline_tuning as tuning
@@ -28,7 +27,7 @@ from ..fdi.other_fault_calibration import thruster_components
 from .calibrate_isolation import HALF, component_fault
 from .calibration import CALIBRATION_SEED_BASE
 from .engine import run_tasks
-from .output import json_text, staged_folder
+from .output import write_numbers_and_table, yaml_line
 
 ESTIMATORS = ("rls", "ekf")
 OUTPUT_FILES = ("tuning.json", "tuning.md")
@@ -128,20 +127,11 @@ def tuning_scenario(base, method, setting, value, seed, fault):
 def _tuning_run(scenario_yaml, columns, ref_time, at):
     """Worker: one run's numbers (``fdi.baseline_tuning.run_numbers``), its stop message
     and wall time."""
-    from .run import simulate  # Drake's systems: built here, in the worker
+    from .run import simulate_estimates  # Drake's systems: built here, in the worker
 
-    scenario = load_scenario_text(scenario_yaml, "<tuning run>")
     start = time.perf_counter()
-    result = simulate(scenario)
-    try:
-        times, theta_hat = result.logs["theta_hat"]
-        truth_times, theta_pa = result.logs["theta_pa"]
-        truth = scenario.vehicle().from_plant_parameters(theta_pa)
-        numbers = tuning.run_numbers(times, theta_hat, truth_times, truth, columns,
-                                     ref_time, at)
-    finally:
-        result.logs.close()
-    return {**numbers, "error": result.error,
+    *logged, error = simulate_estimates(load_scenario_text(scenario_yaml, "<tuning run>"))
+    return {**tuning.run_numbers(*logged, columns, ref_time, at), "error": error,
             "wall_time_s": round(time.perf_counter() - start, 2)}
 
 
@@ -181,8 +171,7 @@ def run_tuning(base, method, values, seeds, *, component, fault_time, workers=No
 
 def fragment_line(numbers) -> str:
     """The fragment to paste, one YAML line (``estimator: {method: ..., setting: ...}``)."""
-    return yaml.safe_dump(numbers["fragment"], sort_keys=False,
-                          default_flow_style=None, width=1 << 20).strip()
+    return yaml_line(numbers["fragment"])
 
 
 def table_lines(numbers) -> list[str]:
@@ -217,9 +206,8 @@ def table_lines(numbers) -> list[str]:
 
 def write_tuning(out_dir, numbers):
     """DIR/tuning.json and DIR/tuning.md, both at once."""
-    with staged_folder(out_dir) as folder:
-        (folder / "tuning.json").write_text(json_text(numbers))
-        (folder / "tuning.md").write_text("\n".join(table_lines(numbers)) + "\n")
+    write_numbers_and_table(out_dir, "tuning.json", numbers, "tuning.md",
+                            table_lines(numbers))
 
 
 __all__ = ["ESTIMATORS", "OUTPUT_FILES", "check_seeds", "check_values", "fault_component",

@@ -433,6 +433,26 @@ def _check_scheduler(args):
     probe_scheduler(args.scheduler)
 
 
+def _campaign_workers(args, tasks):
+    """The local workers for `tasks` runs (at most one each), --workers and --scheduler
+    checked before anything is printed or started."""
+    from .campaign import CampaignError, check_workers
+
+    try:
+        workers = min(check_workers(args.workers), tasks)
+    except CampaignError as e:
+        raise UsageError(f"--workers: {e.problem}") from None
+    _check_scheduler(args)
+    return workers
+
+
+def _progress_printer(args):
+    """say(text): a "fdi-drake: " line on stderr, or nothing with --quiet."""
+    if args.quiet:
+        return lambda text: None
+    return lambda text: print(f"fdi-drake: {text}", file=sys.stderr)
+
+
 def _where(args, workers):
     """Where a campaign runs, for its first progress line."""
     return f"on {args.scheduler}" if args.scheduler else f"{workers} workers"
@@ -570,7 +590,6 @@ def cmd_calibrate_isolation(args):
     import time
 
     from . import calibrate_isolation as iso
-    from .campaign import CampaignError, check_workers
     from ..fdi.other_fault_calibration import choose_settle_time, tolerance_fragment
 
     scenario = load_scenario(args.scenario)
@@ -595,13 +614,8 @@ def cmd_calibrate_isolation(args):
         except ValueError as e:
             option = "--fault-time" if args.fault_time is not None else args.scenario
             raise UsageError(f"{option}: {e}") from None
-    try:
-        workers = min(check_workers(args.workers), len(cases))
-    except CampaignError as e:
-        raise UsageError(f"--workers: {e.problem}") from None
-    _check_scheduler(args)
-    say = (lambda text: None) if args.quiet else (
-        lambda text: print(f"fdi-drake: {text}", file=sys.stderr))
+    workers = _campaign_workers(args, len(cases))
+    say = _progress_printer(args)
     say(f"calibrating the isolation of {args.scenario} on {len(cases)} runs: "
         + "; ".join(f"{label} ({case.duration:g} s)" for label, case in cases.items())
         + ", " + _where(args, workers))
@@ -650,7 +664,6 @@ def cmd_tune_baseline(args):
     import time
 
     from . import baseline_tuning as tune
-    from .campaign import CampaignError, check_workers
 
     scenario = load_scenario(args.scenario)
     method = args.estimator
@@ -678,11 +691,7 @@ def cmd_tune_baseline(args):
         raise UsageError(f"{'--fault' if args.fault else args.scenario}: {e}") from None
     out = _check_out_dir(args.out)
     runs = len(values) * len(seeds)
-    try:
-        workers = min(check_workers(args.workers), runs)
-    except CampaignError as e:
-        raise UsageError(f"--workers: {e.problem}") from None
-    _check_scheduler(args)
+    workers = _campaign_workers(args, runs)
     setting = tune.tuned_setting(scenario, method)
     if not args.quiet:
         print(f"fdi-drake: tuning {method} {setting} on {args.scenario}: {len(values)} "
@@ -709,6 +718,52 @@ def cmd_tune_baseline(args):
     if not args.quiet:
         print(f"fdi-drake: {runs} runs in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
+    return 0
+
+
+def cmd_explore_gains(args):
+    """NS-AID's gains by a greedy search on runs of the scenario (``gain_exploration``:
+    the runs; ``fdi.gain_search``: the cost and the search)."""
+    import math
+    import time
+
+    from . import gain_exploration as explore
+
+    scenario = load_scenario(args.scenario)
+    try:
+        names = explore.check_gains(scenario, args.gains)
+    except ValueError as e:
+        raise UsageError(f"--gains: {e}") from None
+    factors = [_number(f, "--factors") for f in args.factors]
+    if not factors or not all(math.isfinite(f) and f > 0.0 and f != 1.0 for f in factors):
+        raise UsageError("--factors: expected finite numbers > 0 other than 1")
+    try:
+        rounds = int(args.rounds)
+    except ValueError:
+        rounds = 0
+    if rounds < 1:
+        raise UsageError(f"--rounds: expected an integer >= 1, got {args.rounds!r}")
+    out = _check_out_dir(args.out)
+    workers = _campaign_workers(args, len(factors))
+    say = _progress_printer(args)
+    say(f"searching {', '.join(names)} of {args.scenario} by factors "
+        f"{', '.join(f'{f:g}' for f in factors)}, at most {rounds} rounds of "
+        f"{len(names) * len(factors)} runs of {scenario.duration:g} s, "
+        + _where(args, workers))
+    start = time.perf_counter()
+    numbers = explore.explore_gains(scenario, names, factors=factors, rounds=rounds,
+                                    workers=workers, scheduler=args.scheduler,
+                                    progress=not args.quiet, report=say)
+    numbers["scenario_file"] = str(args.scenario)
+    numbers["wall_time_s"] = round(time.perf_counter() - start, 1)
+    explore.write_search(out, numbers)
+    if numbers["fragment"] is None:
+        print(f"fdi-drake: error: every trial stopped (diverged); nothing found (wrote "
+              f"{out})", file=sys.stderr)
+        return EXIT_FAILED
+    print(f"cost: {numbers['best_cost']:.4g} (from {numbers['trials'][0]['cost']:.4g})")
+    print(f"paste into the scenario: {explore.fragment_line(numbers)}")
+    say(f"{len(numbers['trials'])} runs in {numbers['wall_time_s']:g} s; wrote {out}")
     return 0
 
 
@@ -785,6 +840,7 @@ def _calibrate_from_logs(args, scenario, out, rate):
 def make_parser():
     from .mismatch_sweep import DEFAULT_VALUES as sweep_defaults
     from ..fdi.other_fault_calibration import DEFAULT_SETTLE_TIMES as settle_time_defaults
+    from . import gain_exploration as explore_defaults
 
     parser = argparse.ArgumentParser(
         prog="fdi-drake",
@@ -959,6 +1015,21 @@ def make_parser():
     tb.add_argument("--out", required=True, help="output folder (tuning.json, tuning.md)")
     _add_engine_arguments(tb)
     tb.set_defaults(func=cmd_tune_baseline)
+    eg = sub.add_parser("explore-gains",
+                        help="NS-AID's gains by a greedy search (log steps) on runs of the "
+                             "scenario: the worst per-block error before each fault")
+    eg.add_argument("scenario", help="scenario YAML file (run as written, with NS-AID)")
+    eg.add_argument("--out", required=True, help="output folder (gains.json, search.md)")
+    eg.add_argument("--gains", nargs="+", metavar="NAME",
+                    help="the gains searched (default: all of the model's, alpha first)")
+    eg.add_argument("--factors", nargs="+", metavar="F",
+                    default=[f"{f:g}" for f in explore_defaults.DEFAULT_FACTORS],
+                    help="the steps tried on each gain (default: 0.3 3)")
+    eg.add_argument("--rounds", default=str(explore_defaults.DEFAULT_ROUNDS), metavar="N",
+                    help="at most this many rounds over the gains (default 3; fewer when "
+                         "a round improves nothing)")
+    _add_engine_arguments(eg)
+    eg.set_defaults(func=cmd_explore_gains)
     sw = sub.add_parser("sweep", help="model mismatch one at a time (plant lag, reverse "
                                       "thrust, current, noise), each row calibrated from "
                                       "its own healthy trial logs, then Monte Carlo")

@@ -24,6 +24,21 @@ def json_text(value):
     return json.dumps(json_safe(value), indent=2) + "\n"
 
 
+def yaml_line(mapping) -> str:
+    """A mapping as one YAML line (flow style, keys in order): a fragment to paste."""
+    import yaml
+
+    return yaml.safe_dump(mapping, sort_keys=False, default_flow_style=None,
+                          width=1 << 20).strip()
+
+
+def write_numbers_and_table(out_dir, json_name, numbers, markdown_name, lines):
+    """`numbers` as JSON and `lines` as Markdown, both moved into `out_dir` at once."""
+    with staged_folder(out_dir) as folder:
+        (folder / json_name).write_text(json_text(numbers))
+        (folder / markdown_name).write_text("\n".join(lines) + "\n")
+
+
 @contextmanager
 def staged_folder(out_dir):
     """Yield a fresh folder beside `out_dir` to write into; when the block ends without

@@ -7,6 +7,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..systems.diagram import FdiDiagram, build_fdi_diagram, make_simulator
 from .logstore import LogStore, write_npz
 from .output import json_text, staged_folder
@@ -96,6 +98,20 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
              "derivative_evaluations": integrator.get_num_derivative_evaluations()}
     stats["kernel_warm_up_s"] = compile_time
     return RunResult(scenario, fdi, logs, summary, error, stats)
+
+
+def simulate_estimates(scenario: Scenario):
+    """Simulate `scenario` for what its estimator found against the truth (a tuning's or
+    a search's run): (times, theta_hat, truth_times, truth as the estimator's model
+    writes it, the stop message or None), in memory; the logs' files are removed."""
+    result = simulate(scenario)
+    try:
+        times, theta_hat = (np.array(x) for x in result.logs["theta_hat"])
+        truth_times, theta_pa = (np.array(x) for x in result.logs["theta_pa"])
+    finally:
+        result.logs.close()
+    return (times, theta_hat, truth_times, scenario.vehicle().from_plant_parameters(theta_pa),
+            result.error)
 
 
 def graphviz_source(diagram) -> str:
