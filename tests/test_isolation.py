@@ -12,6 +12,7 @@ from fdi_drake.fdi.isolation import (
     _exhaustive_reference,
     isolate,
     relative_scale,
+    relative_scales,
     undecided,
     unexplained,
 )
@@ -471,6 +472,81 @@ def test_relative_scale_is_the_fitted_scale():
     theta_hat = 2.5 * from_overrides(PAPER_TRUE, {"a11": 0.5, "a31": 0.5})
     assert relative_scale(PAPER_TRUE, theta_hat) == pytest.approx(2.5)   # faults left out
     assert relative_scale(PAPER_TRUE, -theta_hat) == pytest.approx(-2.5)
+
+
+# ------------------------------------------------------ relative, one scale per block
+# Two blocks of parameters that share no row of W: each keeps a scale of its own.
+BLOCK_X = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.5])
+BLOCKS = np.array([0, 0, 0, 0, 1, 1, 1])
+
+
+def _two_scales(a, b):
+    return np.where(BLOCKS == 0, a, b) * BLOCK_X
+
+
+def test_one_scale_flags_a_block_that_moved_by_its_own_scale():
+    # Block 1 6 % up relative to block 0, no fault: the common scale (the median ratio,
+    # 1) flags all of block 1 under 2 % tolerances; one scale per block flags nothing.
+    h = _two_scales(1.0, 1.06)
+    assert list(isolate(BLOCK_X, h, "relative", rel_tol=0.02).faulty) == [4, 5, 6]
+    assert isolate(BLOCK_X, h, "relative", rel_tol=0.02, scale_blocks=BLOCKS).k == 0
+    np.testing.assert_allclose(relative_scales(BLOCK_X, h, 0.02, scale_blocks=BLOCKS),
+                               [1.0] * 4 + [1.06] * 3)
+
+
+@pytest.mark.parametrize("index, factor", [(1, 1.3), (5, 0.7), (6, 1.05)])
+def test_per_block_flags_a_real_change_inside_either_block(index, factor):
+    h = _two_scales(0.8, 0.8 * 1.06)
+    h[index] *= factor
+    result = isolate(BLOCK_X, h, "relative", rel_tol=0.02, scale_blocks=BLOCKS)
+    assert result.k == 1 and list(result.faulty) == [index]
+
+
+def test_per_block_is_invariant_to_each_block_s_own_scale():
+    rng = np.random.default_rng(3)
+    seen = set()
+    for _ in range(50):
+        h = BLOCK_X * (1.0 + 1e-4 * rng.normal(size=7))
+        faulty = rng.choice(7, int(rng.integers(0, 3)), replace=False)
+        h[faulty] *= rng.choice([0.5, 1.4], size=faulty.size)
+        base = isolate(BLOCK_X, h, "relative", rel_tol=0.02, scale_blocks=BLOCKS)
+        for a, b in ((2.0, 1.1), (0.3, -4.0), (-1.0, 7.0)):
+            scaled = h * np.where(BLOCKS == 0, a, b)
+            assert isolate(BLOCK_X, scaled, "relative", rel_tol=0.02,
+                           scale_blocks=BLOCKS) == base
+        seen.add(base.k)
+    assert {0, 1, 2} <= seen
+
+
+def test_a_block_without_non_zero_nominal_takes_the_largest_block_s_scale():
+    x = np.array([1.0, 2.0, 3.0, 4.0, 0.0, 0.0])
+    blocks = np.array([0, 0, 0, 1, 2, 2])
+    # s_ref = |s| median|x| = 2.5 s; the zero block's estimates judged at block 0's s = 2
+    h = np.array([2.0, 4.0, 6.0, 3.0 * 4.0, 0.9 * 0.1 * 5.0, 1.1 * 0.1 * 5.0])
+    np.testing.assert_allclose(relative_scales(x, h, scale_blocks=blocks),
+                               [2.0, 2.0, 2.0, 3.0, 2.0, 2.0])
+    assert list(isolate(x, h, "relative", scale_blocks=blocks).faulty) == [5]
+
+
+def test_one_block_is_the_common_scale_and_a_zero_block_scale_is_undecided():
+    h = _paper_faults()[1]
+    assert isolate(PAPER_TRUE, h, "relative", scale_blocks=np.zeros(34, dtype=int)) \
+        == isolate(PAPER_TRUE, h, "relative")
+    assert relative_scale(PAPER_TRUE, h) == relative_scales(PAPER_TRUE, h)[0]
+    zero_block = _two_scales(1.0, 0.0)
+    assert isolate(BLOCK_X, zero_block, "relative", scale_blocks=BLOCKS) == undecided(7)
+    assert list(isolate(BLOCK_X, zero_block, "relative").faulty) == [4, 5, 6]
+
+
+@pytest.mark.parametrize("blocks, method, match", [
+    ([0, 1], "relative", "7 integer labels"),
+    (BLOCKS.astype(float), "relative", "integer labels"),
+    (BLOCKS, "fast", "relative method"),
+])
+def test_bad_scale_blocks(blocks, method, match):
+    with pytest.raises(ValueError, match=match) as info:
+        isolate(BLOCK_X, BLOCK_X, method, scale_blocks=blocks)
+    assert "\n" not in str(info.value)
 
 
 def test_unexplained_result_and_statuses():

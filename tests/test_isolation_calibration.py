@@ -111,3 +111,36 @@ def test_calibrated_settings_paste_into_a_scenario_and_keep_fault_free_runs_heal
     late = [r for t, r in replay(dataclasses.replace(scenario.isolation, gate=False),
                                  changed, INDEX) if t >= 210.0]
     assert all([PARAMETER_NAMES[i] for i in r.faulty] == ["m22"] for r in late)
+
+
+def test_per_block_spread_is_measured_at_each_block_s_scale():
+    # The 3-DOF's pitch-only parameters 5 % up relative to the rest in both runs (their
+    # own free scale), no fault: one common scale reads that as spread, and calibrates
+    # tolerances the per_block isolator never needs; per_block measures none there.
+    model = SCENARIO.vehicle()
+    pitch = model.scale_blocks == 1
+    runs = []
+    for run in RUNS:
+        t, theta = run["theta_hat"]
+        runs.append({**run, "theta_hat": (t, theta * np.where(pitch, 1.05, 1.0))})
+    per_block = dataclasses.replace(SCENARIO, isolation=dataclasses.replace(
+        SCENARIO.isolation, method="relative", scales="per_block"))
+    one, _ = estimate_spread(SCENARIO, runs)
+    blocks, _ = estimate_spread(per_block, runs)
+    moved = pitch & (PAPER_TRUE != 0)
+    assert moved.sum() >= 4
+    # one scale lands between the blocks' (the mean of the inliers' ratios, 1 and 1.05):
+    # both blocks read as spread, by 2-3 %
+    assert np.all(one[:, moved] > 0.02)
+    assert np.all(one[:, INDEX["d1_11"]] > 0.02)
+    np.testing.assert_allclose(blocks[:, moved], 0.0, atol=1e-12)
+    # the rest as with one scale (the SPREAD parameters are in the first block)
+    assert np.max(blocks[:, INDEX["m22"]]) == pytest.approx(0.3)
+    calibrated = calibrate_isolation(per_block, runs)
+    assert {calibrated["rel_tols"][model.parameter_names[i]]
+            for i in np.flatnonzero(moved)} == {0.01}
+    # The isolator replays with the model's blocks, and asks for them.
+    index = model.index
+    assert replay(per_block.isolation, runs[0], index, model.scale_blocks)
+    with pytest.raises(ValueError, match="scale_blocks"):
+        replay(per_block.isolation, runs[0], index)

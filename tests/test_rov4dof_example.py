@@ -66,6 +66,16 @@ def test_sizes_names_and_components():
     assert [MODEL.parameter_names[i] for i in MODEL.scale_indices] == ["m11", "m33"]
 
 
+def test_the_heave_row_is_a_scale_block_of_its_own():
+    # Heave shares no parameter with the other rows (no roll or pitch: C(v) v has no heave
+    # term): two blocks, one per scale_indices entry.
+    heave = ["m33", "dl3", "dq3", "net_weight", "a31", "a32", "a33", "a34"]
+    blocks = MODEL.scale_blocks
+    assert [MODEL.parameter_names[i] for i in np.flatnonzero(blocks == 1)] == heave
+    assert set(blocks) == {0, 1}
+    assert [blocks[i] for i in MODEL.scale_indices] == [0, 1]
+
+
 def test_the_actuator_matrix_is_the_thruster_layout():
     a = MODEL.theta_true[13:29].reshape(4, 4)
     c, s = math.cos(math.radians(20.0)), math.sin(math.radians(20.0))
@@ -268,8 +278,36 @@ def test_scenario_errors_name_the_models_sizes(text, message):
     assert "\n" not in str(info.value)
 
 
-@pytest.mark.parametrize("name", ["rov4dof.yaml", "rov4dof_calibrated.yaml"])
+@pytest.mark.parametrize("name", ["rov4dof.yaml", "rov4dof_calibrated.yaml",
+                                  "rov4dof_per_block.yaml"])
 def test_the_example_scenarios_load(name):
     scenario = load_scenario(EXAMPLE / name)
     assert scenario.model == PATH and scenario.isolation.method == "relative"
     assert [f.scale for f in scenario.faults] == [{"a11": 0.5, "a21": 0.5, "a41": 0.5}]
+
+
+@pytest.mark.parametrize("scales, k", [("one", 5), ("per_block", 0)])
+def test_the_isolator_fits_the_heave_row_s_own_scale_per_block(scales, k):
+    # The heave row 6 % off the others, no fault: one scale flags its 5 non-zero
+    # parameters (2 % tolerances); one scale per block (the isolator system) none.
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from fdi_drake.config.scenario import Isolation
+
+    theta_hat = MODEL.theta_true * np.where(MODEL.scale_blocks == 1, 1.06, 1.0)
+    builder = DiagramBuilder()
+    source = builder.AddSystem(ConstantVectorSource(theta_hat))
+    detection = builder.AddSystem(ConstantVectorSource(np.zeros(len(DETECTION_FIELDS))))
+    isolator = builder.AddSystem(QsFiIsolator(MODEL, MODEL.theta_true, Isolation(
+        method="relative", rel_tol=0.02, scales=scales)))
+    builder.Connect(source.get_output_port(), isolator.GetInputPort("theta_hat"))
+    builder.Connect(detection.get_output_port(), isolator.GetInputPort("detection"))
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(10.5)
+    context = isolator.GetMyContextFromRoot(simulator.get_context())
+    assert isolator.GetOutputPort("k").Eval(context)[0] == k
+    flagged = np.flatnonzero(isolator.GetOutputPort("flags").Eval(context) > 0)
+    assert [MODEL.parameter_names[i] for i in flagged] == (
+        ["m33", "dl3", "dq3", "net_weight", "a34"] if k else [])

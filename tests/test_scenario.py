@@ -52,6 +52,7 @@ def test_empty_is_paper_defaults(tmp_path, text):
     assert scenario.inputs.phase == [0.0, -math.pi / 4, -math.pi / 3]
     assert scenario.isolation.method == "exhaustive"
     assert scenario.isolation.method in ISOLATION_METHODS
+    assert scenario.isolation.scales == "one"
     assert scenario.integrator.scheme == "runge_kutta3"
 
 
@@ -200,6 +201,10 @@ ERROR_CASES = [
     ("method_unknown", "isolation: {method: fsat}\n",
      ["isolation.method", "exhaustive, fast, relative", "did you mean 'fast'"]),
     ("nominal_unknown", "isolation: {nominal: latch}\n", ["isolation.nominal", "given, latched"]),
+    ("scales_unknown", "isolation: {method: relative, scales: per_row}\n",
+     ["isolation.scales", "one, per_block", "did you mean 'per_block'"]),
+    ("scales_per_block_qsfi", "isolation: {method: fast, scales: per_block}\n",
+     ["isolation.scales", "per_block is for method: relative", "'fast'"]),
     ("noise_std_length", "gains: {velocity_noise_std: [0.01, 0.01]}\n",
      ["gains.velocity_noise_std", "expected exactly 3 entries", "surge, heave, pitch_rate"]),
     ("noise_std_negative", "gains: {velocity_noise_std: [0.01, -0.01, 0.0]}\n",

@@ -58,7 +58,7 @@ import time
 import numpy as np
 
 from ..config.scenario import Scenario, load_scenario_text, scenario_to_yaml
-from ..fdi.isolation_report import method_settings, replay
+from ..fdi.isolation_report import method_settings, replay, scale_blocks
 from .campaign_cases import (DEFAULT_FACTORS, DEFAULT_FAULT_TIME, _ROUND, CampaignError, Case,
                              campaign_cases, case_scenario, check_factors, check_fault_time,
                              check_methods, check_offsets, check_parameters, check_workers,
@@ -104,7 +104,8 @@ def case_metrics(scenario: Scenario, logs, parameter, fault_time, methods=DEFAUL
 
     rows = []
     for method in methods:
-        reports = replay(method_settings(scenario, method), logs, model.index)
+        settings = method_settings(scenario, method)
+        reports = replay(settings, logs, model.index, scale_blocks(settings, model))
         first_right = first_wrong = None
         wrong = healthy_after = unexplained = 0
         last_right = False

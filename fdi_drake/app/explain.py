@@ -12,6 +12,7 @@ from pathlib import Path
 
 from ..config.scenario import load_scenario
 from ..fdi.isolation_report import REPLAY_SIGNALS
+from ..fdi.isolation_report import scale_blocks
 from ..fdi.undecided_causes import CAUSES, LOOK_AT, cause_counts
 from .logstore import read_npz
 
@@ -41,8 +42,9 @@ def explain_run(run_dir, bin_width, start=0.0):
         if missing:
             raise RunFolderError(f"{path}: missing signal(s) {', '.join(missing)} (a "
                                  "logs.npz written by fdi-drake run or analyze has them)")
-        return cause_counts(scenario.isolation, scenario.vehicle().index, logs, bin_width,
-                            start)
+        model = scenario.vehicle()
+        return cause_counts(scenario.isolation, model.index, logs, bin_width, start,
+                            scale_blocks(scenario.isolation, model))
 
 
 def table(counts):

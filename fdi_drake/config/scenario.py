@@ -43,9 +43,9 @@ modules of one concept each: ``fdi_drake.config.sections`` (the section dataclas
 from .schema import Scenario, fdi_model, new_scenario, scenario_schema, with_seed
 from .scenario_yaml import load_scenario, load_scenario_text, scenario_to_yaml
 from .sections import (DETECTION_STATISTICS, ESTIMATOR_METHODS, INPUT_FIELDS,
-                       ISOLATION_METHODS, NOMINAL_SOURCES, Actuator, Current, Detection,
-                       Estimator, Fault, Gains, Inputs, Integrator, Isolation, Plant,
-                       SensorChannels, Sensors)
+                       ISOLATION_METHODS, ISOLATION_SCALES, NOMINAL_SOURCES, Actuator,
+                       Current, Detection, Estimator, Fault, Gains, Inputs, Integrator,
+                       Isolation, Plant, SensorChannels, Sensors)
 from .validation import (BYTES_PER_LOG_SAMPLE, EXHAUSTIVE_MAX_SUBSETS, MAX_LOG_SAMPLES,
                          ScenarioError, parameter_hint, scenario_warnings, unknown_parameter,
                          validate)
@@ -62,6 +62,7 @@ __all__ = [
     "Gains",
     "INPUT_FIELDS",
     "ISOLATION_METHODS",
+    "ISOLATION_SCALES",
     "Inputs",
     "Integrator",
     "Isolation",

@@ -16,7 +16,8 @@ import numpy as np
 from ..models import ModelError, UnknownModel, get_model
 from .schema import Scenario, scenario_schema
 from .sections import (DETECTION_STATISTICS, ESTIMATOR_METHODS, INPUT_FIELDS,
-                       ISOLATION_METHODS, NOMINAL_SOURCES, Fault, Isolation, _is_rows)
+                       ISOLATION_METHODS, ISOLATION_SCALES, NOMINAL_SOURCES, Fault,
+                       Isolation, _is_rows)
 from .yamlcheck import CheckError, Failure, Walker, suggest
 
 #: At most this many log samples (duration / log_period) a run: the summary reads the
@@ -352,6 +353,11 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("isolation.latch_time", iso.latch_time)
     positive("isolation.rel_tol", iso.rel_tol)
     positive("isolation.zero_floor", iso.zero_floor)
+    one_of("isolation.scales", iso.scales, ISOLATION_SCALES)
+    if iso.scales == "per_block" and iso.method != "relative":
+        raise error("isolation.scales", f"per_block is for method: relative (the QS-FI "
+                                        f"methods compare directions), got method "
+                                        f"{iso.method!r}")
     positive("isolation.gate_window", iso.gate_window)
     positive("isolation.gate_rate_tol", iso.gate_rate_tol)
     non_negative("isolation.settle_time", iso.settle_time)

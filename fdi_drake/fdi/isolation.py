@@ -59,7 +59,7 @@ from .qsfi_fast import _isolate_fast
 from .qsfi_subsets import _Problem
 
 __all__ = ["IsolationResult", "METHODS", "UNEXPLAINED", "isolate", "relative_scale",
-           "undecided", "unexplained"]
+           "relative_scales", "undecided", "unexplained"]
 
 METHODS = ("exhaustive", "fast", "relative")
 
@@ -125,8 +125,21 @@ def _validate(theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor)
     return x, h, x_max, h_max, eps, int(k_max), rel_tol, zero_floor
 
 
+def _scale_blocks(value, method, n):
+    """None, or the block labels as an integer array of length n (relative method only)."""
+    if value is None:
+        return None
+    if method != "relative":
+        raise ValueError(f"scale_blocks is for the relative method, not {method!r}")
+    labels = np.asarray(value)
+    if labels.shape != (n,) or not np.issubdtype(labels.dtype, np.integer):
+        raise ValueError(f"scale_blocks must be {n} integer labels, got {labels.dtype} "
+                         f"of shape {labels.shape}")
+    return labels
+
+
 def isolate(theta_nominal, theta_hat, method="exhaustive", eps=0.05, k_max=5, *,
-            rel_tol=0.2, zero_floor=0.1) -> IsolationResult:
+            rel_tol=0.2, zero_floor=0.1, scale_blocks=None) -> IsolationResult:
     """Isolate the parameters responsible for the difference between two parameter vectors.
 
     theta_nominal: the nominal (known good) parameters theta*_pa; theta_hat: the estimate
@@ -135,14 +148,18 @@ def isolate(theta_nominal, theta_hat, method="exhaustive", eps=0.05, k_max=5, *,
     "relative" (per-parameter test, uses rel_tol > 0 and zero_floor >= 0, each a number or
     an array of one tolerance per parameter: rel_tol is read where the nominal is non-zero,
     zero_floor where it is zero).
+    scale_blocks: None (one common scale), or for "relative" an integer label per
+    parameter: one scale fitted per block (``isolation.scales: per_block``,
+    ``fdi_drake.fdi.isolation_relative``).
     eps: threshold on ||E|| (> 0; QS-FI methods).  k_max: largest fault set considered
     (integer >= 0; QS-FI searches levels up to min(k_max, n - 1)).
     Raises ValueError, with a one-line message naming the argument, on bad arguments.
     """
     x, h, x_max, h_max, eps, k_max, rel_tol, zero_floor = _validate(
         theta_nominal, theta_hat, method, eps, k_max, rel_tol, zero_floor)
+    scale_blocks = _scale_blocks(scale_blocks, method, x.size)
     if method == "relative":
-        return _isolate_relative(x, h, k_max, rel_tol, zero_floor)
+        return _isolate_relative(x, h, k_max, rel_tol, zero_floor, scale_blocks)
     problem = _Problem(x, h, eps, x_max, h_max)
     if method == "exhaustive":
         return _isolate_exhaustive(problem, k_max)
@@ -154,3 +171,13 @@ def relative_scale(theta_nominal, theta_hat, rel_tol=0.2, zero_floor=0.1) -> flo
     (theta_hat ~ s theta_nominal; 0 or non-finite when it cannot fit one)."""
     x, h, *_ = _validate(theta_nominal, theta_hat, "relative", 1.0, 0, rel_tol, zero_floor)
     return float(_relative_fit(x, h, rel_tol, zero_floor)[0])
+
+
+def relative_scales(theta_nominal, theta_hat, rel_tol=0.2, zero_floor=0.1,
+                    scale_blocks=None) -> np.ndarray:
+    """Each parameter's scale in the relative method's test: `relative_scale` everywhere
+    without `scale_blocks`, else its block's (`isolate`)."""
+    x, h, *_ = _validate(theta_nominal, theta_hat, "relative", 1.0, 0, rel_tol, zero_floor)
+    scale_blocks = _scale_blocks(scale_blocks, "relative", x.size)
+    s = _relative_fit(x, h, rel_tol, zero_floor, scale_blocks)[0]
+    return np.full(x.size, float(s)) if scale_blocks is None else s

@@ -15,8 +15,9 @@ import math
 
 import numpy as np
 
-from .isolation import relative_scale
-from .isolation_report import averaged_estimates, evaluation_inputs, gate_samples, tolerances
+from .isolation import relative_scales
+from .isolation_report import (averaged_estimates, evaluation_inputs, gate_samples,
+                               scale_blocks, tolerances)
 from .settling import direction_rate
 
 __all__ = ["DEFAULT_MARGIN", "calibrate_isolation", "estimate_spread"]
@@ -32,7 +33,8 @@ def estimate_spread(scenario, runs, start_time=None):
     `start_time` on (default ``detection.arm_time``) of every run, |theta_hat_i /
     (s theta*_i) - 1| for a non-zero nominal and |theta_hat_i| / (|s| median|theta*_j|)
     for a zero one, with theta_hat averaged as ``isolation.average_window`` says and s
-    the relative method's fitted scale: exactly what the relative method compares with
+    the relative method's fitted scale (each parameter's block's with ``isolation.scales:
+    per_block``): exactly what the relative method compares with
     rel_tol and zero_floor. `rates` are the direction rates the gate compares with
     ``gate_rate_tol`` (between the (averaged) estimates now and one gate window back,
     both from `start_time` on).
@@ -40,6 +42,7 @@ def estimate_spread(scenario, runs, start_time=None):
     settings = scenario.isolation
     start = scenario.detection.arm_time if start_time is None else float(start_time)
     rel_tol, zero_floor = tolerances(settings, scenario.vehicle().index)
+    blocks = scale_blocks(settings, scenario.vehicle())
     deviations, rates = [], []
     for logs in runs:
         inputs = evaluation_inputs(settings, logs)
@@ -48,12 +51,12 @@ def estimate_spread(scenario, runs, start_time=None):
             if t < start or np.isnan(nominal[0]):
                 continue
             estimate, before = averaged_estimates(settings, theta_hat, history)
-            s = relative_scale(nominal, estimate, rel_tol, zero_floor)
-            if s == 0.0 or not math.isfinite(s):
+            s = relative_scales(nominal, estimate, rel_tol, zero_floor, blocks)
+            if np.any(s == 0.0) or not np.all(np.isfinite(s)):
                 continue
             a = np.abs(nominal)
             nonzero = a > 1e-12 * a.max()                # as the relative method decides
-            scale = np.where(nonzero, np.abs(s) * a, abs(s) * np.median(a[nonzero]))
+            scale = np.where(nonzero, np.abs(s) * a, np.abs(s) * np.median(a[nonzero]))
             deviations.append(np.abs(estimate - np.where(nonzero, s * nominal, 0.0)) / scale)
             back = j - gate_samples(settings)
             if before is not None and back >= 0 and times[back] >= start:

@@ -4,8 +4,8 @@ Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
 a scenario's ``isolation`` section (``fdi_drake.config.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
-gate_rate_tol; rel_tols, zero_floors, average_window, settle_time and after_detection are
-optional).
+gate_rate_tol; rel_tols, zero_floors, scales, average_window, settle_time and
+after_detection are optional).
 
 A method's "no fault" (k = 0) while a detection alarm is on is reported as unexplained
 (``isolation.UNEXPLAINED``): something changed that no fault set explains, which is not
@@ -77,13 +77,34 @@ def tolerances(settings, index=None):
     return tuple(result)
 
 
+def _per_block(settings):
+    """One scale per block: ``scales: per_block`` with the relative method (the QS-FI
+    methods compare directions: one scale)."""
+    return settings.method == "relative" and getattr(settings, "scales", "one") == "per_block"
+
+
+def scale_blocks(settings, model):
+    """The `scale_blocks` argument of `isolation.isolate` for `model`: its blocks
+    (``VehicleModel.scale_blocks``) with ``scales: per_block``, else None (one scale)."""
+    return model.scale_blocks if _per_block(settings) else None
+
+
+def _blocks(settings, blocks):
+    if not _per_block(settings):
+        return None
+    if blocks is None:
+        raise ValueError("isolation.scales is per_block: pass the model's scale_blocks")
+    return blocks
+
+
 def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unsettled_time,
-             *, alarm=False, detected=True, index=None):
+             *, alarm=False, detected=True, index=None, blocks=None):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
     is not settled or the nominal is not known yet (NaN), else `isolation.isolate`, made
     unexplained if it finds no fault while `alarm` (a detection alarm) is on, and healthy
     if it finds one before any detection (`detected` False) with ``after_detection``.
-    `index`: the model's parameter index, for per-parameter tolerances (`tolerances`)."""
+    `index`: the model's parameter index, for per-parameter tolerances (`tolerances`);
+    `blocks`: the model's scale blocks, read with ``scales: per_block`` (`scale_blocks`)."""
     n = len(theta_hat)
     if settings.gate and not is_settled(t, last_unsettled_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
@@ -95,7 +116,8 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unset
     rel_tol, zero_floor = tolerances(settings, index)
     result = isolation.isolate(theta_nominal, theta_hat, method=settings.method,
                                eps=settings.eps, k_max=settings.k_max, rel_tol=rel_tol,
-                               zero_floor=zero_floor)
+                               zero_floor=zero_floor,
+                               scale_blocks=_blocks(settings, blocks))
     if result.k == 0 and alarm:
         return isolation.unexplained(n)
     if (result.k or 0) > 0 and not detected and getattr(settings, "after_detection", False):
@@ -123,12 +145,13 @@ def averaged_estimates(settings, theta_hat, history):
 
 
 def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detection,
-                          index=None):
+                          index=None, blocks=None):
     """`evaluate` from the isolator's history (the last `history_length` evaluations'
     estimates, oldest first, NaN rows where there was none yet) and the detection state."""
     now, before = averaged_estimates(settings, theta_hat, history)
     return evaluate(settings, t, now, theta_nominal, before, last_unsettled_time(detection),
-                    alarm=alarm_on(detection), detected=ever_detected(detection), index=index)
+                    alarm=alarm_on(detection), detected=ever_detected(detection), index=index,
+                    blocks=blocks)
 
 
 def persistence_samples(settings):
@@ -151,12 +174,13 @@ def persistent(settings, result, previous):
     return result
 
 
-def raw_results(settings, logs, index=None):
+def raw_results(settings, logs, index=None, blocks=None):
     """[(t, IsolationResult)]: each evaluation's own result (before persistence) at the
     evaluation times of the logged ``isolation`` report. The estimate, the nominal and
     the detection state are read at each evaluation time, as the isolator system read
-    them. `index`: the model's parameter index, for per-parameter tolerances."""
-    return [(t, evaluate_with_history(settings, t, *inputs, index=index))
+    them. `index`: the model's parameter index, for per-parameter tolerances; `blocks`:
+    its scale blocks (`evaluate`)."""
+    return [(t, evaluate_with_history(settings, t, *inputs, index=index, blocks=blocks))
             for t, *inputs in evaluation_inputs(settings, logs)]
 
 
@@ -167,10 +191,10 @@ def persisted(settings, results):
             for i, (t, r) in enumerate(results)]
 
 
-def replay(settings, logs, index=None):
+def replay(settings, logs, index=None, blocks=None):
     """Re-run the isolator on logged signals: [(t, IsolationResult)] as it reported them
     (`raw_results`, then persistence)."""
-    return persisted(settings, raw_results(settings, logs, index))
+    return persisted(settings, raw_results(settings, logs, index, blocks))
 
 
 def replay_with_components(settings, logs, model):
@@ -179,7 +203,7 @@ def replay_with_components(settings, logs, model):
     persistence on those): [(t, result, component result)]."""
     member = membership(model.component_list, model.index)
     count = len(model.component_list)
-    raw = raw_results(settings, logs, model.index)
+    raw = raw_results(settings, logs, model.index, scale_blocks(settings, model))
     parts = [(t, component_result(r, member, count)) for t, r in raw]
     return [(t, r, c) for (t, r), (_, c) in zip(persisted(settings, raw),
                                               persisted(settings, parts))]

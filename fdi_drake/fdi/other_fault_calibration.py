@@ -37,10 +37,10 @@ from typing import NamedTuple
 import numpy as np
 
 from .detection import last_unsettled_time
-from .isolation import relative_scale
+from .isolation import relative_scales
 from .isolation_calibration import DEFAULT_MARGIN, _round_up
 from .isolation_report import (averaged_estimates, evaluation_inputs, gate_samples, replay,
-                               tolerances)
+                               scale_blocks, tolerances)
 from .metrics import changed_parameters
 from .settling import direction_rate, quiet_long_enough
 
@@ -89,6 +89,7 @@ def evaluation_deviations(scenario, logs) -> EvaluationTable:
     model = scenario.vehicle()
     names = model.parameter_names
     rel_tol, zero_floor = tolerances(settings, model.index)
+    blocks = scale_blocks(settings, model)
     times, rates, quiet, rows = [], [], [], []
     for j, (t, theta_hat, nominal, history, detection) in enumerate(
             evaluation_inputs(settings, logs)):
@@ -97,10 +98,10 @@ def evaluation_deviations(scenario, logs) -> EvaluationTable:
         estimate, before = averaged_estimates(settings, theta_hat, history)
         if before is None or j - gate_samples(settings) < 0:
             continue
-        s = relative_scale(nominal, estimate, rel_tol, zero_floor)
+        s = relative_scales(nominal, estimate, rel_tol, zero_floor, blocks)
         a = np.abs(nominal)
         nonzero = a > 1e-12 * a.max()                # as the relative method decides
-        scale = np.where(nonzero, abs(s) * a, abs(s) * np.median(a[nonzero]))
+        scale = np.where(nonzero, np.abs(s) * a, np.abs(s) * np.median(a[nonzero]))
         row = np.abs(estimate - np.where(nonzero, s * nominal, 0.0)) / scale
         for name in changed_parameters(scenario, t):
             row[names.index(name)] = np.nan
@@ -220,7 +221,8 @@ def held_out_reports(scenario, case, logs, fragment) -> HeldOut:
     settings = dataclasses.replace(scenario.isolation, **fragment)
     names = scenario.vehicle().parameter_names
     wrong, decided, named = 0, 0, []
-    for t, result in replay(settings, logs, scenario.vehicle().index):
+    model = scenario.vehicle()
+    for t, result in replay(settings, logs, model.index, scale_blocks(settings, model)):
         if t < scenario.detection.arm_time or result.k is None:
             continue
         decided += 1

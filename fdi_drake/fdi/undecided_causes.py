@@ -52,18 +52,19 @@ def cause(settings, t, theta_hat, nominal, history, detection, result, raw):
     return "over k_max" if result.k is None else "persistence"
 
 
-def cause_counts(settings, index, logs, bin_width, start=0.0):
+def cause_counts(settings, index, logs, bin_width, start=0.0, blocks=None):
     """[(bin_start, {cause: count})] in time order: the evaluations at or after `start`
     (s) of the logged isolation report, per bin of `bin_width` s (bins start at multiples
     of it), by `cause`; every cause of CAUSES is a key, bins without evaluations are left
     out. `settings`: the run's isolation section; `index`: its model's parameter index
-    (per-parameter tolerances); `logs`: {signal: (times, values)} as a run logs them."""
+    (per-parameter tolerances); `logs`: {signal: (times, values)} as a run logs them;
+    `blocks`: its scale blocks, with ``scales: per_block`` (``isolation_report.scale_blocks``)."""
     counts = collections.defaultdict(collections.Counter)
     raw = []
     for t, theta_hat, nominal, history, detection in report.evaluation_inputs(settings,
                                                                              logs):
         result = report.evaluate_with_history(settings, t, theta_hat, nominal, history,
-                                              detection, index=index)
+                                              detection, index=index, blocks=blocks)
         if t >= start:
             counts[bin_width * (t // bin_width)][cause(settings, t, theta_hat, nominal,
                                                        history, detection, result, raw)] += 1

@@ -46,6 +46,7 @@ or named by its module path ``package.module:NAME``; a built-in one is a folder 
 ``fdi_drake/models/`` listed in ``fdi_drake.models.MODELS``.
 """
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -141,6 +142,17 @@ class VehicleModel:
     @property
     def index(self) -> dict[str, int]:
         return {name: i for i, name in enumerate(self.parameter_names)}
+
+    @functools.cached_property
+    def scale_blocks(self) -> np.ndarray:
+        """An integer label per parameter (0, 1, ... in order of first parameter): the
+        blocks of parameters that share a row of W_pa, directly or through others
+        (`rows_blocks`). A block's rows involve no other parameter, so W theta = 0 leaves
+        each block a scale of its own (the 4-DOF example's heave row); what the relative
+        isolation fits one scale on with ``isolation.scales: per_block``. A model whose
+        rows decouple only at particular parameter values (the 3-DOF's pitch row, at
+        m11 = m22) says so by overriding this."""
+        return rows_blocks(self)
 
     def from_plant_parameters(self, theta) -> np.ndarray:
         """The plant's parameters (its model's; along the last axis) as this model writes
@@ -395,6 +407,45 @@ class VehicleModel:
     def normalize_q(self, q) -> np.ndarray:
         """q with any unit-norm part (a quaternion) renormalised; identity by default."""
         return np.asarray(q, dtype=float)
+
+
+def rows_blocks(model, states=4, seed=0) -> np.ndarray:
+    """The connected components of the parameters that share a row of W_pa: a label per
+    parameter. Which entries of W_pa are non-zero is read at `states` random states and
+    their negatives (v, vdot and xi negated: both signs of every command, for models
+    whose columns are split by the command's sign), with a fixed seed: exact for any
+    model whose entries vanish only on a set of measure zero. A parameter in no row (an
+    all-zero column) joins the block with the most parameters."""
+    rng = np.random.default_rng(seed)
+    p = model.num_parameters
+    present = np.zeros((model.nv, p), dtype=bool)
+    for _ in range(states):
+        vdot, v = rng.normal(size=model.nv), rng.normal(size=model.nv)
+        q = model.normalize_q(rng.normal(size=model.nq))
+        xi = rng.uniform(-1.0, 1.0, model.nu)
+        for sign in (1.0, -1.0):
+            w = np.abs(np.asarray(model.regressor(sign * vdot, sign * v, q, sign * xi)))
+            present |= w > 1e-12 * w.max(axis=1, keepdims=True)
+    parent = list(range(p))
+
+    def root(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for row in present:
+        members = np.flatnonzero(row)
+        for i in members[1:]:
+            parent[root(int(i))] = root(int(members[0]))
+    roots = np.array([root(i) for i in range(p)])
+    alone = ~present.any(axis=0)
+    if alone.any() and not alone.all():
+        counts = np.bincount(roots[~alone], minlength=p)
+        roots[alone] = int(np.argmax(counts))
+    _, first, labels = np.unique(roots, return_index=True, return_inverse=True)
+    order = np.argsort(np.argsort(first))               # labels by first parameter
+    return order[labels].astype(int)
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,7 @@ from ..fdi.isolation_report import (
     history_length,
     persistence_samples,
     persistent,
+    scale_blocks,
 )
 from ._events import declare_one_shot_update
 
@@ -50,6 +51,7 @@ class QsFiIsolator(LeafSystem):
         if theta_nominal is None and latch_time is None:
             raise ValueError("QsFiIsolator needs theta_nominal or latch_time")
         self.settings = copy.copy(settings)  # later edits of the scenario don't reach it
+        self._scale_blocks = scale_blocks(self.settings, model)  # None: one scale
         self._theta_hat = self.DeclareVectorInputPort("theta_hat", p)
         self._detection = self.DeclareVectorInputPort("detection", len(DETECTION_FIELDS))
 
@@ -101,7 +103,7 @@ class QsFiIsolator(LeafSystem):
         t = context.get_time()
         result = evaluate_with_history(
             self.settings, t, theta_hat, context.get_discrete_state(self._nominal).CopyToVector(),
-            history, self._detection.Eval(context), self.model.index)
+            history, self._detection.Eval(context), self.model.index, self._scale_blocks)
         parts = component_result(result, self._member, self._nc)
         if self._recent is not None:
             rows = context.get_discrete_state(self._recent).CopyToVector().reshape(

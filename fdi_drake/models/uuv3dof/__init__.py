@@ -75,6 +75,14 @@ class Uuv3Dof(VehicleModel):
     parameter_hint = "m11..m33, d1_11..d3_33, net_weight, buoy_x, buoy_z, a11..a33"
     num_regressor_signals = regressor_signals.NUM_SIGNALS
 
+    @property
+    def scale_blocks(self):
+        """The pitch-only parameters as a block of their own (label 1): the pitch row
+        shares m11, m22, m12 with the others through C(v) v, but at the paper's plant
+        (m11 = m22, m12 = 0) their terms in it vanish, leaving it a scale of its own
+        (``fdi_drake.fdi.rls``), which the structure alone (`rows_blocks`) cannot see."""
+        return np.array([int(name in self.pitch_only) for name in self.parameter_names])
+
     # ---------------------------------------------------------------- structure
     def w_mass(self, a):
         return dynamics.w_mass(a)
