@@ -1,8 +1,9 @@
 # rov4dof_calibrated.yaml with isolation.scales: per_block: the relative isolation fits
 # the heave row's scale apart from the others' (README.md, "One scale per block").
-# The calibration's tolerances are rov4dof_calibrated.yaml's (made with one scale; made
-# again with per_block on the same healthy log they change by a few % of themselves).
-# From the repository's root:
+# Everything below `faults:` is the calibration made again with per_block, as README.md
+# says (calibrate --logs on the healthy log, rov4dof.yaml with isolation.scales: per_block);
+# its tolerances differ from rov4dof_calibrated.yaml's by at most 5 %. From the
+# repository's root:
 #   PYTHONPATH=examples/rov4dof fdi-drake run examples/rov4dof/rov4dof_per_block.yaml --out out/per_block
 model: rov4dof.model:MODEL
 duration: 3000.0        # s
@@ -19,10 +20,10 @@ isolation:
   method: relative
   gate: true
   scales: per_block  # one scale for the heave row, one for the rest (README.md)
-  rel_tols: {m11: 0.0154, m22: 0.01, m33: 0.01, m44: 0.0409, dl1: 0.0879, dl2: 0.0151,
-    dl3: 0.01, dl4: 0.0253, dq1: 0.0495, dq2: 0.0149, dq3: 0.01, dq4: 0.0386, net_weight: 0.01,
-    a11: 0.0156, a12: 0.0177, a21: 0.0203, a22: 0.0306, a23: 0.0139, a34: 0.01, a41: 0.0205,
-    a42: 0.0216, a43: 0.0285}
-  zero_floors: {a13: 0.0143, a14: 0.0117, a24: 0.0102, a31: 0.01, a32: 0.01, a33: 0.01,
+  rel_tols: {m11: 0.0158, m22: 0.0104, m33: 0.01, m44: 0.0403, dl1: 0.0875, dl2: 0.0153,
+    dl3: 0.01, dl4: 0.026, dq1: 0.0499, dq2: 0.0153, dq3: 0.01, dq4: 0.0382, net_weight: 0.01,
+    a11: 0.0163, a12: 0.0182, a21: 0.0203, a22: 0.031, a23: 0.0142, a34: 0.01, a41: 0.0202,
+    a42: 0.0215, a43: 0.0279}
+  zero_floors: {a13: 0.0143, a14: 0.0117, a24: 0.0103, a31: 0.01, a32: 0.01, a33: 0.01,
     a44: 0.01}
   gate_rate_tol: 6.99e-05
