@@ -167,10 +167,9 @@ def rate_threshold(block_maxima, block_s, false_alarms_per_hour):
     return mu_hour - beta * math.log(-math.log1p(-false_alarms_per_hour))
 
 
-def signal_threshold(block_maxima, largest, block_s, false_alarms_per_hour):
-    """(threshold, its source): the Gumbel fit's level for the rate, at least MARGIN x the
-    largest value seen (`largest`)."""
-    fitted = rate_threshold(block_maxima, block_s, false_alarms_per_hour)
+def signal_threshold(fitted, largest):
+    """(threshold, its source): the Gumbel fit's level for the rate (`fitted`,
+    `rate_threshold`), at least MARGIN x the largest value seen (`largest`)."""
     if fitted >= MARGIN * largest:
         return fitted, "gumbel fit"
     return MARGIN * largest, f"{MARGIN:g} x largest"
@@ -188,8 +187,8 @@ def held_out_ratios(block_maxima_per_run, largest_per_run, block_s, false_alarms
         if len(others) < 2 or not other_largest:
             ratios.append(None)
             continue
-        threshold, _ = signal_threshold(others, max(other_largest), block_s,
-                                        false_alarms_per_hour)
+        threshold, _ = signal_threshold(
+            rate_threshold(others, block_s, false_alarms_per_hour), max(other_largest))
         ratios.append(float(largest / threshold) if threshold > 0.0 else None)
     return ratios
 
@@ -255,24 +254,25 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
                                     thresholds=(math.inf, math.inf))
     armed_s = [run.get("duration", scenario.duration) - d.arm_time for run in runs]
     block = min(BLOCK_S, max(armed_s))
-    maxima = {s: [] for s in SIGNALS}
     run_maxima = {s: [] for s in SIGNALS}
     run_block_maxima = {s: [] for s in SIGNALS}   # per run, for the held-out check
+    used = []   # the runs that reach arming, in order
     for run, run_armed_s in zip(runs, armed_s):
         times = np.asarray(run["times"])
         values = replay_statistic(statistic, times, run["dv"], run["dv_nominal"], d.arm_time)
         armed = _armed(run, d.arm_time)
         if not armed.any():  # stopped (diverged) before arming: nothing to take from it
             continue
+        used.append(_run_key(run))
         per_block = int(run_armed_s // block)
         block_index = np.floor((times[armed] - d.arm_time) / block).astype(int)
         for j, signal in enumerate(SIGNALS):
             armed_values = values[armed, j]
             run_maxima[signal].append(float(armed_values.max()))
-            own = [float(armed_values[block_index == b].max()) for b in range(per_block)
-                   if np.any(block_index == b)]
-            maxima[signal] += own
-            run_block_maxima[signal].append(own)
+            run_block_maxima[signal].append(
+                [float(armed_values[block_index == b].max()) for b in range(per_block)
+                 if np.any(block_index == b)])
+    maxima = {s: [m for run in run_block_maxima[s] for m in run] for s in SIGNALS}
     if not run_maxima[SIGNALS[0]]:
         stopped = "; ".join(f"{_run_name(r)}: {r['error']}" for r in runs if r.get("error"))
         raise CalibrationError("detection.arm_time", "every calibration run stopped before "
@@ -291,13 +291,11 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         "velocity_error_scale": v_scale, "nominal_error_scale": n_scale,
         "stopped_early": {_run_key(r): r["error"] for r in runs if r.get("error")}})
     thresholds = {}
-    used = [_run_key(r) for r in runs if _armed(r, d.arm_time).any()]
     for signal in SIGNALS:
         largest = max(run_maxima[signal])
         mu, beta = gumbel_fit(maxima[signal])
         fitted = rate_threshold(maxima[signal], block, false_alarms_per_hour)
-        thresholds[signal], source = signal_threshold(maxima[signal], largest, block,
-                                                      false_alarms_per_hour)
+        thresholds[signal], source = signal_threshold(fitted, largest)
         if thresholds[signal] <= 0.0:
             thresholds[signal], source = never_above_zero_threshold(d, signal)
         held_out = held_out_ratios(run_block_maxima[signal], run_maxima[signal], block,
