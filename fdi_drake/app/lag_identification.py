@@ -12,14 +12,12 @@ calibrate on the same logs. One replay at a time, in this process.
 """
 
 import dataclasses
-import os
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
 from ..config.scenario import Scenario
 from ..fdi.actuator_lag import lag_scores, velocity_error_power
+from .output import write_file_whole
 
 
 class LagScanError(Exception):
@@ -63,7 +61,8 @@ def fragment_text(lag, lags, powers, sources) -> str:
     it as comments (what ``calibrate``'s fragments carry)."""
     lines = [f"# fdi-drake identify-lag: the thrusters' lag from {len(sources)} healthy "
              f"log(s): {', '.join(str(s) for s in sources)}",
-             "# candidate lag (s): velocity error rms per channel | score (each channel over its least, summed)"]
+             "# candidate lag (s): velocity error rms per channel | score (each channel "
+             "over its least, summed)"]
     for candidate, power, score in zip(lags, powers, lag_scores(powers)):
         lines.append(f"#   {candidate:.3f}: " + " ".join(f"{v:.5f}" for v in np.sqrt(power))
                      + f" | {score:.3f}")
@@ -73,14 +72,5 @@ def fragment_text(lag, lags, powers, sources) -> str:
 
 
 def write_fragment(path, lag, lags, powers, sources):
-    """`fragment_text` into `path`, whole or not at all (a temporary file beside it,
-    renamed)."""
-    path = Path(path)
-    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.resolve().parent)
-    try:
-        with os.fdopen(handle, "w") as f:
-            f.write(fragment_text(lag, lags, powers, sources))
-        os.replace(staging, path)
-    finally:
-        if os.path.exists(staging):
-            os.unlink(staging)
+    """`fragment_text` into `path`, whole or not at all."""
+    write_file_whole(path, fragment_text(lag, lags, powers, sources))

@@ -1,4 +1,5 @@
-"""Writing results: all files of an output folder at once, and JSON without NaN."""
+"""Writing results: all files of an output folder at once, one file whole, and JSON
+without NaN."""
 
 import json
 import math
@@ -58,3 +59,17 @@ def staged_folder(out_dir):
     finally:
         if staging.exists():
             shutil.rmtree(staging, ignore_errors=True)
+
+
+def write_file_whole(path, text):
+    """`text` into the file `path`, whole or not at all: a temporary file beside it,
+    renamed over it."""
+    path = Path(path)
+    handle, staging = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.resolve().parent)
+    try:
+        with os.fdopen(handle, "w") as f:
+            f.write(text)
+        os.replace(staging, path)
+    finally:
+        if os.path.exists(staging):
+            os.unlink(staging)
