@@ -99,6 +99,9 @@ def test_a_bad_log_is_one_line_exit_2_and_nothing_written(files, capsys, monkeyp
     (["--logs", "good.csv", "--nominal", "latched"],
      "--nominal: must be one of identified, given, got 'latched'"),
     (["--nominal", "given"], "--nominal: only with --logs"),
+    (["--logs", "good.csv", "--arm-time", "later"],
+     "--arm-time: must be one of given, auto, got 'later'"),
+    (["--arm-time", "auto"], "--arm-time: only with --logs"),
     (["--logs", "good.csv", "--false-alarms-per-hour", "2"],
      "--false-alarms-per-hour: must be in (0, 1)"),
 ])

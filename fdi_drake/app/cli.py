@@ -489,6 +489,9 @@ def cmd_calibrate(args):
     if args.logs is None and args.nominal is not None:
         raise UsageError("--nominal: only with --logs (the simulated calibration uses the "
                          "scenario's nominal)")
+    if args.logs is None and args.arm_time is not None:
+        raise UsageError("--arm-time: only with --logs (the simulated calibration uses the "
+                         "scenario's arm time)")
     out = _check_out_dir(args.out)
     rate = _number(args.false_alarms_per_hour, "--false-alarms-per-hour")
     if not 0.0 < rate < 1.0:
@@ -801,6 +804,10 @@ def _calibrate_from_logs(args, scenario, out, rate):
     if nominal not in log_calibration.NOMINAL_SOURCES:
         raise UsageError(f"--nominal: must be one of "
                          f"{', '.join(log_calibration.NOMINAL_SOURCES)}, got {nominal!r}")
+    arm_time = args.arm_time or log_calibration.ARM_TIME_SOURCES[0]
+    if arm_time not in log_calibration.ARM_TIME_SOURCES:
+        raise UsageError(f"--arm-time: must be one of "
+                         f"{', '.join(log_calibration.ARM_TIME_SOURCES)}, got {arm_time!r}")
     try:
         workers = check_workers(args.workers)
     except CampaignError as e:
@@ -825,8 +832,8 @@ def _calibrate_from_logs(args, scenario, out, rate):
     start = time.perf_counter()
     try:
         fragment, numbers = log_calibration.calibrate_from_logs(
-            scenario, logs, rate, nominal, workers=workers, scheduler=args.scheduler,
-            progress=not args.quiet)
+            scenario, logs, rate, nominal, arm_time=arm_time, workers=workers,
+            scheduler=args.scheduler, progress=not args.quiet)
     except LogError as e:
         raise UsageError(str(e)) from None
     except calibration.CalibrationError as e:
@@ -842,9 +849,14 @@ def _calibrate_from_logs(args, scenario, out, rate):
               f"{numbers['nominal_error']['largest']:.4g})", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.support_statement(numbers)}", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.held_out_statement(numbers)}", file=sys.stderr)
+        if "arm_time_choice" in numbers:
+            print("fdi-drake: "
+                  + log_calibration.arm_time_statement(numbers["arm_time_choice"]),
+                  file=sys.stderr)
         print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
-    _warn_arm_time(numbers, scenario)
+    if "arm_time_choice" not in numbers:  # a chosen arm time answers the check itself
+        _warn_arm_time(numbers, scenario)
     return 0
 
 
@@ -983,6 +995,10 @@ def make_parser():
     cal.add_argument("--nominal", metavar="SOURCE",
                      help="with --logs: identified (default: the logs' healthy model, "
                           "written as nominal:) or given (the scenario's)")
+    cal.add_argument("--arm-time", metavar="SOURCE",
+                     help="with --logs: given (default: the scenario's detection.arm_time) "
+                          "or auto (the earliest from which every log's statistics stay "
+                          "within their settled values; written into the fragment)")
     cal.add_argument("--false-alarms-per-hour", default="0.01", metavar="RATE",
                      help="target false-alarm rate (default: 0.01)")
     _add_engine_arguments(cal)

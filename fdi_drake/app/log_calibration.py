@@ -22,6 +22,12 @@ replayed a second time with it, since the detector's nominal-model observer and 
 isolator's relative method both use the nominal: the thresholds, scales and tolerances
 are those of the identified nominal. `nominal="given"` keeps the scenario's (one pass).
 
+**The arm time** (`arm_time="auto"`, ``--arm-time auto``): armed while NS-AID still
+converges, the thresholds are set by the convergence transient, whose size the logs do
+not pin (``fdi.arming``). The arm time is then chosen from the logs (`choose_arm_time`),
+the nominal identified from the part where every estimate has settled, and the fragment
+sets ``detection.arm_time``.
+
 **What the data support**: no calibrated threshold is exceeded on the logs it was fitted
 to, and T armed hours without an alarm show a false-alarm rate below 3.0 / T per hour
 at 95 % (``fdi.healthy_model.supported_false_alarm_rate``, the rule of three); a lower
@@ -30,12 +36,16 @@ and ``supported_false_alarms_per_hour`` in calibration.json say which.
 """
 
 import dataclasses
+import math
 
 import numpy as np
 
+from ..fdi.arming import arm_time_from_logs, settled_start
+from ..fdi.detection import Statistic, replay_statistic
 from ..fdi.healthy_model import CONFIDENCE, armed_mean, identified_nominal
 from ..fdi.healthy_model import supported_false_alarm_rate
 from .calibration import (BLOCK_S, MIN_BLOCKS, SIGNALS, CalibrationError,
+                          estimate_settled_times, noise_scales,
                           calibration_fragment, calibration_logs, calibration_scenario,
                           fit_lines, rounded)
 from .engine import run_tasks
@@ -127,13 +137,74 @@ def identify_nominal(scenario: Scenario, replays):
     return mapping, numbers
 
 
+#: `choose_arm_time`'s candidates are this far apart, s.
+ARM_TIME_STEP = 100.0
+#: What ``calibrate --logs --arm-time`` takes: the scenario's arm time, or one chosen.
+ARM_TIME_SOURCES = ("given", "auto")
+
+
+def settled_from(replays, step=ARM_TIME_STEP):
+    """When every replay's estimate has settled (``fdi.arming.settled_start``).
+    CalibrationError when none did."""
+    usable = [r for r in replays if not r.get("error")]
+    try:
+        return settled_start(list(estimate_settled_times(usable).values()), step)
+    except ValueError as e:
+        raise CalibrationError("detection.arm_time", str(e)) from None
+
+
+def settled_estimates(replays, start):
+    """Each replay's mean estimate from `start` on (its thinned estimate: one sample per
+    isolator evaluation), replacing the one over the armed part."""
+    for replay in replays:
+        if replay.get("error") or "isolation_logs" not in replay:
+            continue
+        replay.pop("estimate", None)
+        try:
+            replay["estimate"] = armed_mean(*replay["isolation_logs"]["theta_hat"], start)
+        except ValueError as e:
+            replay["estimate_error"] = str(e)
+
+
+def choose_arm_time(scenario: Scenario, replays, settled, step=ARM_TIME_STEP):
+    """``fdi.arming.arm_time_from_logs`` on the replays: the detector's statistics with
+    the scenario's settings and the channel scales of the logs' settled part (from
+    `settled` s), candidates from ``detection.arm_time`` on. CalibrationError when no
+    log reaches the settled part."""
+    usable = [r for r in replays if not r.get("error")]
+    d = scenario.detection
+    at_settled = dataclasses.replace(d, arm_time=settled)
+    if d.statistic != "instantaneous":  # the scales the calibration would give
+        v_scale, n_scale = noise_scales(dataclasses.replace(scenario, detection=at_settled),
+                                        usable)
+        at_settled = dataclasses.replace(at_settled, velocity_error_scale=v_scale,
+                                         nominal_error_scale=n_scale)
+    statistic = dataclasses.replace(Statistic.from_settings(at_settled, scenario.log_period),
+                                    thresholds=(math.inf, math.inf))
+
+    def statistic_of(replay, arm_time):
+        times = np.asarray(replay["times"])
+        return times, replay_statistic(statistic, times, replay["dv"], replay["dv_nominal"],
+                                       arm_time)
+    try:
+        return arm_time_from_logs(statistic_of, usable, d.arm_time, settled, step)
+    except ValueError as e:
+        raise CalibrationError("detection.arm_time", str(e)) from None
+
+
 def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
-                        nominal="identified", *, workers=1, scheduler=None, progress=True):
+                        nominal="identified", *, arm_time="given", workers=1,
+                        scheduler=None, progress=True):
     """The calibration fragment of `scenario` from healthy RecordedLogs, and its numbers
     (as ``calibration.calibration_fragment``, plus the logs, the identified nominal and
     the supported rate). `nominal`: "identified" (the logs' healthy model, then a second
-    replay with it) or "given" (the scenario's). LogError for a log that cannot be used,
-    CalibrationError for data that cannot give a calibration."""
+    replay with it) or "given" (the scenario's). `arm_time`: "given" (the scenario's
+    ``detection.arm_time``) or "auto" (`choose_arm_time`, from the scenario's on; the
+    fragment then sets it). LogError for a log that cannot be used, CalibrationError for
+    data that cannot give a calibration."""
+    if arm_time not in ARM_TIME_SOURCES:
+        raise CalibrationError("arm_time", f"must be one of {', '.join(ARM_TIME_SOURCES)}, "
+                                           f"got {arm_time!r}")
     if nominal not in NOMINAL_SOURCES:
         raise CalibrationError("nominal", f"must be one of {', '.join(NOMINAL_SOURCES)}, "
                                           f"got {nominal!r}")
@@ -144,6 +215,10 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
     engine = dict(workers=workers, scheduler=scheduler, progress=progress)
     replays = replay_logs(scenario, logs, description="replaying logs (given nominal)",
                           **engine)
+    settled = None
+    if arm_time == "auto":  # the nominal from the settled part too, not the converging one
+        settled = settled_from(replays)
+        settled_estimates(replays, settled)
     identified = None
     if nominal == "identified":
         mapping, identified = identify_nominal(scenario, replays)
@@ -151,9 +226,18 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
                             "<identified nominal>")
         replays = replay_logs(scenario, logs, description="replaying logs (identified "
                                                           "nominal)", **engine)
+    choice = None
+    if arm_time == "auto":  # the replays do not depend on it: only what is taken from them
+        choice = choose_arm_time(scenario, replays, settled)
+        scenario = dataclasses.replace(scenario, detection=dataclasses.replace(
+            scenario.detection, arm_time=choice.arm_time))
+        check_logs(scenario, logs)
     fragment, numbers = calibration_fragment(scenario, replays, false_alarms_per_hour)
     if "isolation" not in fragment:
         raise CalibrationError("logs", "no isolator evaluation after detection.arm_time")
+    if choice is not None:
+        fragment["detection"] = {**fragment["detection"], "arm_time": choice.arm_time}
+        numbers["arm_time_choice"] = choice._asdict()
     if identified is not None:
         fragment = {"nominal": mapping, **fragment}
     # The hours the detector actually watched: a replay that stopped early (its
@@ -213,21 +297,41 @@ def held_out_statement(numbers) -> str:
     return line
 
 
+def arm_time_statement(choice) -> str:
+    """One line: the arm time chosen from the logs (`choose_arm_time`) and why."""
+    settled = ", ".join(f"{s} {x:.4g}" for s, x in zip(SIGNALS, choice["settled_largest"]))
+    tried = "; ".join(f"{t:g} s: " + ", ".join(f"{x:.4g}" for x in row)
+                      for t, row in choice["candidates"].items())
+    if choice["arm_time"] >= choice["settled_from"]:
+        why = "no earlier candidate stays within it"
+    else:
+        why = "the earliest from which every log stays within it"
+    return (f"arm time {choice['arm_time']:g} s, chosen from the logs: the largest values "
+            f"once every estimate had settled (from {choice['settled_from']:g} s) are "
+            f"{settled}; {why} (largest from each candidate until then: {tried})")
+
+
 def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     """The comment header of calibration.yaml for a calibration from logs."""
     n = numbers
     logs = ", ".join(f"{name} ({duration:g} s)"
                      for name, duration in zip(n["logs"], n["log_durations_s"]))
+    choice = n.get("arm_time_choice")
+    armed = choice["arm_time"] if choice else scenario.detection.arm_time
     lines = [
         f"fdi-drake calibrate --logs: FDI settings for {scenario_source}"
         + (f" ({scenario.name})" if scenario.name else "") + " from recorded healthy logs",
         f"statistic {n['statistic']}; {n['runs']} log(s), assumed fault-free: {logs}; "
-        f"armed from {scenario.detection.arm_time:g} s: {n['armed_hours']:.4g} h armed in all",
+        f"armed from {armed:g} s: {n['armed_hours']:.4g} h armed in all",
     ]
+    if choice:
+        lines.append(arm_time_statement(choice))
     if n["nominal"] == "identified":
         i = n["identified_nominal"]
+        part = (f"part from {choice['settled_from']:g} s, where every estimate had "
+                "settled") if choice else "armed part"
         lines.append(f"nominal: identified from the logs (NS-AID's estimate averaged over each "
-                     f"log's armed part, scaled to {i['scale_parameter']} = "
+                     f"log's {part}, scaled to {i['scale_parameter']} = "
                      f"{i['scale_value']:g}, median over the logs, the scenario's zeros kept); "
                      "the thresholds and tolerances below are computed with it")
     else:

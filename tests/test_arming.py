@@ -1,0 +1,57 @@
+"""fdi.arming: the arm time chosen from healthy logs' detection statistics."""
+
+import numpy as np
+import pytest
+
+from fdi_drake.fdi.arming import arm_time_from_logs, settled_start
+
+TIMES = np.arange(0.0, 3000.0, 10.0)
+
+
+def _log(transient_level, transient_end, settled_level):
+    """One signal: `transient_level` until `transient_end`, then 1, and `settled_level`
+    at one sample of the settled part (from 1500 s)."""
+    values = np.where(TIMES < transient_end, transient_level, 1.0)
+    values[TIMES == 2000.0] = settled_level
+    return values[:, None]
+
+
+def _statistic_of(log, arm_time):
+    # A statistic restarted at arming: nothing before it.
+    return TIMES, np.where(TIMES[:, None] >= arm_time, log, 0.0)
+
+
+def test_the_earliest_candidate_from_which_every_log_stays_within_the_settled_values():
+    # Settled largest: 4 (log b). From 600 s log a is still at 10 until 700 s; log b at 5
+    # until 900 s: 600, 700 and 800 s fail, 900 s is the first that stays within 4.
+    logs = [_log(10.0, 700.0, 3.0), _log(5.0, 900.0, 4.0)]
+    choice = arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0)
+    assert choice.arm_time == 900.0 and choice.settled_from == 1500.0
+    assert choice.settled_largest == [4.0]
+    assert choice.candidates == {600.0: [10.0], 700.0: [5.0], 800.0: [5.0], 900.0: [1.0]}
+
+
+def test_the_settled_start_when_no_candidate_passes():
+    logs = [_log(10.0, 1490.0, 3.0)]
+    choice = arm_time_from_logs(_statistic_of, logs, 1000.0, 1500.0, 200.0)
+    assert choice.arm_time == 1500.0 and list(choice.candidates) == [1000.0, 1200.0, 1400.0]
+
+
+def test_a_transient_no_larger_than_the_settled_values_does_not_delay_arming():
+    logs = [_log(2.5, 1200.0, 3.0)]
+    assert arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0).arm_time == 600.0
+
+
+def test_logs_that_do_not_reach_the_settled_part_are_refused():
+    with pytest.raises(ValueError, match="no log reaches 3000 s, where every estimate has "
+                                         "settled: give longer logs"):
+        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 3000.0, 100.0)
+    with pytest.raises(ValueError, match="step must be > 0"):
+        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 1500.0, 0.0)
+
+
+def test_the_settled_start_is_the_latest_settled_time_rounded_up():
+    assert settled_start([1150.0, 1410.0, 1200.0], 100.0) == 1500.0
+    assert settled_start([1400.0], 100.0) == 1400.0
+    with pytest.raises(ValueError, match="no log's estimate settled"):
+        settled_start([], 100.0)
