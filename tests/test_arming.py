@@ -25,29 +25,38 @@ def test_the_earliest_candidate_from_which_every_log_stays_within_the_settled_va
     # Settled largest: 4 (log b). From 600 s log a is still at 10 until 700 s; log b at 5
     # until 900 s: 600, 700 and 800 s fail, 900 s is the first that stays within 4.
     logs = [_log(10.0, 700.0, 3.0), _log(5.0, 900.0, 4.0)]
-    choice = arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0)
+    choice = arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0, 1.0)
     assert choice.arm_time == 900.0 and choice.settled_from == 1500.0
-    assert choice.settled_largest == [4.0]
+    assert choice.settled_largest == [4.0] and choice.margin == 1.0
     assert choice.candidates == {600.0: [10.0], 700.0: [5.0], 800.0: [5.0], 900.0: [1.0]}
+
+
+def test_the_margin_lets_settled_noise_a_little_above_the_settled_largest_pass():
+    # Log b at 4.5 until 900 s: over the settled 4, within 1.2 x 4 = 4.8.
+    logs = [_log(10.0, 700.0, 3.0), _log(4.5, 900.0, 4.0)]
+    assert arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0, 1.0).arm_time == 900.0
+    assert arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0, 1.2).arm_time == 700.0
 
 
 def test_the_settled_start_when_no_candidate_passes():
     logs = [_log(10.0, 1490.0, 3.0)]
-    choice = arm_time_from_logs(_statistic_of, logs, 1000.0, 1500.0, 200.0)
+    choice = arm_time_from_logs(_statistic_of, logs, 1000.0, 1500.0, 200.0, 1.2)
     assert choice.arm_time == 1500.0 and list(choice.candidates) == [1000.0, 1200.0, 1400.0]
 
 
 def test_a_transient_no_larger_than_the_settled_values_does_not_delay_arming():
     logs = [_log(2.5, 1200.0, 3.0)]
-    assert arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0).arm_time == 600.0
+    assert arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0, 1.0).arm_time == 600.0
 
 
 def test_logs_that_do_not_reach_the_settled_part_are_refused():
     with pytest.raises(ValueError, match="no log reaches 3000 s, where every estimate has "
                                          "settled: give longer logs"):
-        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 3000.0, 100.0)
+        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 3000.0, 100.0, 1.2)
     with pytest.raises(ValueError, match="step must be > 0"):
-        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 1500.0, 0.0)
+        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 1500.0, 0.0, 1.2)
+    with pytest.raises(ValueError, match="margin must be >= 1"):
+        arm_time_from_logs(_statistic_of, [_log(1.0, 0.0, 1.0)], 600.0, 1500.0, 100.0, 0.9)
 
 
 def test_the_settled_start_is_the_latest_settled_time_rounded_up():

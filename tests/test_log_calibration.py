@@ -262,3 +262,37 @@ def test_identified_nominal_from_replays_names_every_parameter_and_the_bad_log()
                        match=r"no log gives a converged estimate \(c.csv: the estimate is "
                              r"not finite"):
         log_calibration.identify_nominal(scenario, replays[2:])
+
+
+def test_the_arm_time_chosen_from_replays_skips_the_convergence_transient():
+    """Replays of 2000 s whose velocity residuals are 4 x larger until 700 s (NS-AID
+    converging) and whose estimates settle at 850 s: the settled part starts at 900 s,
+    and arming at 600 s (the scenario's 100 s and the rest before it) would take in the
+    transient; from 700 s every log stays within 1.2 x its settled values."""
+    scenario = load_scenario_text(SAMPLED)
+    truth = scenario.theta_true()
+    rng = np.random.default_rng(7)
+    times = np.arange(20001) * 0.1
+    replays = []
+    for j in range(2):
+        gain = np.where(times < 700.0, 4.0, 1.0)[:, None]
+        dv = 0.005 * gain * rng.standard_normal((len(times), 3))
+        dv_nominal = 0.005 * rng.standard_normal((len(times), 3))
+        every = times[::100]
+        drift = np.where(every < 850.0, 0.3, 0.0)[:, None] * np.roll(truth, 1)
+        theta_hat = truth + drift + 1e-5 * rng.standard_normal((len(every), len(truth)))
+        replays.append({"source": f"log{j}.csv", "times": times, "dv": dv,
+                        "dv_nominal": dv_nominal,
+                        "isolation_logs": {"theta_hat": (every, theta_hat)}})
+    settled = log_calibration.settled_from(replays)
+    assert settled == 900.0
+    choice = log_calibration.choose_arm_time(scenario, replays, settled)
+    assert choice.arm_time == 700.0 and choice.margin == calibration.MARGIN
+    assert list(choice.candidates) == [100.0 * k for k in range(1, 8)]
+    velocity = [row[0] for row in choice.candidates.values()]
+    assert min(velocity[:-1]) > 1.2 * choice.settled_largest[0] >= velocity[-1]
+    line = log_calibration.arm_time_statement(choice._asdict())
+    assert line.startswith("arm time 700 s, chosen from the logs: the largest values once "
+                           "every estimate had settled (from 900 s) are velocity_error ")
+    with pytest.raises(calibration.CalibrationError, match="no log's estimate settled"):
+        log_calibration.settled_from([dict(replays[0], error="diverged")])

@@ -24,9 +24,12 @@ are those of the identified nominal. `nominal="given"` keeps the scenario's (one
 
 **The arm time** (`arm_time="auto"`, ``--arm-time auto``): armed while NS-AID still
 converges, the thresholds are set by the convergence transient, whose size the logs do
-not pin (``fdi.arming``). The arm time is then chosen from the logs (`choose_arm_time`),
-the nominal identified from the part where every estimate has settled, and the fragment
-sets ``detection.arm_time``.
+not pin (``fdi.arming``). The arm time is then chosen from the logs (`choose_arm_time`)
+and the fragment sets ``detection.arm_time``. The nominal is still identified from the
+scenario's arm time on: from the settled part alone (1500 s on the real 3-DOF) it fits
+the nominal-model observer better (its pitch RMS half as large) but leaves the
+statistic's bursts larger against that RMS (held out, a log's largest value reached 0.98
+x the others' threshold, against 0.83).
 
 **What the data support**: no calibrated threshold is exceeded on the logs it was fitted
 to, and T armed hours without an alarm show a false-alarm rate below 3.0 / T per hour
@@ -44,7 +47,7 @@ from ..fdi.arming import arm_time_from_logs, settled_start
 from ..fdi.detection import Statistic, replay_statistic
 from ..fdi.healthy_model import CONFIDENCE, armed_mean, identified_nominal
 from ..fdi.healthy_model import supported_false_alarm_rate
-from .calibration import (BLOCK_S, MIN_BLOCKS, SIGNALS, CalibrationError,
+from .calibration import (BLOCK_S, MARGIN, MIN_BLOCKS, SIGNALS, CalibrationError,
                           estimate_settled_times, noise_scales,
                           calibration_fragment, calibration_logs, calibration_scenario,
                           fit_lines, rounded)
@@ -153,19 +156,6 @@ def settled_from(replays, step=ARM_TIME_STEP):
         raise CalibrationError("detection.arm_time", str(e)) from None
 
 
-def settled_estimates(replays, start):
-    """Each replay's mean estimate from `start` on (its thinned estimate: one sample per
-    isolator evaluation), replacing the one over the armed part."""
-    for replay in replays:
-        if replay.get("error") or "isolation_logs" not in replay:
-            continue
-        replay.pop("estimate", None)
-        try:
-            replay["estimate"] = armed_mean(*replay["isolation_logs"]["theta_hat"], start)
-        except ValueError as e:
-            replay["estimate_error"] = str(e)
-
-
 def choose_arm_time(scenario: Scenario, replays, settled, step=ARM_TIME_STEP):
     """``fdi.arming.arm_time_from_logs`` on the replays: the detector's statistics with
     the scenario's settings and the channel scales of the logs' settled part (from
@@ -187,7 +177,7 @@ def choose_arm_time(scenario: Scenario, replays, settled, step=ARM_TIME_STEP):
         return times, replay_statistic(statistic, times, replay["dv"], replay["dv_nominal"],
                                        arm_time)
     try:
-        return arm_time_from_logs(statistic_of, usable, d.arm_time, settled, step)
+        return arm_time_from_logs(statistic_of, usable, d.arm_time, settled, step, MARGIN)
     except ValueError as e:
         raise CalibrationError("detection.arm_time", str(e)) from None
 
@@ -215,10 +205,6 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
     engine = dict(workers=workers, scheduler=scheduler, progress=progress)
     replays = replay_logs(scenario, logs, description="replaying logs (given nominal)",
                           **engine)
-    settled = None
-    if arm_time == "auto":  # the nominal from the settled part too, not the converging one
-        settled = settled_from(replays)
-        settled_estimates(replays, settled)
     identified = None
     if nominal == "identified":
         mapping, identified = identify_nominal(scenario, replays)
@@ -228,7 +214,7 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
                                                           "nominal)", **engine)
     choice = None
     if arm_time == "auto":  # the replays do not depend on it: only what is taken from them
-        choice = choose_arm_time(scenario, replays, settled)
+        choice = choose_arm_time(scenario, replays, settled_from(replays))
         scenario = dataclasses.replace(scenario, detection=dataclasses.replace(
             scenario.detection, arm_time=choice.arm_time))
         check_logs(scenario, logs)
@@ -302,10 +288,11 @@ def arm_time_statement(choice) -> str:
     settled = ", ".join(f"{s} {x:.4g}" for s, x in zip(SIGNALS, choice["settled_largest"]))
     tried = "; ".join(f"{t:g} s: " + ", ".join(f"{x:.4g}" for x in row)
                       for t, row in choice["candidates"].items())
+    within = f"{choice['margin']:g} x them"
     if choice["arm_time"] >= choice["settled_from"]:
-        why = "no earlier candidate stays within it"
+        why = f"no earlier candidate stays within {within}"
     else:
-        why = "the earliest from which every log stays within it"
+        why = f"the earliest from which every log stays within {within}"
     return (f"arm time {choice['arm_time']:g} s, chosen from the logs: the largest values "
             f"once every estimate had settled (from {choice['settled_from']:g} s) are "
             f"{settled}; {why} (largest from each candidate until then: {tried})")
@@ -328,8 +315,7 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
         lines.append(arm_time_statement(choice))
     if n["nominal"] == "identified":
         i = n["identified_nominal"]
-        part = (f"part from {choice['settled_from']:g} s, where every estimate had "
-                "settled") if choice else "armed part"
+        part = f"part from {scenario.detection.arm_time:g} s" if choice else "armed part"
         lines.append(f"nominal: identified from the logs (NS-AID's estimate averaged over each "
                      f"log's {part}, scaled to {i['scale_parameter']} = "
                      f"{i['scale_value']:g}, median over the logs, the scenario's zeros kept); "

@@ -13,9 +13,12 @@ The *settled part* of every log starts at the latest time any log's estimate set
 (``fdi.healthy_model.settled_time``), rounded up to the candidates' step. The arm time is
 the earliest candidate (from the scenario's arm time on, every `step` s) from which, on
 every log, each statistic restarted there (as the detector restarts it at arming) stays
-at or below the largest value any log shows in its settled part; the settled part's start
-when none does. The thresholds are then calibrated from that arm time on, so they are set
-by the settled statistic (and by any residue of the transient no larger than it).
+within `margin` times the largest value any log shows in its settled part: the level the
+settled part alone gives a threshold (``app.calibration.MARGIN``, 1.2), so the stretch
+before it sets no threshold of its own. Without the margin a stretch of settled noise
+would fail by chance, its largest value as likely as any to be the logs' largest (a
+700 s stretch before 2100 s settled ones: one time in four). The settled part's start
+when no candidate passes. The thresholds are then calibrated from that arm time on.
 
 Plain numpy: the statistic is computed by a function the caller gives
 (``detection.replay_statistic`` on a log's residuals).
@@ -38,23 +41,27 @@ def settled_start(settled_times, step):
 
 class ArmTimeChoice(NamedTuple):
     """The choice and what it rests on: per signal the largest value in the logs' settled
-    part, and per candidate tried the largest value from it to `settled_from` over the
-    logs ({time: [per signal]})."""
+    part, the margin on it, and per candidate tried the largest value from it to
+    `settled_from` over the logs ({time: [per signal]})."""
 
     arm_time: float
     settled_from: float
     settled_largest: list
+    margin: float
     candidates: dict
 
 
-def arm_time_from_logs(statistic_of, logs, earliest, settled_from, step):
+def arm_time_from_logs(statistic_of, logs, earliest, settled_from, step, margin):
     """The :class:`ArmTimeChoice` for `logs` (opaque items), where
     ``statistic_of(log, arm_time)`` returns (times (samples,), values (samples, signals)) of
     the statistics restarted at `arm_time`. Candidates run from `earliest` to before
-    `settled_from` every `step` s. ValueError when no log has a sample at or after
-    `settled_from` (nothing is settled to compare with)."""
+    `settled_from` every `step` s; a candidate passes when every value from it stays
+    within `margin` x the settled part's largest. ValueError when no log has a sample at
+    or after `settled_from` (nothing is settled to compare with)."""
     if step <= 0.0:
         raise ValueError(f"step must be > 0, got {step!r}")
+    if margin < 1.0:
+        raise ValueError(f"margin must be >= 1, got {margin!r}")
     settled_largest = None
     for log in logs:
         times, values = statistic_of(log, settled_from)
@@ -76,10 +83,10 @@ def arm_time_from_logs(statistic_of, logs, earliest, settled_from, step):
             if stretch.any():
                 largest = np.maximum(largest, np.asarray(values)[stretch].max(axis=0))
         candidates[float(candidate)] = [float(x) for x in largest]
-        if np.all(largest <= settled_largest):
+        if np.all(largest <= margin * settled_largest):
             chosen = float(candidate)
             break
     return ArmTimeChoice(arm_time=float(settled_from) if chosen is None else chosen,
                          settled_from=float(settled_from),
                          settled_largest=[float(x) for x in settled_largest],
-                         candidates=candidates)
+                         margin=float(margin), candidates=candidates)
