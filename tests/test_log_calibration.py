@@ -266,9 +266,9 @@ def test_identified_nominal_from_replays_names_every_parameter_and_the_bad_log()
 
 def test_the_arm_time_chosen_from_replays_skips_the_convergence_transient():
     """Replays of 2000 s whose velocity residuals are 4 x larger until 700 s (NS-AID
-    converging) and whose estimates settle at 850 s: the settled part starts at 900 s,
-    and arming at 600 s (the scenario's 100 s and the rest before it) would take in the
-    transient; from 700 s every log stays within 1.2 x its settled values."""
+    converging) and whose estimates settle at 850 s: the settled part starts at 900 s;
+    every candidate from the scenario's 100 s to 600 s takes in the transient, and from
+    700 s every log stays within 1.2 x the settled values."""
     scenario = load_scenario_text(SAMPLED)
     truth = scenario.theta_true()
     rng = np.random.default_rng(7)
