@@ -216,7 +216,8 @@ baselines-bluerov2: venv
 # alone, the 3-DOF's thruster lag (fdi-drake identify-lag on the first log: lag.yaml, to
 # paste into the scenario's actuator:), then the calibration (fdi-drake calibrate --logs
 # on the scenario with that lag and its per-parameter tolerances emptied, as for the other
-# calibrations): paste the fragment (nominal, detection, isolation) into the scenario.
+# calibrations; the arm time chosen from the logs, --arm-time auto): paste the fragment
+# (nominal, detection with arm_time, isolation) into the scenario.
 # montecarlo-real-X: evaluation seeds 1..REAL_MC_SEEDS, with and without the study's
 # faults. The 3-DOF calibrates on 12 logs (10 h armed): on 4 (3.3 h) its nominal-error
 # threshold was crossed on 2 of 3 fault-free evaluation hours (docs/plant-mismatch.md).
@@ -240,7 +241,7 @@ endef
 # $(4): fragments merged into the scenario before it is calibrated (the identified lag).
 define real_calibration
 	$(PY) tools/without_tolerances.py $(1) $(4) > results/real/$(2)/untuned.yaml
-	$(FDI) calibrate results/real/$(2)/untuned.yaml --workers 2 \
+	$(FDI) calibrate results/real/$(2)/untuned.yaml --workers 2 --arm-time auto \
 		--logs $(foreach s,$(3),results/real/$(2)/healthy_$(s).csv) \
 		--out docs/real/$(2)/calibration
 endef
