@@ -486,6 +486,8 @@ def cmd_calibrate(args):
     if args.logs is not None and args.hours is not None:
         raise UsageError("--logs, --hours: give one, not both (--hours simulates the "
                          "scenario, --logs calibrates on recorded logs)")
+    if args.logs is None and args.restarts is not None:
+        raise UsageError("--restarts: only with --logs")
     if args.logs is None and args.nominal is not None:
         raise UsageError("--nominal: only with --logs (the simulated calibration uses the "
                          "scenario's nominal)")
@@ -805,7 +807,12 @@ def _calibrate_from_logs(args, scenario, out, rate):
         workers = check_workers(args.workers)
     except CampaignError as e:
         raise UsageError(f"--workers: {e.problem}") from None
+    restarts = 0 if args.restarts is None else _seed(args.restarts, "--restarts")
     logs = [_read_log(path, scenario) for path in args.logs]
+    try:
+        log_calibration.check_restarts(scenario, restarts, logs)
+    except calibration.CalibrationError as e:
+        raise UsageError(f"--restarts: {e.problem}") from None
     try:
         log_calibration.check_logs(scenario, logs)
     except LogError as e:
@@ -819,14 +826,15 @@ def _calibrate_from_logs(args, scenario, out, rate):
         passes = "twice (the given, then the identified nominal)" if nominal == "identified" \
             else "once (the given nominal)"
         print(f"fdi-drake: calibrating {args.scenario} ({scenario.detection.statistic}) from "
-              f"{len(logs)} log(s), {hours:.4g} h in all, each replayed {passes}, "
-              + _where(args, workers),
+              f"{len(logs)} log(s), {hours:.4g} h in all, each replayed {passes}"
+              + (f", {restarts} of them restarted per component" if restarts else "")
+              + ", " + _where(args, workers),
               file=sys.stderr)
     start = time.perf_counter()
     try:
         fragment, numbers = log_calibration.calibrate_from_logs(
-            scenario, logs, rate, nominal, workers=workers, scheduler=args.scheduler,
-            progress=not args.quiet)
+            scenario, logs, rate, nominal, restarts=restarts, workers=workers,
+            scheduler=args.scheduler, progress=not args.quiet)
     except LogError as e:
         raise UsageError(str(e)) from None
     except calibration.CalibrationError as e:
@@ -842,6 +850,9 @@ def _calibrate_from_logs(args, scenario, out, rate):
               f"{numbers['nominal_error']['largest']:.4g})", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.support_statement(numbers)}", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.held_out_statement(numbers)}", file=sys.stderr)
+        if restarts:
+            print(f"fdi-drake: {log_calibration.restart_statement(numbers['restarts'])}",
+                  file=sys.stderr)
         print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
     _warn_arm_time(numbers, scenario)
@@ -983,6 +994,10 @@ def make_parser():
     cal.add_argument("--nominal", metavar="SOURCE",
                      help="with --logs: identified (default: the logs' healthy model, "
                           "written as nominal:) or given (the scenario's)")
+    cal.add_argument("--restarts", metavar="N",
+                     help="with --logs: restart NS-AID on the first N logs, one component "
+                          "displaced at a time, to calibrate isolation.settle_time and the "
+                          "tolerances (default 0: the healthy replays only)")
     cal.add_argument("--false-alarms-per-hour", default="0.01", metavar="RATE",
                      help="target false-alarm rate (default: 0.01)")
     _add_engine_arguments(cal)

@@ -37,7 +37,7 @@ from ..fdi.healthy_model import CONFIDENCE, armed_mean, identified_nominal
 from ..fdi.healthy_model import supported_false_alarm_rate
 from .calibration import (BLOCK_S, MIN_BLOCKS, SIGNALS, CalibrationError,
                           calibration_fragment, calibration_logs, calibration_scenario,
-                          fit_lines, rounded)
+                          fit_lines, merge_fragment, rounded)
 from .engine import run_tasks
 from .recorded_log import LogError, check_sampled
 from ..config.scenario import Scenario, load_scenario_text, scenario_to_yaml, validate
@@ -127,13 +127,30 @@ def identify_nominal(scenario: Scenario, replays):
     return mapping, numbers
 
 
+def check_restarts(scenario: Scenario, restarts, logs):
+    """CalibrationError unless `restarts` is a whole number 0..len(logs), and, when > 0,
+    the isolator is the relative method behind the gate (the settle time is the gate's)."""
+    if isinstance(restarts, bool) or not isinstance(restarts, int) \
+            or not 0 <= restarts <= len(logs):
+        raise CalibrationError("restarts", f"must be a whole number 0..{len(logs)} (the "
+                                           f"number of logs), got {restarts!r}")
+    if restarts and (scenario.isolation.method != "relative" or not scenario.isolation.gate):
+        raise CalibrationError("restarts", "needs isolation.method relative with gate: true "
+                                           "(the settle time is the gate's)")
+
+
 def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
-                        nominal="identified", *, workers=1, scheduler=None, progress=True):
+                        nominal="identified", *, restarts=0, workers=1, scheduler=None,
+                        progress=True):
     """The calibration fragment of `scenario` from healthy RecordedLogs, and its numbers
     (as ``calibration.calibration_fragment``, plus the logs, the identified nominal and
     the supported rate). `nominal`: "identified" (the logs' healthy model, then a second
-    replay with it) or "given" (the scenario's). LogError for a log that cannot be used,
+    replay with it) or "given" (the scenario's). `restarts` > 0: the first `restarts`
+    logs also give restarted replays, from which the isolation's settle_time, rel_tols
+    and zero_floors (``restart_calibration``; none when no settle time passes, the
+    healthy tolerances then kept). LogError for a log that cannot be used,
     CalibrationError for data that cannot give a calibration."""
+    check_restarts(scenario, restarts, logs)
     if nominal not in NOMINAL_SOURCES:
         raise CalibrationError("nominal", f"must be one of {', '.join(NOMINAL_SOURCES)}, "
                                           f"got {nominal!r}")
@@ -171,6 +188,13 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
         "supported_confidence": CONFIDENCE,
         "target_supported": false_alarms_per_hour >= supported,
         "replay_wall_time_s": [r["wall_time_s"] for r in replays]})
+    if restarts:
+        from .restart_calibration import settle_time_from_restarts
+        calibrated = merge_fragment(scenario, fragment, "<log calibration>")
+        found, numbers["restarts"] = settle_time_from_restarts(calibrated, logs, restarts,
+                                                               **engine)
+        if found is not None:
+            fragment["isolation"] = {**fragment["isolation"], **found}
     return fragment, numbers
 
 
@@ -213,6 +237,21 @@ def held_out_statement(numbers) -> str:
     return line
 
 
+def restart_statement(r) -> str:
+    """One line: the settle time the restarted replays gave (``restart_calibration``), or
+    why there is none."""
+    faulted = sum(1 for c in r["cases"].values() if c["component"] is not None)
+    what = (f"restarted replays ({faulted} on {len(r['restarted_logs'])} log(s), each cut at "
+            f"{r['cut_at_s']:g} s, NS-AID started at the nominal with one component "
+            f"x{r['factor']:g})")
+    if r["settle_time"] is None:
+        return (f"{what}: no settle time ({r['problem']}); isolation keeps the healthy "
+                "logs' tolerances and no settle_time")
+    return (f"{what}: settle_time {r['settle_time']:g} s, the smallest candidate with no "
+            "wrong report in any held-out restart; rel_tols and zero_floors from the "
+            "restarts and the unperturbed replays with it")
+
+
 def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     """The comment header of calibration.yaml for a calibration from logs."""
     n = numbers
@@ -235,5 +274,7 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     lines += fit_lines(n)
     lines.append("what the data support: " + support_statement(n))
     lines.append(held_out_statement(n))
+    if "restarts" in n:
+        lines.append(restart_statement(n["restarts"]))
     lines.append("paste into the scenario:")
     return "".join(f"# {line}\n" for line in lines)
