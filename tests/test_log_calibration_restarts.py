@@ -78,17 +78,6 @@ def test_the_cases_are_a_fault_free_one_per_log_and_a_restart_per_component():
                 rc.perturbed_parameters(scenario, component))
 
 
-def test_a_sliced_log_starts_at_zero_from_the_cut():
-    t = np.arange(6) * 0.5 + 10.0
-    values = np.arange(18.0).reshape(6, 3)
-    log = RecordedLog(t, values, values + 1, values + 2, "x.csv", values + 3)
-    cut = rc.sliced_log(log, 1.0)    # samples at 11.0, 11.5, 12.0, 12.5 s
-    np.testing.assert_array_equal(cut.t, [0.0, 0.5, 1.0, 1.5])
-    np.testing.assert_array_equal(cut.q, values[2:])
-    np.testing.assert_array_equal(cut.v_water, values[2:] + 3)
-    assert cut.source == "x.csv"
-
-
 # The DVL-grade 3-DOF as a digital vehicle (sensors.sampled), on a fixed step, armed early
 # and short: the cheapest log calibration (test_log_calibration's SAMPLED, 400 s long).
 SHORT = """\
@@ -144,15 +133,15 @@ def test_restarts_need_logs_and_the_gated_relative_isolator(tmp_path, capsys):
 def test_calibrate_logs_with_restarts_writes_the_settle_time_and_its_table(tmp_path,
                                                                            capsys,
                                                                            monkeypatch):
-    """One 400 s healthy log: the healthy calibration, then 6 restarted replays (one per
-    component) and the fault-free one, each 300 s, with candidates 0 and 100 s."""
+    """One 400 s healthy log: the healthy calibration, then 6 restarted replays of it (one
+    per component) and the fault-free one, with candidates 0, 100, 200 and 300 s."""
     from fdi_drake.app.run import simulate
 
     # 60 s blocks: one 300 s armed log gives the fit its 5 maxima (a speed trick: the
     # thresholds are not what this test is about)
     monkeypatch.setattr(calibration, "BLOCK_S", 60.0)
     monkeypatch.setattr(log_calibration, "BLOCK_S", 60.0)
-    monkeypatch.setattr(rc, "SETTLE_TIMES", (0.0, 100.0))
+    monkeypatch.setattr(rc, "SETTLE_TIMES", (0.0, 100.0, 200.0, 300.0))
     source = tmp_path / "short.yaml"
     source.write_text(SHORT)
     scenario = load_scenario_text(SHORT)
@@ -173,17 +162,48 @@ def test_calibrate_logs_with_restarts_writes_the_settle_time_and_its_table(tmp_p
     assert list(r["cases"]) == ([f"{log}: healthy"]
                                 + [f"{log}: {c} x1.5" for c in components])
     assert r["cases"][f"{log}: t1 x1.5"]["perturbed"] == ["a11", "a31"]
-    assert list(r["held_out"]) == ["0", "100"]
+    assert list(r["held_out"]) == ["0", "100", "200", "300"]
     assert set(r["held_out"]["0"]) == {f"{log}: {c} x1.5" for c in components}
+    for row in r["held_out"].values():
+        for h in row.values():
+            assert 0 <= h["wrong"] <= h["decided"]
+    # the gate shuts longer with a longer settle time: fewer decided reports
+    decided = [sum(h["decided"] for h in row.values()) for row in r["held_out"].values()]
+    assert decided == sorted(decided, reverse=True) and decided[-1] < decided[0]
     passed = [float(t) for t, row in r["held_out"].items()
               if all(h["wrong"] == 0 and h["decided"] > 0 for h in row.values())]
-    fragment = yaml.safe_load(text)
-    iso = fragment["isolation"]
-    if passed:
-        assert iso["settle_time"] == r["settle_time"] == min(passed)
-        assert "gate_rate_tol" in iso and set(iso) >= {"rel_tols", "zero_floors"}
-        assert f"settle_time {min(passed):g} s, the smallest candidate" in text
-    else:   # no candidate: said so, the healthy tolerances kept
-        assert "settle_time" not in iso and r["settle_time"] is None
-        assert "no settle time (no settle time of 0, 100 s" in text
-    assert passed, r["held_out"]   # on this log one of the two passes
+    # 400 s are too short for the restoring parameters (gamma_G = 1) to re-converge: their
+    # held-out restart names other parameters at every candidate, and nothing passes
+    assert passed == [] and r["settle_time"] is None
+    assert all(row[f"{log}: restoring x1.5"]["wrong"] > 0 for row in r["held_out"].values())
+    assert r["problem"] == ("no settle time of 0, 100, 200, 300 s gives the held-out "
+                            "restarts no wrong report")
+    assert (f"# restarted replays (6 on 1 log(s), NS-AID started at the nominal with one "
+            f"component x1.5, armed from 0 s): no settle time ({r['problem']}); isolation "
+            "keeps the healthy logs' tolerances and no settle_time\n") in text
+    # ... so the fragment is the one without restarts
+    plain = tmp_path / "plain"
+    assert main(["calibrate", str(source), "--logs", str(log), "--nominal", "given",
+                 "--workers", "1", "--quiet", "--out", str(plain)]) == 0
+    without = yaml.safe_load((plain / "calibration.yaml").read_text())
+    assert yaml.safe_load(text) == without and "settle_time" not in without["isolation"]
+    assert "restarts" not in json.loads((plain / "calibration.json").read_text())
+
+
+def _restart_numbers(settle_time, problem=None):
+    return {"restarted_logs": ["a.csv"], "factor": 1.5, "arm_time_s": 0.0,
+            "settle_time": settle_time, "problem": problem,
+            "cases": {"a.csv: healthy": {"component": None},
+                      "a.csv: t1 x1.5": {"component": "t1"},
+                      "a.csv: t2 x1.5": {"component": "t2"}}}
+
+
+def test_the_restart_statement_says_the_settle_time_or_why_there_is_none():
+    assert log_calibration.restart_statement(_restart_numbers(300.0)) == (
+        "restarted replays (2 on 1 log(s), NS-AID started at the nominal with one component "
+        "x1.5, armed from 0 s): settle_time 300 s, the smallest candidate with no wrong "
+        "report in any held-out restart; rel_tols and zero_floors from the restarts and the "
+        "unperturbed replays with it")
+    assert log_calibration.restart_statement(_restart_numbers(None, "nothing passed")) \
+        .endswith(": no settle time (nothing passed); isolation keeps the healthy logs' "
+                  "tolerances and no settle_time")

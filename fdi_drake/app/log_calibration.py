@@ -241,9 +241,9 @@ def restart_statement(r) -> str:
     """One line: the settle time the restarted replays gave (``restart_calibration``), or
     why there is none."""
     faulted = sum(1 for c in r["cases"].values() if c["component"] is not None)
-    what = (f"restarted replays ({faulted} on {len(r['restarted_logs'])} log(s), each cut at "
-            f"{r['cut_at_s']:g} s, NS-AID started at the nominal with one component "
-            f"x{r['factor']:g})")
+    what = (f"restarted replays ({faulted} on {len(r['restarted_logs'])} log(s), NS-AID "
+            f"started at the nominal with one component x{r['factor']:g}, armed from "
+            f"{r['arm_time_s']:g} s)")
     if r["settle_time"] is None:
         return (f"{what}: no settle time ({r['problem']}); isolation keeps the healthy "
                 "logs' tolerances and no settle_time")

@@ -18,10 +18,13 @@ of leaving it. Reports during it that name another component than c are exactly 
 wrong reports the settle time is there to suppress, and reports naming c, or no fault,
 are not wrong.
 
-How: each log is cut at the scenario's ``detection.arm_time`` (the vehicle in steady
-operation, as at a fault) and its times shifted to start at 0; the replays run armed from
-their start (``RESTART_ARM_TIME``), so the restarted estimator's velocity error makes the
-detector unsettled as a fault does. Per component of the model with a parameter the
+How: each log is replayed whole from its start, armed from there (``RESTART_ARM_TIME``),
+so the restarted estimator's velocity error makes the detector unsettled as a fault does.
+(Not cut mid-log: the replay starts NS-AID's and the nominal model's velocity at the
+model's v0, rest, as ``analyze`` does; a cut where the vehicle moves would add a velocity
+error of its own, and with it a transient no fault has. The restart then falls in the
+log's first seconds, while the excitation builds up: a slower start of the same
+re-convergence.) Per component of the model with a parameter the
 estimator moves (not held by ``gains.hold_scale``, non-zero in the nominal) one restarted
 replay per log restarted; every log also gives an unperturbed replay (started at the
 nominal): the fault-free case. Each restarted replay is a faulted case (a copy of the
@@ -43,7 +46,6 @@ from ..fdi.other_fault_calibration import (DEFAULT_SETTLE_TIMES, choose_settle_t
                                            evaluation_deviations, tolerance_fragment)
 from .calibrate_isolation import calibration_base
 from .engine import run_tasks
-from .recorded_log import LogError, RecordedLog
 
 #: A restart displaces the perturbed parameters by this factor: the error a fault halving
 #: them gives (e(0) = +0.5 theta_c).
@@ -57,7 +59,7 @@ HEALTHY = "healthy"
 
 __all__ = ["FACTOR", "HEALTHY", "RESTART_ARM_TIME", "SETTLE_TIMES", "held_parameters", "perturbed_parameters",
            "restart_base", "restart_case", "restart_cases", "restart_estimate",
-           "settle_time_from_restarts", "sliced_log"]
+           "settle_time_from_restarts"]
 
 
 def held_parameters(scenario: Scenario) -> set:
@@ -108,16 +110,6 @@ def restart_estimate(scenario: Scenario, case: Scenario | None) -> dict:
             for name, x in zip(names, scenario.theta_nominal())}
 
 
-def sliced_log(log: RecordedLog, start) -> RecordedLog:
-    """`log` from `start` s after its first sample, its times shifted to begin at 0."""
-    keep = log.t - log.t[0] >= start - 1e-9
-    if keep.sum() < 2:
-        raise LogError(f"{log.source}: nothing after {start:g} s to restart on")
-    t = log.t[keep]
-    return RecordedLog(t - t[0], log.q[keep], log.v[keep], log.xi[keep], log.source,
-                       None if log.v_water is None else log.v_water[keep])
-
-
 def restart_base(scenario: Scenario) -> Scenario:
     """The calibrated `scenario` as the restarts run and score it: tolerances emptied,
     armed from the start, no faults."""
@@ -165,15 +157,13 @@ def settle_time_from_restarts(scenario: Scenario, logs, restarts, *, workers=1,
     if not 1 <= restarts <= len(logs):
         raise ValueError(f"restarts must be 1..{len(logs)} (the number of logs), got "
                          f"{restarts}")
-    start = scenario.detection.arm_time
-    sliced = [sliced_log(log, start) for log in logs]
-    cases = restart_cases(scenario, sliced, restarts)
+    cases = restart_cases(scenario, logs, restarts)
     base = restart_base(scenario)
     tasks = []
     for label, (case, j, component) in cases.items():
         replay = dataclasses.replace(base, initial_estimate=restart_estimate(
             base, None if component is None else case))
-        tasks.append((scenario_to_yaml(replay), sliced[j]))
+        tasks.append((scenario_to_yaml(replay), logs[j]))
     results = dict(zip(cases, run_tasks(_restart_replay, tasks, workers=workers,
                                         scheduler=scheduler, progress=progress,
                                         description="restarted replays")))
@@ -185,7 +175,7 @@ def settle_time_from_restarts(scenario: Scenario, logs, restarts, *, workers=1,
               for label in used}
     numbers = {
         "restarted_logs": [log.source for log in logs[:restarts]],
-        "cut_at_s": start, "factor": FACTOR, "arm_time_s": RESTART_ARM_TIME,
+        "factor": FACTOR, "arm_time_s": RESTART_ARM_TIME,
         "settle_times": list(settle_times),
         "cases": {label: {"log": logs[j].source, "component": component,
                           "perturbed": sorted(changed_parameters(case, math.inf)),
