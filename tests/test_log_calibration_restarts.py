@@ -155,6 +155,7 @@ def test_calibrate_logs_with_restarts_writes_the_settle_time_and_its_table(tmp_p
     out = tmp_path / "cal"
     assert main(["calibrate", str(source), "--logs", str(log), "--restarts", "1",
                  "--nominal", "given", "--workers", "1", "--quiet", "--out", str(out)]) == 0
+    err = capsys.readouterr().err
     text = (out / "calibration.yaml").read_text()
     numbers = json.loads((out / "calibration.json").read_text())
     r = numbers["restarts"]
@@ -181,6 +182,10 @@ def test_calibrate_logs_with_restarts_writes_the_settle_time_and_its_table(tmp_p
     assert (f"# restarted replays (6 on 1 log(s), NS-AID started at the nominal with one "
             f"component x1.5, armed from 0 s): no settle time ({r['problem']}); isolation "
             "keeps the healthy logs' tolerances and no settle_time\n") in text
+    # also on stderr, with --quiet
+    assert f"fdi-drake: warning: --restarts: restarted replays (6 on 1 log(s)" in err
+    assert err.rstrip().endswith("isolation keeps the healthy logs' tolerances and no "
+                                 "settle_time")
     # ... so the fragment is the one without restarts
     plain = tmp_path / "plain"
     assert main(["calibrate", str(source), "--logs", str(log), "--nominal", "given",

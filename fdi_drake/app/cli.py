@@ -850,12 +850,15 @@ def _calibrate_from_logs(args, scenario, out, rate):
               f"{numbers['nominal_error']['largest']:.4g})", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.support_statement(numbers)}", file=sys.stderr)
         print(f"fdi-drake: {log_calibration.held_out_statement(numbers)}", file=sys.stderr)
-        if restarts:
+        if restarts and numbers["restarts"]["settle_time"] is not None:
             print(f"fdi-drake: {log_calibration.restart_statement(numbers['restarts'])}",
                   file=sys.stderr)
         print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
     _warn_arm_time(numbers, scenario)
+    if restarts and numbers["restarts"]["settle_time"] is None:  # even with --quiet
+        print(f"fdi-drake: warning: --restarts: "
+              f"{log_calibration.restart_statement(numbers['restarts'])}", file=sys.stderr)
     return 0
 
 
