@@ -57,8 +57,8 @@ SETTLE_TIMES = DEFAULT_SETTLE_TIMES
 #: The fault-free case's label suffix.
 HEALTHY = "healthy"
 
-__all__ = ["FACTOR", "HEALTHY", "RESTART_ARM_TIME", "SETTLE_TIMES", "held_parameters", "perturbed_parameters",
-           "restart_base", "restart_case", "restart_cases", "restart_estimate",
+__all__ = ["FACTOR", "HEALTHY", "RESTART_ARM_TIME", "SETTLE_TIMES", "held_parameters",
+           "perturbed_parameters", "restart_base", "restart_case", "restart_cases", "restart_estimate",
            "settle_time_from_restarts"]
 
 
