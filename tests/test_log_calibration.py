@@ -292,7 +292,27 @@ def test_the_arm_time_chosen_from_replays_skips_the_convergence_transient():
     velocity = [row[0] for row in choice.candidates.values()]
     assert min(velocity[:-1]) > 1.2 * choice.settled_largest[0] >= velocity[-1]
     line = log_calibration.arm_time_statement(choice._asdict())
-    assert line.startswith("arm time 700 s, chosen from the logs: the largest values once "
-                           "every estimate had settled (from 900 s) are velocity_error ")
+    assert line.startswith("arm time 700 s, chosen from the logs (replayed with the "
+                           "scenario's nominal): the largest values once every estimate had "
+                           "settled (from 900 s) are velocity_error ")
     with pytest.raises(calibration.CalibrationError, match="no log's estimate settled"):
         log_calibration.settled_from([dict(replays[0], error="diverged")])
+
+
+def test_the_nominal_is_identified_from_the_chosen_arm_time():
+    """`armed_estimates` replaces each replay's estimate by its thinned estimate's mean
+    from the chosen arm time; a replay that stopped early keeps none, one whose estimate
+    is not finite then says why."""
+    every = np.arange(0.0, 3000.0, 10.0)
+    theta = np.where(every[:, None] < 900.0, 5.0, 1.0) * np.ones((len(every), 2))
+    broken = theta.copy()
+    broken[-1] = np.nan
+    replays = [{"source": "a", "estimate": "from 600 s",
+                "isolation_logs": {"theta_hat": (every, theta)}},
+               {"source": "b", "error": "diverged", "estimate": "kept"},
+               {"source": "c", "isolation_logs": {"theta_hat": (every, broken)}}]
+    log_calibration.armed_estimates(replays, 900.0)
+    np.testing.assert_array_equal(replays[0]["estimate"], [1.0, 1.0])
+    assert replays[1]["estimate"] == "kept"
+    assert "estimate" not in replays[2]
+    assert replays[2]["estimate_error"] == "the estimate is not finite after 900 s"

@@ -24,12 +24,14 @@ are those of the identified nominal. `nominal="given"` keeps the scenario's (one
 
 **The arm time** (`arm_time="auto"`, ``--arm-time auto``): armed while NS-AID still
 converges, the thresholds are set by the convergence transient, whose size the logs do
-not pin (``fdi.arming``). The arm time is then chosen from the logs (`choose_arm_time`)
-and the fragment sets ``detection.arm_time``. The nominal is still identified from the
-scenario's arm time on: from the settled part alone (1500 s on the real 3-DOF) it fits
-the nominal-model observer better (its pitch RMS half as large) but leaves the
-statistic's bursts larger against that RMS (held out, a log's largest value reached 0.98
-x the others' threshold, against 0.83).
+not pin (``fdi.arming``). The arm time is then chosen from the logs (`choose_arm_time`, on
+the first replays: NS-AID's residuals, the ones that converge, do not use the nominal),
+the nominal identified from it on (`armed_estimates`), and the fragment sets
+``detection.arm_time``: calibrated again from a scenario with that arm time, the logs give
+the same fragment. (Identified from the settled part alone, 1500 s on the real 3-DOF, the
+nominal fit the nominal-model observer better, its pitch RMS half as large, but left the
+statistic's bursts larger against that RMS: held out, a log's largest value reached 0.98
+x the others' threshold, against 0.83.)
 
 **What the data support**: no calibrated threshold is exceeded on the logs it was fitted
 to, and T armed hours without an alarm show a false-alarm rate below 3.0 / T per hour
@@ -156,6 +158,19 @@ def settled_from(replays, step=ARM_TIME_STEP):
         raise CalibrationError("detection.arm_time", str(e)) from None
 
 
+def armed_estimates(replays, arm_time):
+    """Each replay's mean estimate from `arm_time` on, in place of the one its worker took
+    from the scenario's: from the thinned estimate (one sample per isolator evaluation)."""
+    for replay in replays:
+        if replay.get("error") or "isolation_logs" not in replay:
+            continue
+        replay.pop("estimate", None)
+        try:
+            replay["estimate"] = armed_mean(*replay["isolation_logs"]["theta_hat"], arm_time)
+        except ValueError as e:
+            replay["estimate_error"] = str(e)
+
+
 def choose_arm_time(scenario: Scenario, replays, settled, step=ARM_TIME_STEP):
     """``fdi.arming.arm_time_from_logs`` on the replays: the detector's statistics with
     the scenario's settings and the channel scales of the logs' settled part (from
@@ -221,6 +236,13 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
     engine = dict(workers=workers, scheduler=scheduler, progress=progress)
     replays = replay_logs(scenario, logs, description="replaying logs (given nominal)",
                           **engine)
+    choice = None
+    if arm_time == "auto":  # on the first replays: the estimator's do not use the nominal
+        choice = choose_arm_time(scenario, replays, settled_from(replays))
+        scenario = dataclasses.replace(scenario, detection=dataclasses.replace(
+            scenario.detection, arm_time=choice.arm_time))
+        check_logs(scenario, logs)
+        armed_estimates(replays, choice.arm_time)
     identified = None
     if nominal == "identified":
         mapping, identified = identify_nominal(scenario, replays)
@@ -228,12 +250,6 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
                             "<identified nominal>")
         replays = replay_logs(scenario, logs, description="replaying logs (identified "
                                                           "nominal)", **engine)
-    choice = None
-    if arm_time == "auto":  # the replays do not depend on it: only what is taken from them
-        choice = choose_arm_time(scenario, replays, settled_from(replays))
-        scenario = dataclasses.replace(scenario, detection=dataclasses.replace(
-            scenario.detection, arm_time=choice.arm_time))
-        check_logs(scenario, logs)
     fragment, numbers = calibration_fragment(scenario, replays, false_alarms_per_hour)
     if "isolation" not in fragment:
         raise CalibrationError("logs", "no isolator evaluation after detection.arm_time")
@@ -316,8 +332,9 @@ def arm_time_statement(choice) -> str:
         why = f"no earlier candidate stays within {within}"
     else:
         why = f"the earliest from which every log stays within {within}"
-    return (f"arm time {choice['arm_time']:g} s, chosen from the logs: the largest values "
-            f"once every estimate had settled (from {choice['settled_from']:g} s) are "
+    return (f"arm time {choice['arm_time']:g} s, chosen from the logs (replayed with the "
+            f"scenario's nominal): the largest values once every estimate had settled (from "
+            f"{choice['settled_from']:g} s) are "
             f"{settled}; {why} (largest from each candidate until then: {tried})")
 
 
@@ -353,7 +370,7 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
         lines.append(arm_time_statement(choice))
     if n["nominal"] == "identified":
         i = n["identified_nominal"]
-        part = f"part from {scenario.detection.arm_time:g} s" if choice else "armed part"
+        part = f"part from {choice['arm_time']:g} s" if choice else "armed part"
         lines.append(f"nominal: identified from the logs (NS-AID's estimate averaged over each "
                      f"log's {part}, scaled to {i['scale_parameter']} = "
                      f"{i['scale_value']:g}, median over the logs, the scenario's zeros kept); "
