@@ -17,15 +17,14 @@ seed: 0                 # for reproducibility of any random parts
 # Parameter overrides by name (see fdi_drake.models.uuv3dof.parameters.PARAMETER_NAMES):
 true_parameters: {}     # on parameters.PAPER_TRUE (the plant before any fault)
 initial_estimate: {}    # on parameters.PAPER_INITIAL_ESTIMATE (the estimator's start)
-nominal: {m11: 1.0, m12: 0.0, m22: 0.974136, m33: 1.0, d1_11: 1.91594, d1_12: 0.0,
-    d1_13: 0.0, d1_22: 1.93996, d1_23: 0.0, d1_33: 2.10793, d2_11: 2.92592,
-    d2_12: 0.0, d2_13: 0.0, d2_22: 2.88786, d2_23: 0.0, d2_33: 2.96937,
-    d3_11: 3.97344, d3_12: 0.0, d3_13: 0.0, d3_22: 3.89857, d3_23: 0.0,
-    d3_33: 3.95549, net_weight: 0.19352, buoy_x: 0.793367, buoy_z: 0.958315,
-    a11: 4.93432, a12: 4.81179, a13: 0.0, a21: 0.0, a22: 0.0, a23: 4.87817,
-    a31: 4.74388, a32: -4.7956, a33: 5.05582, a11_rev: 3.8533, a12_rev: 3.87988,
-    a13_rev: 0.0, a21_rev: 0.0, a22_rev: 0.0, a23_rev: 3.78673, a31_rev: 4.32037,
-    a32_rev: -4.13217, a33_rev: 3.94217}
+nominal: {m11: 1.0, m12: 0.0, m22: 0.977224, m33: 1.0, d1_11: 1.92793, d1_12: 0.0,
+    d1_13: 0.0, d1_22: 1.94195, d1_23: 0.0, d1_33: 2.09568, d2_11: 2.93679, d2_12: 0.0,
+    d2_13: 0.0, d2_22: 2.89261, d2_23: 0.0, d2_33: 2.93931, d3_11: 3.97693, d3_12: 0.0,
+    d3_13: 0.0, d3_22: 3.89982, d3_23: 0.0, d3_33: 3.98558, net_weight: 0.193669,
+    buoy_x: 0.798652, buoy_z: 0.954658, a11: 4.93818, a12: 4.83846, a13: 0.0, a21: 0.0,
+    a22: 0.0, a23: 4.88814, a31: 4.84732, a32: -4.80834, a33: 5.04585, a11_rev: 3.87844,
+    a12_rev: 3.89234, a13_rev: 0.0, a21_rev: 0.0, a22_rev: 0.0, a23_rev: 3.79653,
+    a31_rev: 4.19624, a32_rev: -4.15119, a33_rev: 3.92849}
 
 # NS-AID gains, paper Sec. V-C.
 gains:
@@ -62,21 +61,23 @@ faults:
     ramp: 0.0
 
 # MB-FD and (below) QS-FI, and the nominal above, from the vehicle's healthy logs alone:
-# 12 fault-free trial runs of calibration seeds 1001-1012 (10 h armed), exported as CSV
+# 12 fault-free trial runs of calibration seeds 1001-1012 (9 h armed), exported as CSV
 # (make real-logs-3dof), then `fdi-drake calibrate --logs` on them with the identified lag
 # (make calibrate-real-3dof: docs/real/paper_3dof/calibration/calibration.yaml, pasted
-# here). The nominal is the identified healthy model (NS-AID's armed estimate, median over
-# the logs). Both thresholds are 1.2 x the largest value the logs show (the Gumbel fit's
-# 0.01 per hour is below that); 10 h support a rate down to 0.3 per hour, no lower.
+# here). The arm time is the logs': from 900 s every log's statistics stay within 1.2 x
+# their values once every estimate settled (1500 s); armed at 600 s, the convergence
+# transient set the thresholds. The nominal is the identified healthy model (NS-AID's
+# estimate from 900 s, median over the logs). Velocity error: the Gumbel fit's 0.01 per
+# hour; nominal error: 1.2 x the largest value the logs show; 9 h support 0.33 per hour.
 detection:
-  velocity_error_threshold: 53.57
-  nominal_error_threshold: 6.091
-  arm_time: 600.0                  # s; detections are only reported after this
+  velocity_error_threshold: 26.14
+  nominal_error_threshold: 19.39
+  arm_time: 900.0                  # s; chosen from the logs (calibrate --arm-time auto)
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
   statistic: cusum
   window: 5.0                      # s; the rms statistic's window (unused by cusum)
-  velocity_error_scale: [0.01357, 0.01389, 0.009053]
-  nominal_error_scale: [0.03123, 0.03264, 0.07221]
+  velocity_error_scale: [0.0133, 0.01369, 0.008783]
+  nominal_error_scale: [0.02896, 0.03255, 0.05094]
   cusum_drift: 18.0
   cusum_cap: 2.0
 
@@ -95,19 +96,18 @@ isolation:
   zero_floor: 0.1       # relative method: bound for zero nominals not in zero_floors
   gate: true            # report only while the estimator is settled
   gate_window: 50.0     # s
-  gate_rate_tol: 0.00104
+  gate_rate_tol: 0.000721
   average_window: 30.0  # s; isolate the estimate averaged over this long
   persistence: 4        # report a result once 4 consecutive evaluations agree (40 s)
-  rel_tols: {m11: 0.0483, m22: 0.0949, m33: 0.0483, d1_11: 0.16, d1_22: 0.145,
-      d1_33: 0.256, d2_11: 0.117, d2_22: 0.113, d2_33: 0.483, d3_11: 0.115,
-      d3_22: 0.102, d3_33: 0.192, net_weight: 0.333, buoy_x: 0.174,
-      buoy_z: 0.168, a11: 0.0802, a12: 0.194, a23: 0.117, a31: 0.475, a32: 0.103,
-      a33: 0.126, a11_rev: 0.15, a12_rev: 0.143, a23_rev: 0.191, a31_rev: 0.521,
-      a32_rev: 0.138, a33_rev: 0.306}
-  zero_floors: {m12: 0.0364, d1_12: 0.141, d1_13: 0.0997, d1_23: 0.123, d2_12: 0.132,
-      d2_13: 0.118, d2_23: 0.142, d3_12: 0.156, d3_13: 0.148, d3_23: 0.129,
-      a13: 0.18, a21: 0.248, a22: 0.299, a13_rev: 0.273, a21_rev: 0.275,
-      a22_rev: 0.257}
+  rel_tols: {m11: 0.0422, m22: 0.0721, m33: 0.0422, d1_11: 0.139, d1_22: 0.122,
+      d1_33: 0.192, d2_11: 0.0983, d2_22: 0.0969, d2_33: 0.116, d3_11: 0.11,
+      d3_22: 0.0993, d3_33: 0.0982, net_weight: 0.245, buoy_x: 0.116, buoy_z: 0.12,
+      a11: 0.0921, a12: 0.0681, a23: 0.0791, a31: 0.22, a32: 0.0825, a33: 0.0872,
+      a11_rev: 0.111, a12_rev: 0.106, a23_rev: 0.113, a31_rev: 0.438, a32_rev: 0.0907,
+      a33_rev: 0.124}
+  zero_floors: {m12: 0.0325, d1_12: 0.108, d1_13: 0.0992, d1_23: 0.0852, d2_12: 0.122,
+      d2_13: 0.0657, d2_23: 0.12, d3_12: 0.137, d3_13: 0.11, d3_23: 0.077, a13: 0.179,
+      a21: 0.247, a22: 0.166, a13_rev: 0.148, a21_rev: 0.185, a22_rev: 0.249}
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:
