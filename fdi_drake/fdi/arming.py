@@ -4,10 +4,10 @@ longer shows in the detection statistics.
 Until the estimator has converged its velocity error is larger than it will be for the
 rest of a log, and a threshold taken over that stretch is set by the transient, whose
 size varies from log to log far more than the settled statistic does. On the real 3-DOF
-(``scenarios/paper_3dof_real.yaml``, armed at 600 s) the velocity-error CUSUM reached
-44.6 between 600 and 700 s on the 12 calibration logs and 72 on an evaluation seed,
-against at most 17.1 on any of the 12 once every estimate had settled: three of the five
-false alarms in 20 fault-free hours came 24-87 s after arming.
+(``scenarios/paper_3dof_real.yaml``, armed at 600 s) the velocity-error CUSUM's largest
+value on the 12 calibration logs came in the first 100 s after arming (44.6), an
+evaluation seed reached 72 at 687 s, and no log exceeded 17.1 once every estimate had
+settled: three of the five false alarms in 20 fault-free hours came 24-87 s after arming.
 
 The *settled part* of every log starts at the latest time any log's estimate settled
 (``fdi.healthy_model.settled_time``), rounded up to the candidates' step. The arm time is
