@@ -231,6 +231,22 @@ def _run_key(run):
     return str(run["seed"]) if run.get("seed") is not None else str(run["source"])
 
 
+def uncapped_statistic(scenario: Scenario, runs):
+    """(the detector's statistic with the channel scales the runs' armed samples give,
+    without thresholds; those scales): what the calibration replays the runs with. An
+    ``instantaneous`` statistic keeps the scenario's scales."""
+    d = scenario.detection
+    v_scale, n_scale = noise_scales(scenario, runs) if d.statistic != "instantaneous" else (
+        list(d.velocity_error_scale), list(d.nominal_error_scale))
+    calibrated = dataclasses.replace(d, velocity_error_scale=v_scale,
+                                     nominal_error_scale=n_scale)
+    # Replayed without a cap (infinite thresholds): on noise the armed CUSUM stays below
+    # the threshold chosen here, hence below any cap, so the values are the detector's.
+    statistic = dataclasses.replace(Statistic.from_settings(calibrated, scenario.log_period),
+                                    thresholds=(math.inf, math.inf))
+    return statistic, v_scale, n_scale
+
+
 def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     """From fault-free runs (dicts with times, dv, dv_nominal, seed: `_calibration_run`),
     the scenario fragment ``{"detection": {...}}`` and the numbers behind it.
@@ -244,14 +260,7 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
                                f"must be in (0, 1), got {false_alarms_per_hour!r}")
     d = scenario.detection
     normalised = d.statistic != "instantaneous"
-    v_scale, n_scale = noise_scales(scenario, runs) if normalised else (
-        list(d.velocity_error_scale), list(d.nominal_error_scale))
-    calibrated = dataclasses.replace(d, velocity_error_scale=v_scale,
-                                     nominal_error_scale=n_scale)
-    # Replayed without a cap (infinite thresholds): on noise the armed CUSUM stays below
-    # the threshold chosen here, hence below any cap, so the values are the detector's.
-    statistic = dataclasses.replace(Statistic.from_settings(calibrated, scenario.log_period),
-                                    thresholds=(math.inf, math.inf))
+    statistic, v_scale, n_scale = uncapped_statistic(scenario, runs)
     armed_s = [run.get("duration", scenario.duration) - d.arm_time for run in runs]
     block = min(BLOCK_S, max(armed_s))
     run_maxima = {s: [] for s in SIGNALS}

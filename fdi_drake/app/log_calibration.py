@@ -27,8 +27,8 @@ converges, the thresholds are set by the convergence transient, whose size the l
 not pin (``fdi.arming``). The arm time is then chosen from the logs (`choose_arm_time`, on
 the first replays: NS-AID's residuals, the ones that converge, do not use the nominal),
 the nominal identified from it on (`armed_estimates`), and the fragment sets
-``detection.arm_time``: calibrated again from a scenario with that arm time, the logs give
-the same fragment. (Identified from the settled part alone, 1500 s on the real 3-DOF, the
+``detection.arm_time`` (calibrated again with the fragment pasted, the candidates start
+there). (Identified from the settled part alone, 1500 s on the real 3-DOF, the
 nominal fit the nominal-model observer better, its pitch RMS half as large, but left the
 statistic's bursts larger against that RMS: held out, a log's largest value reached 0.98
 x the others' threshold, against 0.83.)
@@ -41,16 +41,15 @@ and ``supported_false_alarms_per_hour`` in calibration.json say which.
 """
 
 import dataclasses
-import math
 
 import numpy as np
 
 from ..fdi.arming import arm_time_from_logs, settled_start
-from ..fdi.detection import Statistic, replay_statistic
+from ..fdi.detection import replay_statistic
 from ..fdi.healthy_model import CONFIDENCE, armed_mean, identified_nominal
 from ..fdi.healthy_model import supported_false_alarm_rate
 from .calibration import (BLOCK_S, MARGIN, MIN_BLOCKS, SIGNALS, CalibrationError,
-                          estimate_settled_times, noise_scales,
+                          estimate_settled_times, uncapped_statistic,
                           calibration_fragment, calibration_logs, calibration_scenario,
                           fit_lines, merge_fragment, rounded)
 from .engine import run_tasks
@@ -178,14 +177,8 @@ def choose_arm_time(scenario: Scenario, replays, settled, step=ARM_TIME_STEP):
     log reaches the settled part."""
     usable = [r for r in replays if not r.get("error")]
     d = scenario.detection
-    at_settled = dataclasses.replace(d, arm_time=settled)
-    if d.statistic != "instantaneous":  # the scales the calibration would give
-        v_scale, n_scale = noise_scales(dataclasses.replace(scenario, detection=at_settled),
-                                        usable)
-        at_settled = dataclasses.replace(at_settled, velocity_error_scale=v_scale,
-                                         nominal_error_scale=n_scale)
-    statistic = dataclasses.replace(Statistic.from_settings(at_settled, scenario.log_period),
-                                    thresholds=(math.inf, math.inf))
+    statistic, _, _ = uncapped_statistic(dataclasses.replace(
+        scenario, detection=dataclasses.replace(d, arm_time=settled)), usable)
 
     def statistic_of(replay, arm_time):
         times = np.asarray(replay["times"])
