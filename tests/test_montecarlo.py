@@ -263,6 +263,43 @@ def test_cli_fault_cases_file_and_fault_free(tmp_path, capsys):
     assert "## Per fault case" in (out / "metrics.md").read_text()
 
 
+def test_cli_fault_free_duration_and_case_durations(tmp_path):
+    """Longer fault-free runs (more armed fault-free hours) and a case's own duration;
+    the other cases keep the scenario's."""
+    path = tmp_path / "tiny.yaml"
+    path.write_text(TINY.replace("duration: 60", "duration: 40"))
+    cases = tmp_path / "cases.yaml"
+    cases.write_text("- name: drag\n  faults: [{time: 20, scale: {d2_22: 1.5}}]\n"
+                     "- name: late drag\n  faults: [{time: 45, scale: {d2_22: 1.5}}]\n"
+                     "  duration: 55\n")
+    out = tmp_path / "o"
+    assert main(["montecarlo", str(path), "--out", str(out), "--seeds", "1",
+                 "--estimators", "nsaid", "--methods", "fast", "--workers", "1",
+                 "--fault-cases", str(cases), "--fault-free", "--fault-free-duration", "70",
+                 "--quiet"]) == 0
+    runs = {r["fault_case"]: r for r in json.loads((out / "runs.json").read_text())}
+    assert {k: r["end_time_s"] for k, r in runs.items()} == pytest.approx(
+        {"drag": 40.0, "late drag": 55.0, FAULT_FREE_CASE: 70.0})
+    assert runs[FAULT_FREE_CASE]["armed_fault_free_hours"] == pytest.approx(60.0 / 3600.0)
+    assert runs["late drag"]["armed_fault_free_hours"] == pytest.approx(35.0 / 3600.0)
+    document = json.loads((out / "metrics.json").read_text())
+    assert document["settings"]["case_durations_s"] == {"late drag": 55.0,
+                                                        FAULT_FREE_CASE: 70.0}
+    assert "case durations s: late drag 55, fault-free 70" in (out / "metrics.md").read_text()
+
+
+def test_fault_case_duration_errors_name_the_case(tmp_path):
+    scenario = load_scenario_text(TINY.replace("duration: 60", "duration: 40"))
+    cases = tmp_path / "cases.yaml"
+    cases.write_text("- name: late\n  faults: [{time: 45, scale: {d2_22: 1.5}}]\n")
+    with pytest.raises(ScenarioError, match=r"cases\[0\]\.faults\[0\]\.time.*45 s is not "
+                                            r"before the end of the run \(40 s\)"):
+        load_fault_cases(cases, scenario)
+    cases.write_text("- name: short\n  faults: []\n  duration: 5\n")
+    with pytest.raises(ScenarioError, match=r"cases\[0\]\.duration.*after the arm time"):
+        load_fault_cases(cases, scenario)
+
+
 BAD = [
     (["--seeds", "0"], "--seeds: must be between 1 and 1000"),
     (["--seeds", "many"], "--seeds: expected an integer"),
@@ -276,6 +313,11 @@ BAD = [
                                    f"'{UNREACHABLE}'"),
     (["--scheduler", UNREACHABLE, "--workers", "2"], "--scheduler: give --workers or"),
     (["--fault-cases", "missing.yaml"], "missing.yaml: no such fault-case file"),
+    (["--fault-free-duration", "100"], "--fault-free-duration: needs --fault-free"),
+    (["--fault-free", "--fault-free-duration", "5"],
+     "--fault-free-duration: must be a finite number of s after the arm time (10 s)"),
+    (["--fault-free", "--fault-free-duration", "long"],
+     "--fault-free-duration: expected a number of s"),
 ]
 
 

@@ -90,15 +90,21 @@ def cmd_montecarlo(args):
         speeds = (None if args.current_speeds is None
                   else montecarlo.check_current_speeds(args.current_speeds))
         window = montecarlo.check_detection_window(args.detection_window)
+        free_duration = None
+        if args.fault_free_duration is not None:
+            if not args.fault_free:
+                raise UsageError("--fault-free-duration: needs --fault-free")
+            free_duration = montecarlo.check_duration(scenario, args.fault_free_duration)
         if args.fault_cases is not None:
             cases = montecarlo.load_fault_cases(args.fault_cases, scenario)
             if args.fault_free and not any(not c.faults for c in cases):
                 if any(c.name == montecarlo.FAULT_FREE_CASE for c in cases):
                     raise UsageError(f"--fault-free: {args.fault_cases} already has a case "
                                      f"named {montecarlo.FAULT_FREE_CASE!r} (with faults)")
-                cases.append(montecarlo.FaultCase(montecarlo.FAULT_FREE_CASE, ()))
+                cases.append(montecarlo.FaultCase(montecarlo.FAULT_FREE_CASE, (),
+                                                  free_duration))
         else:
-            cases = montecarlo.default_fault_cases(scenario, args.fault_free)
+            cases = montecarlo.default_fault_cases(scenario, args.fault_free, free_duration)
         estimators = montecarlo.check_estimators(args.estimators)
     except (campaign.CampaignError, montecarlo.MonteCarloError) as e:
         raise UsageError(f"--{e.setting.replace('_', '-')}: {e.problem}") from None
@@ -108,8 +114,9 @@ def cmd_montecarlo(args):
                                         current_speeds=speeds, fault_cases=cases,
                                         detection_window=window)
     if not args.quiet:
+        lengths = sorted({c.duration or scenario.duration for c in cases})
         print(f"fdi-drake: Monte Carlo of {args.scenario}: {len(tasks)} runs of "
-              f"{scenario.duration:g} s ({seeds} seeds x estimators "
+              f"{' or '.join(f'{x:g}' for x in lengths)} s ({seeds} seeds x estimators "
               f"{', '.join(estimators)} x "
               f"{len(noise or [None])} noise levels x {len(speeds or [None])} current speeds "
               f"x {len(cases)} fault cases), methods {', '.join(methods)}, "
@@ -126,6 +133,9 @@ def cmd_montecarlo(args):
                 "noise_levels": None if noise is None else list(noise),
                 "current_speeds": None if speeds is None else list(speeds),
                 "fault_cases": [c.name for c in cases], "detection_window_s": window,
+                **({"case_durations_s": {c.name: c.duration for c in cases
+                                         if c.duration is not None}}
+                   if any(c.duration is not None for c in cases) else {}),
                 "wall_time_s": round(wall, 1)}
     document = montecarlo.summarize(runs, scenario, settings)
     montecarlo.write_montecarlo(document, runs, out)

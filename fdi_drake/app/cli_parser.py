@@ -135,9 +135,13 @@ def make_parser():
     mc.add_argument("--current-speeds", nargs="+", metavar="U",
                     help="current velocities [U, 0] in m/s (default: the scenario's current)")
     mc.add_argument("--fault-cases", metavar="FILE",
-                    help="YAML list of {name, faults} cases replacing the scenario's faults")
+                    help="YAML list of {name, faults, duration} cases replacing the "
+                         "scenario's faults (duration optional, s)")
     mc.add_argument("--fault-free", action="store_true",
                     help="also run every configuration without faults (false alarms)")
+    mc.add_argument("--fault-free-duration", metavar="S",
+                    help="with --fault-free: those runs last S s (default: the scenario's "
+                         "duration), for more armed fault-free hours")
     mc.add_argument("--detection-window", default="60", metavar="S",
                     help="a fault not detected within S s counts as missed (default 60)")
     _add_engine_arguments(mc)

@@ -11,7 +11,8 @@ A run is the base scenario with
   for a *current speed* (the scenario's current when none are given);
 - the faults of a *fault case*: the scenario's own (``scenario``), none (``fault-free``,
   with ``fault_free=True`` or when the scenario has no faults), or the cases of a YAML
-  file (:func:`load_fault_cases`).
+  file (:func:`load_fault_cases`); a case may set its own ``duration`` (e.g. longer
+  fault-free runs: more armed fault-free hours for the false-alarm rate).
 
 Each run is one task on the campaign engine (``fdi_drake.app.engine``); the worker simulates
 it and returns its metrics (``fdi_drake.fdi.metrics.run_metrics``: plain data, no logs).
@@ -70,6 +71,7 @@ class FaultCase:
 
     name: str
     faults: tuple = ()
+    duration: float | None = None  # s; None: the scenario's
 
     def as_yaml(self) -> str:
         """The faults as YAML text (plain data for a task)."""
@@ -151,14 +153,30 @@ def check_detection_window(window) -> float:
     return x
 
 
-def default_fault_cases(scenario: Scenario, fault_free=False) -> list[FaultCase]:
-    """The scenario's own faults, and with `fault_free` (or when it has none) no faults."""
+def default_fault_cases(scenario: Scenario, fault_free=False,
+                        fault_free_duration=None) -> list[FaultCase]:
+    """The scenario's own faults, and with `fault_free` (or when it has none) no faults,
+    for `fault_free_duration` s (None: the scenario's duration)."""
     cases = []
     if scenario.faults:
         cases.append(FaultCase(SCENARIO_CASE, tuple(scenario.faults)))
     if fault_free or not scenario.faults:
-        cases.append(FaultCase(FAULT_FREE_CASE, ()))
+        cases.append(FaultCase(FAULT_FREE_CASE, (), fault_free_duration))
     return cases
+
+
+def check_duration(scenario: Scenario, duration) -> float:
+    """A run's duration: a number of s after the scenario's arm time."""
+    try:
+        x = float(duration)
+    except (TypeError, ValueError):
+        raise MonteCarloError("fault_free_duration", f"expected a number of s, got "
+                                                     f"{duration!r}") from None
+    arm = scenario.detection.arm_time
+    if not math.isfinite(x) or x <= arm:
+        raise MonteCarloError("fault_free_duration", f"must be a finite number of s after "
+                                                     f"the arm time ({arm:g} s), got {x:g}")
+    return x
 
 
 def read_case_list(path, kind, keys, reserved=None):
@@ -198,21 +216,30 @@ def read_case_list(path, kind, keys, reserved=None):
 
 
 def load_fault_cases(path, scenario: Scenario) -> list[FaultCase]:
-    """Fault cases from a YAML file: a list of ``{name: ..., faults: [...]}``, each fault
-    as in a scenario's ``faults`` (``faults: []`` is a fault-free case). Mistakes raise
-    ScenarioError naming the file and the case."""
+    """Fault cases from a YAML file: a list of ``{name: ..., faults: [...], duration: s}``,
+    each fault as in a scenario's ``faults`` (``faults: []`` is a fault-free case; the
+    duration optional, default the scenario's). Mistakes raise ScenarioError naming the
+    file and the case."""
     source = str(path)
     cases = []
-    for where, name, item in read_case_list(path, "fault-case", ("name", "faults")):
-        text = yaml.safe_dump({"duration": scenario.duration,
-                               "faults": item.get("faults") or []})
+    for where, name, item in read_case_list(path, "fault-case",
+                                            ("name", "faults", "duration")):
+        duration = item.get("duration")
+        if duration is not None:
+            try:
+                duration = check_duration(scenario, duration)
+            except MonteCarloError as e:
+                raise ScenarioError(e.problem, source=source,
+                                    field=f"{where}.duration") from None
+        end = scenario.duration if duration is None else duration
+        text = yaml.safe_dump({"duration": end, "faults": item.get("faults") or []})
         faults = load_scenario_text(text, f"{source}: {where}").faults
         for j, fault in enumerate(faults):
-            if fault.time >= scenario.duration:
+            if fault.time >= end:
                 raise ScenarioError(f"{fault.time:g} s is not before the end of the "
-                                    f"scenario ({scenario.duration:g} s)", source=source,
+                                    f"run ({end:g} s)", source=source,
                                     field=f"{where}.faults[{j}].time")
-        cases.append(FaultCase(name, tuple(faults)))
+        cases.append(FaultCase(name, tuple(faults), duration))
     return cases
 
 
@@ -220,9 +247,9 @@ def load_fault_cases(path, scenario: Scenario) -> list[FaultCase]:
 
 
 def run_scenario(base: Scenario, seed, estimator, noise_level, current_speed,
-                 faults) -> Scenario:
-    """The scenario of one run (module docstring). `noise_level`, `current_speed`: None
-    keeps the base's."""
+                 faults, duration=None) -> Scenario:
+    """The scenario of one run (module docstring). `noise_level`, `current_speed`,
+    `duration`: None keeps the base's."""
     base = with_seed(base, seed)
     sensors = base.sensors
     if noise_level is not None:
@@ -235,17 +262,19 @@ def run_scenario(base: Scenario, seed, estimator, noise_level, current_speed,
         current = dataclasses.replace(current, velocity=[float(current_speed), *rest])
     return dataclasses.replace(
         base, sensors=sensors, current=current, faults=list(faults),
+        duration=base.duration if duration is None else float(duration),
         estimator=dataclasses.replace(base.estimator, method=estimator))
 
 
 def _run_task(scenario_yaml, seed, estimator, noise_level, current_speed, case_name,
-              faults_yaml, methods, detection_window):
+              faults_yaml, methods, detection_window, duration=None):
     """Worker: simulate one run and return its metrics (plain data)."""
     from .run import simulate  # Drake's systems: built here, in the worker
 
     base = load_scenario_text(scenario_yaml, "<monte carlo scenario>")
     faults = [Fault(**f) for f in yaml.safe_load(faults_yaml)]
-    scenario = run_scenario(base, seed, estimator, noise_level, current_speed, faults)
+    scenario = run_scenario(base, seed, estimator, noise_level, current_speed, faults,
+                            duration)
     start = time.perf_counter()
     result = simulate(scenario)
     wall = time.perf_counter() - start
@@ -269,7 +298,7 @@ def montecarlo_tasks(scenario: Scenario, *, seeds, estimators, methods, noise_le
     cases = fault_cases if fault_cases is not None else default_fault_cases(scenario)
     seeds = range(1, check_seeds(seeds) + 1)
     return [(text, seed, estimator, noise, speed, case.name, case.as_yaml(), tuple(methods),
-             float(detection_window))
+             float(detection_window), case.duration)
             for estimator in estimators
             for noise in (noise_levels if noise_levels is not None else (None,))
             for speed in (current_speeds if current_speeds is not None else (None,))
@@ -384,6 +413,8 @@ def markdown(document, title="Monte Carlo FDI evaluation") -> str:
         def shown(v):
             if v is None:
                 return "as in the scenario"
+            if isinstance(v, dict):
+                return ", ".join(f"{k} {x:g}" for k, x in v.items())
             return ", ".join(f"{x:g}" if isinstance(x, float) else str(x) for x in v) \
                 if isinstance(v, list) else v
 
@@ -642,6 +673,7 @@ __all__ = [
     "SCENARIO_CASE",
     "check_current_speeds",
     "check_detection_window",
+    "check_duration",
     "check_estimators",
     "check_noise_levels",
     "check_seeds",
