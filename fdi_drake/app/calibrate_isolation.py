@@ -144,8 +144,11 @@ def case_summary(scenario) -> dict:
 
 
 def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario, cases,
-                                held_out, per_case, wall_time_s=None):
-    """DIR/calibration.yaml and DIR/isolation_tolerances.json (module docstring)."""
+                                held_out, per_case, wall_time_s=None,
+                                kept_from_scenario=None):
+    """DIR/calibration.yaml and DIR/isolation_tolerances.json (module docstring).
+    `kept_from_scenario`: with ``--twin``, the parameters whose tolerance is the
+    scenario's (its healthy logs'), wider than the twin's."""
     names = scenario.vehicle().parameter_names
     header = [f"fdi-drake calibrate-isolation: isolation tolerances for {scenario_source}"
               + (f" ({scenario.name})" if scenario.name else ""),
@@ -154,8 +157,12 @@ def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario,
               "nominal while unchanged, where the gate is open after arming; symmetric "
               "thrusters' entries pooled",
               "settle_time: the smallest candidate with no wrong report in any held-out "
-              "faulted run",
-              "paste into the scenario:"]
+              "faulted run"]
+    if kept_from_scenario is not None:
+        header.append("each tolerance at least the scenario's (its healthy logs'): "
+                      f"{len(kept_from_scenario)} kept ("
+                      + (", ".join(kept_from_scenario) or "none") + ")")
+    header.append("paste into the scenario:")
     numbers = {
         "scenario_file": str(scenario_source), "margin": DEFAULT_MARGIN,
         "tolerances": fragment,
@@ -167,6 +174,8 @@ def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario,
         "largest_deviation_per_case": {
             label: dict(zip(names, np.round(v, 4).tolist())) for label, v in per_case.items()},
     }
+    if kept_from_scenario is not None:
+        numbers["kept_from_scenario"] = list(kept_from_scenario)
     if wall_time_s is not None:
         numbers["wall_time_s"] = wall_time_s
     with staged_folder(out_dir) as folder:

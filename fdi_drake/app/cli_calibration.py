@@ -5,7 +5,7 @@ logs), identify-lag, calibrate-isolation, tune-baseline, explore-gains.
 import sys
 from pathlib import Path
 
-from ..config.scenario import load_scenario
+from ..config.scenario import load_scenario, with_seed
 from .cli_common import (EXIT_FAILED, UsageError, _campaign_workers, _check_out_dir,
                          _check_scheduler, _number, _progress_printer, _read_log, _seed,
                          _where)
@@ -232,6 +232,16 @@ def cmd_calibrate_isolation(args):
         raise UsageError(f"{args.scenario}: isolation.method must be relative with gate: "
                          "true (the tolerances are the relative method's, the settle time "
                          "the gate's)")
+    source, logs_isolation = args.scenario, scenario.isolation
+    if args.twin:
+        from .identified_twin import TwinError, identified_twin
+        from .montecarlo import CALIBRATION_SEED_START
+
+        try:
+            scenario = with_seed(identified_twin(scenario), CALIBRATION_SEED_START)
+        except TwinError as e:
+            raise UsageError(f"--twin: {args.scenario}: {e}") from None
+        source = f"{args.scenario} (its identified twin, seed {CALIBRATION_SEED_START})"
     out = _check_out_dir(args.out)
     settle_times = sorted({_number(t, "--settle-times") for t in args.settle_times})
     if not all(math.isfinite(t) and t >= 0.0 for t in settle_times):
@@ -251,7 +261,7 @@ def cmd_calibrate_isolation(args):
             raise UsageError(f"{option}: {e}") from None
     workers = _campaign_workers(args, len(cases))
     say = _progress_printer(args)
-    say(f"calibrating the isolation of {args.scenario} on {len(cases)} runs: "
+    say(f"calibrating the isolation of {source} on {len(cases)} runs: "
         + "; ".join(f"{label} ({case.duration:g} s)" for label, case in cases.items())
         + ", " + _where(args, workers))
     start = time.perf_counter()
@@ -284,12 +294,18 @@ def cmd_calibrate_isolation(args):
     except ValueError as e:
         print(f"fdi-drake: error: {e}; nothing written", file=sys.stderr)
         return EXIT_FAILED
+    kept = None
+    if args.twin:  # the vehicle's healthy logs may show more spread than its twin
+        from .identified_twin import no_tighter_than
+        fragment, kept = no_tighter_than(fragment, logs_isolation)
     iso.write_isolation_calibration(
-        out, fragment, scenario_source=args.scenario, scenario=base, cases=cases,
-        held_out=held_out, per_case=per_case,
+        out, fragment, scenario_source=source, scenario=base, cases=cases,
+        held_out=held_out, per_case=per_case, kept_from_scenario=kept,
         wall_time_s=round(time.perf_counter() - start, 1))
     say(f"settle_time {chosen:g} s; tolerances of {len(fragment['rel_tols'])} non-zero and "
-        f"{len(fragment['zero_floors'])} zero parameters; wrote {out}")
+        f"{len(fragment['zero_floors'])} zero parameters"
+        + ("" if kept is None else f" ({len(kept)} kept from the scenario's, wider than "
+                                   "the twin's)") + f"; wrote {out}")
     return 0
 
 

@@ -192,6 +192,10 @@ def make_parser():
     ci.add_argument("--no-pooling", action="store_true",
                     help="a tolerance per parameter (default: symmetric thrusters' entries "
                          "share theirs)")
+    ci.add_argument("--twin", action="store_true",
+                    help="run the scenario's identified twin (its nominal as the plant, "
+                         "the FDI's lag and reverse thrust; a calibration seed) instead of "
+                         "its plant: for a real vehicle calibrated from its logs")
     _add_engine_arguments(ci)
     ci.set_defaults(func=cmd_calibrate_isolation)
     tb = sub.add_parser("tune-baseline",
