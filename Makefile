@@ -17,7 +17,8 @@ STAMP := $(VENV)/.installed
 	run-bluerov2 calibrate-bluerov2 isolability-bluerov2 run-bluerov2-noisy \
 	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled \
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
-	montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 montecarlo-real-bluerov2
+	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
+	twin-isolation-real-bluerov2 montecarlo-real-bluerov2
 
 venv: $(STAMP)
 
@@ -227,6 +228,9 @@ REAL_3DOF_SEEDS := 1001 1002 1003 1004 1005 1006 1007 1008 1009 1010 1011 1012
 REAL_ROV_SEEDS := 1001 1002 1003 1004
 REAL_MC_SEEDS := 20
 REAL_3DOF_LAGS := 0.10 0.14 0.18 0.22
+REAL_ROV_LAGS := 0.10 0.14 0.18 0.22
+# s: fault-free runs of 20 x (4500 - 900) s = 20 armed hours (the 3-DOF arms at 900 s)
+REAL_3DOF_FREE := 4500
 
 define real_logs
 	mkdir -p results/real/$(2)
@@ -256,15 +260,28 @@ calibrate-real-3dof: real-logs-3dof
 		--fragment docs/real/paper_3dof/lag.yaml
 	$(call real_calibration,$(REAL_3DOF),paper_3dof,$(REAL_3DOF_SEEDS),docs/real/paper_3dof/lag.yaml)
 
+twin-isolation-real-3dof: venv
+	$(FDI) calibrate-isolation $(REAL_3DOF) --twin --workers 2 \
+		--out docs/real/paper_3dof/twin_isolation
+
 montecarlo-real-3dof: venv
 	$(FDI) montecarlo $(REAL_3DOF) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
-		--methods relative+gate --workers 2 --out docs/real/paper_3dof/montecarlo
+		--fault-free-duration $(REAL_3DOF_FREE) --methods relative+gate --workers 2 \
+		--out docs/real/paper_3dof/montecarlo
 
 real-logs-bluerov2: venv
 	$(call real_logs,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS))
 
 calibrate-real-bluerov2: real-logs-bluerov2
-	$(call real_calibration,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS))
+	mkdir -p docs/real/bluerov2
+	$(FDI) identify-lag $(REAL_ROV) --quiet --lags $(REAL_ROV_LAGS) \
+		--logs results/real/bluerov2/healthy_$(firstword $(REAL_ROV_SEEDS)).csv \
+		--fragment docs/real/bluerov2/lag.yaml
+	$(call real_calibration,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS),docs/real/bluerov2/lag.yaml)
+
+twin-isolation-real-bluerov2: venv
+	$(FDI) calibrate-isolation $(REAL_ROV) --twin --workers 2 \
+		--out docs/real/bluerov2/twin_isolation
 
 montecarlo-real-bluerov2: venv
 	$(FDI) montecarlo $(REAL_ROV) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \

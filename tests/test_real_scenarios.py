@@ -1,6 +1,6 @@
 """The `_real` scenarios (a vehicle that is not its model, issue 16): what they simulate,
 what the FDI is told, and that the calibration pasted into them is the committed one made
-from their own healthy logs."""
+from their own healthy logs, then the isolation one from their identified twin."""
 
 from pathlib import Path
 
@@ -50,6 +50,15 @@ def test_the_pasted_calibration_is_the_committed_one_from_its_logs(name):
     fragment = yaml.safe_load(text)
     assert set(fragment) == {"nominal", "detection", "isolation"}
     merged = merge_fragment(s, fragment)
+    twin_file = ROOT / "docs" / "real" / REAL[name] / "twin_isolation" / "calibration.yaml"
+    if twin_file.exists():  # pasted after it: settle time, tolerances at least the logs'
+        twin = yaml.safe_load(twin_file.read_text())
+        assert set(twin) == {"isolation"} and "identified twin" in twin_file.read_text()
+        for key in ("rel_tols", "zero_floors"):
+            logs, final = fragment["isolation"][key], twin["isolation"][key]
+            assert set(final) == set(logs)
+            assert all(final[p] >= logs[p] for p in logs)
+        merged = merge_fragment(merged, twin)
     assert merged.detection == s.detection
     assert merged.isolation == s.isolation
     np.testing.assert_array_equal(merged.theta_nominal(), s.theta_nominal())
