@@ -1,4 +1,5 @@
-"""The command line's single-run subcommands: run, analyze, export, diagram, explain, models.
+"""The command line's single-run subcommands: run, analyze, export, diagram, explain, models,
+merge.
 """
 
 import dataclasses
@@ -92,6 +93,41 @@ def cmd_export(args):
     from .recorded_log import write_csv
     write_csv(out, scenario.vehicle(), log)
     print(f"fdi-drake: wrote {out} ({len(log.t)} samples)", file=sys.stderr)
+    return 0
+
+
+def cmd_merge(args):
+    """The scenario with calibration fragments pasted in, in order
+    (``calibration.merge_fragment``), written as a whole scenario file."""
+    import yaml
+
+    from ..config.scenario import scenario_to_yaml
+    from .calibration import merge_fragment
+    from .output import write_file_whole
+
+    scenario = load_scenario(args.scenario)
+    out = Path(args.out)
+    if out.is_dir() or not out.parent.resolve().is_dir():
+        raise UsageError(f"--out: {out} must be a file in an existing folder")
+    if out.exists() and out.resolve() in {Path(p).resolve()
+                                          for p in (args.scenario, *args.fragments)}:
+        raise UsageError(f"--out: {out} is one of the inputs; write the merged scenario "
+                         "elsewhere")
+    for fragment in args.fragments:
+        try:
+            document = yaml.safe_load(Path(fragment).read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise UsageError(f"{fragment}: no such file") from None
+        except (OSError, UnicodeDecodeError) as e:
+            raise UsageError(f"{fragment}: cannot read: {e}") from None
+        except yaml.YAMLError as e:
+            raise UsageError(f"{fragment}: invalid YAML: {' '.join(str(e).split())}") from None
+        scenario = merge_fragment(scenario, document, source=fragment)
+    header = "".join(f"# {line}\n" for line in [
+        f"fdi-drake merge: {args.scenario} with " + ", ".join(args.fragments)
+        + " pasted in, in that order"])
+    write_file_whole(out, header + scenario_to_yaml(scenario))
+    print(f"fdi-drake: wrote {out}", file=sys.stderr)
     return 0
 
 

@@ -7,8 +7,8 @@ from .cli_calibration import (DEFAULT_CALIBRATION_HOURS, cmd_calibrate,
                               cmd_calibrate_isolation, cmd_explore_gains, cmd_identify_lag,
                               cmd_tune_baseline)
 from .cli_campaigns import cmd_isolability, cmd_montecarlo, cmd_sweep
-from .cli_commands import (cmd_analyze, cmd_diagram, cmd_explain, cmd_export, cmd_models,
-                           cmd_run)
+from .cli_commands import (cmd_analyze, cmd_diagram, cmd_explain, cmd_export, cmd_merge,
+                           cmd_models, cmd_run)
 from .cli_common import _add_engine_arguments
 
 
@@ -58,6 +58,14 @@ def make_parser():
     export.add_argument("--scenario", required=True, help="the scenario of the run (its model)")
     export.add_argument("--out", required=True, help="CSV file to write")
     export.set_defaults(func=cmd_export)
+    merge = sub.add_parser("merge", help="a scenario with calibration fragments pasted in "
+                                         "(calibrate's, identify-lag's), as a scenario file")
+    merge.add_argument("scenario", help="scenario YAML file")
+    merge.add_argument("fragments", nargs="+", metavar="FRAGMENT",
+                       help="fragment YAML files (calibration.yaml, lag.yaml), in order: "
+                            "a later one wins")
+    merge.add_argument("--out", required=True, help="the merged scenario file to write")
+    merge.set_defaults(func=cmd_merge)
     diagram = sub.add_parser("diagram", help="render the FDI diagram (Graphviz source and SVG)")
     diagram.add_argument("scenario", nargs="?", help="scenario YAML (default: the paper's)")
     diagram.add_argument("--out", required=True, help="output folder")
