@@ -42,7 +42,6 @@ take the place of the simulated runs (``fdi_drake.app.log_calibration``: ``calib
 
 import dataclasses
 import math
-import sys
 import time
 
 import numpy as np
