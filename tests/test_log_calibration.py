@@ -163,6 +163,25 @@ def _fault_free_runs(scenario, seeds, folder):
 
 
 @pytest.mark.slow
+def test_a_log_whose_velocity_error_is_far_above_the_others_is_named():
+    rng = np.random.default_rng(0)
+    times = np.arange(0.0, 100.0, 0.1)
+
+    def replay(name, std, error=None):
+        dv = rng.normal(scale=std, size=(times.size, 3))
+        dv[times < 50.0] *= 100.0  # before arming: not counted
+        return {"source": name, "times": times, "dv": dv, "error": error}
+
+    replays = [replay("a.csv", 0.01), replay("b.csv", 0.012), replay("c.csv", 0.3),
+               replay("d.csv", 0.011), replay("e.csv", 5.0, error="diverged")]
+    out = log_calibration.outlier_logs(replays, arm_time=50.0)
+    assert list(out) == ["c.csv"] and 20.0 < out["c.csv"] < 35.0  # ~0.3 / 0.011
+    line = log_calibration.outlier_statement(out)
+    assert line.startswith("NS-AID's velocity error on c.csv is ") and "\n" not in line
+    assert log_calibration.outlier_logs(replays[:2], arm_time=50.0) == {}  # too few
+    assert log_calibration.outlier_logs(replays[:2] + replays[3:4], arm_time=50.0) == {}
+
+
 def test_calibration_from_the_runs_logs_equals_the_simulated_calibration(tmp_path, capsys):
     """Two fault-free runs (seeds 1001, 1002) of a sampled scenario: the simulated
     calibration on them, and ``calibrate --logs`` on their exported logs (one CSV, one

@@ -162,6 +162,9 @@ def _calibrate_from_logs(args, scenario, out, rate):
               file=sys.stderr)
     if "arm_time_choice" not in numbers:  # a chosen arm time answers the check itself
         _warn_arm_time(numbers, scenario)
+    if numbers.get("outlier_logs"):  # even with --quiet
+        print("fdi-drake: warning: "
+              + log_calibration.outlier_statement(numbers["outlier_logs"]), file=sys.stderr)
     if restarts and numbers["restarts"]["settle_time"] is None:  # even with --quiet
         print(f"fdi-drake: warning: --restarts: "
               f"{log_calibration.restart_statement(numbers['restarts'])}", file=sys.stderr)

@@ -259,6 +259,7 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
         raise CalibrationError("logs", "every replay stopped early: "
                                + "; ".join(f"{r['source']}: {r['error']}" for r in replays))
     supported = supported_false_alarm_rate(watched)
+    numbers["outlier_logs"] = outlier_logs(replays, scenario.detection.arm_time)
     numbers.update({
         "nominal": nominal, "identified_nominal": identified,
         "log_durations_s": [float(log.duration) for log in logs],
@@ -274,6 +275,41 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
         if found is not None:
             fragment["isolation"] = {**fragment["isolation"], **found}
     return fragment, numbers
+
+
+#: A log whose armed velocity error (RMS of NS-AID's dv) is this many times the other
+#: logs' median is named: on the BlueROV2 one replay whose estimate blew up (30 x the
+#: others') set every channel scale and tolerance of the calibration.
+OUTLIER_FACTOR = 5.0
+
+
+def outlier_logs(replays, arm_time, factor=OUTLIER_FACTOR) -> dict:
+    """{log source: its armed dv RMS over the median of the other logs'} for the replays
+    above `factor` x (with 3 logs or more; fewer cannot say which one is off)."""
+    rms = {}
+    for r in replays:
+        if r.get("error"):
+            continue
+        armed = np.asarray(r["times"]) >= arm_time
+        dv = np.asarray(r["dv"])[armed]
+        if dv.size:
+            rms[str(r["source"])] = float(np.sqrt(np.mean(np.sum(dv ** 2, axis=1))))
+    out = {}
+    if len(rms) < 3:
+        return out
+    for source, x in rms.items():
+        others = np.median([y for k, y in rms.items() if k != source])
+        if others > 0.0 and x > factor * others:
+            out[source] = round(x / others, 3)
+    return out
+
+
+def outlier_statement(outliers) -> str:
+    """One line naming the logs `outlier_logs` found."""
+    return ("NS-AID's velocity error on " + ", ".join(
+        f"{log} is {ratio:.3g} x the other logs' median" for log, ratio in outliers.items())
+        + ": a replay that diverged, or a log that is not healthy; its spread sets the "
+        "scales and tolerances: leave it out and calibrate again")
 
 
 def support_statement(numbers) -> str:
