@@ -18,7 +18,7 @@ STAMP := $(VENV)/.installed
 	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled \
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
-	twin-isolation-real-bluerov2 montecarlo-real-bluerov2
+	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof
 
 venv: $(STAMP)
 
@@ -268,6 +268,33 @@ montecarlo-real-3dof: venv
 	$(FDI) montecarlo $(REAL_3DOF) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
 		--fault-free-duration $(REAL_3DOF_FREE) --methods relative+gate --workers 2 \
 		--out docs/real/paper_3dof/montecarlo
+
+# A user's workflow on a mismatch nobody tuned for (docs/plant-mismatch.md): the real
+# 3-DOF's FDI on another plant (scenarios/paper_3dof_other.yaml), every documented step
+# from 12 healthy trial logs to the merged scenario (results/real/other_3dof/final.yaml),
+# then the Monte Carlo on evaluation seeds, into docs/real/other_3dof.
+OTHER_3DOF := scenarios/paper_3dof_other.yaml
+OTHER_DIR := results/real/other_3dof
+OTHER_LAGS := 0.20 0.25 0.30 0.35
+# s: fault-free runs long enough for 20 armed hours should the logs arm later than 900 s
+OTHER_FREE := 5000
+
+workflow-other-3dof: venv
+	$(call real_logs,$(OTHER_3DOF),other_3dof,$(REAL_3DOF_SEEDS))
+	mkdir -p docs/real/other_3dof
+	$(FDI) identify-lag $(OTHER_3DOF) --quiet --lags $(OTHER_LAGS) \
+		--logs $(OTHER_DIR)/healthy_$(firstword $(REAL_3DOF_SEEDS)).csv \
+		--fragment docs/real/other_3dof/lag.yaml
+	$(call real_calibration,$(OTHER_3DOF),other_3dof,$(REAL_3DOF_SEEDS),docs/real/other_3dof/lag.yaml)
+	$(FDI) merge $(OTHER_DIR)/untuned.yaml docs/real/other_3dof/calibration/calibration.yaml \
+		--out $(OTHER_DIR)/calibrated.yaml
+	$(FDI) calibrate-isolation $(OTHER_DIR)/calibrated.yaml --twin --workers 2 --quiet \
+		--out docs/real/other_3dof/twin_isolation
+	$(FDI) merge $(OTHER_DIR)/calibrated.yaml docs/real/other_3dof/twin_isolation/calibration.yaml \
+		--out $(OTHER_DIR)/final.yaml
+	$(FDI) montecarlo $(OTHER_DIR)/final.yaml --seeds $(REAL_MC_SEEDS) --estimators nsaid \
+		--fault-free --fault-free-duration $(OTHER_FREE) --methods relative+gate \
+		--workers 2 --out docs/real/other_3dof/montecarlo
 
 real-logs-bluerov2: venv
 	$(call real_logs,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS))
