@@ -44,6 +44,15 @@ def test_the_settled_start_when_no_candidate_passes():
     assert choice.arm_time == 1500.0 and list(choice.candidates) == [1000.0, 1200.0, 1400.0]
 
 
+def test_estimates_settled_before_the_earliest_allowed_arm_there():
+    # Settled from 500 s, the scenario allowing arming from 1500 s: 1500 s, never 500 s
+    # (the BlueROV2's first real calibration armed at 500 s this way).
+    logs = [_log(10.0, 400.0, 3.0)]
+    choice = arm_time_from_logs(_statistic_of, logs, 1500.0, 500.0, 100.0, 1.2)
+    assert choice.arm_time == 1500.0 and choice.candidates == {}
+    assert choice.settled_from == 500.0
+
+
 def test_a_transient_no_larger_than_the_settled_values_does_not_delay_arming():
     logs = [_log(2.5, 1200.0, 3.0)]
     assert arm_time_from_logs(_statistic_of, logs, 600.0, 1500.0, 100.0, 1.0).arm_time == 600.0

@@ -357,6 +357,9 @@ def arm_time_statement(choice) -> str:
     tried = "; ".join(f"{t:g} s: " + ", ".join(f"{x:.4g}" for x in row)
                       for t, row in choice["candidates"].items())
     within = f"{choice['margin']:g} x them"
+    if not choice["candidates"]:
+        return (f"arm time {choice['arm_time']:g} s, the scenario's: every estimate had "
+                f"settled before it in the logs (from {choice['settled_from']:g} s)")
     if choice["arm_time"] >= choice["settled_from"]:
         why = f"no earlier candidate stays within {within}"
     else:

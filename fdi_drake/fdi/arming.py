@@ -56,8 +56,10 @@ def arm_time_from_logs(statistic_of, logs, earliest, settled_from, step, margin)
     ``statistic_of(log, arm_time)`` returns (times (samples,), values (samples, signals)) of
     the statistics restarted at `arm_time`. Candidates run from `earliest` to before
     `settled_from` every `step` s; a candidate passes when every value from it stays
-    within `margin` x the settled part's largest. ValueError when no log has a sample at
-    or after `settled_from` (nothing is settled to compare with)."""
+    within `margin` x the settled part's largest; none passing, `settled_from`. An
+    `earliest` at or after `settled_from` is itself the choice (the estimates settled
+    before it: nothing earlier is allowed). ValueError when no log has a sample at or
+    after `settled_from` (nothing is settled to compare with)."""
     if step <= 0.0:
         raise ValueError(f"step must be > 0, got {step!r}")
     if margin < 1.0:
@@ -86,7 +88,9 @@ def arm_time_from_logs(statistic_of, logs, earliest, settled_from, step, margin)
         if np.all(largest <= margin * settled_largest):
             chosen = float(candidate)
             break
-    return ArmTimeChoice(arm_time=float(settled_from) if chosen is None else chosen,
+    if chosen is None:
+        chosen = float(max(settled_from, earliest))
+    return ArmTimeChoice(arm_time=chosen,
                          settled_from=float(settled_from),
                          settled_largest=[float(x) for x in settled_largest],
                          margin=float(margin), candidates=candidates)
