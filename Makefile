@@ -308,6 +308,7 @@ calibrate-real-bluerov2: real-logs-bluerov2
 
 twin-isolation-real-bluerov2: venv
 	$(FDI) calibrate-isolation $(REAL_ROV) --twin --workers 2 \
+		--cases scenarios/cases/bluerov2_heavy_isolation.yaml \
 		--out docs/real/bluerov2/twin_isolation
 
 montecarlo-real-bluerov2: venv

@@ -1,13 +1,16 @@
 # "A real vehicle": the BlueROV2 Heavy noisy study (scenarios/bluerov2_heavy_noisy.yaml:
 # same inputs, gains, faults, DVL-grade sensors) on a plant that is not its model, as
 # real vehicles are (issue 16): thrusters that lag their commands by 0.15 s and push 0.8 x
-# as hard in reverse, a 0.2 m/s current with Gauss-Markov gusts. The FDI is told a lag
-# 20 % off the plant's (0.18 s, a datasheet value), models forward and reverse thrust
-# separately (actuator.asymmetric: 48 reverse coefficients a<row><thruster>_rev), reads
+# as hard in reverse, a 0.2 m/s current with Gauss-Markov gusts. The FDI starts from a
+# datasheet lag 20 % off the plant's (0.18 s) and is told the one identified from the
+# vehicle's first healthy log (0.148 s: `fdi-drake identify-lag`), models forward and
+# reverse thrust separately (actuator.asymmetric: 48 reverse coefficients
+# a<row><thruster>_rev), reads
 # the DVL's water track (sensors.water_track), holds m11 (the free scale of
 # W theta = 0: gains.hold_scale), and is calibrated on the vehicle's own healthy logs
 # only: the nominal is the identified healthy model (`nominal:`), detection and isolation
-# settings from the same logs (`make calibrate-real-bluerov2`).
+# settings from the same logs (`make calibrate-real-bluerov2`), the settle time from its
+# identified twin (`make twin-isolation-real-bluerov2`).
 
 name: bluerov2_heavy_real
 model: bluerov2_heavy
@@ -19,7 +22,29 @@ seed: 0
 true_parameters: {}     # on the published values (von Benzon et al. 2022)
 initial_estimate: {}    # on the model's generic guess (rigid-body mass only, generic drag,
                         # neutral buoyancy, a rounded thruster layout at 80 % thrust)
-nominal: {}
+nominal: {m11: 19.86, m12: 0.0, m13: 0.0, m14: 0.0, m15: 0.0, m16: 0.0, m22: 21.0627, m23: 0.0,
+      m24: 0.0, m25: 0.0, m26: 0.0, m33: 33.9475, m34: 0.0, m35: 0.0, m36: 0.0, m44: 0.572061,
+      m45: 0.0, m46: 0.0, m55: 0.471123, m56: 0.0, m66: 0.7527, dl1: 16.1406, dl2: 0.0,
+      dl3: 35.2588, dl4: 0.0, dl5: 0.994298, dl6: 0.0, dq1: 137.166, dq2: 227.347, dq3: 196.785,
+      dq4: 1.5294, dq5: 0.713119, dq6: 1.7781, net_weight: 0.94883, moment_x: 0.0, moment_y: 0.0,
+      moment_z: 1.52899, a11: 0.780274, a12: 0.754568, a13: -0.800618, a14: -0.793675,
+      a15: 0.0, a16: 0.0, a17: 0.0, a18: 0.0, a21: -0.759025, a22: 0.798373, a23: -0.76556,
+      a24: 0.802637, a25: 0.0, a26: 0.0, a27: 0.0, a28: 0.0, a31: 0.0, a32: 0.0, a33: 0.0,
+      a34: 0.0, a35: -1.0394, a36: -1.053, a37: -1.04619, a38: -1.0413, a41: 0.0845719,
+      a42: -0.0848602, a43: 0.0859501, a44: -0.0802872, a45: -0.286484, a46: 0.28319,
+      a47: -0.284174, a48: 0.281972, a51: 0.0805348, a52: 0.0760993, a53: -0.0765049,
+      a54: -0.0740406, a55: 0.158251, a56: 0.158058, a57: -0.157673, a58: -0.159176,
+      a61: -0.225582, a62: 0.22526, a63: 0.225793, a64: -0.21835, a65: 0.0, a66: 0.0,
+      a67: 0.0, a68: 0.0, a11_rev: 0.559768, a12_rev: 0.579424, a13_rev: -0.629514, a14_rev: -0.625335,
+      a15_rev: 0.0, a16_rev: 0.0, a17_rev: 0.0, a18_rev: 0.0, a21_rev: -0.65239, a22_rev: 0.657258,
+      a23_rev: -0.651481, a24_rev: 0.651405, a25_rev: 0.0, a26_rev: 0.0, a27_rev: 0.0,
+      a28_rev: 0.0, a31_rev: 0.0, a32_rev: 0.0, a33_rev: 0.0, a34_rev: 0.0, a35_rev: -0.846296,
+      a36_rev: -0.86565, a37_rev: -0.834767, a38_rev: -0.840436, a41_rev: 0.0609981,
+      a42_rev: -0.0591274, a43_rev: 0.0640302, a44_rev: -0.0592757, a45_rev: -0.227421,
+      a46_rev: 0.224688, a47_rev: -0.223415, a48_rev: 0.223846, a51_rev: 0.0578792, a52_rev: 0.0563049,
+      a53_rev: -0.0617969, a54_rev: -0.0618779, a55_rev: 0.126274, a56_rev: 0.125183,
+      a57_rev: -0.12595, a58_rev: -0.126006, a61_rev: -0.197661, a62_rev: 0.199592, a63_rev: 0.198289,
+      a64_rev: -0.203021, a65_rev: 0.0, a66_rev: 0.0, a67_rev: 0.0, a68_rev: 0.0}
 
 # NS-AID gains: the noise-free study's alpha, and its gammas x0.3. Each gamma is times
 # the model's fixed per-parameter weight L^(2n) (L = 0.15 m, n the entry's rotational
@@ -110,39 +135,38 @@ faults:
     ramp: 0.0
 
 # MB-FD on CUSUMs of the normalised residuals z = sum_i (r_i / s_i)^2 (mean 6 on noise
-# alone over the 6 channels; drift 36 = 6 x that, as the 3-DOF noisy study's 18 = 6 x 3).
-# Thresholds, per-channel scales, the isolation tolerances and the gate's rate from
-#   fdi-drake calibrate scenarios/bluerov2_heavy_noisy.yaml --hours 5 --out \
-#       docs/bluerov2/noisy/calibration            (in make calibrate-bluerov2)
-# on fault-free runs with the calibration seeds 1001-1004 (never the evaluation seeds 1,
-# 2). The velocity CUSUM never left 0 on them (its z of 6 channels has mean 6 on noise:
-# P(z > 36) ~ 3e-6), so its threshold is the drift (fdi_drake.app.calibration).
+# alone over the 6 channels; drift 36 = 6 x that). Thresholds, channel scales and the
+# nominal above from the vehicle's healthy logs alone: 4 fault-free trial runs of
+# calibration seeds 1001-1004 exported as CSV (make real-logs-bluerov2), the lag
+# identified from the first (0.148 s), then `fdi-drake calibrate --logs --arm-time auto`
+# (make calibrate-real-bluerov2: docs/real/bluerov2/calibration/calibration.yaml, pasted
+# here). Every estimate settled by 500 s in the logs, so the arm time stays the
+# scenario's 1500 s. The velocity CUSUM left 0 once in the 5 armed hours (2.725): its
+# threshold is 1.2 x that; the nominal error's the Gumbel fit's 0.01 per hour (5 h show
+# only 0.6 per hour).
 detection:
-  velocity_error_threshold: 36.0
-  nominal_error_threshold: 581.2
+  velocity_error_threshold: 3.27
+  nominal_error_threshold: 505.2
   arm_time: 1500.0
   hold_time: 30.0
   statistic: cusum
   window: 5.0
-  velocity_error_scale: [0.01494, 0.01538, 0.01591, 0.06869, 0.07608, 0.04133]
-  nominal_error_scale: [0.01184, 0.01253, 0.01527, 0.02046, 0.02573, 0.00317]
+  velocity_error_scale: [0.01639, 0.01674, 0.01594, 0.07793, 0.08158, 0.0563]
+  nominal_error_scale: [0.01395, 0.01513, 0.01589, 0.1006, 0.09517, 0.1298]
   cusum_drift: 36.0
   cusum_cap: 2.0
 
 # QS-FI: relative method behind the settling gate, as the noise-free study; the estimate
 # averaged over 30 s and a result reported once 4 evaluations agree (the 3-DOF noisy
-# study's choices, taken as they are). The nominal is NS-AID's own estimate latched at
-# 1900 s, where the given nominal is non-zero (its zeros are structural: a thruster's
-# missing force components, judged by their zero_floors): the estimate converges only to
-# within the noise's spread of the truth, so it is compared with itself before the fault.
-# Tolerances and gate rate: the same calibration (1.5 x the largest fault-free deviation
-# from the latched nominal), run with rel_tols and zero_floors empty (the relative
-# method's scale fit reads them; make calibrate-bluerov2 empties them first).
-# after_detection: a fault set is reported only once the detector (calibrated to 0.01
-# false alarms per hour) has raised an onset. Without it, on 10 evaluation seeds, two
-# fault-free runs reported faults the detector never saw (dq3, poorly excited, wandering
-# past its tolerance on seed 5: 103 of its 253 decided reports); switched on after that,
-# so checked on fresh seeds 11-20 (fault-free: no false alarm, no wrong report; README).
+# study's choices, taken as they are), compared with the identified nominal above (its
+# zeros are structural: a thruster's missing force components, judged by zero_floors).
+# The gate's rate and per-parameter tolerances (1.5 x the largest deviation from the
+# nominal) from the healthy logs, or from the identified twin's runs with each thruster
+# the faults leave alone at half thrust where those are larger, and the settle time from
+# the same twin runs (make twin-isolation-real-bluerov2:
+# docs/real/bluerov2/twin_isolation/calibration.yaml, pasted here).
+# after_detection: a fault set is reported only once the detector has raised an onset
+# (the noisy study's reason: dq3, poorly excited, wanders past its tolerance).
 isolation:
   method: relative
   eps: 0.05
@@ -154,23 +178,45 @@ isolation:
   zero_floor: 0.1
   gate: true
   gate_window: 50.0
-  gate_rate_tol: 0.00456
-  rel_tols: {}
-  zero_floors: {}
+  gate_rate_tol: 0.00582
+  rel_tols: {m11: 0.0888, m22: 0.18, m33: 0.115, m44: 0.141, m55: 0.161, m66: 0.123, dl1: 0.618,
+        dl3: 0.412, dl5: 0.235, dq1: 0.725, dq2: 0.578, dq3: 0.678, dq4: 0.2, dq5: 0.401,
+        dq6: 0.213, net_weight: 0.701, moment_z: 0.0673, a11: 0.135, a12: 0.105, a13: 0.114,
+        a14: 0.123, a21: 0.118, a22: 0.141, a23: 0.157, a24: 0.125, a35: 0.155, a36: 0.136,
+        a37: 0.136, a38: 0.146, a41: 0.156, a42: 0.211, a43: 0.173, a44: 0.253, a45: 0.108,
+        a46: 0.106, a47: 0.0891, a48: 0.0837, a51: 0.187, a52: 0.249, a53: 0.275, a54: 0.34,
+        a55: 0.117, a56: 0.128, a57: 0.109, a58: 0.112, a61: 0.142, a62: 0.142, a63: 0.166,
+        a64: 0.15, a11_rev: 0.261, a12_rev: 0.163, a13_rev: 0.186, a14_rev: 0.18, a21_rev: 0.191,
+        a22_rev: 0.192, a23_rev: 0.213, a24_rev: 0.16, a35_rev: 0.174, a36_rev: 0.175,
+        a37_rev: 0.141, a38_rev: 0.178, a41_rev: 0.283, a42_rev: 0.276, a43_rev: 0.19,
+        a44_rev: 0.271, a45_rev: 0.113, a46_rev: 0.115, a47_rev: 0.118, a48_rev: 0.129,
+        a51_rev: 0.236, a52_rev: 0.361, a53_rev: 0.323, a54_rev: 0.251, a55_rev: 0.117,
+        a56_rev: 0.168, a57_rev: 0.157, a58_rev: 0.136, a61_rev: 0.0729, a62_rev: 0.0776,
+        a63_rev: 0.0652, a64_rev: 0.0749}
+  zero_floors: {m12: 6.07, m13: 6.04, m14: 0.973, m15: 1.4, m16: 1.46, m23: 7.28, m24: 1.15,
+        m25: 0.945, m26: 1.06, m34: 1.04, m35: 1.16, m36: 1.22, m45: 0.132, m46: 0.18,
+        m56: 0.197, dl2: 41.1, dl4: 0.558, dl6: 0.571, moment_x: 0.16, moment_y: 0.162,
+        a15: 0.263, a16: 0.259, a17: 0.257, a18: 0.199, a25: 0.271, a26: 0.349, a27: 0.282,
+        a28: 0.27, a31: 0.23, a32: 0.291, a33: 0.337, a34: 0.174, a65: 0.033, a66: 0.0364,
+        a67: 0.0405, a68: 0.0375, a15_rev: 0.274, a16_rev: 0.254, a17_rev: 0.263,
+        a18_rev: 0.253, a25_rev: 0.411, a26_rev: 0.393, a27_rev: 0.333, a28_rev: 0.41,
+        a31_rev: 0.205, a32_rev: 0.329, a33_rev: 0.254, a34_rev: 0.256, a65_rev: 0.0347,
+        a66_rev: 0.0411, a67_rev: 0.0437, a68_rev: 0.0253}
   average_window: 30.0
   persistence: 4
   after_detection: true   # QS-FI triggered by MB-FD (see the comment above)
 
-# Fixed-step RK3 at 0.1 s (the log period; ~10 steps per period of the fastest input,
-# 5.9 rad/s, and ~35 of the roll/pitch oscillation): checked against error-controlled
-# RK3 at accuracy 1e-3 on the first 2000 s: normalised parameter error at 500/1000/2000 s
-# 0.1181/0.0552/0.0121 here, 0.1176/0.0549/0.0120 there, estimates within 0.2 %; 3x
-# fewer derivative evaluations than error control at 1e-2 (same errors).
+# Error-controlled RK3 (accuracy 1e-2, steps up to 0.1 s). The noisy study's fixed step of
+# 0.1 s is not enough here: on this plant NS-AID's start (dv up to ~1.4 in the first
+# 100 s, from the generic initial estimate) blew up on 3 of evaluation seeds 1-10 and on
+# calibration seed 1004 in the first 300 s (|dv| to 28-590, theta_hat to 2e4-1e6; a fixed
+# 0.05 s step too, on 1004); error control kept all 11 bounded (|dv| <= 1.66, |theta_hat|
+# <= 494), at about 3x the cost.
 integrator:
   scheme: runge_kutta3
   accuracy: 0.01
   max_step_size: 0.1
-  use_error_control: false
+  use_error_control: true
   min_step_size: 1.0e-6
 
 estimator:
@@ -201,5 +247,5 @@ plant:
 
 # What the FDI knows of its actuators.
 actuator:
-  time_constant: [0.18]           # s: the datasheet's lag, 20 % off the plant's
+  time_constant: [0.148]          # s: identified from the first healthy log (the datasheet's 0.18 s, 20 % off the plant's, told the FDI to identify it)
   asymmetric: true                # forward and reverse coefficients, both estimated

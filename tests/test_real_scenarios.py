@@ -13,7 +13,6 @@ from fdi_drake.config.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 REAL = {"paper_3dof_real": "paper_3dof", "bluerov2_heavy_real": "bluerov2"}
-IDENTIFIED_LAG = {"paper_3dof_real"}  # told the lag make calibrate-real-3dof identifies
 
 
 @pytest.mark.parametrize("name", sorted(REAL))
@@ -25,15 +24,12 @@ def test_a_real_vehicle_and_what_its_fdi_is_told(name):
     assert s.current.velocity[0] == 0.2 and s.current.std > 0  # gusty
     assert any(x > 0 for x in s.sensors.noise_std.v)  # DVL grade
     # the FDI: forward and reverse thrust, the water track, the scale held, the study's
-    # faults, and a lag: the BlueROV2 the datasheet's (20 % off the plant's), the 3-DOF the
-    # one identified from its healthy logs (docs/real/paper_3dof/lag.yaml, pasted)
-    if name in IDENTIFIED_LAG:
-        lag_file = ROOT / "docs" / "real" / REAL[name] / "lag.yaml"
-        told = yaml.safe_load(lag_file.read_text())["actuator"]["time_constant"]
-        assert s.actuator.time_constant == told
-        assert abs(told[0] - 0.15) < 0.01
-    else:
-        np.testing.assert_allclose(s.actuator.time_constants(nu), np.full(nu, 0.18))
+    # faults, and the lag identified from its healthy logs (make calibrate-real-X:
+    # docs/real/X/lag.yaml, pasted), not the datasheet's 0.18 s
+    lag_file = ROOT / "docs" / "real" / REAL[name] / "lag.yaml"
+    told = yaml.safe_load(lag_file.read_text())["actuator"]["time_constant"]
+    assert s.actuator.time_constant == told
+    assert abs(told[0] - 0.15) < 0.01
     assert s.actuator.asymmetric and s.vehicle().num_parameters > s.plant_model().num_parameters
     assert s.sensors.water_track and s.gains.hold_scale
     assert len(s.faults) == 2
