@@ -123,9 +123,8 @@ def cmd_merge(args):
         except yaml.YAMLError as e:
             raise UsageError(f"{fragment}: invalid YAML: {' '.join(str(e).split())}") from None
         scenario = merge_fragment(scenario, document, source=fragment)
-    header = "".join(f"# {line}\n" for line in [
-        f"fdi-drake merge: {args.scenario} with " + ", ".join(args.fragments)
-        + " pasted in, in that order"])
+    header = (f"# fdi-drake merge: {args.scenario} with {', '.join(args.fragments)} "
+              "pasted in, in that order\n")
     write_file_whole(out, header + scenario_to_yaml(scenario))
     print(f"fdi-drake: wrote {out}", file=sys.stderr)
     return 0

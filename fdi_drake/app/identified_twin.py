@@ -57,11 +57,12 @@ def input_of_actuator_parameters(model) -> dict[str, int]:
     return owner
 
 
-def reverse_ratios(fdi_model: AsymmetricActuators, nominal) -> np.ndarray:
+def reverse_ratios(fdi_model: AsymmetricActuators, nominal, owner=None) -> np.ndarray:
     """Per input, the least-squares ratio r_j of the reverse to the forward nominal
-    coefficients of that input's actuator parameters (rev ~ r_j fwd)."""
+    coefficients of that input's actuator parameters (rev ~ r_j fwd). `owner`: the base
+    model's `input_of_actuator_parameters` (None: found here)."""
     base = fdi_model.base
-    owner = input_of_actuator_parameters(base)
+    owner = input_of_actuator_parameters(base) if owner is None else owner
     index = fdi_model.index
     num, den = np.zeros(base.nu), np.zeros(base.nu)
     for name, j in owner.items():
@@ -88,9 +89,10 @@ def identified_twin(scenario):
     lag = list(scenario.actuator.time_constant)
     if isinstance(fdi_model, AsymmetricActuators):
         forward = nominal[:plant_model.num_parameters]
-        ratios = [float(r) for r in reverse_ratios(fdi_model, nominal)]
+        owner = input_of_actuator_parameters(plant_model)
+        ratios = [float(r) for r in reverse_ratios(fdi_model, nominal, owner)]
         twin_nominal = fdi_model.with_reverse(forward)
-        for name, j in input_of_actuator_parameters(plant_model).items():
+        for name, j in owner.items():
             twin_nominal[fdi_model.index[fdi_model.reverse_names[name]]] *= ratios[j]
     else:
         forward, ratios, twin_nominal = nominal, [], nominal
