@@ -164,6 +164,56 @@ def test_a_cusum_never_above_zero_gets_its_drift_as_threshold():
         calibration.calibration_fragment(rms, exact, 0.05)
 
 
+def test_a_sparse_cusum_is_fitted_at_a_lower_drift_and_holds_on_fresh_noise():
+    """A drift the noise seldom reaches (z of 3 unit channels over 20: P ~ 2e-4 per
+    sample): the CUSUM is 0 in most 200 s blocks, its few excursions cannot show how far
+    others go, and 1.2 x the largest alarms on fresh noise several times as often as the
+    target. Fitted at the highest drift where 3 in 4 blocks are above 0 (a CUSUM never
+    below this one), the threshold holds the target on fresh noise (6 of 2000 blocks
+    against 5.6 expected; seeds 1-3 of the runs: 4-5)."""
+    drift, rate = 20.0, 0.05
+    scenario = load_scenario_text(SHORT.replace("statistic: cusum",
+                                                f"statistic: cusum, cusum_drift: {drift}"))
+    runs = synthetic_runs(np.ones(3), np.ones(3), runs=40)
+    fragment, numbers = calibration.calibration_fragment(scenario, runs, rate)
+    v = numbers["velocity_error"]
+    threshold = fragment["detection"]["velocity_error_threshold"]
+    assert v["from"].startswith("sparse cusum, ") and "of 40 block maxima above 0" in v["from"]
+    # By hand: each run's CUSUM at the lowered drift over its armed part (one block each).
+    armed = runs[0]["times"] >= 100.0
+    scale = np.asarray(numbers["velocity_error_scale"])
+
+    def block_maxima(factor):
+        maxima = []
+        for r in runs:
+            g, top = 0.0, 0.0
+            for z in ((r["dv"][armed] / scale) ** 2).sum(axis=1).tolist():
+                g = max(0.0, g + z - drift * factor)
+                top = max(top, g)
+            maxima.append(top)
+        return np.array(maxima)
+
+    lowered = block_maxima(v["drift_factor"])
+    assert v["lowered_block_maxima"] == pytest.approx(lowered.tolist())
+    share = calibration.SPARSE_POSITIVE
+    assert np.mean(lowered > 0) >= share > np.mean(block_maxima(v["drift_factor"] + 1e-3) > 0)
+    assert 0.5 < v["drift_factor"] < 1.0
+    assert threshold == pytest.approx(max(calibration.rate_threshold(lowered, 200.0, rate),
+                                          1.2 * v["largest"]), abs=1e-3)
+    # Fresh noise, 2000 blocks of 2000 samples: the CUSUM's largest value per block.
+    rng = np.random.default_rng(7)
+    blocks, per_block = 2000, 2000
+    z = (rng.normal(size=(blocks * per_block, 3)) ** 2).sum(axis=1)
+    peaks, g, last = np.zeros(blocks), 0.0, -2
+    for k in np.flatnonzero(z > drift).tolist():   # the CUSUM is 0 between exceedances
+        g = max(0.0, (g if k == last + 1 else 0.0) + z[k] - drift)
+        peaks[k // per_block] = max(peaks[k // per_block], g)
+        last = k
+    target = rate * 200.0 / 3600.0                  # per block
+    fitted, margin_only = np.mean(peaks > threshold), np.mean(peaks > 1.2 * v["largest"])
+    assert margin_only > 5.0 * target and fitted < 2.0 * target
+
+
 def test_runs_that_stop_before_arming_are_left_out_and_none_left_is_an_error():
     scenario = load_scenario_text(SHORT)
     runs = synthetic_runs(np.full(3, 0.005), np.full(3, 0.01))

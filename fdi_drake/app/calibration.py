@@ -29,6 +29,17 @@ statistics are maxima of sums of squared near-Gaussian noise, light tailed, whic
 the Gumbel domain. As a guard against a poor fit the threshold is never below
 ``MARGIN`` (1.2) x the largest value seen in all the calibration hours.
 
+A CUSUM whose drift the noise seldom reaches is 0 in most blocks: a law with its mass at
+0 is not Gumbel, and its few excursions cannot show how far others reach (the real
+BlueROV2's logs: 5 excursions in 5 h, up to 2.7; evaluation seeds then alarmed at 3.3 to
+17). When fewer than half of the block maxima are above 0 (`sparse_cusum`), the fit is
+to the same CUSUM with a lower drift, the highest at which 3 in 4 blocks are above 0,
+which bounds it from above (`sparse_threshold`). The share was chosen on synthetic
+chi-square noise (tests/test_calibration.py: 40 blocks at a target of 0.05 per hour
+give 0.7-1.1 x the target on 2000 fresh blocks; half gave up to 2.5 x) and checked on
+the real BlueROV2's evaluation seeds (docs/plant-mismatch.md). A CUSUM never above 0 takes the drift
+(`never_above_zero_threshold`).
+
 The settling gate needs no level of its own: it reads the last sample where the velocity
 statistic was above this threshold (or an onset was raised), and with a calibrated
 threshold that is quiet on noise and fires on a fault or a re-converging estimator.
@@ -47,7 +58,7 @@ import time
 import numpy as np
 import yaml
 
-from ..fdi.detection import Statistic, detector_samples, replay_statistic
+from ..fdi.detection import Statistic, cusum_signal, detector_samples, stream_z, replay_statistic
 from .engine import run_tasks
 from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
 from ..fdi.healthy_model import SETTLED_FACTOR, SETTLED_FLOOR, settled_time
@@ -60,6 +71,8 @@ CALIBRATION_SEED_BASE = 1000  # run j (1-based) uses seed 1000 + j; evaluation u
 BLOCK_S = 300.0  # s of armed time per block maximum
 MARGIN = 1.2  # the threshold is at least this x the largest calibration value
 MIN_BLOCKS = 5  # fewer block maxima cannot fit a Gumbel law (two parameters)
+SPARSE_STEPS = 12  # bisection steps on a sparse CUSUM's drift factor (to 2.4e-4)
+SPARSE_POSITIVE = 0.75  # the share of block maxima above 0 at the lowered drift
 SIGNALS = ("velocity_error", "nominal_error")
 OUTPUT_FILES = ("calibration.yaml", "calibration.json")
 _EULER_GAMMA = 0.5772156649015329
@@ -166,6 +179,47 @@ def rate_threshold(block_maxima, block_s, false_alarms_per_hour):
     return mu_hour - beta * math.log(-math.log1p(-false_alarms_per_hour))
 
 
+def sparse_cusum(block_maxima) -> bool:
+    """A CUSUM too rarely above 0 for a Gumbel fit of its own maxima: some, but fewer than
+    half, of its block maxima are above 0 (a law with most of its mass at 0 is not
+    Gumbel). Its level then comes from a lower drift (`sparse_threshold`)."""
+    maxima = np.asarray(block_maxima, dtype=float)
+    return 0 < int(np.sum(maxima > 0.0)) < 0.5 * maxima.size
+
+
+def lower_drift_block_maxima(streams, drifts, factor):
+    """Block maxima of the CUSUM signal with every drift times `factor`, over runs given
+    as [(armed z: samples x streams, block index per sample, blocks)] (`cusum_signal`)."""
+    maxima = []
+    for z, block_index, blocks in streams:
+        values = cusum_signal(z, drifts * factor)
+        maxima += [float(values[block_index == b].max()) for b in range(blocks)
+                   if np.any(block_index == b)]
+    return maxima
+
+
+def sparse_threshold(streams, drifts, largest, block_s, false_alarms_per_hour):
+    """(threshold, its source, the drift factor) of a sparse CUSUM (`sparse_cusum`): the
+    level the Gumbel fit gives at the rate for the same CUSUM with its drifts lowered
+    by the largest factor (bisection, SPARSE_STEPS) at which at least SPARSE_POSITIVE of
+    the block maxima are above 0, at least MARGIN x the largest value seen. On the same z a CUSUM
+    with a lower drift is never below (by induction on g = max(0, g + z - d)), so that
+    level bounds this one's from above: conservative, and it prices excursions that
+    build over several samples, which a fit to the few excursions seen cannot (the real
+    BlueROV2's logs: 5 in 5 h, up to 2.7; evaluation seeds then alarmed at 3.3 to 17)."""
+    low, high = 0.0, 1.0   # at 0 (z > 0) every block maximum is above 0; at 1 too few are
+    for _ in range(SPARSE_STEPS):
+        middle = 0.5 * (low + high)
+        maxima = np.asarray(lower_drift_block_maxima(streams, drifts, middle))
+        enough = np.mean(maxima > 0.0) >= SPARSE_POSITIVE
+        low, high = (middle, high) if enough else (low, middle)
+    fitted = rate_threshold(lower_drift_block_maxima(streams, drifts, low), block_s,
+                            false_alarms_per_hour)
+    threshold, source = signal_threshold(fitted, largest)
+    source = f"gumbel fit at drift x {low:.3g}" if source == "gumbel fit" else source
+    return threshold, source, low
+
+
 def signal_threshold(fitted, largest):
     """(threshold, its source): the Gumbel fit's level for the rate (`fitted`,
     `rate_threshold`), at least MARGIN x the largest value seen (`largest`)."""
@@ -174,11 +228,14 @@ def signal_threshold(fitted, largest):
     return MARGIN * largest, f"{MARGIN:g} x largest"
 
 
-def held_out_ratios(block_maxima_per_run, largest_per_run, block_s, false_alarms_per_hour):
+def held_out_ratios(block_maxima_per_run, largest_per_run, block_s, false_alarms_per_hour,
+                    sparse_streams=None):
     """Per run: its largest value over the threshold the other runs give
-    (`signal_threshold`), or None where the others give fewer than 2 block maxima or a
-    threshold <= 0. A ratio at or above 1 is a false alarm the calibration did not see
-    coming: its runs do not yet pin the statistic's tail."""
+    (`signal_threshold`, or `sparse_threshold` where the others' CUSUM is sparse and
+    `sparse_streams` = (per run, its `lower_drift_block_maxima` entry; the drifts) is
+    given), or None where the others give fewer than 2 block
+    maxima or a threshold <= 0. A ratio at or above 1 is a false alarm the calibration
+    did not see coming: its runs do not yet pin the statistic's tail."""
     ratios = []
     for i, largest in enumerate(largest_per_run):
         others = [m for j, run in enumerate(block_maxima_per_run) if j != i for m in run]
@@ -186,8 +243,14 @@ def held_out_ratios(block_maxima_per_run, largest_per_run, block_s, false_alarms
         if len(others) < 2 or not other_largest:
             ratios.append(None)
             continue
-        threshold, _ = signal_threshold(
-            rate_threshold(others, block_s, false_alarms_per_hour), max(other_largest))
+        if sparse_streams is not None and sparse_cusum(others):
+            per_run, drifts = sparse_streams
+            threshold, _, _ = sparse_threshold(
+                [run for j, run in enumerate(per_run) if j != i], drifts,
+                max(other_largest), block_s, false_alarms_per_hour)
+        else:
+            threshold, _ = signal_threshold(
+                rate_threshold(others, block_s, false_alarms_per_hour), max(other_largest))
         ratios.append(float(largest / threshold) if threshold > 0.0 else None)
     return ratios
 
@@ -264,6 +327,8 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
     block = min(BLOCK_S, max(armed_s))
     run_maxima = {s: [] for s in SIGNALS}
     run_block_maxima = {s: [] for s in SIGNALS}   # per run, for the held-out check
+    run_streams = {s: [] for s in SIGNALS}  # cusum: per run, for `sparse_threshold`
+    drifts = {}
     used = []   # the runs that reach arming, in order
     for run, run_armed_s in zip(runs, armed_s):
         times = np.asarray(run["times"])
@@ -274,12 +339,18 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         used.append(_run_key(run))
         per_block = int(run_armed_s // block)
         block_index = np.floor((times[armed] - d.arm_time) / block).astype(int)
+        streams = (stream_z(statistic, np.asarray(run["dv"])[armed],
+                            np.asarray(run["dv_nominal"])[armed])
+                   if d.statistic == "cusum" else None)
         for j, signal in enumerate(SIGNALS):
             armed_values = values[armed, j]
             run_maxima[signal].append(float(armed_values.max()))
             run_block_maxima[signal].append(
                 [float(armed_values[block_index == b].max()) for b in range(per_block)
                  if np.any(block_index == b)])
+            if streams is not None:
+                z, drifts[signal] = streams[j]
+                run_streams[signal].append((z, block_index, per_block))
     maxima = {s: [m for run in run_block_maxima[s] for m in run] for s in SIGNALS}
     if not run_maxima[SIGNALS[0]]:
         stopped = "; ".join(f"{_run_name(r)}: {r['error']}" for r in runs if r.get("error"))
@@ -304,17 +375,30 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         mu, beta = gumbel_fit(maxima[signal])
         fitted = rate_threshold(maxima[signal], block, false_alarms_per_hour)
         thresholds[signal], source = signal_threshold(fitted, largest)
+        sparse = {}
+        if d.statistic == "cusum" and sparse_cusum(maxima[signal]):
+            thresholds[signal], source, factor = sparse_threshold(
+                run_streams[signal], drifts[signal], largest, block, false_alarms_per_hour)
+            positive = int(np.sum(np.asarray(maxima[signal]) > 0.0))
+            source = (f"sparse cusum, {positive} of {len(maxima[signal])} block maxima "
+                      f"above 0: {source}")
+            lowered = lower_drift_block_maxima(run_streams[signal], drifts[signal], factor)
+            mu_l, beta_l = gumbel_fit(lowered)
+            sparse = {"drift_factor": factor, "lowered_gumbel_mu": mu_l,
+                      "lowered_gumbel_beta": beta_l, "lowered_block_maxima": lowered}
         if thresholds[signal] <= 0.0:
             thresholds[signal], source = never_above_zero_threshold(d, signal)
-        held_out = held_out_ratios(run_block_maxima[signal], run_maxima[signal], block,
-                                   false_alarms_per_hour)
+        held_out = held_out_ratios(
+            run_block_maxima[signal], run_maxima[signal], block, false_alarms_per_hour,
+            (run_streams[signal], drifts[signal]) if d.statistic == "cusum" else None)
         numbers[signal] = {"largest": largest, "run_maxima": run_maxima[signal],
                            "gumbel_mu": mu, "gumbel_beta": beta,
                            "fitted_threshold": fitted, "threshold": thresholds[signal],
                            "from": source,
                            "held_out_ratio": dict(zip(used, held_out)),
                            # per run, so another tail fit needs no replay
-                           "block_maxima": dict(zip(used, run_block_maxima[signal]))}
+                           "block_maxima": dict(zip(used, run_block_maxima[signal])),
+                           **sparse}
     detection = {"statistic": d.statistic,
                  "velocity_error_threshold": rounded(thresholds["velocity_error"]),
                  "nominal_error_threshold": rounded(thresholds["nominal_error"])}
@@ -425,8 +509,11 @@ def fit_lines(numbers) -> list[str]:
         s = n[signal]
         lines.append(f"{signal}: largest armed statistic {s['largest']:.4g}, Gumbel mu "
                      f"{s['gumbel_mu']:.4g} beta {s['gumbel_beta']:.4g}, fitted "
-                     f"{s['fitted_threshold']:.4g} -> threshold {s['threshold']:.4g} "
-                     f"({s['from']})")
+                     f"{s['fitted_threshold']:.4g}"
+                     + (f"; at drift x {s['drift_factor']:.3g}: Gumbel mu "
+                        f"{s['lowered_gumbel_mu']:.4g} beta {s['lowered_gumbel_beta']:.4g}"
+                        if "drift_factor" in s else "")
+                     + f" -> threshold {s['threshold']:.4g} ({s['from']})")
     lines.append("isolation (when present): each parameter's tolerance is "
                  f"{DEFAULT_MARGIN:g} x its largest fault-free deviation from the scaled "
                  "nominal after arming; gate_rate_tol the largest fault-free direction rate")

@@ -13,6 +13,7 @@ CUSUM, on per-channel normalised residuals.
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 #: Entries of the detection state (the detector's ``detection`` output).
@@ -238,6 +239,32 @@ def replay_statistic(statistic, times, dv, dv_nominal, arm_time):
             state = initial_statistic_state(statistic)
         armed = t >= arm_time
         out[i] = advance_statistic(statistic, state, residuals)
+    return out
+
+
+def stream_z(statistic, dv, dv_nominal):
+    """Per signal, its CUSUM streams' z over a log (samples x streams) and their drifts:
+    the velocity error's one z over its channels, drift d; the nominal error's z_j per
+    channel, drift d / nv (`_drifts_and_caps`)."""
+    (sv, sn), drift = statistic.scales, statistic.cusum_drift
+    z_v = np.sum((np.asarray(dv, float) / np.asarray(sv, float)) ** 2, axis=1)[:, None]
+    z_n = (np.asarray(dv_nominal, float) / np.asarray(sn, float)) ** 2
+    return ((z_v, np.array([drift])), (z_n, np.full(len(sn), drift / len(sn))))
+
+
+@numba.njit(cache=True)
+def cusum_signal(z, drifts):
+    """The largest of the uncapped CUSUMs g_j = max(0, g_j + z_j - drift_j) over a log
+    from g = 0 (samples x streams -> samples): a signal of `stream_values`, without its
+    cap, for drifts of one's choosing."""
+    n, k = z.shape
+    g, out = np.zeros(k), np.empty(n)
+    for i in range(n):
+        top = 0.0
+        for j in range(k):
+            g[j] = max(0.0, g[j] + z[i, j] - drifts[j])
+            top = max(top, g[j])
+        out[i] = top
     return out
 
 
