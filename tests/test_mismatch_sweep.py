@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from fdi_drake.app import mismatch_sweep as sweep
+from fdi_drake.app import mismatch_sweep as sweep, mismatch_sweep_report
 from fdi_drake.app.calibration import merge_fragment
 from fdi_drake.app.cli import main
 from fdi_drake.app.logstore import LogStore, write_npz
@@ -322,7 +322,7 @@ def test_table_and_figure_show_failed_calibrations_and_divergences():
     settings = {"scenario_file": "s.yaml", "false_alarms_per_hour": 0.01,
                 "calibration_seeds": 2, "seeds": 1, "estimator": "nsaid",
                 "methods": ["relative+gate"], "told_lag": "both"}
-    table = sweep.markdown(results, settings)
+    table = mismatch_sweep_report.markdown(results, settings)
     assert ("| 1 | as the scenario | - | 93.5 / 268 | 0.83 | 0 | 2.5 s / 4 s | 0 % | 50 % | "
             "12 % | 0 / 2 trial, 0 / 2 evaluation |") in table
     assert "| 2 | plant lag 0.1 s | yes (0.12 s) | 93.5 / 268 | 0.83 | 0.25 |" in table
@@ -334,7 +334,7 @@ def test_table_and_figure_show_failed_calibrations_and_divergences():
     assert ("- row 2: the calibration's replay of seed 1002 stopped early: stopped at t = "
             "900 s") in table
     assert "row 1:" not in table
-    fig = sweep.figure(results, {"lag": 0.0, "reverse_ratio": 1.0, "current_speed": 0.0,
+    fig = mismatch_sweep_report.figure(results, {"lag": 0.0, "reverse_ratio": 1.0, "current_speed": 0.0,
                                  "noise_level": 1.0})
     told, not_told = fig.axes[0].get_lines()  # false alarms: the base at lag 0 in both
     assert list(told.get_xdata()) == [0.0, 0.1] and list(told.get_ydata()) == [0.0, 0.25]

@@ -162,7 +162,7 @@ def cmd_sweep(args):
     out = _check_out_dir(args.out)
     import time
 
-    from . import campaign, mismatch_sweep as sweep
+    from . import campaign, mismatch_sweep as sweep, mismatch_sweep_report
     from .montecarlo import MonteCarloError, check_seeds
 
     try:
@@ -193,7 +193,7 @@ def cmd_sweep(args):
                 "estimator": scenario.estimator.method,
                 "methods": [sweep.own_method(scenario)],
                 "wall_time_s": round(time.perf_counter() - start, 1)}
-    sweep.write_sweep(results, out, settings, sweep.base_values(scenario))
+    mismatch_sweep_report.write_sweep(results, out, settings, sweep.base_values(scenario))
     if not args.quiet:
         diverged = sum(len(r["divergences"]["trial_runs"])
                        + len(r["divergences"]["evaluation_runs"]) for r in results)
