@@ -25,26 +25,26 @@ initial_estimate: {}    # on the model's generic guess (rigid-body mass only, ge
 nominal: {m11: 19.86, m12: 0.0, m13: 0.0, m14: 0.0, m15: 0.0, m16: 0.0, m22: 21.0627, m23: 0.0,
       m24: 0.0, m25: 0.0, m26: 0.0, m33: 33.9475, m34: 0.0, m35: 0.0, m36: 0.0, m44: 0.572061,
       m45: 0.0, m46: 0.0, m55: 0.471123, m56: 0.0, m66: 0.7527, dl1: 16.1406, dl2: 0.0,
-      dl3: 35.2588, dl4: 0.0, dl5: 0.994298, dl6: 0.0, dq1: 137.166, dq2: 227.347, dq3: 196.785,
-      dq4: 1.5294, dq5: 0.713119, dq6: 1.7781, net_weight: 0.94883, moment_x: 0.0, moment_y: 0.0,
-      moment_z: 1.52899, a11: 0.780274, a12: 0.754568, a13: -0.800618, a14: -0.793675,
-      a15: 0.0, a16: 0.0, a17: 0.0, a18: 0.0, a21: -0.759025, a22: 0.798373, a23: -0.76556,
-      a24: 0.802637, a25: 0.0, a26: 0.0, a27: 0.0, a28: 0.0, a31: 0.0, a32: 0.0, a33: 0.0,
-      a34: 0.0, a35: -1.0394, a36: -1.053, a37: -1.04619, a38: -1.0413, a41: 0.0845719,
-      a42: -0.0848602, a43: 0.0859501, a44: -0.0802872, a45: -0.286484, a46: 0.28319,
-      a47: -0.284174, a48: 0.281972, a51: 0.0805348, a52: 0.0760993, a53: -0.0765049,
-      a54: -0.0740406, a55: 0.158251, a56: 0.158058, a57: -0.157673, a58: -0.159176,
-      a61: -0.225582, a62: 0.22526, a63: 0.225793, a64: -0.21835, a65: 0.0, a66: 0.0,
-      a67: 0.0, a68: 0.0, a11_rev: 0.559768, a12_rev: 0.579424, a13_rev: -0.629514, a14_rev: -0.625335,
-      a15_rev: 0.0, a16_rev: 0.0, a17_rev: 0.0, a18_rev: 0.0, a21_rev: -0.65239, a22_rev: 0.657258,
-      a23_rev: -0.651481, a24_rev: 0.651405, a25_rev: 0.0, a26_rev: 0.0, a27_rev: 0.0,
-      a28_rev: 0.0, a31_rev: 0.0, a32_rev: 0.0, a33_rev: 0.0, a34_rev: 0.0, a35_rev: -0.846296,
-      a36_rev: -0.86565, a37_rev: -0.834767, a38_rev: -0.840436, a41_rev: 0.0609981,
-      a42_rev: -0.0591274, a43_rev: 0.0640302, a44_rev: -0.0592757, a45_rev: -0.227421,
-      a46_rev: 0.224688, a47_rev: -0.223415, a48_rev: 0.223846, a51_rev: 0.0578792, a52_rev: 0.0563049,
-      a53_rev: -0.0617969, a54_rev: -0.0618779, a55_rev: 0.126274, a56_rev: 0.125183,
-      a57_rev: -0.12595, a58_rev: -0.126006, a61_rev: -0.197661, a62_rev: 0.199592, a63_rev: 0.198289,
-      a64_rev: -0.203021, a65_rev: 0.0, a66_rev: 0.0, a67_rev: 0.0, a68_rev: 0.0}
+      dl3: 35.2588, dl4: 0.0, dl5: 0.994295, dl6: 0.0, dq1: 137.166, dq2: 227.348, dq3: 196.785,
+      dq4: 1.5294, dq5: 0.713125, dq6: 1.7781, net_weight: 0.94883, moment_x: 0.0, moment_y: 0.0,
+      moment_z: 1.52899, a11: 0.780274, a12: 0.754568, a13: -0.800619, a14: -0.793675,
+      a15: 0.0, a16: 0.0, a17: 0.0, a18: 0.0, a21: -0.759026, a22: 0.798372, a23: -0.76556,
+      a24: 0.802638, a25: 0.0, a26: 0.0, a27: 0.0, a28: 0.0, a31: 0.0, a32: 0.0, a33: 0.0,
+      a34: 0.0, a35: -1.0394, a36: -1.053, a37: -1.04619, a38: -1.0413, a41: 0.0845717,
+      a42: -0.0848603, a43: 0.08595, a44: -0.080287, a45: -0.286484, a46: 0.28319, a47: -0.284174,
+      a48: 0.281972, a51: 0.0805344, a52: 0.0760992, a53: -0.076505, a54: -0.0740402,
+      a55: 0.158251, a56: 0.158058, a57: -0.157673, a58: -0.159176, a61: -0.225582, a62: 0.22526,
+      a63: 0.225793, a64: -0.21835, a65: 0.0, a66: 0.0, a67: 0.0, a68: 0.0, a11_rev: 0.559768,
+      a12_rev: 0.579424, a13_rev: -0.629513, a14_rev: -0.625335, a15_rev: 0.0, a16_rev: 0.0,
+      a17_rev: 0.0, a18_rev: 0.0, a21_rev: -0.652389, a22_rev: 0.657259, a23_rev: -0.651481,
+      a24_rev: 0.651406, a25_rev: 0.0, a26_rev: 0.0, a27_rev: 0.0, a28_rev: 0.0, a31_rev: 0.0,
+      a32_rev: 0.0, a33_rev: 0.0, a34_rev: 0.0, a35_rev: -0.846295, a36_rev: -0.86565,
+      a37_rev: -0.834767, a38_rev: -0.840436, a41_rev: 0.060998, a42_rev: -0.0591273,
+      a43_rev: 0.0640303, a44_rev: -0.0592758, a45_rev: -0.227421, a46_rev: 0.224688,
+      a47_rev: -0.223415, a48_rev: 0.223846, a51_rev: 0.0578795, a52_rev: 0.056305, a53_rev: -0.0617967,
+      a54_rev: -0.0618778, a55_rev: 0.126274, a56_rev: 0.125183, a57_rev: -0.12595, a58_rev: -0.126006,
+      a61_rev: -0.197661, a62_rev: 0.199592, a63_rev: 0.198289, a64_rev: -0.203021, a65_rev: 0.0,
+      a66_rev: 0.0, a67_rev: 0.0, a68_rev: 0.0}
 
 # NS-AID gains: the noise-free study's alpha, and its gammas x0.3. Each gamma is times
 # the model's fixed per-parameter weight L^(2n) (L = 0.15 m, n the entry's rotational
@@ -141,11 +141,13 @@ faults:
 # identified from the first (0.148 s), then `fdi-drake calibrate --logs --arm-time auto`
 # (make calibrate-real-bluerov2: docs/real/bluerov2/calibration/calibration.yaml, pasted
 # here). Every estimate settled by 500 s in the logs, so the arm time stays the
-# scenario's 1500 s. The velocity CUSUM left 0 once in the 5 armed hours (2.725): its
-# threshold is 1.2 x that; the nominal error's the Gumbel fit's 0.01 per hour (5 h show
-# only 0.6 per hour).
+# scenario's 1500 s. The velocity CUSUM was above 0 in 1 of the 60 blocks (largest
+# 2.725), too sparse to fit: its threshold is the Gumbel fit's 0.01 per hour for the same
+# CUSUM at 0.694 x its drift, which bounds it (1.2 x 2.725 = 3.27 gave 0.43 false alarms
+# per hour); the nominal error's the Gumbel fit's 0.01 per hour (5 h show only 0.6 per
+# hour).
 detection:
-  velocity_error_threshold: 3.27
+  velocity_error_threshold: 48.44
   nominal_error_threshold: 505.2
   arm_time: 1500.0
   hold_time: 30.0

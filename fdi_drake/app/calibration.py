@@ -31,8 +31,8 @@ the Gumbel domain. As a guard against a poor fit the threshold is never below
 
 A CUSUM whose drift the noise seldom reaches is 0 in most blocks: a law with its mass at
 0 is not Gumbel, and its few excursions cannot show how far others reach (the real
-BlueROV2's logs: 5 excursions in 5 h, up to 2.7; evaluation seeds then alarmed at 3.3 to
-17). When fewer than half of the block maxima are above 0 (`sparse_cusum`), the fit is
+BlueROV2's logs: 5 excursions in 5 h, up to 2.7; evaluation seeds then had excursions
+of 5.2 to 17). When fewer than half of the block maxima are above 0 (`sparse_cusum`), the fit is
 to the same CUSUM with a lower drift, the highest at which 3 in 4 blocks are above 0,
 which bounds it from above (`sparse_threshold`). The share was chosen on synthetic
 chi-square noise (tests/test_calibration.py: 40 blocks at a target of 0.05 per hour
@@ -206,7 +206,8 @@ def sparse_threshold(streams, drifts, largest, block_s, false_alarms_per_hour):
     with a lower drift is never below (by induction on g = max(0, g + z - d)), so that
     level bounds this one's from above: conservative, and it prices excursions that
     build over several samples, which a fit to the few excursions seen cannot (the real
-    BlueROV2's logs: 5 in 5 h, up to 2.7; evaluation seeds then alarmed at 3.3 to 17)."""
+    BlueROV2's logs: 5 in 5 h, up to 2.7; evaluation seeds then had excursions of 5.2
+    to 17)."""
     low, high = 0.0, 1.0   # at 0 (z > 0) every block maximum is above 0; at 1 too few are
     for _ in range(SPARSE_STEPS):
         middle = 0.5 * (low + high)
