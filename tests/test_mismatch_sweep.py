@@ -184,10 +184,12 @@ def test_merge_fragment_refuses_what_the_scenario_cannot_take(fragment, message)
 # --------------------------------------------------------------------------- logs
 
 
-def _store(rng, n=50, sensors=True):
+def _store(rng, n=50, sensors=True, water_track=False):
     widths = {"q": 3, "v": 3, "xi": 3, "theta_hat": 4}
     if sensors:
         widths.update(q_measured=3, v_measured=3)
+    if water_track:
+        widths.update(v_water=3, v_water_measured=3)
     store = LogStore(widths)
     t = np.arange(n) * 0.1
     for name, width in widths.items():
@@ -195,18 +197,23 @@ def _store(rng, n=50, sensors=True):
     return store
 
 
-@pytest.mark.parametrize("sensors", [True, False])
-def test_run_log_is_the_exported_log(tmp_path, sensors):
+@pytest.mark.parametrize("sensors, water_track", [(True, False), (False, False),
+                                                  (True, True)])
+def test_run_log_is_the_exported_log(tmp_path, sensors, water_track):
     """What `fdi-drake export` reads from a run's logs.npz (the measured signals when it
-    had sensors), without writing it."""
+    had sensors, the measured water track when it had one), without writing it."""
     model = get_model("uuv3dof")
-    with _store(np.random.default_rng(3), sensors=sensors) as store:
+    with _store(np.random.default_rng(3), sensors=sensors, water_track=water_track) as store:
         write_npz(tmp_path / "logs.npz", store)
         mine = run_log(store, model, "seed 1001")
         exported = read_log(tmp_path / "logs.npz", model)
         measured = "q_measured" if sensors else "q"
         np.testing.assert_array_equal(mine.q, store[measured][1])
-    for name in ("t", "q", "v", "xi"):
+        if water_track:
+            np.testing.assert_array_equal(mine.v_water, store["v_water_measured"][1])
+        else:
+            assert mine.v_water is None
+    for name in ("t", "q", "v", "xi", "v_water"):
         np.testing.assert_array_equal(getattr(mine, name), getattr(exported, name))
     assert mine.source == "seed 1001" and not isinstance(mine.q, np.memmap)
 

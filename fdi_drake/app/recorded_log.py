@@ -268,7 +268,13 @@ def run_log(logs, model, source="<run>") -> RecordedLog:
         if not np.array_equal(logs[k][0], t):
             raise LogError(f"{source}: {k} and xi are not sampled at the same times")
     q, v, xi = (np.array(logs[k][1], dtype=float) for k in (q_key, v_key, "xi"))
-    return _check(RecordedLog(t, q, v, xi, source), model)
+    w_key = "v_water_measured" if "v_water_measured" in logs else "v_water"
+    v_water = None
+    if w_key in logs:  # a run with sensors.water_track: its log has the water track too
+        if not np.array_equal(logs[w_key][0], t):
+            raise LogError(f"{source}: {w_key} and xi are not sampled at the same times")
+        v_water = np.array(logs[w_key][1], dtype=float)
+    return _check(RecordedLog(t, q, v, xi, source, v_water), model)
 
 
 def read_log(path, model) -> RecordedLog:
