@@ -18,7 +18,8 @@ STAMP := $(VENV)/.installed
 	montecarlo-bluerov2-noisy baselines-bluerov2 montecarlo-bluerov2-sampled \
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
-	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof
+	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
+	mismatch-sweep-real-3dof
 
 venv: $(STAMP)
 
@@ -83,10 +84,12 @@ sweep: venv
 	$(FDI) montecarlo $(NOISY) --seeds 3 --estimators nsaid --fault-free \
 		--current-speeds 0 0.05 0.1 0.2 --methods relative+gate --out docs/noisy/current_speeds
 
-# The model-mismatch sweep of issue 16 (README, "Sweep"); an example, not a target yet:
-# mismatch-sweep: venv
-# 	$(FDI) sweep $(NOISY) --calibration-seeds 4 --seeds 3 --told-lag both \
-# 		--out docs/mismatch/paper_3dof_noisy
+# The model-mismatch sweep of issue 16 (docs/plant-mismatch.md, "Sweep") around the real
+# 3-DOF vehicle: 25 rows of 4 healthy trial logs, calibrate --logs, 3 seeds with and
+# without the faults (about 40 min on 2 cores).
+mismatch-sweep-real-3dof: venv
+	$(FDI) sweep $(REAL_3DOF) --calibration-seeds 4 --seeds 3 --told-lag both --workers 2 \
+		--out docs/real/paper_3dof/sweep
 
 # NS-AID with a dead zone (robust adaptation), calibrated on its own.
 DEADZONE := scenarios/paper_3dof_noisy_deadzone.yaml
