@@ -247,3 +247,23 @@ def test_arm_time_warning_names_the_latest_settling_run():
                               "1002 (730 s")
     assert "arm_time: 800" in warning and "\n" not in warning
     assert calibration.arm_time_warning({}, 0.0) is None
+
+
+def test_the_compiled_cusum_is_the_detectors_statistic_uncapped():
+    """`cusum_signal` over `stream_z` (what a sparse CUSUM's lowered-drift fit replays)
+    equals the detector's own replay (`replay_statistic`) with no cap, both signals."""
+    from fdi_drake.fdi.detection import cusum_signal, replay_statistic, stream_z
+
+    scenario = load_scenario_text(SHORT.replace("statistic: cusum",
+                                                "statistic: cusum, cusum_drift: 6.0"))
+    run = synthetic_runs(np.array([0.005, 0.005, 0.002]), np.array([0.01, 0.02, 0.001]),
+                         runs=1, samples=2000)[0]
+    statistic, _, _ = calibration.uncapped_statistic(scenario, [run])
+    armed = run["times"] >= 100.0
+    expected = replay_statistic(statistic, run["times"], run["dv"], run["dv_nominal"],
+                                100.0)[armed]
+    for j, (z, drifts) in enumerate(stream_z(statistic, run["dv"][armed],
+                                             run["dv_nominal"][armed])):
+        np.testing.assert_allclose(cusum_signal(z, drifts), expected[:, j], rtol=1e-12,
+                                   atol=1e-12)
+    assert expected[:, 0].max() > 0.0 and expected[:, 1].max() > 0.0

@@ -60,8 +60,8 @@ import yaml
 
 from ..fdi.detection import Statistic, detector_samples, replay_statistic, stream_z
 from ..fdi.extreme_values import (MARGIN, SPARSE_POSITIVE, gumbel_fit,  # noqa: F401
-                                  lower_drift_block_maxima, rate_threshold, signal_threshold,
-                                  sparse_cusum, sparse_threshold)
+                                  rate_threshold, signal_threshold, sparse_cusum,
+                                  sparse_threshold)
 from .engine import run_tasks
 from ..fdi.isolation_calibration import DEFAULT_MARGIN, calibrate_isolation
 from ..fdi.healthy_model import SETTLED_FACTOR, SETTLED_FLOOR, settled_time
@@ -180,7 +180,7 @@ def held_out_ratios(block_maxima_per_run, largest_per_run, block_s, false_alarms
             continue
         if sparse_streams is not None and sparse_cusum(others):
             per_run, drifts = sparse_streams
-            threshold, _, _ = sparse_threshold(
+            threshold, _, _, _ = sparse_threshold(
                 [run for j, run in enumerate(per_run) if j != i], drifts,
                 max(other_largest), block_s, false_alarms_per_hour)
         else:
@@ -312,12 +312,11 @@ def calibration_fragment(scenario: Scenario, runs, false_alarms_per_hour):
         thresholds[signal], source = signal_threshold(fitted, largest)
         sparse = {}
         if d.statistic == "cusum" and sparse_cusum(maxima[signal]):
-            thresholds[signal], source, factor = sparse_threshold(
+            thresholds[signal], source, factor, lowered = sparse_threshold(
                 run_streams[signal], drifts[signal], largest, block, false_alarms_per_hour)
             positive = int(np.sum(np.asarray(maxima[signal]) > 0.0))
             source = (f"sparse cusum, {positive} of {len(maxima[signal])} block maxima "
                       f"above 0: {source}")
-            lowered = lower_drift_block_maxima(run_streams[signal], drifts[signal], factor)
             mu_l, beta_l = gumbel_fit(lowered)
             sparse = {"drift_factor": factor, "lowered_gumbel_mu": mu_l,
                       "lowered_gumbel_beta": beta_l, "lowered_block_maxima": lowered}

@@ -246,10 +246,11 @@ def stream_z(statistic, dv, dv_nominal):
     """Per signal, its CUSUM streams' z over a log (samples x streams) and their drifts:
     the velocity error's one z over its channels, drift d; the nominal error's z_j per
     channel, drift d / nv (`_drifts_and_caps`)."""
-    (sv, sn), drift = statistic.scales, statistic.cusum_drift
+    sv, sn = statistic.scales
+    drifts = np.array([drift for drift, _ in _drifts_and_caps(statistic)])
     z_v = np.sum((np.asarray(dv, float) / np.asarray(sv, float)) ** 2, axis=1)[:, None]
     z_n = (np.asarray(dv_nominal, float) / np.asarray(sn, float)) ** 2
-    return ((z_v, np.array([drift])), (z_n, np.full(len(sn), drift / len(sn))))
+    return ((z_v, drifts[:1]), (z_n, drifts[1:]))
 
 
 @numba.njit(cache=True)

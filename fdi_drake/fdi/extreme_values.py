@@ -50,7 +50,7 @@ def lower_drift_block_maxima(streams, drifts, factor):
 
 
 def sparse_threshold(streams, drifts, largest, block_s, false_alarms_per_hour):
-    """(threshold, its source, the drift factor) of a sparse CUSUM (`sparse_cusum`): the
+    """(threshold, its source, the drift factor, the block maxima there) of a sparse CUSUM (`sparse_cusum`): the
     level the Gumbel fit gives at the rate for the same CUSUM with its drifts lowered
     by the largest factor (bisection, SPARSE_STEPS) at which at least SPARSE_POSITIVE of
     the block maxima are above 0, at least MARGIN x the largest value seen. On the same z a CUSUM
@@ -65,11 +65,11 @@ def sparse_threshold(streams, drifts, largest, block_s, false_alarms_per_hour):
         maxima = np.asarray(lower_drift_block_maxima(streams, drifts, middle))
         enough = np.mean(maxima > 0.0) >= SPARSE_POSITIVE
         low, high = (middle, high) if enough else (low, middle)
-    fitted = rate_threshold(lower_drift_block_maxima(streams, drifts, low), block_s,
-                            false_alarms_per_hour)
+    lowered = lower_drift_block_maxima(streams, drifts, low)
+    fitted = rate_threshold(lowered, block_s, false_alarms_per_hour)
     threshold, source = signal_threshold(fitted, largest)
     source = f"gumbel fit at drift x {low:.3g}" if source == "gumbel fit" else source
-    return threshold, source, low
+    return threshold, source, low, lowered
 
 
 def signal_threshold(fitted, largest):
