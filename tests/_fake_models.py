@@ -11,7 +11,8 @@ import numpy as np
 from fdi_drake.models import ParameterBlock, VehicleModel
 
 
-class MassDamper(VehicleModel):
+class _MassDamperPlant(VehicleModel):
+    """Everything of the mass-damper but its gains."""
     name = "mass_damper"
     nq = nv = nu = 1
     parameter_names = ("m", "d1", "d2", "a")
@@ -21,7 +22,6 @@ class MassDamper(VehicleModel):
     q_labels, v_labels, xi_labels, current_labels = ("x",), ("u",), ("t1",), ("x",)
     theta_true = np.array([2.0, 0.5, 0.3, 4.0])
     theta_initial_estimate = np.array([2.0, 1.0, 1.0, 1.0])
-    default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_D": 5.0, "gamma_a": 5.0}
     non_negative = (0, 1, 2)
     scale_indices = (0,)
     q0 = v0 = (0.0,)
@@ -51,4 +51,15 @@ class MassDamper(VehicleModel):
         return np.array([v[0] - current[0]])
 
 
+class MassDamper(_MassDamperPlant):
+    default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_D": 5.0, "gamma_a": 5.0}
+
+
+class NaturalMassDamper(_MassDamperPlant):
+    """The mass-damper with its gains left out: ``models.natural_gains`` gives them."""
+    name = "natural_mass_damper"
+
+
 MASS_DAMPER = MassDamper()
+
+NATURAL_DAMPER = NaturalMassDamper()

@@ -19,7 +19,8 @@ from rov4dof import model as rov  # noqa: E402  (the example's folder is on sys.
 
 from fdi_drake.config.scenario import ScenarioError, load_scenario, load_scenario_text  # noqa: E402
 from fdi_drake.fdi.detection import DETECTION_FIELDS  # noqa: E402
-from fdi_drake.models import get_model, reference_nsaid_rates  # noqa: E402
+from fdi_drake.models import (get_model, natural_gain_weights, natural_gains,  # noqa: E402
+                              reference_nsaid_rates)
 from fdi_drake.systems import NominalModelDetector, NsAidEstimator, QsFiIsolator, VehiclePlant  # noqa: E402
 
 from _helpers import ports  # noqa: E402
@@ -159,9 +160,10 @@ def test_natural_scales_use_the_sizes_not_the_rate_weights():
 
 @pytest.mark.slow
 def test_the_gain_weights_are_the_natural_rule():
-    """GAIN_WEIGHTS, rounded in the module, are what `natural_gain_weights` measures (300 s
-    of the plant: a few seconds)."""
-    np.testing.assert_allclose(rov.natural_gain_weights(), rov.GAIN_WEIGHTS, rtol=0.1)
+    """GAIN_WEIGHTS, rounded in the module, are what the library's `natural_gain_weights`
+    measures (300 s of the plant: a few seconds), and its gains the natural ones."""
+    np.testing.assert_allclose(natural_gain_weights(MODEL), rov.GAIN_WEIGHTS, rtol=0.1)
+    assert MODEL.default_gains == natural_gains(MODEL)
 
 
 # ------------------------------------------------------------------ along a trajectory

@@ -1,11 +1,11 @@
-"""The models' scale blocks (``VehicleModel.scale_blocks``, ``models.base.rows_blocks``):
+"""The models' scale blocks (``VehicleModel.scale_blocks``, ``models.scale_blocks.rows_blocks``):
 the parameters that share rows of W_pa, each block with a free scale of its own."""
 
 import numpy as np
 
 from fdi_drake.models import get_model
 from fdi_drake.models.asymmetric import AsymmetricActuators
-from fdi_drake.models.base import rows_blocks
+from fdi_drake.models.scale_blocks import rows_blocks
 
 
 def _names(model, label):

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ..models import ModelError, UnknownModel, get_model
+from ..models import ModelError, UnknownModel, get_model, natural_gains
 from .schema import Scenario, scenario_schema
 from .sections import (DETECTION_STATISTICS, ESTIMATOR_METHODS, INPUT_FIELDS,
                        ISOLATION_METHODS, ISOLATION_SCALES, NOMINAL_SOURCES, Fault,
@@ -403,9 +403,31 @@ def scenario_warnings(scenario, source="<scenario>") -> list[str]:
         notes.append(f"{source}: sensors.water_track: the {scenario.estimator.method} "
                      f"estimator does not take the water track (its drag stays on v); "
                      f"only the nominal model's does")
+    notes += _natural_gains_notes(scenario, source)
     for i, fault in enumerate(scenario.faults):
         if fault.time >= scenario.duration:
             notes.append(f"{source}: faults[{i}].time: {fault.time:g} s is not before the end "
                          f"of the run (duration {scenario.duration:g} s): this fault never "
                          f"takes effect")
     return notes
+
+
+def _natural_gains_notes(scenario, source):
+    """A note when NS-AID runs on gains from the model's own scales (it gives no
+    `default_gains`) under other inputs than the model's `default_inputs`, which those
+    gains were measured under (``models.natural_gains``)."""
+    model = scenario.vehicle()
+    if model.gives_gains:
+        return []
+    natural = natural_gains(model)
+    if any(getattr(scenario.gains, name) != value for name, value in natural.items()):
+        return []                      # the scenario gives gains of its own
+    rows = scenario.inputs.rows()
+    defaults = tuple(np.atleast_2d(np.asarray(model.default_inputs[k], dtype=float))
+                     for k in INPUT_FIELDS)
+    if all(a.shape == b.shape and np.array_equal(a, b) for a, b in zip(rows, defaults)):
+        return []
+    return [f"{source}: gains: {scenario.model} gives no default_gains, and its natural "
+            f"ones are measured under its default_inputs, not this scenario's inputs: a "
+            f"parameter these excite more adapts faster than nominal (stiff); give gains:"]
+

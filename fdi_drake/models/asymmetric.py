@@ -93,6 +93,10 @@ class AsymmetricActuators(VehicleModel):
     # ---------------------------------------------------------------- parameters
 
     @property
+    def gives_gains(self) -> bool:
+        return self.base.gives_gains
+
+    @property
     def scale_blocks(self) -> np.ndarray:
         """The base model's blocks, each reverse copy in its forward parameter's."""
         return self.with_reverse(self.base.scale_blocks).astype(int)

@@ -53,6 +53,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fdi.nsaid import EstimatorDiverged, noise_compensated_rates
+from .scale_blocks import rows_blocks
 
 
 @dataclass(frozen=True)
@@ -86,10 +87,14 @@ class VehicleModel:
       current_labels: world-frame current components the plant takes, e.g. ("x", "z").
       theta_true: the published (or paper's) true parameters.
       theta_initial_estimate: the estimator's default start.
-      default_gains: {"alpha": ..., "gamma_<block>": ...} for every block.
+      default_gains: {"alpha": ..., "gamma_<block>": ...} for every block. A model that
+        leaves it out gets gains from its own scales (``models.natural_gains``: alpha 1,
+        every gamma 0.3) with the natural `gain_weights` below, measured once on first use.
       gain_weights: None, or fixed positive per-parameter factors on gamma_<block>
         (Gamma = diag(gamma_block(i) w_i)): for blocks whose entries differ in scale,
-        e.g. the translational and rotational rows of a 6-DOF vehicle.
+        e.g. the translational and rotational rows of a 6-DOF vehicle. Left out: None
+        for a model that gives `default_gains`, else ``natural_gain_weights`` (each
+        parameter's error decaying at the same nominal rate).
       non_negative: indices of parameters >= 0 for any vehicle (projection).
       scale_indices: indices the baselines (RLS, EKF) fix to remove W theta = 0's
         nullspace (the scale, and any other symmetric direction of the model).
@@ -113,8 +118,6 @@ class VehicleModel:
     current_labels: tuple[str, ...]
     theta_true: np.ndarray
     theta_initial_estimate: np.ndarray
-    default_gains: dict
-    gain_weights: np.ndarray | None = None
     non_negative: tuple[int, ...] = ()
     scale_indices: tuple[int, ...] = (0,)
     q0: tuple[float, ...]
@@ -123,6 +126,29 @@ class VehicleModel:
     components: tuple[tuple[str, tuple[str, ...]], ...] | None = None
 
     # ---------------------------------------------------------------- derived
+
+    # Non-data descriptors: a subclass's class attribute, or an instance attribute set in
+    # __init__ (models.asymmetric), replaces them.
+    @functools.cached_property
+    def default_gains(self) -> dict:
+        """A model that gives no `default_gains`: ``natural_gains`` (docstring above)."""
+        from .natural_gains import natural_gains
+        return natural_gains(self)
+
+    @functools.cached_property
+    def gain_weights(self) -> np.ndarray | None:
+        """Left out: None beside the model's own `default_gains`, else the natural
+        weights of its plant under its `default_inputs` (``natural_gain_weights``)."""
+        if self.gives_gains:
+            return None
+        from .natural_gains import natural_gain_weights
+        return natural_gain_weights(self)
+
+    @property
+    def gives_gains(self) -> bool:
+        """Whether the model states its `default_gains` (else they are natural)."""
+        return not isinstance(getattr(type(self), "default_gains", None),
+                              functools.cached_property)
 
     @property
     def component_list(self) -> tuple[tuple[str, tuple[str, ...]], ...]:
@@ -407,45 +433,6 @@ class VehicleModel:
     def normalize_q(self, q) -> np.ndarray:
         """q with any unit-norm part (a quaternion) renormalised; identity by default."""
         return np.asarray(q, dtype=float)
-
-
-def rows_blocks(model, states=4, seed=0) -> np.ndarray:
-    """The connected components of the parameters that share a row of W_pa: a label per
-    parameter. Which entries of W_pa are non-zero is read at `states` random states and
-    their negatives (v, vdot and xi negated: both signs of every command, for models
-    whose columns are split by the command's sign), with a fixed seed: exact for any
-    model whose entries vanish only on a set of measure zero. A parameter in no row (an
-    all-zero column) joins the block with the most parameters."""
-    rng = np.random.default_rng(seed)
-    p = model.num_parameters
-    present = np.zeros((model.nv, p), dtype=bool)
-    for _ in range(states):
-        vdot, v = rng.normal(size=model.nv), rng.normal(size=model.nv)
-        q = model.normalize_q(rng.normal(size=model.nq))
-        xi = rng.uniform(-1.0, 1.0, model.nu)
-        for sign in (1.0, -1.0):
-            w = np.abs(np.asarray(model.regressor(sign * vdot, sign * v, q, sign * xi)))
-            present |= w > 1e-12 * w.max(axis=1, keepdims=True)
-    parent = list(range(p))
-
-    def root(i):
-        while parent[i] != i:
-            parent[i] = parent[parent[i]]
-            i = parent[i]
-        return i
-
-    for row in present:
-        members = np.flatnonzero(row)
-        for i in members[1:]:
-            parent[root(int(i))] = root(int(members[0]))
-    roots = np.array([root(i) for i in range(p)])
-    alone = ~present.any(axis=0)
-    if alone.any() and not alone.all():
-        counts = np.bincount(roots[~alone], minlength=p)
-        roots[alone] = int(np.argmax(counts))
-    _, first, labels = np.unique(roots, return_index=True, return_inverse=True)
-    order = np.argsort(np.argsort(first))               # labels by first parameter
-    return order[labels].astype(int)
 
 
 @dataclass(frozen=True)

@@ -108,13 +108,12 @@ INITIAL_ESTIMATE = theta_from(
                       0.75 * THRUST_PER_COMMAND),
 )
 
-#: The adaptation gains from the model's natural scales. With the observer's error
-#: dv ~ -M^-1 W dtheta / alpha (its fast part settled), parameter i's error decays at
-#: about gamma_i sum_r E[W_ri^2] / (alpha m_r): its regressor column's power in each row,
-#: over that row's mass. Gamma_i = gamma / (sum_r E[W_ri^2] / m_r) gives every parameter
-#: the same nominal rate gamma / alpha, whatever its units: these weights, from
-#: `natural_gain_weights` (300 s of the plant under `default_inputs`, rounded to two
-#: figures; the tests check them), and one gamma for every block.
+#: The adaptation gains from the model's natural scales (fdi_drake.models.natural_gains:
+#: Gamma_i = gamma / (sum_r E[W_ri^2] / m_r) gives every parameter the same nominal rate
+#: gamma / alpha, whatever its units): these weights are `natural_gain_weights(MODEL)`
+#: (300 s of the plant under `default_inputs`) rounded to two figures, the tests check
+#: them, with one gamma for every block. Written out so that the model's gains are in its
+#: source; a model that leaves out `default_gains` gets the same rule unrounded.
 GAIN_WEIGHTS = np.array([
     30.0, 32.0, 520.0, 1.4,                   # m11 m22 m33 m44
     100.0, 250.0, 470.0, 0.45,                # dl1..dl4
@@ -280,29 +279,3 @@ GAIN_WEIGHTS_LIST = GAIN_WEIGHTS.tolist()
 
 MODEL = Rov4Dof()
 
-
-def natural_gain_weights(model=MODEL, duration=300.0, settle=50.0, step=0.05):
-    """1 / (sum_r E[W_ri^2] / m_r) per parameter along `duration` s of the plant under
-    its `default_inputs` (after `settle` s; RK4 of `step` s): the rule of GAIN_WEIGHTS."""
-    theta = np.asarray(model.theta_true, dtype=float)
-    amplitude, frequency, phase = (np.asarray(model.default_inputs[k], dtype=float)
-                                   for k in ("amplitude", "frequency", "phase"))
-
-    def rates(t, x):
-        xi = amplitude * np.sin(frequency * t + phase)
-        return np.concatenate([model.kinematics(x[:4], x[4:]),
-                               model.acceleration(theta, x[:4], x[4:], xi)]), xi
-
-    x, power, samples = np.zeros(8), np.zeros(model.num_parameters), 0
-    for k in range(int(round((settle + duration) / step))):
-        t = k * step
-        k1, xi = rates(t, x)
-        if t >= settle:
-            w = model.regressor(k1[4:], x[4:], x[:4], xi)
-            power += (w ** 2 / theta[SLICE_M, None]).sum(axis=0)
-            samples += 1
-        k2 = rates(t + step / 2, x + step / 2 * k1)[0]
-        k3 = rates(t + step / 2, x + step / 2 * k2)[0]
-        k4 = rates(t + step, x + step * k3)[0]
-        x = x + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    return samples / power
