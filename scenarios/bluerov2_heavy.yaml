@@ -1,7 +1,8 @@
 # The 6-DOF BlueROV2 Heavy study (fdi_drake/models/bluerov2_heavy, MODELS-6DOF.md).
-# Inputs and gains chosen with tools/explore_bluerov2_study.py (a numba RK4 simulation of
-# plant + NS-AID, no Drake): `python tools/explore_bluerov2_study.py` re-measures them,
-# `--search` re-tunes the gains, `--noise 0.01 --noise-angular 0.002` adds DVL/gyro noise.
+# Inputs and gains chosen on a numba RK4 simulation of plant + NS-AID (no Drake; its
+# simulator is tools/experiments/bluerov2_numba.py). For any model, on Drake runs:
+# `fdi-drake convergence RUN_DIR` re-measures a run's convergence, `fdi-drake
+# explore-gains` searches the gains from these (docs/commissioning.md, "4. Gains").
 # Detection and isolation settings: calibrated on a fault-free run (see their sections).
 
 name: bluerov2_heavy

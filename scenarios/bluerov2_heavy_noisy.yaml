@@ -23,8 +23,8 @@ nominal: {}
 # measured v (fdi_drake.fdi.nsaid, `noise_compensated_rates`): the sensors' std. Without
 # it the noise biases the estimate (products of the noisy v with dv and of dv with
 # itself): normalised error 0.65 at 2000 s on the evaluation seed, 0.013 noise-free, and
-# neither fault isolable. How the rest was chosen (tools/explore_bluerov2_study.py, plant
-# and NS-AID in numba, noise of these stds, calibration seeds 1001-1002 only): with the
+# neither fault isolable. How the rest was chosen (tools/experiments/bluerov2_numba.py,
+# plant and NS-AID in numba, noise of these stds, calibration seeds 1001-1002 only): with the
 # compensation and the study's gains the estimate still wanders (error 0.04-0.3, one
 # seed diverged in scale); gains x0.3 keep it within 0.03-0.11 from 2000 s; x0.15 is
 # slower without being better at the fault.

@@ -182,6 +182,25 @@ def cmd_explain(args):
     return 0
 
 
+def cmd_convergence(args):
+    """How the run's estimate converged (``convergence_report``), on stdout."""
+    import math
+
+    from . import convergence_report
+    from .explain import RunFolderError
+
+    latch = None if args.latch is None else _number(args.latch, "--latch")
+    if latch is not None and not (math.isfinite(latch) and latch >= 0):
+        raise UsageError(f"--latch: expected a time in seconds >= 0, got {args.latch!r}")
+    try:
+        report = convergence_report.convergence_of_run(args.run, args.against, latch=latch)
+    except RunFolderError as e:
+        raise UsageError(str(e)) from None
+    print(convergence_report.as_json(report) if args.json
+          else "\n".join(convergence_report.lines(report)))
+    return 0
+
+
 def cmd_models(args):
     """One line per model: its name, where it comes from, nq nv nu and its number of
     parameters (or why it does not load)."""

@@ -7,7 +7,7 @@ from .cli_calibration import (DEFAULT_CALIBRATION_HOURS, cmd_calibrate,
                               cmd_calibrate_isolation, cmd_explore_gains, cmd_identify_lag,
                               cmd_tune_baseline)
 from .cli_campaigns import cmd_isolability, cmd_montecarlo, cmd_sweep
-from .cli_commands import (cmd_analyze, cmd_diagram, cmd_explain, cmd_export, cmd_merge,
+from .cli_commands import (cmd_analyze, cmd_convergence, cmd_diagram, cmd_explain, cmd_export, cmd_merge,
                            cmd_models, cmd_run)
 from .cli_common import _add_engine_arguments
 
@@ -83,6 +83,19 @@ def make_parser():
     explain.add_argument("--json", action="store_true",
                          help="print the counts as JSON instead of the table")
     explain.set_defaults(func=cmd_explain)
+    conv = sub.add_parser("convergence", help="how a run's estimate converged: its error "
+                                              "up to scale over time and per block, after "
+                                              "each fault, and the motion's range")
+    conv.add_argument("run", metavar="RUN_DIR",
+                      help="a run's --out folder (logs.npz, scenario.yaml)")
+    conv.add_argument("--against", choices=("truth", "nominal"), default="truth",
+                      help="the reference: the plant's parameters (a simulated run, the "
+                           "default) or the FDI's nominal (a recorded log's run)")
+    conv.add_argument("--latch", metavar="T",
+                      help="also the largest deviations before the first fault from the "
+                           "estimate at T s (what isolation.nominal: latched compares with)")
+    conv.add_argument("--json", action="store_true", help="print the report as JSON")
+    conv.set_defaults(func=cmd_convergence)
     lag = sub.add_parser("identify-lag", help="the thrusters' lag from healthy logs: the "
                                               "candidate under which NS-AID's velocity "
                                               "error is least")

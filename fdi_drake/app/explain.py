@@ -23,9 +23,10 @@ class RunFolderError(ValueError):
     """A folder that is not a readable run (one line: the file, what is wrong)."""
 
 
-def explain_run(run_dir, bin_width, start=0.0):
-    """`cause_counts` of the run in `run_dir`, replayed with its own scenario.yaml;
-    a RunFolderError for a missing or unreadable file (ScenarioError for the scenario)."""
+def read_run(run_dir, signals):
+    """(scenario, logs) of the run in `run_dir`: its scenario.yaml and its logs.npz as a
+    LogStore (close it, e.g. `with logs:`), checked to have `signals`; a RunFolderError
+    for a missing or unreadable file (ScenarioError for the scenario)."""
     run_dir = Path(run_dir)
     for name in RUN_FILES:
         if not (run_dir / name).is_file():
@@ -37,11 +38,19 @@ def explain_run(run_dir, bin_width, start=0.0):
         logs = read_npz(path)
     except (OSError, ValueError, zipfile.BadZipFile) as e:
         raise RunFolderError(f"{path}: not a readable logs.npz ({e})") from None
+    missing = [name for name in signals if name not in logs]
+    if missing:
+        logs.close()
+        raise RunFolderError(f"{path}: missing signal(s) {', '.join(missing)} (a "
+                             "logs.npz written by fdi-drake run or analyze has them)")
+    return scenario, logs
+
+
+def explain_run(run_dir, bin_width, start=0.0):
+    """`cause_counts` of the run in `run_dir`, replayed with its own scenario.yaml;
+    a RunFolderError for a missing or unreadable file (ScenarioError for the scenario)."""
+    scenario, logs = read_run(run_dir, REPLAY_SIGNALS)
     with logs:
-        missing = [name for name in REPLAY_SIGNALS if name not in logs]
-        if missing:
-            raise RunFolderError(f"{path}: missing signal(s) {', '.join(missing)} (a "
-                                 "logs.npz written by fdi-drake run or analyze has them)")
         model = scenario.vehicle()
         return cause_counts(scenario.isolation, model.index, logs, bin_width, start,
                             scale_blocks(scenario.isolation, model))

@@ -33,9 +33,9 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tools"))
+sys.path.insert(0, str(ROOT / "tools" / "experiments"))
 
-import explore_bluerov2_study as ex  # noqa: E402
+import bluerov2_numba as ex  # noqa: E402
 from fdi_drake.models.bluerov2_heavy import MODEL  # noqa: E402
 from fdi_drake.models.bluerov2_heavy.structure import actuator_matrix, thrust  # noqa: E402
 

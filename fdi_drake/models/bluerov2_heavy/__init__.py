@@ -73,7 +73,7 @@ class BlueROV2Heavy(VehicleModel):
     current_labels = ("x", "y", "z")
     theta_true = P.TRUE
     theta_initial_estimate = P.INITIAL_ESTIMATE
-    # scenarios/bluerov2_heavy.yaml's, from tools/explore_bluerov2_study.py --search: the
+    # scenarios/bluerov2_heavy.yaml's, from a greedy search on a numba simulation: the
     # drag gains are large because their regressors (v, |v| v ~ 0.01-0.3) are small
     default_gains = {"alpha": 0.27, "gamma_M": 486.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,
                      "gamma_G": 13.5, "gamma_a": 0.4}
@@ -83,7 +83,7 @@ class BlueROV2Heavy(VehicleModel):
     scale_indices = (0,)
     q0 = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)
     v0 = (0.0,) * 6
-    # One sinusoid per thruster (tools/explore_bluerov2_study.py's "single" design):
+    # One sinusoid per thruster (the "single" design of tools/experiments/bluerov2_numba.py):
     # horizontals slow, verticals above the roll/pitch natural frequencies (~1.7-1.9 rad/s)
     # so roll and pitch stay moderate. The study (scenarios/bluerov2_heavy.yaml) uses sums
     # of sinusoids, which excite heave and yaw harder.
