@@ -19,7 +19,7 @@ STAMP := $(VENV)/.installed
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
 	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
-	mismatch-sweep-real-3dof
+	mismatch-sweep-real-3dof baselines-real-3dof
 
 venv: $(STAMP)
 
@@ -271,6 +271,30 @@ montecarlo-real-3dof: venv
 	$(FDI) montecarlo $(REAL_3DOF) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
 		--fault-free-duration $(REAL_3DOF_FREE) --methods relative+gate --workers 2 \
 		--out docs/real/paper_3dof/montecarlo
+
+# RLS and EKF on the real 3-DOF beside NS-AID (montecarlo-real-3dof): each estimator
+# calibrated from the same 12 healthy logs (calibrate --logs replays it on them; the same
+# untuned scenario and identified lag), then the same evaluation seeds; one table.
+REAL_3DOF_BASELINES := docs/real/paper_3dof/baselines
+
+baselines-real-3dof: real-logs-3dof
+	$(PY) tools/without_tolerances.py $(REAL_3DOF) docs/real/paper_3dof/lag.yaml \
+		> results/real/paper_3dof/untuned.yaml
+	for e in rls ekf; do \
+		$(COMPARE) scenario results/real/paper_3dof/untuned.yaml --method $$e \
+			--out results/real/paper_3dof/untuned_$$e.yaml && \
+		$(FDI) calibrate results/real/paper_3dof/untuned_$$e.yaml --workers 2 --arm-time auto \
+			--logs $(foreach s,$(REAL_3DOF_SEEDS),results/real/paper_3dof/healthy_$(s).csv) \
+			--out $(REAL_3DOF_BASELINES)/$$e/calibration && \
+		$(FDI) merge results/real/paper_3dof/untuned_$$e.yaml \
+			$(REAL_3DOF_BASELINES)/$$e/calibration/calibration.yaml \
+			--out results/real/paper_3dof/calibrated_$$e.yaml && \
+		$(FDI) montecarlo results/real/paper_3dof/calibrated_$$e.yaml --seeds $(REAL_MC_SEEDS) \
+			--estimators $$e --fault-free --fault-free-duration $(REAL_3DOF_FREE) \
+			--methods relative+gate --workers 2 --out $(REAL_3DOF_BASELINES)/$$e || exit 1; \
+	done
+	$(COMPARE) table docs/real/paper_3dof/montecarlo $(REAL_3DOF_BASELINES)/rls \
+		$(REAL_3DOF_BASELINES)/ekf --out $(REAL_3DOF_BASELINES)/metrics.md
 
 # A user's workflow on a mismatch nobody tuned for (docs/plant-mismatch.md): the real
 # 3-DOF's FDI on another plant (scenarios/paper_3dof_other.yaml), every documented step

@@ -288,3 +288,26 @@ def test_isolability_refuses_an_exhaustive_search_too_large_for_its_k_max(tmp_pa
     assert len(lines) == 1 and lines[0].startswith("fdi-drake: error: --methods exhaustive: ")
     assert "isolation.k_max" in lines[0] and "method: fast" in lines[0]
     assert not out.exists()
+
+
+def test_a_closed_stdout_ends_quietly(monkeypatch, tmp_path):
+    """`fdi-drake ... | head`: a reader that went away is exit status 1, no traceback."""
+    import sys
+
+    sink = open(tmp_path / "stdout", "w")
+
+    class ClosedPipe:
+        def write(self, text):
+            raise BrokenPipeError(32, "Broken pipe")
+
+        def flush(self):
+            pass
+
+        def fileno(self):
+            return sink.fileno()
+
+    monkeypatch.setattr(sys, "stdout", ClosedPipe())
+    try:
+        assert main(["models"]) == 1
+    finally:
+        sink.close()

@@ -5,6 +5,7 @@ The parser is ``cli_parser.make_parser``; the handlers live by kind in ``cli_com
 what they share in ``cli_common``.
 """
 
+import os
 import sys
 
 from ..config.scenario import ScenarioError
@@ -30,6 +31,11 @@ def main(argv=None):
     except KeyboardInterrupt:
         print("fdi-drake: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # stdout's reader went away (`fdi-drake ... | head`): stop quietly, and point
+        # stdout at devnull so that the interpreter's final flush does not fail again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_FAILED
 
 
 if __name__ == "__main__":
