@@ -277,6 +277,9 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
     return fragment, numbers
 
 
+#: How the header names the scenario's estimator.
+ESTIMATOR_NAMES = {"nsaid": "NS-AID", "rls": "RLS", "ekf": "the EKF"}
+
 #: A log whose armed velocity error (RMS of NS-AID's dv) is this many times the other
 #: logs' median is named: on the BlueROV2 one replay whose estimate blew up (30 x the
 #: others') set every channel scale and tolerance of the calibration.
@@ -403,8 +406,9 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     if n["nominal"] == "identified":
         i = n["identified_nominal"]
         part = f"part from {choice['arm_time']:g} s" if choice else "armed part"
-        lines.append(f"nominal: identified from the logs (NS-AID's estimate averaged over each "
-                     f"log's {part}, scaled to {i['scale_parameter']} = "
+        estimator = ESTIMATOR_NAMES.get(scenario.estimator.method, scenario.estimator.method)
+        lines.append(f"nominal: identified from the logs ({estimator}'s estimate averaged "
+                     f"over each log's {part}, scaled to {i['scale_parameter']} = "
                      f"{i['scale_value']:g}, median over the logs, the scenario's zeros kept); "
                      "the thresholds and tolerances below are computed with it")
     else:
