@@ -105,5 +105,6 @@ nav:
       - "BlueROV2 baselines: RLS": bluerov2/baselines/rls/metrics.md
       - "BlueROV2 baselines: EKF": bluerov2/baselines/ekf/metrics.md
       - "Real 3-DOF: Monte Carlo": real/paper_3dof/montecarlo/metrics.md
+      - "Real 3-DOF: mismatch sweep": real/paper_3dof/sweep/sweep.md
       - "3-DOF, a plant nobody tuned for: Monte Carlo": real/other_3dof/montecarlo/metrics.md
       - "Real BlueROV2: Monte Carlo": real/bluerov2/montecarlo/metrics.md
