@@ -106,5 +106,8 @@ nav:
       - "BlueROV2 baselines: EKF": bluerov2/baselines/ekf/metrics.md
       - "Real 3-DOF: Monte Carlo": real/paper_3dof/montecarlo/metrics.md
       - "Real 3-DOF: mismatch sweep": real/paper_3dof/sweep/sweep.md
+      - "Real 3-DOF: NS-AID, RLS, EKF side by side": real/paper_3dof/baselines/metrics.md
+      - "Real 3-DOF baselines: RLS": real/paper_3dof/baselines/rls/metrics.md
+      - "Real 3-DOF baselines: EKF": real/paper_3dof/baselines/ekf/metrics.md
       - "3-DOF, a plant nobody tuned for: Monte Carlo": real/other_3dof/montecarlo/metrics.md
       - "Real BlueROV2: Monte Carlo": real/bluerov2/montecarlo/metrics.md
