@@ -22,11 +22,11 @@ def test_errors_are_up_to_scale():
     off = THETA + np.array([0.0, 0.0, 1.3, 0.0])    # orthogonal to theta: the scale stays 1
     error, s = scaled_error(2.0 * off, THETA)
     assert s == pytest.approx(2.0) and error == pytest.approx(0.1)
-    blocks = block_errors(BLOCKS, 2.0 * off, THETA)
+    blocks = block_errors(2.0 * off, THETA, BLOCKS)
     assert blocks == pytest.approx({"M": 0.0, "a": 1.3 / 12.0})
     assert worst_parameters(BLOCKS, NAMES, 2.0 * off, THETA, count=1) == [
         ("a1", pytest.approx(1.3), 0.0)]
-    assert math.isnan(block_errors(BLOCKS, THETA, np.array([3.0, 4.0, 0.0, 0.0]))["a"])
+    assert "a" not in block_errors(THETA, np.array([3.0, 4.0, 0.0, 0.0]), BLOCKS)
 
 
 def test_first_time_below_is_where_the_error_stays_below():

@@ -187,7 +187,7 @@ def cmd_convergence(args):
     import math
 
     from . import convergence_report
-    from .explain import RunFolderError
+    from .run_folder import RunFolderError
 
     latch = None if args.latch is None else _number(args.latch, "--latch")
     if latch is not None and not (math.isfinite(latch) and latch >= 0):

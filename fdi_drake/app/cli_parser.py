@@ -7,9 +7,10 @@ from .cli_calibration import (DEFAULT_CALIBRATION_HOURS, cmd_calibrate,
                               cmd_calibrate_isolation, cmd_explore_gains, cmd_identify_lag,
                               cmd_tune_baseline)
 from .cli_campaigns import cmd_isolability, cmd_montecarlo, cmd_sweep
-from .cli_commands import (cmd_analyze, cmd_convergence, cmd_diagram, cmd_explain, cmd_export, cmd_merge,
-                           cmd_models, cmd_run)
+from .cli_commands import (cmd_analyze, cmd_convergence, cmd_diagram, cmd_explain,
+                           cmd_export, cmd_merge, cmd_models, cmd_run)
 from .cli_common import _add_engine_arguments
+from .convergence_report import REFERENCES
 
 
 def _version():
@@ -88,7 +89,7 @@ def make_parser():
                                               "each fault, and the motion's range")
     conv.add_argument("run", metavar="RUN_DIR",
                       help="a run's --out folder (logs.npz, scenario.yaml)")
-    conv.add_argument("--against", choices=("truth", "nominal"), default="truth",
+    conv.add_argument("--against", choices=REFERENCES, default="truth",
                       help="the reference: the plant's parameters (a simulated run, the "
                            "default) or the FDI's nominal (a recorded log's run)")
     conv.add_argument("--latch", metavar="T",

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ..fdi.convergence import convergence, latched_deviations
-from .explain import RunFolderError, read_run
+from .run_folder import RunFolderError, read_run
 
 #: the reference a run's estimate is measured against
 REFERENCES = ("truth", "nominal")

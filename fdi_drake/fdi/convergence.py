@@ -7,7 +7,9 @@ estimate against a reference theta (the plant's truth in a simulation, else the 
     error(t) = || theta_hat(t) / s - theta || / || theta ||,
 
 per block the worst entry over the block's norm, max_i |theta_hat_i / s - theta_i| /
-|| theta_block || (the whole-vector error hardly sees a small block), and per stretch
+|| theta_block || (``gain_search.block_errors``, explore-gains' cost: the whole-vector
+error hardly sees a small block; a block whose reference is all zero is left out), and
+per stretch
 between faults: when the error first stays below 0.2, 0.05, 0.01, the worst parameters
 at its end, and after each fault how the changed parameters move (at the scale held from
 just before it) and the error to the new reference against the old one (where the
@@ -17,6 +19,8 @@ reference changes: not against a fixed nominal).
 import math
 
 import numpy as np
+
+from .gain_search import block_errors  # the search's cost, per block: the same measure
 
 LEVELS = (0.2, 0.05, 0.01)
 AFTER_FAULT_S = (0.0, 100.0, 200.0, 400.0, 800.0, 1600.0)
@@ -29,20 +33,6 @@ def scaled_error(theta_hat, theta) -> tuple[float, float]:
     if s == 0.0:
         return math.inf, s
     return float(np.linalg.norm(theta_hat / s - theta) / np.linalg.norm(theta)), s
-
-
-def block_errors(blocks, theta_hat, theta, scale=None) -> dict[str, float]:
-    """{block: max_i |theta_hat_i / s - theta_i| / || theta_block ||}, s the best scale
-    (or `scale`); NaN for a block whose reference is all zero."""
-    theta_hat, theta = np.asarray(theta_hat, float), np.asarray(theta, float)
-    s = scaled_error(theta_hat, theta)[1] if scale is None else scale
-    errors = {}
-    for block in blocks:
-        norm = np.linalg.norm(theta[block.slice])
-        errors[block.name] = (float(np.max(np.abs(theta_hat[block.slice] / s
-                                                  - theta[block.slice])) / norm)
-                              if norm > 0 else math.nan)
-    return errors
 
 
 def worst_parameters(blocks, names, theta_hat, theta, count=6):
@@ -92,12 +82,12 @@ def convergence(blocks, names, t, theta_hat, reference, fault_times, samples=8):
         picks = sorted(set(range(0, ts.size, max(1, ts.size // samples))) | {ts.size - 1})
         entry = {
             "start_s": float(start), "end_s": float(end),
-            "errors": [[float(ts[i]), float(errors[i]), block_errors(blocks, hats[i], refs[i])]
+            "errors": [[float(ts[i]), float(errors[i]), block_errors(hats[i], refs[i], blocks)]
                        for i in picks],
             "below_s": {str(level): first_time_below(ts, errors, level) for level in LEVELS},
             "end_error": float(errors[-1]),
             "end_scale": scaled_error(hats[-1], refs[-1])[1],
-            "end_blocks": block_errors(blocks, hats[-1], refs[-1]),
+            "end_blocks": block_errors(hats[-1], refs[-1], blocks),
             "worst": worst_parameters(blocks, names, hats[-1], refs[-1]),
         }
         if previous is not None and np.any(refs[-1] != previous[1]):
