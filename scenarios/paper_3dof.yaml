@@ -54,6 +54,7 @@ detection:
   nominal_error_threshold: 0.05    # on ||dv_nominal||
   arm_time: 600.0                  # s; detections are only reported after this
   hold_time: 30.0                  # s; an alarm ends after its signal stayed under threshold this long
+  nominal: given                   # given | latched: the nominal observer's parameters (latched: the estimate at arm_time)
   statistic: instantaneous         # instantaneous | rms | cusum: what is thresholded
   window: 5.0                      # s; the rms statistic's window
   velocity_error_scale: [1.0, 1.0, 1.0]  # rms/cusum: per-channel noise levels (calibrate)

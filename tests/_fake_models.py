@@ -53,13 +53,24 @@ class _MassDamperPlant(VehicleModel):
 
 class MassDamper(_MassDamperPlant):
     default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_D": 5.0, "gamma_a": 5.0}
+    default_arm_time = 600.0  # s: a model that gives its own (NaturalMassDamper does not)
 
 
 class NaturalMassDamper(_MassDamperPlant):
-    """The mass-damper with its gains left out: ``models.natural_gains`` gives them."""
+    """The mass-damper with its gains and arm time left out: ``models.natural_gains``
+    gives the gains, a pilot run the arm time (``app.arm_pilot``)."""
     name = "natural_mass_damper"
 
 
 MASS_DAMPER = MassDamper()
 
 NATURAL_DAMPER = NaturalMassDamper()
+
+
+class GuessedMassDamper(NaturalMassDamper):
+    """The mass-damper whose values are guesses: its scenarios' nominals are latched."""
+    name = "guessed_damper"
+    trusted_values = False
+
+
+GUESSED_DAMPER = GuessedMassDamper()

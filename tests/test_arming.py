@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fdi_drake.fdi.arming import arm_time_from_logs, settled_start
+from fdi_drake.fdi.arming import arm_time_from_logs, quiet_from, settled_start
 
 TIMES = np.arange(0.0, 3000.0, 10.0)
 
@@ -73,3 +73,41 @@ def test_the_settled_start_is_the_latest_settled_time_rounded_up():
     assert settled_start([1400.0], 100.0) == 1400.0
     with pytest.raises(ValueError, match="no log's estimate settled"):
         settled_start([], 100.0)
+
+
+def _decaying(level_at_0, half_life):
+    """Two signals: the velocity error decaying from `level_at_0` with `half_life` (s),
+    the nominal error 0 (a pilot on the model itself)."""
+    velocity = level_at_0 * 0.5 ** (TIMES / half_life)
+    return np.column_stack([velocity, np.zeros_like(velocity)])
+
+
+def test_quiet_from_is_the_first_candidate_below_the_thresholds_over_the_margin():
+    # 0.4 halving every 200 s: below 0.02 / 1.2 = 0.01667 from 200 log2(24) = 917 s on,
+    # so 1000 s is the first 100 s candidate; the tried ones are the values at each.
+    log = _decaying(0.4, 200.0)
+    arm, tried = quiet_from(_statistic_of, [log], (0.02, 0.05), 0.0, 3000.0, 100.0, 1.2)
+    assert arm == 1000.0
+    assert list(tried) == [float(t) for t in range(0, 1100, 100)]
+    assert tried[900.0][0] == pytest.approx(0.4 * 0.5 ** 4.5)
+    assert tried[1000.0] == [pytest.approx(0.4 * 0.5 ** 5), 0.0]
+    # without the margin 0.02 itself: 200 log2(20) = 864 s, still after 800 s
+    assert quiet_from(_statistic_of, [log], (0.02, 0.05), 0.0, 3000.0, 100.0, 1.0)[0] == 900.0
+
+
+def test_quiet_from_takes_the_latest_of_the_logs_and_of_the_signals():
+    fast, slow = _decaying(0.4, 100.0), _decaying(0.4, 200.0)
+    assert quiet_from(_statistic_of, [fast, slow], (0.02, 0.05), 0.0, 3000.0, 100.0,
+                      1.2)[0] == 1000.0
+    nominal_late = fast.copy()
+    nominal_late[TIMES < 1500.0, 1] = 0.1  # above 0.05 until 1500 s
+    assert quiet_from(_statistic_of, [nominal_late], (0.02, 0.05), 0.0, 3000.0, 100.0,
+                      1.2)[0] == 1500.0
+
+
+def test_quiet_from_says_none_when_the_statistics_stay_above_to_the_end():
+    log = _decaying(0.4, 200.0) + np.array([0.03, 0.0])  # settles at 0.03 > 0.02
+    arm, tried = quiet_from(_statistic_of, [log], (0.02, 0.05), 0.0, 3000.0, 100.0, 1.2)
+    assert arm is None and len(tried) == 30
+    with pytest.raises(ValueError, match="margin"):
+        quiet_from(_statistic_of, [log], (0.02, 0.05), 0.0, 3000.0, 100.0, 0.9)

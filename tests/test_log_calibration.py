@@ -11,7 +11,7 @@ from fdi_drake.app import calibration, log_calibration
 from fdi_drake.app.analyze import export_csv
 from fdi_drake.app.cli import main
 from fdi_drake.app.logstore import write_npz
-from fdi_drake.app.recorded_log import RecordedLog, write_csv
+from fdi_drake.app.recorded_log import RecordedLog, read_log, write_csv
 from fdi_drake.config.scenario import load_scenario, load_scenario_text
 from fdi_drake.models import get_model
 
@@ -335,3 +335,28 @@ def test_the_nominal_is_identified_from_the_chosen_arm_time():
     assert replays[1]["estimate"] == "kept"
     assert "estimate" not in replays[2]
     assert replays[2]["estimate_error"] == "the estimate is not finite after 900 s"
+
+
+@pytest.mark.slow
+def test_the_identified_nominal_replaces_a_latched_one_in_the_fragment(tmp_path, monkeypatch):
+    """A model whose values are guesses latches both nominals by default; calibrated from
+    healthy logs, the logs' identified healthy model is the nominal of both instead, in
+    the second replay and the fragment (with the scenario's nominal, both stay latched)."""
+    from fdi_drake import models
+
+    monkeypatch.setitem(models.MODELS, "guessed_damper", "_fake_models:GUESSED_DAMPER")
+    source = tmp_path / "guessed.yaml"
+    source.write_text("model: guessed_damper\nduration: 1100.0\n"
+                      "detection: {arm_time: 200.0, statistic: cusum}\n"
+                      "sensors: {seed: 1, sampled: true, noise_std: {q: [0.01], v: [0.002]}}\n"
+                      "isolation: {method: relative, gate: true, latch_time: 200.0}\n")
+    scenario = load_scenario(source)
+    assert scenario.detection.nominal == scenario.isolation.nominal == "latched"
+    _, paths = _fault_free_runs(scenario, [1001, 1002], tmp_path)
+    logs = [read_log(p, scenario.vehicle()) for p in paths]
+    fragment, numbers = log_calibration.calibrate_from_logs(scenario, logs, 0.01)
+    assert fragment["detection"]["nominal"] == fragment["isolation"]["nominal"] == "given"
+    assert set(fragment["nominal"]) == set(scenario.vehicle().parameter_names)
+    assert numbers["identified_nominal"] is not None
+    kept, _ = log_calibration.calibrate_from_logs(scenario, logs, 0.01, nominal="given")
+    assert "nominal" not in kept["detection"] and "nominal" not in kept["isolation"]

@@ -126,6 +126,38 @@ def test_detector_observer_is_exact_on_the_nominal_plant():
     np.testing.assert_allclose(det.GetOutputPort("fault_signals").Eval(context), [0.05, 0.0])
 
 
+def test_a_latching_detector_follows_the_estimate_until_its_latch_time_then_keeps_it():
+    det = NominalModelDetector(MODEL, PAPER_TRUE, alpha=1.0, velocity_error_threshold=0.02,
+                               nominal_error_threshold=0.05, arm_time=1.0, latch_time=1.0)
+    inputs, _ = ports(det)
+    assert inputs == {"q": 3, "v": 3, "xi": 3, "dv": 3, "theta_hat": MODEL.num_parameters}
+    context = det.CreateDefaultContext()
+    context.SetContinuousState(V)
+    estimate = 1.7 * PAPER_INITIAL_ESTIMATE  # another scale: the same acceleration
+    estimate[INDEX["a13"]] = 0.3  # where the given nominal is 0
+    for name, value in (("q", Q), ("v", V), ("xi", XI), ("dv", np.zeros(3)),
+                        ("theta_hat", estimate)):
+        det.GetInputPort(name).FixValue(context, value)
+    kept = np.where(PAPER_TRUE != 0.0, estimate, 0.0)
+    assert PAPER_TRUE[INDEX["a13"]] == 0.0
+    # before the latch time: the live estimate
+    np.testing.assert_allclose(det.EvalTimeDerivatives(context).CopyToVector(),
+                               uuv3dof.acceleration(estimate, Q, V, XI), rtol=1e-12)
+    simulator = Simulator(det, context)
+    simulator.AdvanceTo(1.05)
+    latched = context.get_discrete_state(det._latch).CopyToVector()
+    assert latched[0] == 1.0
+    np.testing.assert_array_equal(latched[1:], kept)
+    # after it: the estimate of that instant (its zeros the given nominal's), whatever
+    # the estimate does next
+    context.SetContinuousState(V)
+    det.GetInputPort("theta_hat").FixValue(context, PAPER_TRUE * 3.0)
+    np.testing.assert_allclose(det.EvalTimeDerivatives(context).CopyToVector(),
+                               uuv3dof.acceleration(kept, Q, V, XI), rtol=1e-12)
+    assert not np.allclose(uuv3dof.acceleration(kept, Q, V, XI),
+                           uuv3dof.acceleration(PAPER_TRUE, Q, V, XI))
+
+
 def test_diagram_runs():
     scenario = Scenario(duration=2.0)
     fdi = build_fdi_diagram(scenario)

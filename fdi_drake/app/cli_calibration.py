@@ -7,8 +7,8 @@ from pathlib import Path
 
 from ..config.scenario import load_scenario, with_seed
 from .cli_common import (EXIT_FAILED, UsageError, _campaign_workers, _check_out_dir,
-                         _check_scheduler, _number, _progress_printer, _read_log, _seed,
-                         _where)
+                         _check_scheduler, _number, _progress_printer, _read_log,
+                         _refuse_auto_arm_time, _resolve_arm_time, _seed, _where)
 
 
 DEFAULT_CALIBRATION_HOURS = "10"
@@ -41,6 +41,7 @@ def cmd_calibrate(args):
 
     hours = _number(DEFAULT_CALIBRATION_HOURS if args.hours is None else args.hours,
                     "--hours")
+    scenario, arm_basis = _resolve_arm_time(scenario, args.scenario, args.quiet)
     try:
         workers = check_workers(args.workers)
         runs = calibration.number_of_runs(scenario, hours)
@@ -63,6 +64,9 @@ def cmd_calibrate(args):
     except calibration.CalibrationError as e:
         raise UsageError(f"{args.scenario}: {e}") from None
     numbers["wall_time_s"] = round(time.perf_counter() - start, 1)
+    if arm_basis is not None:  # the thresholds hold from this arm time on: the fragment says so
+        fragment["detection"]["arm_time"] = arm_basis["arm_time"]
+        numbers["arm_time_auto"] = arm_basis
     calibration.write_calibration(fragment, numbers, out, scenario_source=args.scenario,
                                   scenario=scenario)
     if not args.quiet:
@@ -103,6 +107,13 @@ def _calibrate_from_logs(args, scenario, out, rate):
     if arm_time not in log_calibration.ARM_TIME_SOURCES:
         raise UsageError(f"--arm-time: must be one of "
                          f"{', '.join(log_calibration.ARM_TIME_SOURCES)}, got {arm_time!r}")
+    from .arm_pilot import is_auto, with_arm_time
+    if is_auto(scenario.detection.arm_time):  # chosen from the logs, candidates from 0 s
+        if args.arm_time == "given":
+            raise UsageError(f"--arm-time given: {args.scenario}'s detection.arm_time is "
+                             "auto; give --arm-time auto (chosen from the logs) or a number "
+                             "in the scenario")
+        arm_time, scenario = "auto", with_arm_time(scenario, 0.0)
     try:
         workers = check_workers(args.workers)
     except CampaignError as e:
@@ -181,6 +192,7 @@ def cmd_identify_lag(args):
     from ..fdi.actuator_lag import identified_lag, lag_scores
 
     scenario = load_scenario(args.scenario)
+    _refuse_auto_arm_time(scenario, args.scenario, "identify-lag (recorded logs)")
     lags = [_number(v, "--lags") for v in args.lags]
     if len(lags) < 3 or any(not math.isfinite(v) or v < 0 for v in lags) \
             or any(b <= a for a, b in zip(lags, lags[1:])):
@@ -231,6 +243,7 @@ def cmd_calibrate_isolation(args):
     from ..fdi.other_fault_calibration import choose_settle_time, tolerance_fragment
 
     scenario = load_scenario(args.scenario)
+    scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
     if scenario.isolation.method != "relative" or not scenario.isolation.gate:
         raise UsageError(f"{args.scenario}: isolation.method must be relative with gate: "
                          "true (the tolerances are the relative method's, the settle time "
@@ -320,6 +333,7 @@ def cmd_tune_baseline(args):
     from . import baseline_tuning as tune
 
     scenario = load_scenario(args.scenario)
+    scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
     method = args.estimator
     if method not in tune.ESTIMATORS:
         raise UsageError(f"--estimator: expected {' or '.join(tune.ESTIMATORS)} (the "
@@ -384,6 +398,7 @@ def cmd_explore_gains(args):
     from . import gain_exploration as explore
 
     scenario = load_scenario(args.scenario)
+    scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
     try:
         names = explore.check_gains(scenario, args.gains)
     except ValueError as e:

@@ -5,12 +5,15 @@ import dataclasses
 import sys
 
 from ..config.scenario import ScenarioError, load_scenario, validate
-from .cli_common import UsageError, _check_out_dir, _check_scheduler, _number, _where
+from .cli_common import (UsageError, _check_out_dir, _check_scheduler, _number,
+                         _resolve_arm_time, _where)
 
 
 def cmd_isolability(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
+    # a number before anything reads it (a pilot run for "auto")
+    scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
     import dataclasses
     import time
 
@@ -76,6 +79,8 @@ def cmd_isolability(args):
 def cmd_montecarlo(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
+    # a number before anything reads it (a pilot run for "auto")
+    scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
     import time
 
     from . import campaign
@@ -160,6 +165,8 @@ def cmd_montecarlo(args):
 def cmd_sweep(args):
     scenario = load_scenario(args.scenario)
     out = _check_out_dir(args.out)
+    # a number before anything reads it (a pilot run for "auto")
+    scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
     import time
 
     from . import campaign, mismatch_sweep as sweep, mismatch_sweep_report

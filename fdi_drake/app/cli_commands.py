@@ -8,8 +8,8 @@ import sys
 from pathlib import Path
 
 from ..config.scenario import load_scenario, scenario_warnings, with_seed
-from .cli_common import (EXIT_FAILED, UsageError, _check_out_dir, _number, _read_log, _seed,
-                         _warm_up)
+from .cli_common import (EXIT_FAILED, UsageError, _check_out_dir, _number, _read_log,
+                         _refuse_auto_arm_time, _resolve_arm_time, _seed, _warm_up)
 
 
 def cmd_run(args):
@@ -23,16 +23,20 @@ def cmd_run(args):
         print(f"fdi-drake: warning: {note}", file=sys.stderr)
     from .run import simulate  # Drake loads here, after the checks
 
+    _warm_up(scenario, args.quiet)
+    scenario, arm_basis = _resolve_arm_time(scenario, args.scenario, args.quiet)
     if not args.quiet:
         print(f"fdi-drake: running {args.scenario} ({scenario.duration:g} s simulated)",
               file=sys.stderr)
     return _simulate_and_write(scenario, scenario.duration, out, args.quiet,
-                               lambda progress: simulate(scenario, progress=progress))
+                               lambda progress: simulate(scenario, progress=progress),
+                               summary_extra=arm_basis and {"arm_time_auto": arm_basis})
 
 
-def _simulate_and_write(scenario, duration, out, quiet, simulate):
-    """`simulate(progress)` with a progress bar, its outputs written to `out`, and what it
-    found on stderr: the exit status of run and analyze."""
+def _simulate_and_write(scenario, duration, out, quiet, simulate, summary_extra=None):
+    """`simulate(progress)` with a progress bar, its outputs written to `out` (the
+    summary with `summary_extra`'s entries), and what it found on stderr: the exit
+    status of run and analyze."""
     from .run import Progress, write_outputs
 
     _warm_up(scenario, quiet)
@@ -42,6 +46,7 @@ def _simulate_and_write(scenario, duration, out, quiet, simulate):
     finally:
         if progress is not None:
             progress.close()
+    result.summary.update(summary_extra or {})
     write_outputs(result, out)
     if result.error is not None:
         print(f"fdi-drake: error: {result.error}; wrote what was logged to {out}",
@@ -71,6 +76,7 @@ def _print_findings(summary, duration, out):
 
 def cmd_analyze(args):
     scenario = load_scenario(args.scenario)
+    _refuse_auto_arm_time(scenario, args.scenario, "a recorded log")
     out = _check_out_dir(args.out)
     log = _read_log(args.log, scenario, to_play=True)
     from .analyze import analyze  # Drake loads here, after the checks
@@ -146,11 +152,14 @@ def cmd_diagram(args):
     from .output import staged_folder
     from .run import render_diagram
     from ..config.scenario import Scenario
+    from .arm_pilot import is_auto, with_arm_time
 
     scenario = scenario or Scenario()
     stem = args.name if args.name is not None else diagram_stem(scenario, args.scenario)
     if not stem or Path(stem).name != stem or stem.startswith("."):
         raise UsageError(f"--name: {stem!r} is not a plain file stem")
+    if is_auto(scenario.detection.arm_time):  # the drawing does not depend on its value
+        scenario = with_arm_time(scenario, 0.0)
     fdi = build_fdi_diagram(scenario)
     with staged_folder(out) as folder:
         svg = render_diagram(fdi.diagram, folder, stem=stem)

@@ -66,6 +66,42 @@ def _warm_up(scenario, quiet):
               "(numba; cached for later runs)", file=sys.stderr)
 
 
+def _resolve_arm_time(scenario, source, quiet):
+    """(`scenario` with ``detection.arm_time: auto`` chosen on a fault-free pilot run
+    (``arm_pilot``), what the choice rests on); a number is kept (None). A UsageError
+    naming `source` when the pilot gives no arm time."""
+    from .arm_pilot import ArmTimeError, arm_time_note, is_auto, resolve_arm_time
+
+    if not is_auto(scenario.detection.arm_time):
+        return scenario, None
+    from .run import Progress
+
+    if not quiet:
+        print(f"fdi-drake: {source}: detection.arm_time auto: a fault-free pilot run of "
+              f"{scenario.duration:g} s first", file=sys.stderr)
+    progress = None if quiet else Progress(scenario.duration)
+    try:
+        resolved, basis = resolve_arm_time(scenario, progress)
+    except ArmTimeError as e:
+        raise UsageError(f"{source}: detection.arm_time: {e}") from None
+    finally:
+        if progress is not None:
+            progress.close()
+    print(f"fdi-drake: {arm_time_note(basis, scenario)}", file=sys.stderr)
+    return resolved, basis
+
+
+def _refuse_auto_arm_time(scenario, source, what):
+    """A UsageError when `scenario` arms "auto" for `what`, which has no pilot to run."""
+    from .arm_pilot import is_auto
+
+    if is_auto(scenario.detection.arm_time):
+        raise UsageError(f"{source}: detection.arm_time: auto needs a simulated pilot run, "
+                         f"which {what} does not have; choose it from healthy logs "
+                         "(fdi-drake calibrate SCENARIO --logs LOG... --arm-time auto) and "
+                         "merge the fragment")
+
+
 def _read_log(path, scenario, to_play=False):
     """The log at `path` for `scenario`'s model; `to_play`: also checked as
     ``sensors.sampled`` plays it (``analyze`` checks it too, but only after Drake loads)."""

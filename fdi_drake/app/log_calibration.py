@@ -20,7 +20,10 @@ the logs, the nominal's zeros kept). The fragment has it as ``nominal:`` (every
 parameter: the scenario's ``nominal:`` overrides the true parameters), and the logs are
 replayed a second time with it, since the detector's nominal-model observer and the
 isolator's relative method both use the nominal: the thresholds, scales and tolerances
-are those of the identified nominal. `nominal="given"` keeps the scenario's (one pass).
+are those of the identified nominal; a latched ``detection.nominal`` or
+``isolation.nominal`` (a model without trusted values latches both) becomes ``given``
+for it, in the replay and the fragment. `nominal="given"` keeps the scenario's (one
+pass).
 
 **The arm time** (`arm_time="auto"`, ``--arm-time auto``): armed while NS-AID still
 converges, the thresholds are set by the convergence transient, whose size the logs do
@@ -57,6 +60,7 @@ from .recorded_log import LogError, check_sampled
 from ..config.scenario import Scenario, load_scenario_text, scenario_to_yaml, validate
 
 NOMINAL_SOURCES = ("identified", "given")
+NOMINAL_GIVEN = "given"  # a scenario's detection.nominal and isolation.nominal that use it
 NOMINAL_DIGITS = 6  # significant digits of the identified nominal in the fragment
 
 
@@ -236,11 +240,17 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
             scenario.detection, arm_time=choice.arm_time))
         check_logs(scenario, logs)
         armed_estimates(replays, choice.arm_time)
-    identified = None
+    identified, now_given = None, {}
     if nominal == "identified":
         mapping, identified = identify_nominal(scenario, replays)
-        scenario = validate(dataclasses.replace(scenario, nominal=mapping),
-                            "<identified nominal>")
+        # the identified healthy model takes the place of a latched nominal, the
+        # detector's and the isolator's (a model without trusted values latches both)
+        now_given = {section: {"nominal": NOMINAL_GIVEN}
+                     for section in ("detection", "isolation")
+                     if getattr(scenario, section).nominal != NOMINAL_GIVEN}
+        scenario = validate(dataclasses.replace(scenario, nominal=mapping, **{
+            section: dataclasses.replace(getattr(scenario, section), nominal=NOMINAL_GIVEN)
+            for section in now_given}), "<identified nominal>")
         replays = replay_logs(scenario, logs, description="replaying logs (identified "
                                                           "nominal)", **engine)
     fragment, numbers = calibration_fragment(scenario, replays, false_alarms_per_hour)
@@ -249,6 +259,8 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
     if choice is not None:
         fragment["detection"] = {**fragment["detection"], "arm_time": choice.arm_time}
         numbers["arm_time_choice"] = choice._asdict()
+    for section, setting in now_given.items():
+        fragment[section] = {**fragment.get(section, {}), **setting}
     if identified is not None:
         fragment = {"nominal": mapping, **fragment}
     # The hours the detector actually watched: a replay that stopped early (its

@@ -64,7 +64,13 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
     chunk, so memory does not grow with the run's length; without, once at the end.
     `fdi` is the diagram to run (default: the scenario's `build_fdi_diagram`;
     ``fdi-drake analyze`` passes a `build_replay_diagram` of a recorded log).
+    ``detection.arm_time: auto`` is chosen first on a fault-free pilot run
+    (``arm_pilot.resolve_arm_time``; the summary's ``arm_time_auto`` says how).
     """
+    arm_basis = None
+    if fdi is None:
+        from .arm_pilot import resolve_arm_time
+        scenario, arm_basis = resolve_arm_time(scenario)
     compile_time = scenario.vehicle().warm_up()  # numba: compiled once, cached on disk
     fdi = build_fdi_diagram(scenario) if fdi is None else fdi
     simulator = make_simulator(fdi, scenario)
@@ -90,6 +96,8 @@ def simulate(scenario: Scenario, progress=None, chunk=None, stream_logs=True,
         wall = time.perf_counter() - start
         logs.drain(fdi.loggers, simulator.get_context())
         summary = summarize(scenario, logs, wall, error)
+        if arm_basis is not None:
+            summary["arm_time_auto"] = arm_basis
     except BaseException:  # KeyboardInterrupt too: the temporary files go now
         logs.close()
         raise

@@ -42,7 +42,8 @@ modules of one concept each: ``fdi_drake.config.sections`` (the section dataclas
 
 from .schema import Scenario, fdi_model, new_scenario, scenario_schema, with_seed
 from .scenario_yaml import load_scenario, load_scenario_text, scenario_to_yaml
-from .sections import (DETECTION_STATISTICS, ESTIMATOR_METHODS, INPUT_FIELDS,
+from .sections import (ARM_TIME_AUTO, DETECTION_STATISTICS, ESTIMATOR_METHODS,
+                       INPUT_FIELDS,
                        ISOLATION_METHODS, ISOLATION_SCALES, NOMINAL_SOURCES, Actuator,
                        Current, Detection, Estimator, Fault, Gains, Inputs, Integrator,
                        Isolation, Plant, SensorChannels, Sensors)
@@ -51,6 +52,7 @@ from .validation import (BYTES_PER_LOG_SAMPLE, EXHAUSTIVE_MAX_SUBSETS, MAX_LOG_S
                          validate)
 
 __all__ = [
+    "ARM_TIME_AUTO",
     "Actuator",
     "Current",
     "DETECTION_STATISTICS",

@@ -15,9 +15,9 @@ from ..fdi.ekf import parameter_scales
 from ..fdi.nsaid import NsAidGains
 from ..models import DEFAULT_MODEL, get_model
 from ..models.asymmetric import asymmetric
-from .sections import (Actuator, Current, Detection, Estimator, Fault, Gains, Inputs,
-                       Integrator, Isolation, Plant, SensorChannels, Sensors, _gains_schema,
-                       _scale_parameters, _summed_inputs_schema)
+from .sections import (NOMINAL_SOURCES, Actuator, Current, Detection, Estimator, Fault,
+                       Gains, Inputs, Integrator, Isolation, Plant, SensorChannels, Sensors,
+                       _gains_schema, _scale_parameters, _summed_inputs_schema)
 
 
 @dataclass
@@ -153,13 +153,17 @@ def _scenario_schema(model_name, summed_inputs):
     channels = with_defaults(SensorChannels, **{k: functools.partial(list, v)
                                                 for k, v in zeros.items()})
     fixed, pitch_fixed = _scale_parameters(model)
+    # values that are guesses: the vehicle's own converged estimate is the nominal
+    own_nominal = NOMINAL_SOURCES[0] if model.trusted_values else NOMINAL_SOURCES[1]
     return with_defaults(
         Scenario,
         model=lambda: model_name,
         gains=_gains_schema(model),
         inputs=with_defaults(Inputs, **inputs),
         detection=with_defaults(Detection, velocity_error_scale=functools.partial(list, ones),
-                                nominal_error_scale=functools.partial(list, ones)),
+                                nominal_error_scale=functools.partial(list, ones),
+                                arm_time=lambda: model.default_arm_time,
+                                nominal=lambda: own_nominal),
         sensors=with_defaults(Sensors, noise_std=channels, bias=channels),
         current=with_defaults(Current, velocity=functools.partial(
             list, [0.0] * len(model.current_labels))),
@@ -167,7 +171,8 @@ def _scenario_schema(model_name, summed_inputs):
                                 pitch_fixed_parameter=lambda: pitch_fixed),
         # a small model may have fewer than k_max + 1 parameters
         isolation=with_defaults(Isolation, k_max=lambda: min(Isolation.k_max,
-                                                             model.num_parameters - 1)),
+                                                             model.num_parameters - 1),
+                                nominal=lambda: own_nominal),
     )
 
 

@@ -25,6 +25,10 @@ NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
 ISOLATION_SCALES: tuple[str, ...] = ("one", "per_block")
 #: Choices of ``estimator.method``.
 ESTIMATOR_METHODS: tuple[str, ...] = ("nsaid", "rls", "ekf")
+#: ``detection.arm_time``'s one word: armed once a fault-free pilot run's estimate has
+#: converged (``fdi_drake.app.arm_pilot``), the default of a model that gives no
+#: ``default_arm_time``.
+ARM_TIME_AUTO = "auto"
 #: Choices of ``detection.statistic``.
 DETECTION_STATISTICS: tuple[str, ...] = ("instantaneous", "rms", "cusum")
 
@@ -117,8 +121,14 @@ class Detection:
 
     velocity_error_threshold: float = 0.02  # on the velocity-error statistic
     nominal_error_threshold: float = 0.05  # on the nominal-error statistic
-    arm_time: float = 600.0  # s; detections are only reported after this
+    # s; detections are only reported after this; "auto": from the estimate's convergence
+    # on a fault-free pilot run (the default of a model without a default_arm_time)
+    arm_time: float | str = 600.0
     hold_time: float = 30.0  # s; an alarm ends once its signal stayed under threshold this long
+    # the nominal-model observer's parameters: "given" (the scenario's nominal) or
+    # "latched" (the live estimate until arm_time, then the estimate at arm_time; the
+    # default of a model whose values are not trusted)
+    nominal: str = "given"
     statistic: str = "instantaneous"  # one of DETECTION_STATISTICS: what is thresholded
     window: float = 5.0  # s; the rms statistic's window
     # rms and cusum: per-channel noise levels (one per v entry: for the 3-DOF surge, heave,

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..models import ModelError, UnknownModel, get_model, natural_gains
 from .schema import Scenario, scenario_schema
-from .sections import (DETECTION_STATISTICS, ESTIMATOR_METHODS, INPUT_FIELDS,
+from .sections import (ARM_TIME_AUTO, DETECTION_STATISTICS, ESTIMATOR_METHODS, INPUT_FIELDS,
                        ISOLATION_METHODS, ISOLATION_SCALES, NOMINAL_SOURCES, Fault,
                        Isolation, _is_rows)
 from .yamlcheck import CheckError, Failure, Walker, suggest
@@ -234,8 +234,14 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
 
     positive("detection.velocity_error_threshold", s.detection.velocity_error_threshold)
     positive("detection.nominal_error_threshold", s.detection.nominal_error_threshold)
-    non_negative("detection.arm_time", s.detection.arm_time)
+    if isinstance(s.detection.arm_time, str):
+        if s.detection.arm_time != ARM_TIME_AUTO:
+            raise error("detection.arm_time", f"must be a number of seconds or "
+                                              f"{ARM_TIME_AUTO!r}, got {s.detection.arm_time!r}")
+    else:
+        non_negative("detection.arm_time", s.detection.arm_time)
     non_negative("detection.hold_time", s.detection.hold_time)
+    one_of("detection.nominal", s.detection.nominal, NOMINAL_SOURCES)
     one_of("detection.statistic", s.detection.statistic, DETECTION_STATISTICS)
     positive("detection.window", s.detection.window)
     if s.detection.statistic == "rms" and s.detection.window < s.log_period:

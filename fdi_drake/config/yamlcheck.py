@@ -125,6 +125,15 @@ def _optional_inner(schema):
     return None
 
 
+def _union_arms(schema):
+    """(X, Y, ...) for a Union of them without None (e.g. ``float | str``), else ()."""
+    if typing.get_origin(schema) in (typing.Union, types.UnionType):
+        args = typing.get_args(schema)
+        if type(None) not in args:
+            return args
+    return ()
+
+
 def describe(value):
     """A short, one-line rendering of a YAML value for messages."""
     if value is None:
@@ -208,6 +217,18 @@ class Walker:
             if value is None:
                 return
             schema = inner
+        arms = _union_arms(schema)
+        if arms:  # the first arm the value fits (a number before a word, as Drake's loader)
+            for arm in arms:
+                try:
+                    self.walk(value, arm, path, owner)
+                    return
+                except Failure as f:
+                    if not f.problem.startswith("expected"):
+                        raise  # of this arm's type, but wrong (e.g. a number not finite)
+                    continue
+            raise Failure(path, f"expected {' or '.join(map(_schema_name, arms))}, "
+                                f"got {describe(value)}")
 
         if dataclasses.is_dataclass(schema):
             self._walk_dataclass(value, schema, path)

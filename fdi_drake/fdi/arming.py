@@ -20,6 +20,16 @@ would fail by chance, its largest value as likely as any to be the logs' largest
 700 s stretch before 2100 s settled ones: one time in four). The settled part's start
 when no candidate passes. The thresholds are then calibrated from that arm time on.
 
+*Below the thresholds in use* (`quiet_from`, the fault-free pilot run of
+``detection.arm_time: auto``, ``app.arm_pilot``): the earliest candidate from which each
+statistic, restarted there, stays within its threshold over `margin` to the log's end.
+A first run has no calibrated level to compare with, and a statistic on exact data has
+no settled level at all: on the 4-DOF example it decays from 0.40 to 0.001 over 3000 s
+without levelling off, while the estimate's direction is within ``settled_time``'s
+floor from 200 s; the alarms of an arming at 100 s (at 100 s and 497 s) are the
+convergence against the scenario's thresholds, and that is what the arm time must wait
+out.
+
 Plain numpy: the statistic is computed by a function the caller gives
 (``detection.replay_statistic`` on a log's residuals).
 """
@@ -29,7 +39,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-__all__ = ["ArmTimeChoice", "arm_time_from_logs", "settled_start"]
+__all__ = ["ArmTimeChoice", "arm_time_from_logs", "quiet_from", "settled_start"]
 
 
 def settled_start(settled_times, step):
@@ -94,3 +104,28 @@ def arm_time_from_logs(statistic_of, logs, earliest, settled_from, step, margin)
                          settled_from=float(settled_from),
                          settled_largest=[float(x) for x in settled_largest],
                          margin=float(margin), candidates=candidates)
+
+
+def quiet_from(statistic_of, logs, thresholds, earliest, latest, step, margin):
+    """(the earliest candidate from which, on every one of `logs`, each statistic
+    restarted there stays at or below its threshold / `margin` to the log's end, or None;
+    per candidate tried the largest value from it over the logs {time: [per signal]}).
+    Candidates run from `earliest` to before `latest` every `step` s; ``statistic_of(log,
+    arm_time)`` is as for `arm_time_from_logs`; `thresholds` one per signal."""
+    if step <= 0.0:
+        raise ValueError(f"step must be > 0, got {step!r}")
+    if margin < 1.0:
+        raise ValueError(f"margin must be >= 1, got {margin!r}")
+    limits = np.asarray(thresholds, dtype=float) / margin
+    tried = {}
+    for candidate in np.arange(earliest, latest, step):
+        largest = np.full(len(limits), -np.inf)
+        for log in logs:
+            times, values = statistic_of(log, float(candidate))
+            after = np.asarray(times) >= candidate
+            if after.any():
+                largest = np.maximum(largest, np.asarray(values)[after].max(axis=0))
+        tried[float(candidate)] = [float(x) for x in largest]
+        if np.all(largest <= limits):
+            return float(candidate), tried
+    return None, tried

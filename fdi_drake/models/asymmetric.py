@@ -67,8 +67,8 @@ class AsymmetricActuators(VehicleModel):
         self.blocks = blocks[:-1] + (ParameterBlock(
             a.name, a.start, p + n_a, a.description + "; forward, then reverse (_rev)"),)
         for attribute in ("q_labels", "v_labels", "xi_labels", "current_labels",
-                          "default_gains", "non_negative", "scale_indices", "q0", "v0",
-                          "default_inputs"):
+                          "default_gains", "default_arm_time", "trusted_values",
+                          "non_negative", "scale_indices", "q0", "v0", "default_inputs"):
             setattr(self, attribute, getattr(base, attribute))
         self.theta_true = self.with_reverse(base.theta_true)
         self.theta_initial_estimate = self.with_reverse(base.theta_initial_estimate)

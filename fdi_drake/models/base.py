@@ -95,6 +95,13 @@ class VehicleModel:
         e.g. the translational and rotational rows of a 6-DOF vehicle. Left out: None
         for a model that gives `default_gains`, else ``natural_gain_weights`` (each
         parameter's error decaying at the same nominal rate).
+      trusted_values: whether `theta_true` are values to compare with (published or
+        identified; the default): False for a model whose values are guesses, whose
+        scenarios then default to the vehicle's own converged estimate as the nominal,
+        the detector's and the isolator's (``nominal: latched``).
+      default_arm_time: the detector's arm time (s) when a scenario gives none, e.g. the
+        paper's 600 s; left out, "auto": armed once the estimate of a fault-free pilot
+        run has converged (``fdi_drake.app.arm_pilot``).
       non_negative: indices of parameters >= 0 for any vehicle (projection).
       scale_indices: indices the baselines (RLS, EKF) fix to remove W theta = 0's
         nullspace (the scale, and any other symmetric direction of the model).
@@ -118,6 +125,8 @@ class VehicleModel:
     current_labels: tuple[str, ...]
     theta_true: np.ndarray
     theta_initial_estimate: np.ndarray
+    trusted_values: bool = True
+    default_arm_time: float | str = "auto"
     non_negative: tuple[int, ...] = ()
     scale_indices: tuple[int, ...] = (0,)
     q0: tuple[float, ...]

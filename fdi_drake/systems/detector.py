@@ -15,6 +15,7 @@ from ..fdi.detection import (
     signals_of_streams,
     update_detection,
 )
+from ._events import declare_one_shot_update
 from ._fast import continuous_state_array, input_array
 
 _ARMED = DETECTION_FIELDS.index("armed")
@@ -34,8 +35,14 @@ class NominalModelDetector(LeafSystem):
     With `water_track`, the drag of the nominal observer acts on a measured velocity
     relative to the water (input ``v_water``), as the plant's does in a current.
 
+    With `latch_time` (``detection.nominal: latched``: the arm time) the nominal is the
+    vehicle's own: the observer runs on the estimate (input ``theta_hat``) until then,
+    so that nothing jumps when it stops following it, and on the estimate of that
+    instant from then on (the given nominal's zeros kept, as the isolator's latched
+    nominal; W theta = 0's scale does not change the acceleration).
+
     Input ports: ``q`` (nq), ``v`` (nv), ``xi`` (nu), ``dv`` (nv, from the estimator);
-    ``v_water`` (nv) with `water_track`.
+    ``v_water`` (nv) with `water_track`; ``theta_hat`` (p) with `latch_time`.
     Output ports: ``dv_nominal`` = vnom - v (nv); ``fault_signals`` = the two
     thresholded values: instantaneous, [||dv||, ||dv_nominal||] now; rms and cusum, the
     statistic the last sample thresholded (state only, like ``detection``);
@@ -46,12 +53,13 @@ class NominalModelDetector(LeafSystem):
     before it, so the residuals sampled differ from those logged at that instant: these
     are the ones to calibrate and replay the statistic on.
     Continuous state: vnom (nv). Discrete state: the detection vector; for rms and cusum
-    the statistic's memory and the last sample (residuals, signals).
+    the statistic's memory and the last sample (residuals, signals); with `latch_time`,
+    [latched (0 or 1), the latched nominal (p)].
     """
 
     def __init__(self, model, theta_nominal, alpha, velocity_error_threshold,
                  nominal_error_threshold, arm_time, hold_time=30.0, sample_period=0.1,
-                 v0=None, statistic=None, water_track=False):
+                 v0=None, statistic=None, water_track=False, latch_time=None):
         super().__init__()
         self.model = model
         nv = model.nv
@@ -65,6 +73,13 @@ class NominalModelDetector(LeafSystem):
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
         self._dv = self.DeclareVectorInputPort("dv", nv)
         self._v_water = self.DeclareVectorInputPort("v_water", nv) if water_track else None
+        self._latch = None
+        if latch_time is not None:
+            p = model.num_parameters
+            self._theta_hat = self.DeclareVectorInputPort("theta_hat", p)
+            self._latched_entries = (self._theta != 0.0) * 1.0
+            self._latch = self.DeclareDiscreteState(np.concatenate([[0.0], np.zeros(p)]))
+            declare_one_shot_update(self, float(latch_time), self._latch_nominal)
         self.DeclareContinuousState(BasicVector(np.array(v0, dtype=float)))
         self._detection = self.DeclareDiscreteState(np.array(INITIAL_DETECTION))
         self.statistic = statistic if statistic is not None else Statistic()
@@ -95,12 +110,24 @@ class NominalModelDetector(LeafSystem):
     def DoCalcTimeDerivatives(self, context, derivatives):
         q, v = input_array(self._q, context), input_array(self._v, context)
         xi, v_obs = input_array(self._xi, context), continuous_state_array(context)
+        theta = self._theta if self._latch is None else self._observer_theta(context)
         if self._v_water is None:
-            rates = self.model.observer_acceleration(self._theta, self._alpha, q, v, xi, v_obs)
+            rates = self.model.observer_acceleration(theta, self._alpha, q, v, xi, v_obs)
         else:
             rates = self.model.observer_acceleration_water(
-                self._theta, self._alpha, q, v, input_array(self._v_water, context), xi, v_obs)
+                theta, self._alpha, q, v, input_array(self._v_water, context), xi, v_obs)
         derivatives.SetFromVector(rates)
+
+    def _observer_theta(self, context):
+        """The latched nominal once latched, the live estimate before."""
+        latch = context.get_discrete_state(self._latch).value()
+        if latch[0] == 1.0:
+            return np.array(latch[1:])
+        return np.array(input_array(self._theta_hat, context))
+
+    def _latch_nominal(self, context, discrete_state):
+        discrete_state.get_mutable_vector(self._latch).SetFromVector(np.concatenate(
+            [[1.0], self._latched_entries * input_array(self._theta_hat, context)]))
 
     def _dv_nominal(self, context):
         return continuous_state_array(context) - input_array(self._v, context)

@@ -152,11 +152,15 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port,
     water = v_water_port is not None
     estimator = builder.AddNamedSystem("estimator", make_estimator(settings, model, water))
     d = settings.detection
+    if isinstance(d.arm_time, str):  # "auto" is the application's to resolve, before this
+        raise ValueError(f"detection.arm_time is {d.arm_time!r}: choose it first "
+                         "(fdi_drake.app.arm_pilot.resolve_arm_time, as run.simulate does)")
     detector = builder.AddNamedSystem("detector", NominalModelDetector(
         model, settings.theta_nominal(), settings.gains.alpha, d.velocity_error_threshold,
         d.nominal_error_threshold, d.arm_time, hold_time=d.hold_time,
         sample_period=settings.log_period,
-        statistic=Statistic.from_settings(d, settings.log_period), water_track=water))
+        statistic=Statistic.from_settings(d, settings.log_period), water_track=water,
+        latch_time=d.arm_time if d.nominal == "latched" else None))
     iso = settings.isolation
     latched = iso.nominal == "latched"
     isolator = builder.AddNamedSystem("isolator", QsFiIsolator(
@@ -171,6 +175,8 @@ def add_fdi_systems(builder, model, settings: Scenario, q_port, v_port, xi_port,
         if system.HasInputPort("v_water"):
             builder.Connect(v_water_port, system.GetInputPort("v_water"))
     builder.Connect(estimator.GetOutputPort("theta_hat"), isolator.GetInputPort("theta_hat"))
+    if detector.HasInputPort("theta_hat"):  # detection.nominal: latched
+        builder.Connect(estimator.GetOutputPort("theta_hat"), detector.GetInputPort("theta_hat"))
     builder.Connect(detector.GetOutputPort("detection"), isolator.GetInputPort("detection"))
     return FdiSystems(estimator=estimator, detector=detector, isolator=isolator,
                       actuator_lag=actuator_lag)

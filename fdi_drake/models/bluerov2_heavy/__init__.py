@@ -73,6 +73,7 @@ class BlueROV2Heavy(VehicleModel):
     current_labels = ("x", "y", "z")
     theta_true = P.TRUE
     theta_initial_estimate = P.INITIAL_ESTIMATE
+    default_arm_time = 600.0  # s, as the 3-DOF's: every BlueROV2 scenario gives its own
     # scenarios/bluerov2_heavy.yaml's, from a greedy search on a numba simulation: the
     # drag gains are large because their regressors (v, |v| v ~ 0.01-0.3) are small
     default_gains = {"alpha": 0.27, "gamma_M": 486.0, "gamma_Dl": 5400.0, "gamma_Dq": 405000.0,

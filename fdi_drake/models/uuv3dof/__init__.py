@@ -50,6 +50,7 @@ class Uuv3Dof(VehicleModel):
     current_labels = ("x", "z")
     theta_true = PAPER_TRUE
     theta_initial_estimate = PAPER_INITIAL_ESTIMATE
+    default_arm_time = 600.0  # s: from the paper study's data (docs/method.md, "Detection")
     # Paper Sec. V-C.
     default_gains = {"alpha": 1.0, "gamma_M": 1.0, "gamma_D1": 20.0, "gamma_D2": 30.0,
                      "gamma_D3": 40.0, "gamma_G": 1.0, "gamma_a": 50.0}
