@@ -81,6 +81,7 @@ isolation:
   average_window: 0.0   # s; > 0: isolate the estimate averaged over this long
   persistence: 1        # report a result once this many consecutive evaluations agree
   after_detection: false  # true: a fault set only once the detector raised an onset
+  from_arming: false      # true: undecided until the detector has armed
 
 # Drake simulator settings (integration_scheme as in SimulatorConfig).
 integrator:

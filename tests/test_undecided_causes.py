@@ -41,6 +41,7 @@ def history(rows=5, first=THETA):
 
 GATED = Isolation(method="relative", gate=True, gate_window=50.0, persistence=3)
 UNGATED = Isolation(method="relative", persistence=3)
+WAITING = Isolation(method="relative", gate=True, gate_window=50.0, from_arming=True)
 
 
 @pytest.mark.parametrize("settings, theta_nominal, detection, past, result, raw, expected", [
@@ -56,6 +57,9 @@ UNGATED = Isolation(method="relative", persistence=3)
     (UNGATED, np.full(N, math.nan), QUIET, history(), isolation.undecided(N), [],
      "no nominal yet"),
     (UNGATED, THETA, QUIET, history(), isolation.undecided(N), [], "over k_max"),
+    # from_arming: not armed yet (QUIET's armed flag is 0) comes before the gate
+    (WAITING, THETA, detection_unsettled_at(990.0), history(), isolation.undecided(N), [],
+     "not armed"),
     # its own result is healthy, the one before named a fault
     (UNGATED, THETA, QUIET, history(), isolation.no_fault(N),
      [isolation.no_fault(N), FAULT], "persistence"),
@@ -167,3 +171,17 @@ def test_a_folder_that_is_not_a_run_is_one_line(tmp_path, capsys):
 ])
 def test_bad_bin_or_start_is_one_line(tmp_path, capsys, args, expected):
     one_line_error(capsys, [tmp_path, *args], expected)
+
+
+def test_from_arming_keeps_every_report_undecided_until_the_detector_arms():
+    from fdi_drake.fdi.isolation_report import evaluate_with_history
+
+    wrong = THETA * np.array([2.0, 1.0, 1.0])  # m doubled: a fault set for the method
+    armed = QUIET.copy()
+    armed[DETECTION_FIELDS.index("armed")] = 1.0
+    settings = Isolation(method="relative", k_max=2, from_arming=True)
+    before = evaluate_with_history(settings, 100.0, wrong, THETA, history(), QUIET)
+    after = evaluate_with_history(settings, 100.0, wrong, THETA, history(), armed)
+    assert before.k is None and after.k == 1 and list(after.flags) == [1, 0, 0]
+    plain = Isolation(method="relative", k_max=2)  # off: the paper's behaviour
+    assert evaluate_with_history(plain, 100.0, wrong, THETA, history(), QUIET).k == 1

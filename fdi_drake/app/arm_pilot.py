@@ -24,6 +24,8 @@ import dataclasses
 import math
 import time
 
+import numpy as np
+
 from ..config.scenario import ARM_TIME_AUTO, Scenario
 from ..fdi.arming import quiet_from
 from ..fdi.detection import Statistic, replay_statistic
@@ -31,7 +33,8 @@ from .calibration import (MARGIN, CalibrationError, calibration_logs, calibratio
                           calibration_seeds)
 from .log_calibration import ARM_TIME_STEP, choose_arm_time, settled_from
 
-__all__ = ["ArmTimeError", "is_auto", "pilot_seed", "resolve_arm_time", "with_arm_time"]
+__all__ = ["ArmTimeError", "arm_time_note", "choose_on_healthy_runs", "is_auto", "pilot_seed",
+           "resolve_arm_time", "with_arm_time"]
 
 
 class ArmTimeError(ValueError):
@@ -52,6 +55,43 @@ def with_arm_time(scenario: Scenario, arm_time) -> Scenario:
 def pilot_seed() -> int:
     """The pilot run's seed for its noise and current: the first calibration run's."""
     return calibration_seeds(1)[0]
+
+
+def choose_on_healthy_runs(scenario: Scenario, runs, latest):
+    """(the arm time, what it rests on) for `scenario` (its thresholds, statistic and
+    ``detection.nominal``) from healthy runs or log replays (``calibration_logs`` dicts:
+    the pilot, or ``calibrate --logs``' first replays): the module docstring's rule,
+    candidates every 100 s from 0 to before `latest` (s). With a latched detector the
+    nominal error does not decide (its threshold infinite; zero for the settled-level
+    rule). CalibrationError when the settled-level rule finds nothing settled."""
+    d = scenario.detection
+    latched = d.nominal == "latched"
+    usable = [r for r in runs if not r.get("error")]
+    statistic = dataclasses.replace(Statistic.from_settings(d, scenario.log_period),
+                                    thresholds=(math.inf, math.inf))
+
+    def statistic_of(run, arm_time):
+        times = run["times"]
+        return times, replay_statistic(statistic, times, run["dv"], run["dv_nominal"],
+                                       arm_time)
+
+    thresholds = (d.velocity_error_threshold,
+                  math.inf if latched else d.nominal_error_threshold)
+    arm_time, tried = quiet_from(statistic_of, usable, thresholds, 0.0, latest,
+                                 ARM_TIME_STEP, MARGIN)
+    basis = {"rule": "below the thresholds", "margin": MARGIN,
+             "thresholds": [float(x) for x in thresholds], "candidates": tried}
+    if arm_time is None:
+        if latched:
+            usable = [{**r, "dv_nominal": np.zeros_like(r["dv_nominal"])} for r in usable]
+        settled = settled_from(usable)
+        choice = choose_arm_time(with_arm_time(scenario, 0.0), usable, settled)
+        arm_time = choice.arm_time
+        basis.update(rule="settled level (the thresholds are below it)",
+                     settled_from=float(settled),
+                     settled_largest=[float(x) for x in choice.settled_largest])
+    basis["arm_time"] = float(arm_time)
+    return float(arm_time), basis
 
 
 def resolve_arm_time(scenario: Scenario, progress=None):
@@ -81,36 +121,16 @@ def resolve_arm_time(scenario: Scenario, progress=None):
         result.logs.close()
     if pilot["error"]:
         raise ArmTimeError(f"the fault-free pilot run (seed {seed}) failed: {pilot['error']}")
-    statistic = dataclasses.replace(Statistic.from_settings(d, scenario.log_period),
-                                    thresholds=(math.inf, math.inf))
-
-    def statistic_of(run, arm_time):
-        times = run["times"]
-        return times, replay_statistic(statistic, times, run["dv"], run["dv_nominal"],
-                                       arm_time)
-
-    thresholds = (d.velocity_error_threshold,
-                  math.inf if latched else d.nominal_error_threshold)
-    arm_time, tried = quiet_from(statistic_of, [pilot], thresholds, 0.0,
-                                 scenario.duration, ARM_TIME_STEP, MARGIN)
-    basis = {"rule": "below the thresholds", "pilot_seed": seed, "margin": MARGIN,
-             "thresholds": [float(x) for x in thresholds], "candidates": tried}
-    if arm_time is None:
-        try:
-            settled = settled_from([pilot])
-            choice = choose_arm_time(unarmed, [pilot], settled)
-        except CalibrationError as e:
-            raise ArmTimeError(f"the fault-free pilot run (seed {seed}): {e.problem}") from None
-        arm_time = choice.arm_time
-        basis.update(rule="settled level (the thresholds are below it)",
-                     settled_from=float(settled),
-                     settled_largest=[float(x) for x in choice.settled_largest])
+    try:
+        arm_time, basis = choose_on_healthy_runs(scenario, [pilot], scenario.duration)
+    except CalibrationError as e:
+        raise ArmTimeError(f"the fault-free pilot run (seed {seed}): {e.problem}") from None
+    basis["pilot_seed"] = seed
     if arm_time >= scenario.duration:
         raise ArmTimeError(f"the fault-free pilot run arms at {arm_time:g} s, not before "
                            f"the run's end ({scenario.duration:g} s): give a longer duration "
                            f"or a number of seconds")
-    basis.update(arm_time=float(arm_time),
-                 pilot_wall_time_s=round(time.perf_counter() - start, 2))
+    basis["pilot_wall_time_s"] = round(time.perf_counter() - start, 2)
     return with_arm_time(scenario, float(arm_time)), basis
 
 

@@ -107,13 +107,13 @@ def _calibrate_from_logs(args, scenario, out, rate):
     if arm_time not in log_calibration.ARM_TIME_SOURCES:
         raise UsageError(f"--arm-time: must be one of "
                          f"{', '.join(log_calibration.ARM_TIME_SOURCES)}, got {arm_time!r}")
-    from .arm_pilot import is_auto, with_arm_time
-    if is_auto(scenario.detection.arm_time):  # chosen from the logs, candidates from 0 s
+    from .arm_pilot import is_auto
+    if is_auto(scenario.detection.arm_time):  # the scenario's rule, on the logs
         if args.arm_time == "given":
             raise UsageError(f"--arm-time given: {args.scenario}'s detection.arm_time is "
                              "auto; give --arm-time auto (chosen from the logs) or a number "
                              "in the scenario")
-        arm_time, scenario = "auto", with_arm_time(scenario, 0.0)
+        arm_time = "auto"
     try:
         workers = check_workers(args.workers)
     except CampaignError as e:
@@ -166,12 +166,16 @@ def _calibrate_from_logs(args, scenario, out, rate):
             print("fdi-drake: "
                   + log_calibration.arm_time_statement(numbers["arm_time_choice"]),
                   file=sys.stderr)
+        elif "arm_time_auto" in numbers:
+            print("fdi-drake: "
+                  + log_calibration.auto_arm_time_statement(numbers["arm_time_auto"]),
+                  file=sys.stderr)
         if restarts and numbers["restarts"]["settle_time"] is not None:
             print(f"fdi-drake: {log_calibration.restart_statement(numbers['restarts'])}",
                   file=sys.stderr)
         print(f"fdi-drake: {len(logs)} log(s) in {numbers['wall_time_s']:g} s; wrote {out}",
               file=sys.stderr)
-    if "arm_time_choice" not in numbers:  # a chosen arm time answers the check itself
+    if not {"arm_time_choice", "arm_time_auto"} & set(numbers):  # a chosen one answers it
         _warn_arm_time(numbers, scenario)
     if numbers.get("outlier_logs"):  # even with --quiet
         print("fdi-drake: warning: "

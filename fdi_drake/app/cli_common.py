@@ -87,7 +87,10 @@ def _resolve_arm_time(scenario, source, quiet):
     finally:
         if progress is not None:
             progress.close()
-    print(f"fdi-drake: {arm_time_note(basis, scenario)}", file=sys.stderr)
+    warns = "settled_from" in basis or any(f.time < basis["arm_time"] for f in scenario.faults)
+    if not quiet or warns:  # a warning even with --quiet
+        print(f"fdi-drake: {'warning: ' if warns else ''}{arm_time_note(basis, scenario)}",
+              file=sys.stderr)
     return resolved, basis
 
 

@@ -66,11 +66,13 @@ NOMINAL_DIGITS = 6  # significant digits of the identified nominal in the fragme
 
 def check_logs(scenario: Scenario, logs):
     """LogError for a log the calibration cannot use (naming it): not sampled as
-    ``sensors.sampled`` plays it, or not reaching ``detection.arm_time``;
-    CalibrationError when all of them give fewer than MIN_BLOCKS block maxima."""
+    ``sensors.sampled`` plays it, or not reaching ``detection.arm_time`` (``auto``: from
+    0 s, before it is chosen); CalibrationError when all of them give fewer than
+    MIN_BLOCKS block maxima."""
     if not logs:
         raise CalibrationError("logs", "no log files given")
     arm = scenario.detection.arm_time
+    arm = 0.0 if isinstance(arm, str) else arm
     for log in logs:
         if scenario.sensors.sampled:
             check_sampled(log, scenario.sensors.period)
@@ -229,17 +231,34 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
     if not 0.0 < false_alarms_per_hour < 1.0:
         raise CalibrationError("false_alarms_per_hour",
                                f"must be in (0, 1), got {false_alarms_per_hour!r}")
+    from .arm_pilot import choose_on_healthy_runs, is_auto, with_arm_time
+
+    scenario_auto = is_auto(scenario.detection.arm_time)
+    if scenario_auto:  # the scenario's own rule, on the logs in place of a pilot run
+        if arm_time == "given":
+            raise CalibrationError("arm_time", "the scenario's detection.arm_time is auto: "
+                                               "choose it from the logs (auto) or give a number")
+        scenario = with_arm_time(scenario, 0.0)
     check_logs(scenario, logs)
     engine = dict(workers=workers, scheduler=scheduler, progress=progress)
-    replays = replay_logs(scenario, logs, description="replaying logs (given nominal)",
+    # Choosing the arm time, the first replays' detector need not latch: the choice reads
+    # the estimator's residuals, and a latched detector's nominal error does not decide.
+    latched_first = arm_time == "auto" and scenario.detection.nominal != NOMINAL_GIVEN
+    first = scenario if not latched_first else dataclasses.replace(
+        scenario, detection=dataclasses.replace(scenario.detection, nominal=NOMINAL_GIVEN))
+    replays = replay_logs(first, logs, description="replaying logs (given nominal)",
                           **engine)
-    choice = None
+    choice = chosen = None
     if arm_time == "auto":  # on the first replays: the estimator's do not use the nominal
-        choice = choose_arm_time(scenario, replays, settled_from(replays))
-        scenario = dataclasses.replace(scenario, detection=dataclasses.replace(
-            scenario.detection, arm_time=choice.arm_time))
+        if scenario_auto:
+            chosen, auto_basis = choose_on_healthy_runs(
+                scenario, replays, max(log.duration for log in logs))
+        else:
+            choice = choose_arm_time(scenario, replays, settled_from(replays))
+            chosen = choice.arm_time
+        scenario = with_arm_time(scenario, chosen)
         check_logs(scenario, logs)
-        armed_estimates(replays, choice.arm_time)
+        armed_estimates(replays, chosen)
     identified, now_given = None, {}
     if nominal == "identified":
         mapping, identified = identify_nominal(scenario, replays)
@@ -253,12 +272,18 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
             for section in now_given}), "<identified nominal>")
         replays = replay_logs(scenario, logs, description="replaying logs (identified "
                                                           "nominal)", **engine)
+    elif latched_first:  # the detector latched at the chosen arm time, as it will run
+        replays = replay_logs(scenario, logs, description="replaying logs (latched nominal)",
+                              **engine)
     fragment, numbers = calibration_fragment(scenario, replays, false_alarms_per_hour)
     if "isolation" not in fragment:
         raise CalibrationError("logs", "no isolator evaluation after detection.arm_time")
+    if chosen is not None:
+        fragment["detection"] = {**fragment["detection"], "arm_time": chosen}
     if choice is not None:
-        fragment["detection"] = {**fragment["detection"], "arm_time": choice.arm_time}
         numbers["arm_time_choice"] = choice._asdict()
+    elif chosen is not None:
+        numbers["arm_time_auto"] = auto_basis
     for section, setting in now_given.items():
         fragment[section] = {**fragment.get(section, {}), **setting}
     if identified is not None:
@@ -366,6 +391,19 @@ def held_out_statement(numbers) -> str:
     return line
 
 
+def auto_arm_time_statement(basis) -> str:
+    """One line: the arm time of a scenario's ``detection.arm_time: auto`` chosen on the
+    logs (``arm_pilot.choose_on_healthy_runs``) and why."""
+    if "settled_from" in basis:
+        return (f"arm time {basis['arm_time']:g} s (detection.arm_time auto): the logs' "
+                f"statistics stay above the scenario's thresholds / {basis['margin']:g} to "
+                f"their end, so armed where they reach their settled level (from "
+                f"{basis['settled_from']:g} s)")
+    return (f"arm time {basis['arm_time']:g} s (detection.arm_time auto): the earliest "
+            f"100 s step from which every log's statistics stay within the scenario's "
+            f"thresholds / {basis['margin']:g}")
+
+
 def arm_time_statement(choice) -> str:
     """One line: the arm time chosen from the logs (`choose_arm_time`) and why."""
     settled = ", ".join(f"{s} {x:.4g}" for s, x in zip(SIGNALS, choice["settled_largest"]))
@@ -405,7 +443,7 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
     n = numbers
     logs = ", ".join(f"{name} ({duration:g} s)"
                      for name, duration in zip(n["logs"], n["log_durations_s"]))
-    choice = n.get("arm_time_choice")
+    choice = n.get("arm_time_choice") or n.get("arm_time_auto")
     armed = choice["arm_time"] if choice else scenario.detection.arm_time
     lines = [
         f"fdi-drake calibrate --logs: FDI settings for {scenario_source}"
@@ -414,7 +452,8 @@ def yaml_header(numbers, scenario_source, scenario: Scenario) -> str:
         f"armed from {armed:g} s: {n['armed_hours']:.4g} h armed in all",
     ]
     if choice:
-        lines.append(arm_time_statement(choice))
+        lines.append(arm_time_statement(choice) if "arm_time_choice" in n
+                     else auto_arm_time_statement(choice))
     if n["nominal"] == "identified":
         i = n["identified_nominal"]
         part = f"part from {choice['arm_time']:g} s" if choice else "armed part"

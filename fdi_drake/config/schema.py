@@ -15,9 +15,10 @@ from ..fdi.ekf import parameter_scales
 from ..fdi.nsaid import NsAidGains
 from ..models import DEFAULT_MODEL, get_model
 from ..models.asymmetric import asymmetric
-from .sections import (NOMINAL_SOURCES, Actuator, Current, Detection, Estimator, Fault,
-                       Gains, Inputs, Integrator, Isolation, Plant, SensorChannels, Sensors,
-                       _gains_schema, _scale_parameters, _summed_inputs_schema)
+from .sections import (ARM_TIME_AUTO, NOMINAL_SOURCES, Actuator, Current, Detection,
+                       Estimator, Fault, Gains, Inputs, Integrator, Isolation, Plant,
+                       SensorChannels, Sensors, _gains_schema, _scale_parameters,
+                       _summed_inputs_schema)
 
 
 @dataclass
@@ -155,6 +156,8 @@ def _scenario_schema(model_name, summed_inputs):
     fixed, pitch_fixed = _scale_parameters(model)
     # values that are guesses: the vehicle's own converged estimate is the nominal
     own_nominal = NOMINAL_SOURCES[0] if model.trusted_values else NOMINAL_SOURCES[1]
+    # no arm time of its own: the isolator's reports wait for the detector to arm
+    auto_arm = model.default_arm_time == ARM_TIME_AUTO
     return with_defaults(
         Scenario,
         model=lambda: model_name,
@@ -172,7 +175,7 @@ def _scenario_schema(model_name, summed_inputs):
         # a small model may have fewer than k_max + 1 parameters
         isolation=with_defaults(Isolation, k_max=lambda: min(Isolation.k_max,
                                                              model.num_parameters - 1),
-                                nominal=lambda: own_nominal),
+                                nominal=lambda: own_nominal, from_arming=lambda: auto_arm),
     )
 
 

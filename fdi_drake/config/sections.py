@@ -347,6 +347,9 @@ class Isolation:
     average_window: float = 0.0  # s; > 0: isolate the mean estimate of the evaluations in it
     persistence: int = 1  # report a result once this many consecutive evaluations agree
     after_detection: bool = False  # a fault set only once the detector raised an onset
+    # undecided until the detector has armed (the default of a model that gives no
+    # default_arm_time: its estimate is converging until then)
+    from_arming: bool = False
 
 
 @dataclass

@@ -40,6 +40,11 @@ def last_unsettled_time(d) -> float:
         not math.isnan(t) for t in times) else -math.inf
 
 
+def is_armed(d) -> bool:
+    """Whether the detector has armed (``detection.arm_time`` reached)."""
+    return bool(d[_ARMED])
+
+
 def alarm_on(d) -> bool:
     """Is either alarm (velocity or nominal error) on in the detection state `d`?"""
     return bool(d[_V_ALARM] or d[_N_ALARM])

@@ -4,8 +4,8 @@ Shared by the QsFiIsolator system and by `replay`, which re-runs the isolator on
 logs with other settings, so a campaign compares methods on one simulation. `settings` is
 a scenario's ``isolation`` section (``fdi_drake.config.scenario.Isolation``) or any object with
 its fields (method, eps, k_max, period, rel_tol, zero_floor, gate, gate_window,
-gate_rate_tol; rel_tols, zero_floors, scales, average_window, settle_time and
-after_detection are optional).
+gate_rate_tol; rel_tols, zero_floors, scales, average_window, settle_time,
+after_detection and from_arming are optional).
 
 A method's "no fault" (k = 0) while a detection alarm is on is reported as unexplained
 (``isolation.UNEXPLAINED``): something changed that no fault set explains, which is not
@@ -13,7 +13,9 @@ A method's "no fault" (k = 0) while a detection alarm is on is reported as unexp
 has raised any onset is reported as healthy. MB-FD then triggers QS-FI, as a fault
 detection and isolation chain does: under noise an estimate that wanders past a
 tolerance is not reported as a fault that the detector, calibrated to a false-alarm
-rate, has not seen.
+rate, has not seen. With ``from_arming`` every report before the detector has armed is
+undecided: the estimate is still converging then (the arm time says when it has), and a
+fault set found in it is the convergence's.
 """
 
 import dataclasses
@@ -23,7 +25,7 @@ import numpy as np
 
 from . import isolation
 from .components import component_result, membership
-from .detection import alarm_on, ever_detected, last_unsettled_time
+from .detection import alarm_on, ever_detected, is_armed, last_unsettled_time
 from .settling import is_settled
 
 
@@ -98,14 +100,17 @@ def _blocks(settings, blocks):
 
 
 def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unsettled_time,
-             *, alarm=False, detected=True, index=None, blocks=None):
+             *, alarm=False, detected=True, armed=True, index=None, blocks=None):
     """The isolator's report at time t: undecided while the gate (if on) says the estimator
     is not settled or the nominal is not known yet (NaN), else `isolation.isolate`, made
     unexplained if it finds no fault while `alarm` (a detection alarm) is on, and healthy
-    if it finds one before any detection (`detected` False) with ``after_detection``.
+    if it finds one before any detection (`detected` False) with ``after_detection``;
+    undecided before the detector has armed (`armed` False) with ``from_arming``.
     `index`: the model's parameter index, for per-parameter tolerances (`tolerances`);
     `blocks`: the model's scale blocks, read with ``scales: per_block`` (`scale_blocks`)."""
     n = len(theta_hat)
+    if not armed and getattr(settings, "from_arming", False):
+        return isolation.undecided(n)
     if settings.gate and not is_settled(t, last_unsettled_time, theta_hat,
                                         theta_window_ago, settings.gate_window,
                                         settings.gate_rate_tol,
@@ -150,8 +155,8 @@ def evaluate_with_history(settings, t, theta_hat, theta_nominal, history, detect
     estimates, oldest first, NaN rows where there was none yet) and the detection state."""
     now, before = averaged_estimates(settings, theta_hat, history)
     return evaluate(settings, t, now, theta_nominal, before, last_unsettled_time(detection),
-                    alarm=alarm_on(detection), detected=ever_detected(detection), index=index,
-                    blocks=blocks)
+                    alarm=alarm_on(detection), detected=ever_detected(detection),
+                    armed=is_armed(detection), index=index, blocks=blocks)
 
 
 def persistence_samples(settings):

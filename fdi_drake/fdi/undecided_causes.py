@@ -2,7 +2,8 @@
 
 The isolator is replayed on a run's logs (`isolation_report.evaluation_inputs`, with the
 run's own isolation settings) and each evaluation gets one of `CAUSES`: decided, or the
-first thing that held it back: the settling gate waiting on the detector (its quiet
+first thing that held it back: the detector not armed yet (with ``from_arming``), the
+settling gate waiting on the detector (its quiet
 time and ``settle_time``), the gate's direction-rate test, the nominal not latched yet,
 more than ``k_max`` parameters flagged, or persistence (the evaluation's own result
 differs from one of the last few). `cause_counts` counts them per time bin; ``fdi-drake
@@ -14,14 +15,15 @@ import collections
 import numpy as np
 
 from . import isolation_report as report
-from .detection import last_unsettled_time
+from .detection import is_armed, last_unsettled_time
 from .settling import is_settled, quiet_long_enough
 
-CAUSES = ("decided", "gate: detector", "gate: rate", "no nominal yet", "over k_max",
-          "persistence")
+CAUSES = ("decided", "not armed", "gate: detector", "gate: rate", "no nominal yet",
+          "over k_max", "persistence")
 
 #: What to look at when an undecided cause shows up (docs/commissioning.md, section 10).
 LOOK_AT = {
+    "not armed": "arm_time (isolation.from_arming waits for it)",
     "gate: detector": "an alarm that keeps re-firing (arm_time, the thresholds, "
                       "settle_time)",
     "gate: rate": "NS-AID still converging (wait, or the calibrated gate_rate_tol)",
@@ -39,6 +41,8 @@ def cause(settings, t, theta_hat, nominal, history, detection, result, raw):
             is not None:
         return "decided"
     now, before = report.averaged_estimates(settings, theta_hat, history)
+    if getattr(settings, "from_arming", False) and not is_armed(detection):
+        return "not armed"
     if settings.gate:
         unsettled = last_unsettled_time(detection)
         settle = getattr(settings, "settle_time", 0.0)
