@@ -313,3 +313,44 @@ def test_the_isolator_fits_the_heave_row_s_own_scale_per_block(scales, k):
     flagged = np.flatnonzero(isolator.GetOutputPort("flags").Eval(context) > 0)
     assert [MODEL.parameter_names[i] for i in flagged] == (
         ["m33", "dl3", "dq3", "net_weight", "a34"] if k else [])
+
+
+def _component_reports(run_dir):
+    import json
+
+    summary = json.loads((run_dir / "summary.json").read_text())
+    return summary, [(x["time"], x.get("component_status"), x.get("components") or [])
+                     for x in summary["isolations"]]
+
+
+@pytest.mark.slow
+def test_the_first_run_with_the_defaults_detects_and_names_the_fault(tmp_path):
+    """rov4dof.yaml names only the model, the duration, the isolation method and the
+    fault: everything else is a new model's default (gains from its scales, the arm time
+    from a pilot run, the nominals latched, reports from arming)."""
+    from fdi_drake.app.cli import main
+
+    scenario = load_scenario(EXAMPLE / "rov4dof.yaml")
+    assert scenario.detection.arm_time == "auto" and scenario.isolation.from_arming
+    assert scenario.detection.nominal == scenario.isolation.nominal == "latched"
+    assert main(["run", str(EXAMPLE / "rov4dof.yaml"), "--quiet", "--out",
+                 str(tmp_path / "first")]) == 0
+    summary, reports = _component_reports(tmp_path / "first")
+    assert 0.0 < summary["arm_time_auto"]["arm_time"] < 1500.0
+    onsets = [d["time"] for d in summary["detections"]]
+    assert onsets and min(onsets) >= 1500.0 and min(onsets) < 1501.0  # no false alarm
+    decided = [(t, names) for t, status, names in reports if status == "fault"]
+    assert decided and all(names == ["t1"] and t > 1500.0 for t, names in decided)
+    assert reports[-1][1:] == ("fault", ["t1"])
+
+
+@pytest.mark.slow
+def test_its_own_calibration_per_block_ends_naming_the_fault(tmp_path):
+    from fdi_drake.app.cli import main
+
+    assert main(["run", str(EXAMPLE / "rov4dof_per_block.yaml"), "--quiet", "--out",
+                 str(tmp_path / "pb")]) == 0
+    summary, reports = _component_reports(tmp_path / "pb")
+    assert min(d["time"] for d in summary["detections"]) >= 1500.0
+    assert all(status != "fault" for t, status, _ in reports if t < 1500.0)
+    assert reports[-1][1:] == ("fault", ["t1"])

@@ -2,25 +2,30 @@
 # changed). From the repository's root:
 #   PYTHONPATH=examples/rov4dof fdi-drake run examples/rov4dof/rov4dof.yaml --without-faults --out out/healthy
 #   PYTHONPATH=examples/rov4dof fdi-drake calibrate examples/rov4dof/rov4dof.yaml --logs out/healthy/logs.npz --out out/cal
-# Everything below `faults:` is out/cal/calibration.yaml's (plus the isolation method).
+# Everything below `faults:` is out/cal/calibration.yaml's (plus the isolation method):
+# the arm time chosen on the log (rov4dof.yaml arms auto), the log's identified healthy
+# model as the nominal of both the detector and the isolator (nominal: given, in place
+# of the latched one a model without trusted values gets).
 model: rov4dof.model:MODEL
 duration: 3000.0        # s
 faults:
   # Thruster 1 (port aft) at half thrust: its column of A (a31 is a structural zero).
   - {time: 1500.0, scale: {a11: 0.5, a21: 0.5, a41: 0.5}}
-nominal: {m11: 16.0, m22: 20.9637, m33: 23.811, m44: 0.44564, dl1: 5.96587, dl2: 9.0073,
-  dl3: 10.9952, dl4: 0.499682, dq1: 25.0536, dq2: 44.9079, dq3: 54.9146, dq4: 1.18281,
-  net_weight: -1.8312, a11: 28.1716, a12: 28.1726, a13: 0.0, a14: 0.0, a21: -10.2506,
-  a22: 10.2529, a23: 19.988, a24: 0.0, a31: 0.0, a32: 0.0, a33: 0.0, a34: 22.8955,
-  a41: 5.37665, a42: -5.37751, a43: 1.97705, a44: 0.0}
-detection: {statistic: instantaneous, velocity_error_threshold: 0.03937, nominal_error_threshold: 0.01347}
+nominal: {m11: 16.0, m22: 20.9717, m33: 23.8317, m44: 0.446474, dl1: 5.98731, dl2: 9.00779,
+  dl3: 11.0031, dl4: 0.499525, dq1: 25.0105, dq2: 44.9215, dq3: 54.9688, dq4: 1.18675,
+  net_weight: -1.83285, a11: 28.1766, a12: 28.1771, a13: 0.0, a14: 0.0, a21: -10.2531,
+  a22: 10.2546, a23: 19.9903, a24: 0.0, a31: 0.0, a32: 0.0, a33: 0.0, a34: 22.9155,
+  a41: 5.38952, a42: -5.39, a43: 1.98207, a44: 0.0}
+detection: {statistic: instantaneous, velocity_error_threshold: 0.02347, nominal_error_threshold: 0.01067,
+  arm_time: 900.0, nominal: given}
 isolation:
   method: relative
   gate: true
-  rel_tols: {m11: 0.0154, m22: 0.01, m33: 0.01, m44: 0.0409, dl1: 0.0879, dl2: 0.0151,
-    dl3: 0.01, dl4: 0.0253, dq1: 0.0495, dq2: 0.0149, dq3: 0.01, dq4: 0.0386, net_weight: 0.01,
-    a11: 0.0156, a12: 0.0177, a21: 0.0203, a22: 0.0306, a23: 0.0139, a34: 0.01, a41: 0.0205,
-    a42: 0.0216, a43: 0.0285}
-  zero_floors: {a13: 0.0143, a14: 0.0117, a24: 0.0102, a31: 0.01, a32: 0.01, a33: 0.01,
+  rel_tols: {m11: 0.01, m22: 0.01, m33: 0.01, m44: 0.03, dl1: 0.0132, dl2: 0.0132,
+    dl3: 0.01, dl4: 0.0149, dq1: 0.0194, dq2: 0.01, dq3: 0.01, dq4: 0.0219, net_weight: 0.01,
+    a11: 0.01, a12: 0.01, a21: 0.013, a22: 0.0183, a23: 0.01, a34: 0.01, a41: 0.0157,
+    a42: 0.0153, a43: 0.0176}
+  zero_floors: {a13: 0.01, a14: 0.01, a24: 0.01, a31: 0.01, a32: 0.01, a33: 0.01,
     a44: 0.01}
-  gate_rate_tol: 6.99e-05
+  gate_rate_tol: 4.01e-05
+  nominal: given

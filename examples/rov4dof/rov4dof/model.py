@@ -150,6 +150,9 @@ class Rov4Dof(VehicleModel):
     xi_labels = ("t1", "t2", "t3", "t4")
     current_labels = ("x", "y", "z")
     theta_true = TRUE
+    # Representative values, not one vehicle's identification (module docstring): its
+    # scenarios compare with the vehicle's own converged estimate (nominal: latched).
+    trusted_values = False
     theta_initial_estimate = INITIAL_ESTIMATE
     gain_weights = GAIN_WEIGHTS
     non_negative = tuple(range(0, 12))      # the mass and drag diagonals
