@@ -163,3 +163,24 @@ def test_the_systems_refuse_an_unresolved_auto():
     with pytest.raises(ValueError, match="detection.arm_time is 'auto': choose it first"):
         build_fdi_diagram(with_arm_time(Scenario(duration=10.0), "auto"))
     np.testing.assert_equal(with_arm_time(Scenario(), 5.0).detection.arm_time, 5.0)
+
+
+@pytest.mark.slow
+def test_the_simulated_calibration_arms_where_the_pilot_says_and_writes_it(natural, tmp_path,
+                                                                          capsys):
+    path = tmp_path / "noisy.yaml"
+    path.write_text(natural + "duration: 1500\nsensors: {seed: 1, noise_std: {q: [0.01], "
+                              "v: [0.002]}}\n")
+    out = tmp_path / "cal"
+    assert main(["calibrate", str(path), "--hours", "0.5", "--workers", "1", "--quiet",
+                 "--out", str(out)]) == 0
+    numbers = json.loads((out / "calibration.json").read_text())
+    arm = numbers["arm_time_auto"]["arm_time"]
+    assert 0.0 < arm < 1500.0 and numbers["arm_time_auto"]["pilot_seed"] == 1001
+    import yaml
+    fragment = yaml.safe_load((out / "calibration.yaml").read_text().split(
+        "# paste into the scenario:\n")[-1])
+    assert fragment["detection"]["arm_time"] == arm
+    # armed there, the runs' armed hours are counted from it
+    assert numbers["armed_hours"] == pytest.approx(
+        numbers["runs"] * (1500.0 - arm) / 3600.0)
