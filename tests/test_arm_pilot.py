@@ -16,7 +16,7 @@ from fdi_drake.app.calibration import MARGIN, calibration_logs, calibration_scen
 from fdi_drake.app.cli import main
 from fdi_drake.app.run import simulate
 from fdi_drake.config.scenario import (Fault, Scenario, ScenarioError, load_scenario,
-                                       load_scenario_text)
+                                       load_scenario_text, scenario_to_yaml)
 from fdi_drake.fdi.detection import Statistic, replay_statistic
 
 
@@ -36,7 +36,12 @@ def test_a_model_without_an_arm_time_arms_auto_and_the_built_in_ones_at_600_s(na
     # written out either way, a number or the word
     given = load_scenario_text(natural + "detection: {arm_time: 700}\n")
     assert given.detection.arm_time == 700.0 and not is_auto(given.detection.arm_time)
-    assert is_auto(load_scenario_text("detection: {arm_time: auto}\n").detection.arm_time)
+    auto = load_scenario_text("detection: {arm_time: auto}\n")
+    assert is_auto(auto.detection.arm_time)
+    # written back as the word (a merged scenario, a worker's copy), and read back
+    text = scenario_to_yaml(auto)
+    assert "  arm_time: auto\n" in text and "!!" not in text
+    assert is_auto(load_scenario_text(text).detection.arm_time)
 
 
 @pytest.mark.parametrize("value, expected", [

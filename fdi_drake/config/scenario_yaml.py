@@ -4,6 +4,7 @@ load it with Drake's ``yaml_load_typed`` and `validate` it; `scenario_to_yaml` w
 (resolved) scenario back as text they read.
 """
 
+import re
 from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
@@ -13,6 +14,7 @@ from .schema import Scenario, fdi_model, scenario_schema
 from .sections import INPUT_FIELDS, _is_rows
 from .validation import ScenarioError, _check_model_name, _walker, validate
 from .yamlcheck import Failure, parse_yaml
+
 
 def load_scenario_text(text, source="<string>") -> Scenario:
     """Parses and validates a scenario from YAML text; every problem -> ScenarioError."""
@@ -83,5 +85,8 @@ def load_scenario(path) -> Scenario:
 
 
 def scenario_to_yaml(scenario) -> str:
-    """The (resolved) scenario as YAML text that load_scenario_text() reads back."""
-    return yaml_dump_typed(scenario, schema=type(scenario))
+    """The (resolved) scenario as YAML text that load_scenario_text() reads back. A word
+    in a number-or-word field (``detection.arm_time: auto``) is written as the word:
+    Drake's writer tags a variant's second alternative (``!!str 'auto'``)."""
+    return re.sub(r"^(\s*arm_time: )!!str '([A-Za-z_]+)'$", r"\1\2",
+                  yaml_dump_typed(scenario, schema=type(scenario)), flags=re.MULTILINE)
