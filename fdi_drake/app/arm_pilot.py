@@ -15,8 +15,7 @@ arming later cannot help: the choice is then ``calibrate --logs --arm-time auto`
 on the pilot (``fdi.arming.arm_time_from_logs``: the convergence no longer shows against
 the settled part's own level), and the note says to calibrate the thresholds. With
 ``detection.nominal: latched`` the velocity error alone decides (the nominal is then the
-estimate of the arm time itself; the pilot's observer follows the estimate to its end,
-where it latches). The cost is one more run of the scenario's length, paid once per
+estimate of the arm time itself, which the choice cannot yet know). The cost is one more run of the scenario's length, paid once per
 command (a campaign resolves it before its runs start).
 """
 
@@ -24,17 +23,16 @@ import dataclasses
 import math
 import time
 
-import numpy as np
-
 from ..config.scenario import ARM_TIME_AUTO, Scenario
 from ..fdi.arming import quiet_from
 from ..fdi.detection import Statistic, replay_statistic
 from .calibration import (MARGIN, CalibrationError, calibration_logs, calibration_scenario,
                           calibration_seeds)
-from .log_calibration import ARM_TIME_STEP, choose_arm_time, settled_from
+from .log_calibration import (ARM_TIME_STEP, choose_arm_time, for_arm_time_choice,
+                              settled_from)
 
-__all__ = ["ArmTimeError", "arm_time_note", "choose_on_healthy_runs", "is_auto", "pilot_seed",
-           "resolve_arm_time", "with_arm_time"]
+__all__ = ["ArmTimeError", "arm_time_note", "choose_on_healthy_runs", "early_faults",
+           "is_auto", "note_warns", "pilot_seed", "resolve_arm_time", "with_arm_time"]
 
 
 class ArmTimeError(ValueError):
@@ -62,11 +60,10 @@ def choose_on_healthy_runs(scenario: Scenario, runs, latest):
     ``detection.nominal``) from healthy runs or log replays (``calibration_logs`` dicts:
     the pilot, or ``calibrate --logs``' first replays): the module docstring's rule,
     candidates every 100 s from 0 to before `latest` (s). With a latched detector the
-    nominal error does not decide (its threshold infinite; zero for the settled-level
-    rule). CalibrationError when the settled-level rule finds nothing settled."""
+    nominal error does not decide (``log_calibration.for_arm_time_choice``).
+    CalibrationError when the settled-level rule finds nothing settled."""
     d = scenario.detection
-    latched = d.nominal == "latched"
-    usable = [r for r in runs if not r.get("error")]
+    usable = for_arm_time_choice(scenario, [r for r in runs if not r.get("error")])
     statistic = dataclasses.replace(Statistic.from_settings(d, scenario.log_period),
                                     thresholds=(math.inf, math.inf))
 
@@ -75,15 +72,12 @@ def choose_on_healthy_runs(scenario: Scenario, runs, latest):
         return times, replay_statistic(statistic, times, run["dv"], run["dv_nominal"],
                                        arm_time)
 
-    thresholds = (d.velocity_error_threshold,
-                  math.inf if latched else d.nominal_error_threshold)
+    thresholds = (d.velocity_error_threshold, d.nominal_error_threshold)
     arm_time, tried = quiet_from(statistic_of, usable, thresholds, 0.0, latest,
                                  ARM_TIME_STEP, MARGIN)
     basis = {"rule": "below the thresholds", "margin": MARGIN,
              "thresholds": [float(x) for x in thresholds], "candidates": tried}
     if arm_time is None:
-        if latched:
-            usable = [{**r, "dv_nominal": np.zeros_like(r["dv_nominal"])} for r in usable]
         settled = settled_from(usable)
         choice = choose_arm_time(with_arm_time(scenario, 0.0), usable, settled)
         arm_time = choice.arm_time
@@ -99,22 +93,18 @@ def resolve_arm_time(scenario: Scenario, progress=None):
 
     A number is kept (None). ``"auto"`` runs the pilot (`progress(t)` as ``run.simulate``
     takes it) and chooses on it (module docstring); the dict has the arm time, when the
-    pilot's estimate settled, the pilot's seed and wall time, and per 100 s candidate the
-    largest statistic from it. ArmTimeError when the pilot stops early, its estimate
-    does not settle, or the choice is not before the scenario's end."""
+    pilot's seed and wall time, the rule that chose (and for the settled-level one, where
+    the settled part starts), and per 100 s candidate the largest statistic from it.
+    ArmTimeError when the pilot stops early, its estimate does not settle, or the choice
+    is not before the scenario's end."""
     if not is_auto(scenario.detection.arm_time):
         return scenario, None
     from .run import simulate  # Drake's systems: built here
 
     seed = pilot_seed()
     unarmed = with_arm_time(scenario, 0.0)  # the candidates start at 0 s
-    d = scenario.detection
-    latched = d.nominal == "latched"
-    # A latched detector latches at its arm time: the pilot's latches at its end, so that
-    # its nominal observer follows the estimate throughout (nothing for it to decide)
-    pilot_run = with_arm_time(scenario, scenario.duration) if latched else unarmed
     start = time.perf_counter()
-    result = simulate(calibration_scenario(pilot_run, seed), progress=progress)
+    result = simulate(calibration_scenario(unarmed, seed), progress=progress)
     try:
         pilot = {"seed": seed, **calibration_logs(result)}
     finally:
@@ -134,6 +124,17 @@ def resolve_arm_time(scenario: Scenario, progress=None):
     return with_arm_time(scenario, float(arm_time)), basis
 
 
+def early_faults(basis, scenario: Scenario) -> list[float]:
+    """The times of the scenario's faults before the chosen arm time."""
+    return [f.time for f in scenario.faults if f.time < basis["arm_time"]]
+
+
+def note_warns(basis, scenario: Scenario) -> bool:
+    """Whether `arm_time_note` warns: the thresholds below the settled statistics, or a
+    fault before the arm time."""
+    return "settled_from" in basis or bool(early_faults(basis, scenario))
+
+
 def arm_time_note(basis, scenario: Scenario) -> str:
     """One line on the choice (for stderr): the arm time, what it rests on, and a
     warning when a fault comes before it or the thresholds are below the settled noise."""
@@ -146,7 +147,7 @@ def arm_time_note(basis, scenario: Scenario) -> str:
                  f"falling")
     else:
         note += f": its statistics stay within the thresholds / {basis['margin']:g} from then"
-    early = [f.time for f in scenario.faults if f.time < basis["arm_time"]]
+    early = early_faults(basis, scenario)
     if early:
         note += (f"; the fault at {min(early):g} s comes before it and is not detected "
                  f"until then")

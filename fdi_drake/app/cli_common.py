@@ -70,7 +70,7 @@ def _resolve_arm_time(scenario, source, quiet):
     """(`scenario` with ``detection.arm_time: auto`` chosen on a fault-free pilot run
     (``arm_pilot``), what the choice rests on); a number is kept (None). A UsageError
     naming `source` when the pilot gives no arm time."""
-    from .arm_pilot import ArmTimeError, arm_time_note, is_auto, resolve_arm_time
+    from .arm_pilot import ArmTimeError, arm_time_note, is_auto, note_warns, resolve_arm_time
 
     if not is_auto(scenario.detection.arm_time):
         return scenario, None
@@ -87,7 +87,7 @@ def _resolve_arm_time(scenario, source, quiet):
     finally:
         if progress is not None:
             progress.close()
-    warns = "settled_from" in basis or any(f.time < basis["arm_time"] for f in scenario.faults)
+    warns = note_warns(basis, scenario)
     if not quiet or warns:  # a warning even with --quiet
         print(f"fdi-drake: {'warning: ' if warns else ''}{arm_time_note(basis, scenario)}",
               file=sys.stderr)

@@ -196,6 +196,15 @@ def choose_arm_time(scenario: Scenario, replays, settled, step=ARM_TIME_STEP):
         raise CalibrationError("detection.arm_time", str(e)) from None
 
 
+def for_arm_time_choice(scenario: Scenario, replays):
+    """`replays` as an arm-time choice reads them: with a latched ``detection.nominal``
+    the nominal error zeroed, since that nominal is the estimate of the very arm time
+    being chosen (the velocity error alone decides); as they are otherwise."""
+    if scenario.detection.nominal == NOMINAL_GIVEN:
+        return replays
+    return [{**r, "dv_nominal": np.zeros_like(r["dv_nominal"])} for r in replays]
+
+
 def check_restarts(scenario: Scenario, restarts, logs):
     """CalibrationError unless `restarts` is a whole number 0..len(logs), and, when > 0,
     the isolator is the relative method behind the gate (the settle time is the gate's)."""
@@ -241,12 +250,7 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
         scenario = with_arm_time(scenario, 0.0)
     check_logs(scenario, logs)
     engine = dict(workers=workers, scheduler=scheduler, progress=progress)
-    # Choosing the arm time, the first replays' detector need not latch: the choice reads
-    # the estimator's residuals, and a latched detector's nominal error does not decide.
-    latched_first = arm_time == "auto" and scenario.detection.nominal != NOMINAL_GIVEN
-    first = scenario if not latched_first else dataclasses.replace(
-        scenario, detection=dataclasses.replace(scenario.detection, nominal=NOMINAL_GIVEN))
-    replays = replay_logs(first, logs, description="replaying logs (given nominal)",
+    replays = replay_logs(scenario, logs, description="replaying logs (given nominal)",
                           **engine)
     choice = chosen = None
     if arm_time == "auto":  # on the first replays: the estimator's do not use the nominal
@@ -254,7 +258,8 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
             chosen, auto_basis = choose_on_healthy_runs(
                 scenario, replays, max(log.duration for log in logs))
         else:
-            choice = choose_arm_time(scenario, replays, settled_from(replays))
+            choice = choose_arm_time(scenario, for_arm_time_choice(scenario, replays),
+                                     settled_from(replays))
             chosen = choice.arm_time
         scenario = with_arm_time(scenario, chosen)
         check_logs(scenario, logs)
@@ -272,7 +277,8 @@ def calibrate_from_logs(scenario: Scenario, logs, false_alarms_per_hour,
             for section in now_given}), "<identified nominal>")
         replays = replay_logs(scenario, logs, description="replaying logs (identified "
                                                           "nominal)", **engine)
-    elif latched_first:  # the detector latched at the chosen arm time, as it will run
+    elif chosen is not None and scenario.detection.nominal != NOMINAL_GIVEN:
+        # a latched detector again, latching at the chosen arm time as it will run
         replays = replay_logs(scenario, logs, description="replaying logs (latched nominal)",
                               **engine)
     fragment, numbers = calibration_fragment(scenario, replays, false_alarms_per_hour)
