@@ -22,7 +22,7 @@ ISOLATION_METHODS: tuple[str, ...] = ("exhaustive", "fast", "relative")
 #: Choices of ``isolation.nominal``.
 NOMINAL_SOURCES: tuple[str, ...] = ("given", "latched")
 #: Choices of ``isolation.scales``.
-ISOLATION_SCALES: tuple[str, ...] = ("one", "per_block")
+ISOLATION_SCALES: tuple[str, ...] = ("one", "per_block", "per_dof")
 #: Choices of ``estimator.method``.
 ESTIMATOR_METHODS: tuple[str, ...] = ("nsaid", "rls", "ekf")
 #: ``detection.arm_time``'s one word: armed once a fault-free pilot run's estimate has
@@ -333,8 +333,10 @@ class Isolation:
     # nominal's zeros kept: structural, e.g. a thruster's missing force components)
     rel_tol: float = 0.2  # relative method: tolerance on |theta_hat_i - s theta*_i| / |s theta*_i|
     zero_floor: float = 0.1  # relative method: bound on zero nominals' estimates, x typical size
-    scales: str = "one"  # relative method: "one" common scale, or "per_block": one per block
-    # of parameters sharing rows of W (VehicleModel.scale_blocks: each has a free scale)
+    scales: str = "one"  # relative method: "one" common scale, "per_block": one per block
+    # of parameters sharing rows of W (VehicleModel.scale_blocks: each has a free scale),
+    # or "per_dof": one per group of equations the motion ties only weakly
+    # (VehicleModel.dof_blocks)
     gate: bool = False  # report only while the estimator is settled
     gate_window: float = 50.0  # s
     gate_rate_tol: float = 5e-4  # 1/s; max rate of the estimate's direction over the window

@@ -360,8 +360,8 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     positive("isolation.rel_tol", iso.rel_tol)
     positive("isolation.zero_floor", iso.zero_floor)
     one_of("isolation.scales", iso.scales, ISOLATION_SCALES)
-    if iso.scales == "per_block" and iso.method != "relative":
-        raise error("isolation.scales", f"per_block is for method: relative (the QS-FI "
+    if iso.scales != "one" and iso.method != "relative":
+        raise error("isolation.scales", f"{iso.scales} is for method: relative (the QS-FI "
                                         f"methods compare directions), got method "
                                         f"{iso.method!r}")
     positive("isolation.gate_window", iso.gate_window)

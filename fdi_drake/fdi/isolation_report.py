@@ -80,22 +80,27 @@ def tolerances(settings, index=None):
 
 
 def _per_block(settings):
-    """One scale per block: ``scales: per_block`` with the relative method (the QS-FI
-    methods compare directions: one scale)."""
-    return settings.method == "relative" and getattr(settings, "scales", "one") == "per_block"
+    """One scale per block: ``scales: per_block`` or ``per_dof`` with the relative method
+    (the QS-FI methods compare directions: one scale)."""
+    return settings.method == "relative" and getattr(settings, "scales", "one") != "one"
 
 
 def scale_blocks(settings, model):
-    """The `scale_blocks` argument of `isolation.isolate` for `model`: its blocks
-    (``VehicleModel.scale_blocks``) with ``scales: per_block``, else None (one scale)."""
-    return model.scale_blocks if _per_block(settings) else None
+    """The `scale_blocks` argument of `isolation.isolate` for `model`: with ``scales:
+    per_block`` its blocks of shared rows (``VehicleModel.scale_blocks``), with ``per_dof``
+    its weakly tied groups of equations (``VehicleModel.dof_blocks``), else None (one
+    scale)."""
+    if not _per_block(settings):
+        return None
+    return model.dof_blocks if settings.scales == "per_dof" else model.scale_blocks
 
 
 def _blocks(settings, blocks):
     if not _per_block(settings):
         return None
     if blocks is None:
-        raise ValueError("isolation.scales is per_block: pass the model's scale_blocks")
+        raise ValueError(f"isolation.scales is {settings.scales}: pass the model's blocks "
+                         f"(isolation_report.scale_blocks)")
     return blocks
 
 

@@ -101,6 +101,11 @@ class AsymmetricActuators(VehicleModel):
         """The base model's blocks, each reverse copy in its forward parameter's."""
         return self.with_reverse(self.base.scale_blocks).astype(int)
 
+    @property
+    def dof_blocks(self) -> np.ndarray:
+        """The base model's groups, each reverse copy in its forward parameter's."""
+        return self.with_reverse(self.base.dof_blocks).astype(int)
+
     def with_reverse(self, theta_base) -> np.ndarray:
         """The base model's parameters (along the last axis: one vector, or one per row)
         with the reverse copies equal to the forward ones (the base model's own,

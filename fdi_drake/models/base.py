@@ -189,6 +189,17 @@ class VehicleModel:
         m11 = m22) says so by overriding this."""
         return rows_blocks(self)
 
+    @property
+    def dof_blocks(self) -> np.ndarray:
+        """An integer label per parameter, as `scale_blocks`: groups of the equations (one
+        per degree of freedom, or several) that W theta = 0 ties only through terms the
+        vehicle's motion seldom excites (Coriolis products of velocities, off-diagonal
+        mass entries that are zero on the vehicle), so that the estimate pins each group's
+        scale well and the scale between groups poorly; what ``isolation.scales: per_dof``
+        fits one scale on. By default the exact blocks (`scale_blocks`): a model says
+        where its rows are tied weakly by overriding this."""
+        return self.scale_blocks
+
     def from_plant_parameters(self, theta) -> np.ndarray:
         """The plant's parameters (its model's; along the last axis) as this model writes
         them: the same array for a model that is its plant's (``models.asymmetric`` adds

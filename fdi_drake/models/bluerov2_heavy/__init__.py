@@ -101,6 +101,26 @@ class BlueROV2Heavy(VehicleModel):
         *((f"t{c}", tuple(f"a{r}{c}" for r in range(1, 7))) for c in range(1, 9)),
     )
 
+    @property
+    def dof_blocks(self) -> np.ndarray:
+        """Surge, sway, heave, roll with pitch, and yaw (labels 0-4): each parameter in the
+        equation it mainly enters (m_ij, dl_i, dq_i and a_ij in row i; W - B in heave, where
+        k_z = cos(roll) cos(pitch) carries it; c_x in pitch, c_y and c_z in roll, with roll
+        and pitch one group because c_z's moment, the largest restoring term, enters both
+        at the angles the vehicle reaches). What ties the groups' scales is C(v) v (velocity
+        products of 0.01-0.1) and the off-diagonal mass entries, zero on this vehicle: with
+        m11 held, the other groups' scales re-converged over 3000 s after a mass change in
+        docs/plant-mismatch.md's runs, while each group's own entries moved together."""
+        restoring = {"net_weight": 3, "moment_x": 5, "moment_y": 4, "moment_z": 4}
+
+        def row(name):  # m_ij, a_ij: i; dl_i, dq_i: i
+            if name in restoring:
+                return restoring[name]
+            return int(name[2] if name.startswith("d") else name[1])
+
+        group = {1: 0, 2: 1, 3: 2, 4: 3, 5: 3, 6: 4}
+        return np.array([group[row(name)] for name in self.parameter_names])
+
     # structure (numpy)
     def w_mass(self, a):
         return structure.w_mass(a)
