@@ -107,6 +107,24 @@ def test_rows_of_a_real_vehicle_keep_the_told_lags_relative_error():
     assert [r.scenario.actuator.time_constant for r in no] == [[], []]
 
 
+def test_rows_told_and_not_told_the_lag_share_their_plant_s_trial_logs():
+    base = _real_like(load_scenario(NOISY))
+    rows = sweep.sweep_rows(base, sweep.check_axes(base, [0.0, 0.3], [0.8], [], []), "both")
+    names = [r.name for r in rows]
+    first = sweep.plant_rows(rows)
+    shared = {names[i]: names[j] for i, j in enumerate(first)}
+    assert shared == {
+        "base, told the lag": "base, told the lag",
+        "base, not told the lag": "base, told the lag",
+        "plant lag 0 s": "plant lag 0 s",
+        "plant lag 0.3 s, told the lag": "plant lag 0.3 s, told the lag",
+        "plant lag 0.3 s, not told the lag": "plant lag 0.3 s, told the lag"}
+    # the rows a pair shares differ in what the FDI is told, nothing the plant does
+    for i, j in enumerate(first):
+        a, b = rows[i].scenario, rows[j].scenario
+        assert a.plant == b.plant and a.current == b.current and a.sensors == b.sensors
+
+
 def test_per_input_lags_keep_each_inputs_error():
     base = load_scenario(NOISY)
     base = dataclasses.replace(

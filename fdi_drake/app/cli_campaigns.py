@@ -190,10 +190,19 @@ def cmd_sweep(args):
               f"faults), runs of {scenario.duration:g} s, "
               + _where(args, workers),
               file=sys.stderr)
+    from .task_cache import TaskCache
+
+    # Finished runs kept in OUT until the outputs are written: a sweep run again with the
+    # same settings after an interruption runs only what is left.
+    cache = TaskCache(out / sweep.TASKS_FOLDER)
+    if cache.count() and not args.quiet:
+        print(f"fdi-drake: resuming: {cache.count()} finished task(s) kept in "
+              f"{cache.directory} (remove it to start afresh)", file=sys.stderr)
     start = time.perf_counter()
     results = sweep.run_sweep(rows, calibration_runs=k, seeds=seeds,
                               false_alarms_per_hour=rate, workers=workers,
-                              scheduler=args.scheduler, progress=not args.quiet)
+                              scheduler=args.scheduler, progress=not args.quiet,
+                              cache=cache)
     settings = {"scenario_file": str(args.scenario),
                 "axes": {a: list(v) for a, v in axes.items()}, "told_lag": told,
                 "calibration_seeds": k, "seeds": seeds, "false_alarms_per_hour": rate,
@@ -201,6 +210,7 @@ def cmd_sweep(args):
                 "methods": [sweep.own_method(scenario)],
                 "wall_time_s": round(time.perf_counter() - start, 1)}
     mismatch_sweep_report.write_sweep(results, out, settings, sweep.base_values(scenario))
+    cache.clear()
     if not args.quiet:
         diverged = sum(len(r["divergences"]["trial_runs"])
                        + len(r["divergences"]["evaluation_runs"]) for r in results)

@@ -260,7 +260,10 @@ def make_parser():
                                       "its own healthy trial logs, then Monte Carlo")
     sw.add_argument("scenario", help="scenario YAML file (the base row)")
     sw.add_argument("--out", required=True, help="output folder (rows.json, sweep.md, "
-                                                 "sweep.png)")
+                                                 "sweep.png; until they are written, "
+                                                 "OUT/.sweep-tasks keeps each finished "
+                                                 "run, and the same command run again "
+                                                 "resumes from them)")
     for option, axis, what in (("--lags", "lag", "plant thruster lags, s"),
                                ("--reverse-ratios", "reverse_ratio",
                                 "plant reverse thrust ratios"),

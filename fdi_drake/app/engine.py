@@ -97,18 +97,24 @@ def _local_client(workers):
 
 
 def run_tasks(function, tasks, *, workers=None, scheduler=None, description="",
-              progress=True, on_result=None):
+              progress=True, on_result=None, cache=None):
     """``[function(*task) for task in tasks]``, computed in parallel (see the module
     docstring for where), in the order of `tasks`.
 
     `function` must be a module-level function (Dask sends it by reference) and each task
     a tuple of picklable plain data. `on_result(index, result)` is called in this process
     as each task finishes (in completion order). An exception in a task is raised here
-    (the other tasks are cancelled).
+    (the other tasks are cancelled). `cache`: a ``task_cache.TaskCache``; a task stored in
+    it is not run again (its stored result counts as finished first), and each task that
+    finishes is stored as it finishes.
     """
     tasks = [tuple(task) for task in tasks]
     if not tasks:
         return []
+    if cache is not None:
+        return _run_cached(function, tasks, cache, on_result, dict(
+            workers=workers, scheduler=scheduler, description=description,
+            progress=progress))
     workers = _check_workers(workers)
     serial = scheduler is None and workers == 1
     # Connect (or start the cluster) before drawing the bar: a failure is then one line.
@@ -138,6 +144,29 @@ def run_tasks(function, tasks, *, workers=None, scheduler=None, description="",
             client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _run_cached(function, tasks, cache, on_result, engine):
+    keys = [cache.key(function, task) for task in tasks]
+    results, todo = [None] * len(tasks), []
+    for index, key in enumerate(keys):
+        found, result = cache.get(key)
+        if found:
+            results[index] = result
+            if on_result is not None:
+                on_result(index, result)
+        else:
+            todo.append(index)
+
+    def finished(position, result):
+        index = todo[position]
+        cache.put(keys[index], result)
+        results[index] = result
+        if on_result is not None:
+            on_result(index, result)
+
+    run_tasks(function, [tasks[i] for i in todo], on_result=finished, **engine)
+    return results
 
 
 def _run_on_dask(client, function, tasks, finished):

@@ -20,7 +20,10 @@ Each row then goes through what a user with that vehicle would do:
 
 1. K healthy trial runs (``fdi-drake run --seed S --without-faults``: the row without its
    faults, calibration seeds S = 1001..1000+K), their measured q, v and xi kept as the
-   exported log (``recorded_log.run_log``: what ``fdi-drake export`` writes). A trial run
+   exported log (``recorded_log.run_log``: what ``fdi-drake export`` writes). Rows that
+   differ only in what the FDI is told (told lag yes / no) are one vehicle and share its
+   logs, recorded with the first variant's FDI (which changes them only through the
+   integrator's steps). A trial run
    that stopped early (its estimator diverged) is recorded and its log left out: a real
    vehicle's log would not stop with it, and a shortened one is not what it logs;
 2. ``log_calibration.calibrate_from_logs`` on those logs (identified nominal), the
@@ -31,7 +34,10 @@ Each row then goes through what a user with that vehicle would do:
    scenario's estimator and isolation method.
 
 Each step is one batch of tasks on the campaign engine (``engine.run_tasks``) over all
-rows, under one progress bar counting every run and log replay.
+rows, under one progress bar counting every run and log replay. With a ``cache``
+(``task_cache.TaskCache``: ``fdi-drake sweep`` keeps one in ``OUT/.sweep-tasks`` until
+its outputs are written) every finished task is kept on disk, and a sweep run again with
+the same settings after an interruption runs only the tasks not yet finished.
 ``mismatch_sweep_report.write_sweep`` writes rows.json, sweep.md and sweep.png.
 
 The table, figure and rows.json are written by ``mismatch_sweep_report``.
@@ -56,6 +62,7 @@ DEFAULT_CALIBRATION_SEEDS = 4
 DEFAULT_SEEDS = 3
 DEFAULT_FALSE_ALARMS_PER_HOUR = 0.01
 OUTPUT_FILES = ("rows.json", "sweep.md", "sweep.png")
+TASKS_FOLDER = ".sweep-tasks"  # in OUT: the finished tasks of an unfinished sweep
 _LABELS = {"lag": "plant lag {:g} s", "reverse_ratio": "reverse ratio {:g}",
            "current_speed": "current {:g} m/s", "noise_level": "noise {:g} x"}
 _DIGITS = 12  # significant digits of a told lag: 0.1 x 1.2 is 0.12, not 0.12000000000000001
@@ -337,9 +344,16 @@ def _calibration_summary(result):
             "stopped_early": n.get("stopped_early"), "numbers": n}
 
 
+def plant_rows(rows) -> list[int]:
+    """Per row, the first row with its plant (the same axis and value: rows that differ
+    only in what the FDI is told), whose trial logs it shares."""
+    first = {}
+    return [first.setdefault((row.axis, row.value), i) for i, row in enumerate(rows)]
+
+
 def run_sweep(rows, *, calibration_runs=DEFAULT_CALIBRATION_SEEDS, seeds=DEFAULT_SEEDS,
               false_alarms_per_hour=DEFAULT_FALSE_ALARMS_PER_HOUR, methods=None,
-              workers=None, scheduler=None, progress=True) -> list[dict]:
+              workers=None, scheduler=None, progress=True, cache=None) -> list[dict]:
     """Every row through its trial runs, calibration and Monte Carlo (module docstring);
     per row a dict with ``settings``, ``trial_runs``, ``calibration``, ``scenario_yaml``
     (the calibrated row), ``metrics`` (``montecarlo.summarize``) and ``divergences``.
@@ -351,14 +365,17 @@ def run_sweep(rows, *, calibration_runs=DEFAULT_CALIBRATION_SEEDS, seeds=DEFAULT
     methods = tuple(methods or (own_method(rows[0].scenario),))
     trial_seeds = calibration_seeds(k)
     cases = [montecarlo.default_fault_cases(r.scenario, fault_free=True) for r in rows]
-    total = len(rows) * 3 * k + n * sum(len(c) for c in cases)
+    plant_of = plant_rows(rows)
+    plants = sorted(set(plant_of))
+    total = (len(plants) + 2 * len(rows)) * k + n * sum(len(c) for c in cases)
     bar = _Bar(total, progress)
-    engine = dict(workers=workers, scheduler=scheduler, progress=False)
+    engine = dict(workers=workers, scheduler=scheduler, progress=False, cache=cache)
     try:
         texts = [scenario_to_yaml(r.scenario) for r in rows]
-        trials = run_tasks(_trial_run, [(t, s) for t in texts for s in trial_seeds],
+        trials = run_tasks(_trial_run, [(texts[i], s) for i in plants for s in trial_seeds],
                            on_result=bar.step(1), **engine)
-        per_row = [trials[i * k:(i + 1) * k] for i in range(len(rows))]
+        logs_of = {i: trials[j * k:(j + 1) * k] for j, i in enumerate(plants)}
+        per_row = [logs_of[plant_of[i]] for i in range(len(rows))]
         calibrations = run_tasks(
             _row_calibration,
             [(t, [r["log"] for r in runs if r["error"] is None], false_alarms_per_hour)
@@ -419,6 +436,7 @@ __all__ = [
     "OUTPUT_FILES",
     "Row",
     "SweepError",
+    "TASKS_FOLDER",
     "TOLD_LAG_CHOICES",
     "base_values",
     "check_axes",
@@ -427,6 +445,7 @@ __all__ = [
     "check_told_lag",
     "merge_fragment",
     "own_method",
+    "plant_rows",
     "run_sweep",
     "sweep_rows",
     "told_lag_ratio",
