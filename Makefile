@@ -85,10 +85,11 @@ sweep: venv
 		--current-speeds 0 0.05 0.1 0.2 --methods relative+gate --out docs/noisy/current_speeds
 
 # The model-mismatch sweep of issue 16 (docs/plant-mismatch.md, "Sweep") around the real
-# 3-DOF vehicle: 25 rows of 4 healthy trial logs, calibrate --logs, 3 seeds with and
-# without the faults (about 40 min on 2 cores).
+# 3-DOF vehicle: 25 rows (13 plants) of 12 healthy trial logs, as the _real scenarios
+# are calibrated on, calibrate --logs, 3 seeds with and without the faults (about 2.5 h
+# on 2 cores; interrupted, the same target resumes from docs/real/paper_3dof/sweep/.sweep-tasks).
 mismatch-sweep-real-3dof: venv
-	$(FDI) sweep $(REAL_3DOF) --calibration-seeds 4 --seeds 3 --told-lag both --workers 2 \
+	$(FDI) sweep $(REAL_3DOF) --calibration-seeds 12 --seeds 3 --told-lag both --workers 2 \
 		--out docs/real/paper_3dof/sweep
 
 # NS-AID with a dead zone (robust adaptation), calibrated on its own.

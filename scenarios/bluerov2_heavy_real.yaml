@@ -163,7 +163,7 @@ detection:
 # study's choices, taken as they are), compared with the identified nominal above (its
 # zeros are structural: a thruster's missing force components, judged by zero_floors).
 # The gate's rate and per-parameter tolerances (1.5 x the largest deviation from the
-# nominal) from the healthy logs, or from the identified twin's runs with each thruster
+# nominal, at each group's scale) from the healthy logs, or from the identified twin's runs with each thruster
 # the faults leave alone at half thrust where those are larger, and the settle time from
 # the same twin runs (make twin-isolation-real-bluerov2:
 # docs/real/bluerov2/twin_isolation/calibration.yaml, pasted here).
@@ -178,32 +178,40 @@ isolation:
   latch_time: 1900.0
   rel_tol: 0.2
   zero_floor: 0.1
+  # One scale per group of equations (surge, sway, heave, roll with pitch, yaw:
+  # VehicleModel.dof_blocks), not one for all: W theta = 0 ties the groups' scales to the
+  # held m11 only through C(v) v and zero off-diagonal mass entries, so after the payload
+  # each group's entries move together but catch up with m11 over thousands of seconds,
+  # which one scale reads as faults of the thrusters. Chosen on seeds 21-25 (replays, not
+  # evaluation seeds), the tolerances then re-calibrated per group from the same healthy
+  # logs (docs/plant-mismatch.md).
+  scales: per_dof
   gate: true
   gate_window: 50.0
   gate_rate_tol: 0.00582
-  rel_tols: {m11: 0.0888, m22: 0.18, m33: 0.115, m44: 0.141, m55: 0.161, m66: 0.123, dl1: 0.618,
-        dl3: 0.412, dl5: 0.235, dq1: 0.725, dq2: 0.578, dq3: 0.678, dq4: 0.2, dq5: 0.401,
-        dq6: 0.213, net_weight: 0.701, moment_z: 0.0673, a11: 0.135, a12: 0.105, a13: 0.114,
-        a14: 0.123, a21: 0.118, a22: 0.141, a23: 0.157, a24: 0.125, a35: 0.155, a36: 0.136,
-        a37: 0.136, a38: 0.146, a41: 0.156, a42: 0.211, a43: 0.173, a44: 0.253, a45: 0.108,
-        a46: 0.106, a47: 0.0891, a48: 0.0837, a51: 0.187, a52: 0.249, a53: 0.275, a54: 0.34,
-        a55: 0.117, a56: 0.128, a57: 0.109, a58: 0.112, a61: 0.142, a62: 0.142, a63: 0.166,
-        a64: 0.15, a11_rev: 0.261, a12_rev: 0.163, a13_rev: 0.186, a14_rev: 0.18, a21_rev: 0.191,
-        a22_rev: 0.192, a23_rev: 0.213, a24_rev: 0.16, a35_rev: 0.174, a36_rev: 0.175,
-        a37_rev: 0.141, a38_rev: 0.178, a41_rev: 0.283, a42_rev: 0.276, a43_rev: 0.19,
-        a44_rev: 0.271, a45_rev: 0.113, a46_rev: 0.115, a47_rev: 0.118, a48_rev: 0.129,
-        a51_rev: 0.236, a52_rev: 0.361, a53_rev: 0.323, a54_rev: 0.251, a55_rev: 0.117,
-        a56_rev: 0.168, a57_rev: 0.157, a58_rev: 0.136, a61_rev: 0.0729, a62_rev: 0.0776,
-        a63_rev: 0.0652, a64_rev: 0.0749}
-  zero_floors: {m12: 6.07, m13: 6.04, m14: 0.973, m15: 1.4, m16: 1.46, m23: 7.28, m24: 1.15,
-        m25: 0.945, m26: 1.06, m34: 1.04, m35: 1.16, m36: 1.22, m45: 0.132, m46: 0.18,
-        m56: 0.197, dl2: 41.1, dl4: 0.558, dl6: 0.571, moment_x: 0.16, moment_y: 0.162,
-        a15: 0.263, a16: 0.259, a17: 0.257, a18: 0.199, a25: 0.271, a26: 0.349, a27: 0.282,
-        a28: 0.27, a31: 0.23, a32: 0.291, a33: 0.337, a34: 0.174, a65: 0.033, a66: 0.0364,
-        a67: 0.0405, a68: 0.0375, a15_rev: 0.274, a16_rev: 0.254, a17_rev: 0.263,
-        a18_rev: 0.253, a25_rev: 0.411, a26_rev: 0.393, a27_rev: 0.333, a28_rev: 0.41,
-        a31_rev: 0.205, a32_rev: 0.329, a33_rev: 0.254, a34_rev: 0.256, a65_rev: 0.0347,
-        a66_rev: 0.0411, a67_rev: 0.0437, a68_rev: 0.0253}
+  rel_tols: {m11: 0.127, m22: 0.198, m33: 0.121, m44: 0.147, m55: 0.15, m66: 0.114,
+    dl1: 0.63, dl3: 0.426, dl5: 0.243, dq1: 0.744, dq2: 0.611, dq3: 0.672, dq4: 0.184,
+    dq5: 0.398, dq6: 0.156, net_weight: 0.7, moment_z: 0.068, a11: 0.127, a12: 0.14,
+    a13: 0.144, a14: 0.138, a21: 0.129, a22: 0.143, a23: 0.157, a24: 0.137, a35: 0.15,
+    a36: 0.141, a37: 0.153, a38: 0.158, a41: 0.133, a42: 0.218, a43: 0.175, a44: 0.234,
+    a45: 0.111, a46: 0.11, a47: 0.109, a48: 0.0934, a51: 0.177, a52: 0.241, a53: 0.26,
+    a54: 0.335, a55: 0.102, a56: 0.121, a57: 0.0912, a58: 0.116, a61: 0.0588, a62: 0.076,
+    a63: 0.106, a64: 0.0866, a11_rev: 0.26, a12_rev: 0.161, a13_rev: 0.181, a14_rev: 0.167,
+    a21_rev: 0.163, a22_rev: 0.132, a23_rev: 0.194, a24_rev: 0.148, a35_rev: 0.188,
+    a36_rev: 0.182, a37_rev: 0.166, a38_rev: 0.223, a41_rev: 0.279, a42_rev: 0.254,
+    a43_rev: 0.185, a44_rev: 0.296, a45_rev: 0.116, a46_rev: 0.119, a47_rev: 0.129,
+    a48_rev: 0.137, a51_rev: 0.214, a52_rev: 0.361, a53_rev: 0.32, a54_rev: 0.242,
+    a55_rev: 0.128, a56_rev: 0.158, a57_rev: 0.144, a58_rev: 0.121, a61_rev: 0.0593,
+    a62_rev: 0.0751, a63_rev: 0.0706, a64_rev: 0.11}
+  zero_floors: {m12: 6.02, m13: 5.99, m14: 0.954, m15: 1.37, m16: 1.44, m23: 7.32,
+    m24: 1.15, m25: 0.936, m26: 1.08, m34: 1.05, m35: 1.17, m36: 1.19, m45: 0.131,
+    m46: 0.18, m56: 0.196, dl2: 40.0, dl4: 0.55, dl6: 0.582, moment_x: 0.159, moment_y: 0.161,
+    a15: 0.263, a16: 0.255, a17: 0.256, a18: 0.202, a25: 0.265, a26: 0.342, a27: 0.278,
+    a28: 0.275, a31: 0.229, a32: 0.296, a33: 0.337, a34: 0.172, a65: 0.0345, a66: 0.0372,
+    a67: 0.0401, a68: 0.0374, a15_rev: 0.271, a16_rev: 0.256, a17_rev: 0.262, a18_rev: 0.255,
+    a25_rev: 0.411, a26_rev: 0.396, a27_rev: 0.327, a28_rev: 0.409, a31_rev: 0.202,
+    a32_rev: 0.32, a33_rev: 0.256, a34_rev: 0.251, a65_rev: 0.0342, a66_rev: 0.0406,
+    a67_rev: 0.0432, a68_rev: 0.0263}
   average_window: 30.0
   persistence: 4
   after_detection: true   # QS-FI triggered by MB-FD (see the comment above)
