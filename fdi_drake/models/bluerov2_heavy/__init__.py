@@ -109,8 +109,9 @@ class BlueROV2Heavy(VehicleModel):
         and pitch one group because c_z's moment, the largest restoring term, enters both
         at the angles the vehicle reaches). What ties the groups' scales is C(v) v (velocity
         products of 0.01-0.1) and the off-diagonal mass entries, zero on this vehicle: with
-        m11 held, the other groups' scales re-converged over 3000 s after a mass change in
-        docs/plant-mismatch.md's runs, while each group's own entries moved together."""
+        m11 held, one common scale was still moving 3000 s after a mass change, which it
+        reads as faults of the groups that lag (docs/plant-mismatch.md: per group, the
+        real BlueROV2's wrong component reports fell from 40 % to 24 %)."""
         restoring = {"net_weight": 3, "moment_x": 5, "moment_y": 4, "moment_z": 4}
 
         def row(name):  # m_ij, a_ij: i; dl_i, dq_i: i
