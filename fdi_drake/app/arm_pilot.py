@@ -15,8 +15,9 @@ arming later cannot help: the choice is then ``calibrate --logs --arm-time auto`
 on the pilot (``fdi.arming.arm_time_from_logs``: the convergence no longer shows against
 the settled part's own level), and the note says to calibrate the thresholds. With
 ``detection.nominal: latched`` the velocity error alone decides (the nominal is then the
-estimate of the arm time itself, which the choice cannot yet know). The cost is one more run of the scenario's length, paid once per
-command (a campaign resolves it before its runs start).
+estimate of the arm time itself, which the choice cannot yet know). The cost is one more
+run of the scenario's length, paid once per command (a campaign resolves it before its
+runs start).
 """
 
 import dataclasses

@@ -46,8 +46,6 @@ class TaskCache:
         try:
             with open(self._path(key), "rb") as f:
                 return True, pickle.load(f)
-        except FileNotFoundError:
-            return False, None
         except (OSError, pickle.UnpicklingError, EOFError):
             return False, None
 

@@ -79,7 +79,7 @@ def tolerances(settings, index=None):
     return tuple(result)
 
 
-def _per_block(settings):
+def _fits_blocks(settings):
     """One scale per block: ``scales: per_block`` or ``per_dof`` with the relative method
     (the QS-FI methods compare directions: one scale)."""
     return settings.method == "relative" and getattr(settings, "scales", "one") != "one"
@@ -90,13 +90,13 @@ def scale_blocks(settings, model):
     per_block`` its blocks of shared rows (``VehicleModel.scale_blocks``), with ``per_dof``
     its weakly tied groups of equations (``VehicleModel.dof_blocks``), else None (one
     scale)."""
-    if not _per_block(settings):
+    if not _fits_blocks(settings):
         return None
     return model.dof_blocks if settings.scales == "per_dof" else model.scale_blocks
 
 
 def _blocks(settings, blocks):
-    if not _per_block(settings):
+    if not _fits_blocks(settings):
         return None
     if blocks is None:
         raise ValueError(f"isolation.scales is {settings.scales}: pass the model's blocks "
@@ -112,7 +112,8 @@ def evaluate(settings, t, theta_hat, theta_nominal, theta_window_ago, last_unset
     if it finds one before any detection (`detected` False) with ``after_detection``;
     undecided before the detector has armed (`armed` False) with ``from_arming``.
     `index`: the model's parameter index, for per-parameter tolerances (`tolerances`);
-    `blocks`: the model's scale blocks, read with ``scales: per_block`` (`scale_blocks`)."""
+    `blocks`: the model's blocks, read with ``scales: per_block`` or ``per_dof``
+    (`scale_blocks`)."""
     n = len(theta_hat)
     if not armed and getattr(settings, "from_arming", False):
         return isolation.undecided(n)
