@@ -178,6 +178,25 @@ def test_held_out_fragments_leave_the_held_out_run_out(monkeypatch):
     assert seen == [["fault-free", "T7"], ["fault-free", "T6"]]
 
 
+def test_held_out_runs_are_isolated_with_the_widened_fragment(monkeypatch):
+    # a held-out run's wrong reports come from a floor below the one the final fragment
+    # takes (the healthy logs'): widened, the check sees the floor that will be used
+    cases = {"fault-free": dataclasses.replace(STUDY, faults=[]), "T6": STUDY}
+    monkeypatch.setattr(ofc, "tolerance_fragment",
+                        lambda scenario, tables, t, labels, pooled: (
+                            {"settle_time": t, "zero_floors": {"a31": 0.1}}, None))
+    monkeypatch.setattr(ofc, "held_out_reports", lambda scenario, case, logs, fragment:
+                        HeldOut(0 if fragment["zero_floors"]["a31"] >= 0.25 else 3, 5, 1.0))
+    logs = {k: k for k in cases}
+    assert ofc.choose_settle_time(STUDY, cases, logs, None, (0.0, 100.0))[0] is None
+
+    def widen(fragment):
+        return {**fragment, "zero_floors": {"a31": max(0.25, fragment["zero_floors"]["a31"])}}
+    chosen, table = ofc.choose_settle_time(STUDY, cases, logs, None, (0.0, 100.0),
+                                           widen=widen)
+    assert chosen == 0.0 and table[0.0]["T6"].wrong == 0
+
+
 # --------------------------------------------------------------------------- cases
 
 

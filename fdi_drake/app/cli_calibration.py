@@ -304,9 +304,15 @@ def cmd_calibrate_isolation(args):
 
     pooled = not args.no_pooling
     logs = {label: r["logs"] for label, r in runs.items()}
+    widen = None
+    if args.twin:  # the vehicle's healthy logs may show more spread than its twin
+        from .identified_twin import no_tighter_than
+
+        def widen(fragment):
+            return no_tighter_than(fragment, logs_isolation)[0]
     try:
         chosen, held_out = choose_settle_time(base, cases, logs, tables, settle_times,
-                                              pooled, held_out_line)
+                                              pooled, held_out_line, widen)
         if chosen is None:
             raise ValueError(f"no settle time of {', '.join(f'{t:g}' for t in settle_times)}"
                              " s gives the held-out runs no wrong report")
@@ -315,8 +321,7 @@ def cmd_calibrate_isolation(args):
         print(f"fdi-drake: error: {e}; nothing written", file=sys.stderr)
         return EXIT_FAILED
     kept = None
-    if args.twin:  # the vehicle's healthy logs may show more spread than its twin
-        from .identified_twin import no_tighter_than
+    if args.twin:  # the held-out check above used the same widening
         fragment, kept = no_tighter_than(fragment, logs_isolation)
     iso.write_isolation_calibration(
         out, fragment, scenario_source=source, scenario=base, cases=cases,

@@ -236,14 +236,16 @@ def held_out_reports(scenario, case, logs, fragment) -> HeldOut:
 
 
 def choose_settle_time(scenario, cases, logs, tables, settle_times=DEFAULT_SETTLE_TIMES,
-                       pooled=True, progress=None):
+                       pooled=True, progress=None, widen=None):
     """(the smallest of `settle_times` with no wrong report in any held-out faulted run,
     each with at least one decided report (none is no evidence), or None when none
     passes; {settle time: {held-out label: HeldOut}} for every
     candidate). `cases`: {label: scenario of the run}; `logs`, `tables`: {label: its
     logs, its EvaluationTable}. Only runs with faults are held out, one at a time, the
     tolerances calibrated on all the others. `progress(settle_time, row)`: called per
-    candidate."""
+    candidate. `widen(fragment)`: the fragment each held-out run is isolated with (None:
+    as calibrated); given when the final fragment is widened the same way (the twin's
+    raised to the healthy logs' tolerances), so the check tests what will be used."""
     table, chosen = {}, None
     faulted = [label for label, case in cases.items() if case.faults]
     for settle_time in settle_times:
@@ -252,6 +254,8 @@ def choose_settle_time(scenario, cases, logs, tables, settle_times=DEFAULT_SETTL
             fragment, _ = tolerance_fragment(scenario, tables, settle_time,
                                              [label for label in cases if label != held],
                                              pooled)
+            if widen is not None:
+                fragment = widen(fragment)
             row[held] = held_out_reports(scenario, cases[held], logs[held], fragment)
         table[settle_time] = row
         if progress is not None:
