@@ -5,7 +5,7 @@
 # each tolerance at least the scenario's (its healthy logs'): 37 kept (m11, m22, m33, d1_11, d1_33, d2_11, d2_22, d3_11, d3_22, d3_33, net_weight, buoy_x, buoy_z, a23, a31, a33, a11_rev, a12_rev, a23_rev, a31_rev, a33_rev, m12, d1_12, d1_13, d1_23, d2_12, d2_13, d2_23, d3_12, d3_13, d3_23, a13, a21, a22, a13_rev, a21_rev, a22_rev)
 # paste into the scenario:
 isolation:
-  settle_time: 600.0
+  settle_time: 500.0
   rel_tols:
     m11: 0.0419
     m22: 0.0737
@@ -15,7 +15,7 @@ isolation:
     d1_33: 0.195
     d2_11: 0.0969
     d2_22: 0.0982
-    d2_33: 0.123
+    d2_33: 0.164
     d3_11: 0.109
     d3_22: 0.0993
     d3_33: 0.0987
