@@ -163,9 +163,9 @@ detection:
 # study's choices, taken as they are), compared with the identified nominal above (its
 # zeros are structural: a thruster's missing force components, judged by zero_floors).
 # The gate's rate and per-parameter tolerances (1.5 x the largest deviation from the
-# nominal, at each group's scale) from the healthy logs, or from the identified twin's runs with each thruster
-# the faults leave alone at half thrust where those are larger, and the settle time from
-# the same twin runs (make twin-isolation-real-bluerov2:
+# nominal, at each group's scale) from the healthy logs, or from the identified twin's
+# runs with the noisy study's cases (T6 with a payload, T7, T8) where those are larger,
+# and the settle time from the same twin runs (make twin-isolation-real-bluerov2:
 # docs/real/bluerov2/twin_isolation/calibration.yaml, pasted here).
 # after_detection: a fault set is reported only once the detector has raised an onset
 # (the noisy study's reason: dq3, poorly excited, wanders past its tolerance).
@@ -189,29 +189,30 @@ isolation:
   gate: true
   gate_window: 50.0
   gate_rate_tol: 0.00582
-  rel_tols: {m11: 0.127, m22: 0.198, m33: 0.121, m44: 0.147, m55: 0.15, m66: 0.114,
-    dl1: 0.63, dl3: 0.426, dl5: 0.243, dq1: 0.744, dq2: 0.611, dq3: 0.672, dq4: 0.184,
-    dq5: 0.398, dq6: 0.156, net_weight: 0.7, moment_z: 0.068, a11: 0.127, a12: 0.14,
-    a13: 0.144, a14: 0.138, a21: 0.129, a22: 0.143, a23: 0.157, a24: 0.137, a35: 0.15,
-    a36: 0.141, a37: 0.153, a38: 0.158, a41: 0.133, a42: 0.218, a43: 0.175, a44: 0.234,
-    a45: 0.111, a46: 0.11, a47: 0.109, a48: 0.0934, a51: 0.177, a52: 0.241, a53: 0.26,
-    a54: 0.335, a55: 0.102, a56: 0.121, a57: 0.0912, a58: 0.116, a61: 0.0588, a62: 0.076,
-    a63: 0.106, a64: 0.0866, a11_rev: 0.26, a12_rev: 0.161, a13_rev: 0.181, a14_rev: 0.167,
-    a21_rev: 0.163, a22_rev: 0.132, a23_rev: 0.194, a24_rev: 0.148, a35_rev: 0.188,
-    a36_rev: 0.182, a37_rev: 0.166, a38_rev: 0.223, a41_rev: 0.279, a42_rev: 0.254,
-    a43_rev: 0.185, a44_rev: 0.296, a45_rev: 0.116, a46_rev: 0.119, a47_rev: 0.129,
-    a48_rev: 0.137, a51_rev: 0.214, a52_rev: 0.361, a53_rev: 0.32, a54_rev: 0.242,
-    a55_rev: 0.128, a56_rev: 0.158, a57_rev: 0.144, a58_rev: 0.121, a61_rev: 0.0593,
-    a62_rev: 0.0751, a63_rev: 0.0706, a64_rev: 0.11}
+  settle_time: 200.0    # s; the gate stays shut this long after the detector's last onset
+  rel_tols: {m11: 0.127, m22: 0.201, m33: 0.191, m44: 0.147, m55: 0.162, m66: 0.197,
+      dl1: 0.63, dl3: 0.426, dl5: 0.243, dq1: 0.744, dq2: 0.611, dq3: 0.672, dq4: 0.191,
+      dq5: 0.564, dq6: 0.156, net_weight: 0.7, moment_z: 0.141, a11: 0.127, a12: 0.14,
+      a13: 0.144, a14: 0.211, a21: 0.129, a22: 0.143, a23: 0.157, a24: 0.137, a35: 0.162,
+      a36: 0.141, a37: 0.179, a38: 0.158, a41: 0.153, a42: 0.218, a43: 0.175, a44: 0.234,
+      a45: 0.111, a46: 0.119, a47: 0.118, a48: 0.104, a51: 0.177, a52: 0.241, a53: 0.26,
+      a54: 0.335, a55: 0.152, a56: 0.162, a57: 0.165, a58: 0.138, a61: 0.149, a62: 0.19,
+      a63: 0.164, a64: 0.173, a11_rev: 0.26, a12_rev: 0.161, a13_rev: 0.19, a14_rev: 0.167,
+      a21_rev: 0.163, a22_rev: 0.143, a23_rev: 0.194, a24_rev: 0.178, a35_rev: 0.188,
+      a36_rev: 0.182, a37_rev: 0.222, a38_rev: 0.223, a41_rev: 0.279, a42_rev: 0.254,
+      a43_rev: 0.196, a44_rev: 0.296, a45_rev: 0.137, a46_rev: 0.164, a47_rev: 0.139,
+      a48_rev: 0.137, a51_rev: 0.214, a52_rev: 0.361, a53_rev: 0.32, a54_rev: 0.26,
+      a55_rev: 0.167, a56_rev: 0.166, a57_rev: 0.15, a58_rev: 0.143, a61_rev: 0.14,
+      a62_rev: 0.103, a63_rev: 0.119, a64_rev: 0.24}
   zero_floors: {m12: 6.02, m13: 5.99, m14: 0.954, m15: 1.37, m16: 1.44, m23: 7.32,
-    m24: 1.15, m25: 0.936, m26: 1.08, m34: 1.05, m35: 1.17, m36: 1.19, m45: 0.131,
-    m46: 0.18, m56: 0.196, dl2: 40.0, dl4: 0.55, dl6: 0.582, moment_x: 0.159, moment_y: 0.161,
-    a15: 0.263, a16: 0.255, a17: 0.256, a18: 0.202, a25: 0.265, a26: 0.342, a27: 0.278,
-    a28: 0.275, a31: 0.229, a32: 0.296, a33: 0.337, a34: 0.172, a65: 0.0345, a66: 0.0372,
-    a67: 0.0401, a68: 0.0374, a15_rev: 0.271, a16_rev: 0.256, a17_rev: 0.262, a18_rev: 0.255,
-    a25_rev: 0.411, a26_rev: 0.396, a27_rev: 0.327, a28_rev: 0.409, a31_rev: 0.202,
-    a32_rev: 0.32, a33_rev: 0.256, a34_rev: 0.251, a65_rev: 0.0342, a66_rev: 0.0406,
-    a67_rev: 0.0432, a68_rev: 0.0263}
+      m24: 1.15, m25: 0.936, m26: 1.08, m34: 1.3, m35: 1.17, m36: 1.19, m45: 0.131,
+      m46: 0.18, m56: 0.196, dl2: 40.0, dl4: 0.699, dl6: 0.748, moment_x: 0.159,
+      moment_y: 0.161, a15: 0.263, a16: 0.255, a17: 0.263, a18: 0.279, a25: 0.265,
+      a26: 0.342, a27: 0.278, a28: 0.275, a31: 0.248, a32: 0.296, a33: 0.337, a34: 0.265,
+      a65: 0.0345, a66: 0.0465, a67: 0.0401, a68: 0.0374, a15_rev: 0.271, a16_rev: 0.289,
+      a17_rev: 0.276, a18_rev: 0.255, a25_rev: 0.411, a26_rev: 0.396, a27_rev: 0.327,
+      a28_rev: 0.409, a31_rev: 0.248, a32_rev: 0.32, a33_rev: 0.325, a34_rev: 0.251,
+      a65_rev: 0.0342, a66_rev: 0.0406, a67_rev: 0.0432, a68_rev: 0.0276}
   average_window: 30.0
   persistence: 4
   after_detection: true   # QS-FI triggered by MB-FD (see the comment above)
