@@ -2,13 +2,13 @@
 # runs: fault-free, t2 x0.5, t3 x0.5 (the scenario's own faults never run)
 # each tolerance is 1.5 x the largest deviation from the scaled nominal while unchanged, where the gate is open after arming; symmetric thrusters' entries pooled
 # settle_time: the smallest candidate with no wrong report in any held-out faulted run
-# each tolerance at least the scenario's (its healthy logs'): 32 kept (d1_11, d1_22, d2_11, d2_22, d3_11, d3_22, d3_33, net_weight, buoy_x, a11, a12, a31, a32, a11_rev, a12_rev, a23_rev, a32_rev, a33_rev, d1_12, d1_13, d1_23, d2_12, d2_13, d2_23, d3_12, d3_13, d3_23, a21, a22, a13_rev, a21_rev, a22_rev)
+# each tolerance at least the scenario's (its healthy logs'): 31 kept (d1_11, d1_22, d2_11, d2_22, d3_11, d3_22, d3_33, net_weight, buoy_x, a11, a12, a31, a32, a11_rev, a12_rev, a23_rev, a32_rev, a33_rev, d1_12, d1_23, d2_12, d2_13, d2_23, d3_12, d3_13, d3_23, a21, a22, a13_rev, a21_rev, a22_rev)
 # paste into the scenario:
 isolation:
-  settle_time: 200.0
+  settle_time: 0.0
   rel_tols:
     m11: 0.0936
-    m22: 0.14
+    m22: 0.144
     m33: 0.0936
     d1_11: 0.207
     d1_22: 0.239
@@ -24,7 +24,7 @@ isolation:
     buoy_z: 0.322
     a11: 0.186
     a12: 0.262
-    a23: 0.163
+    a23: 0.191
     a31: 0.283
     a32: 0.274
     a33: 0.294
@@ -35,9 +35,9 @@ isolation:
     a32_rev: 0.318
     a33_rev: 0.45
   zero_floors:
-    m12: 0.0476
+    m12: 0.0528
     d1_12: 0.184
-    d1_13: 0.225
+    d1_13: 0.236
     d1_23: 0.179
     d2_12: 0.184
     d2_13: 0.226
