@@ -201,6 +201,25 @@ def test_water_track_laws_equal_the_reference(model, trial):
         atol=1e-12)
 
 
+@pytest.mark.parametrize("trial", range(3))
+def test_compiled_observer_equals_the_composition_in_python(model, trial):
+    # the fused observer kernel against the Python composition of the base model's own
+    # accelerations (the wrapper without its compiled forms)
+    import copy
+    rng = np.random.default_rng(80 + trial)
+    theta, (q, v, xi) = random_theta(model, rng), random_state(model, rng)
+    v_r, v_obs = v + 0.2 * rng.normal(size=model.nv), v + 0.1 * rng.normal(size=model.nv)
+    python = copy.copy(model)
+    python._fused = None
+    np.testing.assert_allclose(model.observer_acceleration(theta, 1.7, q, v, xi, v_obs),
+                               python.observer_acceleration(theta, 1.7, q, v, xi, v_obs),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(
+        model.observer_acceleration_water(theta, 1.7, q, v, v_r, xi, v_obs),
+        python.observer_acceleration_water(theta, 1.7, q, v, v_r, xi, v_obs),
+        rtol=1e-12, atol=1e-12)
+
+
 @pytest.mark.parametrize("water", [False, True])
 def test_noise_compensated_laws_are_the_generic_compensation_of_the_composed_laws(model,
                                                                                   water):

@@ -247,9 +247,21 @@ class AsymmetricActuators(VehicleModel):
         return self._compensated(lambda x, s: base.nsaid_compensated_state_rates_water(
             gain_vector, q, v, v_r, x, s, noise_std), xi, state)
 
+    # The nominal observer (eq. 24 with theta held), in one compiled call: the detector
+    # runs it at every derivative evaluation, where numpy's arithmetic on the result
+    # cost about as much as the kernels.
+    def observer_acceleration(self, theta, alpha, q, v, xi, v_obs):
+        if self._fused is None:
+            return super().observer_acceleration(theta, alpha, q, v, xi, v_obs)
+        v = _f64(v)
+        return self._fused["observer"](_f64(theta), float(alpha), _f64(q), v, v, _f64(xi),
+                                       _f64(v_obs))
+
     def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs):
-        return (np.asarray(self.acceleration(theta, q, v, xi, v_relative=v_r))
-                - alpha * (np.asarray(v_obs, float) - np.asarray(v, float)))
+        if self._fused is None:
+            return super().observer_acceleration_water(theta, alpha, q, v, v_r, xi, v_obs)
+        return self._fused["observer"](_f64(theta), float(alpha), _f64(q), _f64(v), _f64(v_r),
+                                       _f64(xi), _f64(v_obs))
 
     def normalize_q(self, q):
         return self.base.normalize_q(q)
@@ -268,6 +280,8 @@ class AsymmetricActuators(VehicleModel):
         self.nsaid_state_rates_water(gains, q, v, v, xi, state)
         self.nsaid_compensated_state_rates(gains, q, v, xi, state, noise)
         self.nsaid_compensated_state_rates_water(gains, q, v, v, xi, state, noise)
+        self.observer_acceleration_water(np.asarray(self.theta_true, dtype=float), 1.0, q, v,
+                                         v, xi, v)
         return time.perf_counter() - start
 
 
@@ -305,8 +319,13 @@ def _combined_rates(r_f, r_r, r_0, a_start, a_stop):
     return out
 
 
+_FLOAT64 = np.dtype(np.float64)  # a singleton: `is` is the cheap test
+
+
 def _f64(x):
-    return np.asarray(x, dtype=np.float64)
+    """x as a float64 array; the systems' views (already one) pass through untouched,
+    cheaper than np.asarray's own check."""
+    return x if type(x) is np.ndarray and x.dtype is _FLOAT64 else np.asarray(x, dtype=np.float64)
 
 
 def _fused_kernels(kernels, a_start, a_stop, p, nv):
@@ -338,8 +357,12 @@ def _fused_kernels(kernels, a_start, a_stop, p, nv):
             raise EstimatorDiverged("NS-AID state is not finite")
         return fused_laws(gains, q, v, v_r, xi, state[:nv], state[nv:])
 
+    @numba.njit
+    def fused_observer(theta, alpha, q, v, v_r, xi, v_obs):
+        return fused_acceleration(theta, q, v, xi, v_r) - alpha * (v_obs - v)
+
     fused = {"acceleration": fused_acceleration, "laws": fused_laws,
-             "state_laws": fused_state_laws}
+             "state_laws": fused_state_laws, "observer": fused_observer}
     if kernels.compensated is not None:
         compensated = kernels.compensated
 

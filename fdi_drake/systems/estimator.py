@@ -82,8 +82,9 @@ class NsAidEstimator(LeafSystem):
             rates = np.array(robust_rates(rates, nv, *self._robust, v.tolist(),
                                           x[:nv].tolist(), x[nv:].tolist(),
                                           self._non_negative))
-        if self._held:
-            rates = hold(np.array(rates, dtype=float), self._nv, self._held)
+        if self._held:  # the laws return a new array each call: held in place
+            rates = hold(rates if type(rates) is np.ndarray else np.array(rates, dtype=float),
+                         self._nv, self._held)
         derivatives.SetFromVector(rates)
 
     def _water_rates(self, context, q, v, xi, x):

@@ -120,8 +120,9 @@ class Uuv3Dof(VehicleModel):
 
     def plant_rates(self, theta, q, v, xi, current=None):
         q, v = _array(q), _array(v)
-        v_relative = v if current is None else kernels.relative_velocity(q, v, _array(current))
-        return kernels.plant_rates(_array(theta), q, v, _array(xi), v_relative)
+        if current is None:
+            return kernels.plant_rates(_array(theta), q, v, _array(xi), v)
+        return kernels.plant_rates_in_current(_array(theta), q, v, _array(xi), _array(current))
 
     def observer_acceleration(self, theta, alpha, q, v, xi, v_obs):
         return kernels.observer_acceleration(_array(theta), float(alpha), _array(q), _array(v),

@@ -136,6 +136,13 @@ def plant_rates(theta, q, v, xi, v_relative):
 
 
 @njit(cache=True)
+def plant_rates_in_current(theta, q, v, xi, current):
+    """`plant_rates` with the drag on v relative to `current`, in one call (a returned
+    array costs about 1 us to box: the relative velocity stays inside)."""
+    return plant_rates(theta, q, v, xi, relative_velocity(q, v, current))
+
+
+@njit(cache=True)
 def _observer_acceleration_into(out, theta, alpha, q, v, xi, v_obs, v_relative):
     f1, f2, f3 = _generalized_force(theta, q, v, xi, v_relative)
     _solve_mass_into(out, theta, f1, f2, f3)
