@@ -118,3 +118,24 @@ def test_components_persist_while_a_parameter_at_its_tolerance_flickers():
     assert [p.status for p in reported_parts] == ["undecided"] * 3 + ["fault"] * 5
     assert component_names(reported_parts[-1], model.component_names) == [
         "mass", "drag", "t5"]
+
+
+def test_a_thruster_needs_its_least_parameters_to_be_named():
+    """isolation.thruster_min_parameters: one coefficient of a thruster out of tolerance
+    alone does not name it (a thruster's fault moves its column); the other parts are."""
+    from fdi_drake.fdi.components import least_parameters
+    member = membership(MODEL.component_list, MODEL.index)
+    count = len(MODEL.component_list)
+    least = least_parameters(MODEL.component_names, MODEL.xi_labels, 2)
+    assert list(least) == [1, 1, 1, 2, 2, 2]  # mass, drag, restoring; t1-t3
+    lone = component_result(fault(MODEL, ["d2_11", "a12"]), member, count, least)
+    assert component_names(lone, MODEL.component_names) == ["drag"] and lone.k == 1
+    # two of t1's coefficients name it, and a single drag parameter names the drag
+    both = component_result(fault(MODEL, ["d2_11", "a11", "a31"]), member, count, least)
+    assert component_names(both, MODEL.component_names) == ["drag", "t1"] and both.k == 2
+    # nothing left to name: undecided, not "no fault"
+    assert component_result(fault(MODEL, ["a12"]), member, count, least).status == "undecided"
+    # the default reading (one parameter names any part) is unchanged
+    assert component_names(component_result(fault(MODEL, ["d2_11", "a12"]), member, count),
+                           MODEL.component_names) == ["drag", "t2"]
+

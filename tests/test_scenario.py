@@ -213,6 +213,8 @@ ERROR_CASES = [
      ["gains.velocity_noise_std[1]", "must be >= 0"]),
     ("period_zero", "isolation: {period: 0}\n", ["isolation.period", "must be > 0"]),
     ("eps_negative", "isolation: {eps: -0.1}\n", ["isolation.eps", "must be > 0"]),
+    ("thruster_min_zero", "isolation: {thruster_min_parameters: 0}\n",
+     ["isolation.thruster_min_parameters", "must be > 0"]),
     ("k_max_negative", "isolation: {k_max: -1}\n", ["isolation.k_max", "must be >= 0"]),
     ("settle_time_negative", "isolation: {settle_time: -1}\n",
      ["isolation.settle_time", "must be >= 0"]),

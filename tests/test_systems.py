@@ -296,3 +296,26 @@ def test_isolator_with_persistence_equals_its_replay():
     assert [[MODEL.component_names[i] for i in c.faulty] for _, _, c in both] == [
         r["components"] for r in logged]
     assert [c.status for _, _, c in both] == [r["component_status"] for r in logged]
+
+
+def test_isolator_names_a_thruster_on_its_least_parameters_as_its_replay_does():
+    """isolation.thruster_min_parameters = 2: the in-run component report does not name a
+    thruster on one coefficient (a12 alone changed here) and equals its replay."""
+    from fdi_drake.app.run import simulate
+    from fdi_drake.app.summary import isolations
+    from fdi_drake.fdi.isolation_report import replay_with_components
+
+    scenario = Scenario(duration=900.0, faults=[Fault(time=400.0, scale={"a12": 0.3})],
+                        isolation=Isolation(method="relative", period=10.0,
+                                            thruster_min_parameters=2))
+    result = simulate(scenario)
+    logged = isolations(result.logs["isolation"], MODEL.parameter_names,
+                        result.logs["components"], MODEL.component_names)
+    both = replay_with_components(scenario.isolation, result.logs, MODEL)
+    assert [[MODEL.component_names[i] for i in c.faulty] for _, _, c in both] == [
+        r["components"] for r in logged]
+    assert [c.status for _, _, c in both] == [r["component_status"] for r in logged]
+    # a12 is named on its own at the parameter level, and then t2 is not
+    lone = [r for r in logged if r["time"] > 400.0 and r["faulty"] == ["a12"]]
+    assert len(lone) > 10
+    assert all(r["component_status"] == "undecided" for r in lone)

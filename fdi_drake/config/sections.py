@@ -348,6 +348,10 @@ class Isolation:
     zero_floors: dict[str, float] = field(default_factory=dict)
     average_window: float = 0.0  # s; > 0: isolate the mean estimate of the evaluations in it
     persistence: int = 1  # report a result once this many consecutive evaluations agree
+    # A thruster (a component named as one of the model's inputs) is named only when at
+    # least this many of its parameters are out of tolerance (fdi.components: a thruster's
+    # fault moves its whole column; 1: any one of them names it).
+    thruster_min_parameters: int = 1
     after_detection: bool = False  # a fault set only once the detector raised an onset
     # undecided until the detector has armed (the default of a model that gives no
     # default_arm_time: its estimate is converging until then)

@@ -391,6 +391,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
                                   f"tolerance goes in isolation.{other}")
     non_negative("isolation.average_window", iso.average_window)
     positive("isolation.persistence", iso.persistence)
+    positive("isolation.thruster_min_parameters", iso.thruster_min_parameters)
 
     one_of("integrator.scheme", s.integrator.scheme, _integration_schemes())
     positive("integrator.accuracy", s.integrator.accuracy)

@@ -18,6 +18,15 @@ named.
 
 Persistence (``isolation_report.persistent``) is applied to the component results on
 their own: a component set is reported once ``persistence`` evaluations in a row give it.
+
+A thruster can be asked for more evidence than one parameter
+(``isolation.thruster_min_parameters``, `least_parameters`). A thruster that loses a
+blade, fouls or is knocked askew changes its whole column of the actuator matrix (every
+force it makes, forward and reverse), so one of its coefficients out of tolerance while
+the others are not is no thruster fault: it is that coefficient's estimation error (on
+the BlueROV2 after a payload, one entry such as a12 crossing its tolerance for a few
+hundred seconds while NS-AID re-converges: docs/plant-mismatch.md). Such a thruster is
+not named; the other named components are, and a report left with none is undecided.
 """
 
 from __future__ import annotations
@@ -48,14 +57,25 @@ def membership(components, index) -> np.ndarray:
     return member
 
 
+def least_parameters(component_names, input_labels, thruster_min_parameters) -> np.ndarray:
+    """How many flagged parameters name each component (int array over the components):
+    `thruster_min_parameters` for a thruster (a component named as one of the model's
+    `input_labels`), 1 for any other (module docstring)."""
+    n = int(thruster_min_parameters)
+    return np.array([n if name in input_labels else 1 for name in component_names],
+                    dtype=np.int64)
+
+
 def component_result(result: IsolationResult, member: np.ndarray,
-                     count: int) -> IsolationResult:
+                     count: int, least: np.ndarray | None = None) -> IsolationResult:
     """`result` (over parameters) as a result over `count` components: undecided,
     unexplained and "no fault" as they are; a fault names the components of its
     flagged parameters (k = how many). A fault that flags no parameter (QS-FI: several
     k-sets pass and no parameter is in all of them) names no part either: undecided. A
     flagged parameter in no component makes the result unexplained: no component
-    accounts for it."""
+    accounts for it. With `least` (`least_parameters`), a component is named only when
+    at least that many of its parameters are flagged; a fault left naming none is
+    undecided."""
     if result.k is None:
         return undecided(count)
     if result.k == UNEXPLAINED:
@@ -68,8 +88,13 @@ def component_result(result: IsolationResult, member: np.ndarray,
     parts = member[faulty]
     if (parts < 0).any():
         return unexplained(count)
-    named = np.zeros(count, dtype=bool)
-    named[parts] = True
+    if least is None:
+        named = np.zeros(count, dtype=bool)
+        named[parts] = True
+    else:
+        named = np.bincount(parts, minlength=count) >= least
+        if not named.any():
+            return undecided(count)
     k = int(named.sum())
     return IsolationResult(np.where(named, k, 0), k)
 

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from . import isolation
-from .components import component_result, membership
+from .components import component_result, least_parameters, membership
 from .detection import alarm_on, ever_detected, is_armed, last_unsettled_time
 from .settling import is_settled
 
@@ -208,14 +208,24 @@ def replay(settings, logs, index=None, blocks=None):
     return persisted(settings, raw_results(settings, logs, index, blocks))
 
 
+def component_minimums(settings, model):
+    """The flagged parameters that name each of `model`'s components under `settings`
+    (``components.least_parameters``), or None when every component takes one."""
+    n = int(getattr(settings, "thruster_min_parameters", 1))
+    if n <= 1:
+        return None
+    return least_parameters(model.component_names, model.xi_labels, n)
+
+
 def replay_with_components(settings, logs, model):
     """`replay` for `model`, with each report also read as the model's components (the
     isolator's ``component_report``: each evaluation's own result mapped onto them, then
     persistence on those): [(t, result, component result)]."""
     member = membership(model.component_list, model.index)
     count = len(model.component_list)
+    least = component_minimums(settings, model)
     raw = raw_results(settings, logs, model.index, scale_blocks(settings, model))
-    parts = [(t, component_result(r, member, count)) for t, r in raw]
+    parts = [(t, component_result(r, member, count, least)) for t, r in raw]
     return [(t, r, c) for (t, r), (_, c) in zip(persisted(settings, raw),
                                               persisted(settings, parts))]
 
