@@ -190,6 +190,12 @@ isolation:
   gate_window: 50.0
   gate_rate_tol: 0.00582
   settle_time: 200.0    # s; the gate stays shut this long after the detector's last onset
+  # A thruster is named only when at least 2 of its 12 coefficients are out of
+  # tolerance: a thruster's fault moves its whole column of A, so one entry alone (a12
+  # or a31_rev for a few hundred seconds after the payload, while NS-AID re-converges) is
+  # that entry's estimation error. Not tuned: the least evidence a column can give;
+  # looked at on seeds 21-24 (not evaluation seeds; docs/plant-mismatch.md).
+  thruster_min_parameters: 2
   rel_tols: {m11: 0.127, m22: 0.201, m33: 0.191, m44: 0.147, m55: 0.162, m66: 0.197,
       dl1: 0.63, dl3: 0.426, dl5: 0.243, dq1: 0.744, dq2: 0.611, dq3: 0.672, dq4: 0.191,
       dq5: 0.564, dq6: 0.156, net_weight: 0.7, moment_z: 0.141, a11: 0.127, a12: 0.14,
