@@ -88,13 +88,9 @@ def component_result(result: IsolationResult, member: np.ndarray,
     parts = member[faulty]
     if (parts < 0).any():
         return unexplained(count)
-    if least is None:
-        named = np.zeros(count, dtype=bool)
-        named[parts] = True
-    else:
-        named = np.bincount(parts, minlength=count) >= least
-        if not named.any():
-            return undecided(count)
+    named = np.bincount(parts, minlength=count) >= (1 if least is None else least)
+    if not named.any():  # only with `least`: every flagged parameter has its part
+        return undecided(count)
     k = int(named.sum())
     return IsolationResult(np.where(named, k, 0), k)
 

@@ -210,11 +210,9 @@ def replay(settings, logs, index=None, blocks=None):
 
 def component_minimums(settings, model):
     """The flagged parameters that name each of `model`'s components under `settings`
-    (``components.least_parameters``), or None when every component takes one."""
-    n = int(getattr(settings, "thruster_min_parameters", 1))
-    if n <= 1:
-        return None
-    return least_parameters(model.component_names, model.xi_labels, n)
+    (``components.least_parameters``)."""
+    return least_parameters(model.component_names, model.xi_labels,
+                            getattr(settings, "thruster_min_parameters", 1))
 
 
 def replay_with_components(settings, logs, model):
