@@ -139,3 +139,23 @@ def test_a_thruster_needs_its_least_parameters_to_be_named():
     assert component_names(component_result(fault(MODEL, ["d2_11", "a12"]), member, count),
                            MODEL.component_names) == ["drag", "t2"]
 
+
+def test_any_component_can_be_given_its_own_least_parameters():
+    """isolation.component_min_parameters: a count by name overrides both defaults (1 for
+    a non-thruster, thruster_min_parameters for a thruster)."""
+    from fdi_drake.fdi.components import least_parameters
+    member = membership(MODEL.component_list, MODEL.index)
+    count = len(MODEL.component_list)
+    least = least_parameters(MODEL.component_names, MODEL.xi_labels, 2,
+                             {"drag": 2, "t3": 1})
+    assert list(least) == [1, 2, 1, 2, 2, 1]  # mass, drag, restoring; t1-t3
+    # one drag coefficient alone no longer names the drag; two do
+    assert component_names(component_result(fault(MODEL, ["d2_11", "m11"]), member, count,
+                                            least), MODEL.component_names) == ["mass"]
+    assert component_names(component_result(fault(MODEL, ["d2_11", "d1_22"]), member,
+                                            count, least),
+                           MODEL.component_names) == ["drag"]
+    # t3 named on one coefficient, t2 still needs two
+    assert component_names(component_result(fault(MODEL, ["a13", "a12"]), member, count,
+                                            least), MODEL.component_names) == ["t3"]
+

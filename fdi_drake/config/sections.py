@@ -352,6 +352,10 @@ class Isolation:
     # least this many of its parameters are out of tolerance (fdi.components: a thruster's
     # fault moves its whole column; 1: any one of them names it).
     thruster_min_parameters: int = 1
+    # Any component by name -> the least count of its flagged parameters that names it,
+    # overriding the above (e.g. drag: 2: a hull's drag does not change in one coefficient
+    # alone: fdi.components).
+    component_min_parameters: dict[str, int] = field(default_factory=dict)
     after_detection: bool = False  # a fault set only once the detector raised an onset
     # undecided until the detector has armed (the default of a model that gives no
     # default_arm_time: its estimate is converging until then)

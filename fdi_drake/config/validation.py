@@ -392,6 +392,12 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("isolation.average_window", iso.average_window)
     positive("isolation.persistence", iso.persistence)
     positive("isolation.thruster_min_parameters", iso.thruster_min_parameters)
+    for name, least in iso.component_min_parameters.items():
+        path = f"isolation.component_min_parameters.{name}"
+        if name not in model.component_names:
+            raise error(path, f"{name!r} is not a component of the model (its components: "
+                              f"{', '.join(model.component_names)})")
+        positive(path, least)
 
     one_of("integrator.scheme", s.integrator.scheme, _integration_schemes())
     positive("integrator.accuracy", s.integrator.accuracy)

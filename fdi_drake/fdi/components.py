@@ -27,6 +27,11 @@ the others are not is no thruster fault: it is that coefficient's estimation err
 the BlueROV2 after a payload, one entry such as a12 crossing its tolerance for a few
 hundred seconds while NS-AID re-converges: docs/plant-mismatch.md). Such a thruster is
 not named; the other named components are, and a report left with none is undecided.
+Any component can be given its own count (``isolation.component_min_parameters``): a
+hull's drag changes with its shape or what it carries, in more than one coefficient at
+once, while one drag coefficient alone out of tolerance is more often another part's
+fault taken up by it during re-convergence (on the BlueROV2 after a thruster fault, dq4
+for several hundred seconds while a45 re-converges: docs/plant-mismatch.md).
 """
 
 from __future__ import annotations
@@ -57,13 +62,15 @@ def membership(components, index) -> np.ndarray:
     return member
 
 
-def least_parameters(component_names, input_labels, thruster_min_parameters) -> np.ndarray:
+def least_parameters(component_names, input_labels, thruster_min_parameters,
+                     by_name=None) -> np.ndarray:
     """How many flagged parameters name each component (int array over the components):
     `thruster_min_parameters` for a thruster (a component named as one of the model's
-    `input_labels`), 1 for any other (module docstring)."""
-    n = int(thruster_min_parameters)
-    return np.array([n if name in input_labels else 1 for name in component_names],
-                    dtype=np.int64)
+    `input_labels`), 1 for any other, unless `by_name` (component name -> count) says
+    otherwise (module docstring)."""
+    n, by_name = int(thruster_min_parameters), dict(by_name or {})
+    return np.array([int(by_name.get(name, n if name in input_labels else 1))
+                     for name in component_names], dtype=np.int64)
 
 
 def component_result(result: IsolationResult, member: np.ndarray,

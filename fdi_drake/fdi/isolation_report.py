@@ -212,7 +212,8 @@ def component_minimums(settings, model):
     """The flagged parameters that name each of `model`'s components under `settings`
     (``components.least_parameters``)."""
     return least_parameters(model.component_names, model.xi_labels,
-                            getattr(settings, "thruster_min_parameters", 1))
+                            getattr(settings, "thruster_min_parameters", 1),
+                            getattr(settings, "component_min_parameters", None))
 
 
 def replay_with_components(settings, logs, model):
