@@ -34,9 +34,10 @@ def test_every_parameter_of_each_model_is_in_exactly_one_component(name):
     assert (member >= 0).all()
     sizes = np.bincount(member, minlength=len(model.component_list))
     assert sizes.sum() == model.num_parameters and (sizes > 0).all()
-    # a thruster's component is its column of A
-    assert dict(model.component_list)["t1"] == tuple(
-        f"a{r}1" for r in range(1, model.nv + 1))
+    # a thruster's component is its column of A (the models with thrusters)
+    if "t1" in model.component_names:
+        assert dict(model.component_list)["t1"] == tuple(
+            f"a{r}1" for r in range(1, model.nv + 1))
 
 
 def test_bluerov2_components_are_its_parts():

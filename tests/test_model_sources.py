@@ -106,7 +106,7 @@ def test_an_installed_package_model_runs_through_the_cli(tmp_path):
     listing = cli("models")
     assert listing.returncode == 0, listing.stderr
     lines = {line.split()[0]: line for line in listing.stdout.splitlines()}
-    assert list(lines) == ["uuv3dof", "bluerov2_heavy", "tiny_damper"]
+    assert list(lines) == ["uuv3dof", "bluerov2_heavy", "remus100", "tiny_damper"]
     assert "entry point of tiny-vehicles 0.1 (tiny_vehicles.damper:MASS_DAMPER)" in \
         lines["tiny_damper"]
     assert lines["tiny_damper"].endswith("nq 1  nv 1  nu 1  4 parameters")
@@ -141,7 +141,7 @@ def test_a_module_path_names_a_model_and_survives_the_yaml_round_trip(on_sys_pat
     again = load_scenario_text(text)
     assert again.model == "path_vehicles.damper:MASS_DAMPER" and again == scenario
     # A module path is used, not installed: the listing of names does not grow.
-    assert model_names() == ("uuv3dof", "bluerov2_heavy")
+    assert model_names() == ("uuv3dof", "bluerov2_heavy", "remus100")
 
 
 def test_local_campaign_workers_import_a_module_path_model(on_sys_path):
@@ -174,7 +174,7 @@ def test_entry_points_add_names_and_a_built_in_name_wins(on_sys_path, capsys):
                                            "uuv3dof": "ep_vehicles.damper:MASS_DAMPER"})
     from ep_vehicles.damper import MASS_DAMPER
 
-    assert model_names() == ("uuv3dof", "bluerov2_heavy", "ep_damper")
+    assert model_names() == ("uuv3dof", "bluerov2_heavy", "remus100", "ep_damper")
     assert get_model("ep_damper") is MASS_DAMPER
     # A committed `model: uuv3dof` means the built-in whatever is installed.
     assert get_model("uuv3dof") is UUV3DOF
@@ -187,8 +187,8 @@ def test_entry_points_add_names_and_a_built_in_name_wins(on_sys_path, capsys):
     assert main(["models"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert [line.split()[0] for line in lines] == [
-        "uuv3dof", "bluerov2_heavy", "ep_damper", "uuv3dof"]
-    assert lines[3].endswith("ignored: the built-in model of this name wins")
+        "uuv3dof", "bluerov2_heavy", "remus100", "ep_damper", "uuv3dof"]
+    assert lines[4].endswith("ignored: the built-in model of this name wins")
 
 
 def test_one_name_from_two_packages_is_an_error(on_sys_path):
@@ -220,7 +220,7 @@ def broken_modules(folder):
 
 @pytest.mark.parametrize("name, problem", [
     ("uuv3dfo", r"unknown model 'uuv3dfo' \(did you mean 'uuv3dof'\?\) \(choose from "
-                r"uuv3dof, bluerov2_heavy; or name one as package\.module:NAME\)"),
+                r"uuv3dof, bluerov2_heavy, remus100; or name one as package\.module:NAME\)"),
     ("nowhere_vehicles.rov:MODEL",
      r"^'nowhere_vehicles.rov:MODEL': cannot import nowhere_vehicles.rov: No module "
      r"named 'nowhere_vehicles' \(install its package, or put its folder on PYTHONPATH\)"),
@@ -257,7 +257,7 @@ def test_get_model_errors_name_the_choices_and_the_cli_exits_2(on_sys_path, tmp_
     broken_modules(on_sys_path)
     with pytest.raises(UnknownModel) as info:
         get_model("rov9")
-    assert info.value.choices == ("uuv3dof", "bluerov2_heavy")
+    assert info.value.choices == ("uuv3dof", "bluerov2_heavy", "remus100")
     assert isinstance(get_model("broken_vehicles.things:MASS_DAMPER"), VehicleModel)
     scenario = tmp_path / "s.yaml"
     scenario.write_text("model: broken_vehicles.things:TWO\n")

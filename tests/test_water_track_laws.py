@@ -9,7 +9,7 @@ from fdi_drake.fdi.nsaid import EstimatorDiverged
 from fdi_drake.models import get_model, reference_nsaid_rates
 from fdi_drake.models.base import VehicleModel
 
-MODELS = ("uuv3dof", "bluerov2_heavy")
+MODELS = ("uuv3dof", "bluerov2_heavy", "remus100")
 
 
 def random_theta(model, rng):
@@ -20,6 +20,8 @@ def random_theta(model, rng):
     m = b @ b.T / nv + np.diag(rng.uniform(0.5, 2.0, nv))
     if model.name == "uuv3dof":  # M = [[m11, m12, 0], [m12, m22, 0], [0, 0, m33]]
         theta[0:4] = m[0, 0], 0.3 * m[0, 1] / np.sqrt(m[0, 0] * m[1, 1]), m[1, 1], m[2, 2]
+    elif model.name == "remus100":  # the diagonal and two couplings m15, m24
+        theta[0:8] = [*rng.uniform(0.5, 2.0, 6), *(0.2 * rng.uniform(-1, 1, 2))]
     else:
         theta[model.block("M").slice] = [m[i, j] for i in range(nv) for j in range(i, nv)]
     assert np.linalg.eigvalsh(model.mass_matrix(theta)).min() > 0.1
@@ -47,9 +49,11 @@ def test_fast_and_composed_forms_equal_the_reference(name, trial):
     reference = reference_nsaid_rates(model, gains, q, v, xi, vhat, theta_hat, v_r=v_r)
     scale = np.abs(reference).max()
     compiled = model.nsaid_rates_water(gains, q, v, v_r, xi, vhat, theta_hat)
-    composed = VehicleModel.nsaid_rates_water(model, gains, q, v, v_r, xi, vhat, theta_hat)
     np.testing.assert_allclose(compiled, reference, rtol=0, atol=1e-12 * scale)
-    np.testing.assert_allclose(composed, reference, rtol=0, atol=1e-12 * scale)
+    # the base class's composition, for the models that keep its water-track columns
+    if type(model).coriolis_columns_water is VehicleModel.coriolis_columns_water:
+        composed = VehicleModel.nsaid_rates_water(model, gains, q, v, v_r, xi, vhat, theta_hat)
+        np.testing.assert_allclose(composed, reference, rtol=0, atol=1e-12 * scale)
     # ... and the drag on v_r makes a difference the test can see
     plain = reference_nsaid_rates(model, gains, q, v, xi, vhat, theta_hat)
     assert np.abs(plain - reference).max() > 1e-3 * scale

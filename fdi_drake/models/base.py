@@ -250,8 +250,19 @@ class VehicleModel:
     def regressor_water(self, vdot, v, v_r, q, xi) -> np.ndarray:
         """W_pa with the drag on the velocity relative to the water `v_r` (module
         docstring): W_pa theta_pa = 0 along the plant's motion in a current."""
-        w_m = self.w_mass(vdot) + self.coriolis_operator(v) @ self.w_mass(v)
-        return np.hstack([w_m, self.w_other(v_r, q, xi)])
+        w_m = self.w_mass(vdot) + self.coriolis_columns_water(v, v_r)
+        return np.hstack([w_m, self.w_other_water(v, v_r, q, xi)])
+
+    def coriolis_columns_water(self, v, v_r) -> np.ndarray:
+        """The mass block's columns of W_pa besides w_mass(vdot) with a measured `v_r`:
+        A(v) w_mass(v) (module docstring). A model whose whole equation is in v_r
+        (``models.remus100``) overrides this and `w_other_water`, and then its own
+        `nsaid_rates_water` (the composition below assumes these defaults)."""
+        return self.coriolis_operator(v) @ self.w_mass(v)
+
+    def w_other_water(self, v, v_r, q, xi) -> np.ndarray:
+        """w_other with a measured `v_r`: w_other(v_r, q, xi) (module docstring)."""
+        return self.w_other(v_r, q, xi)
 
     def mass_matrix(self, theta) -> np.ndarray:
         """M(theta) (nv, nv), from theta_M."""
@@ -474,7 +485,8 @@ class CompiledKernels:
 def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat, v_r=None):
     """The NS-AID laws from the model's structure (module docstring), in numpy; with
     `v_r` (a measured water-relative velocity) the drag on it: the observer's force at
-    (v, v_r) and w_other(v_r, q, xi)."""
+    (v, v_r), and the model's `coriolis_columns_water` and `w_other_water` (by default
+    A(v) w_mass(v) and w_other(v_r, q, xi))."""
     gain_vector = np.asarray(gain_vector, dtype=float)
     alpha = gain_vector[0]
     v, vhat = np.asarray(v, float), np.asarray(vhat, float)
@@ -482,12 +494,18 @@ def reference_nsaid_rates(model, gain_vector, q, v, xi, vhat, theta_hat, v_r=Non
     vhat_dot = np.asarray(
         model.observer_acceleration(theta_hat, alpha, q, v, xi, vhat) if v_r is None else
         model.observer_acceleration_water(theta_hat, alpha, q, v, v_r, xi, vhat))
+    water = v_r is not None
     v_r = v if v_r is None else np.asarray(v_r, float)
     m = model.blocks[0].slice
     theta_dot = np.empty(model.num_parameters)
-    theta_dot[m] = (model.w_mass(v).T @ (model.coriolis_operator(v).T @ dv)
-                    + model.w_mass(dv).T @ (vhat_dot + alpha * dv))
-    theta_dot[m.stop:] = model.w_other(v_r, q, xi).T @ dv
+    if water:
+        coriolis_dv = model.coriolis_columns_water(v, v_r).T @ dv
+        other = model.w_other_water(v, v_r, q, xi)
+    else:
+        coriolis_dv = model.w_mass(v).T @ (model.coriolis_operator(v).T @ dv)
+        other = model.w_other(v, q, xi)
+    theta_dot[m] = coriolis_dv + model.w_mass(dv).T @ (vhat_dot + alpha * dv)
+    theta_dot[m.stop:] = other.T @ dv
     for k, b in enumerate(model.blocks):
         theta_dot[b.slice] *= gain_vector[1 + k]
     if model.gain_weights is not None:

@@ -1,7 +1,7 @@
 """Where a scenario's ``model:`` name leads: a built-in model, a model of an installed
 package (a Python entry point), or a module path.
 
-- **built-in**: a name in `MODELS` (``uuv3dof``, ``bluerov2_heavy``);
+- **built-in**: a name in `MODELS` (``uuv3dof``, ``bluerov2_heavy``, ``remus100``);
 - **entry point**: a name an installed distribution declares in the group
   ``fdi_drake.models`` (pyproject.toml: ``[project.entry-points."fdi_drake.models"]``,
   ``my_rov = "my_package.rov:MODEL"``);
@@ -37,6 +37,7 @@ ENTRY_POINT_GROUP = "fdi_drake.models"
 MODELS = {
     "uuv3dof": "fdi_drake.models.uuv3dof:MODEL",
     "bluerov2_heavy": "fdi_drake.models.bluerov2_heavy:MODEL",
+    "remus100": "fdi_drake.models.remus100:MODEL",
 }
 DEFAULT_MODEL = "uuv3dof"
 
