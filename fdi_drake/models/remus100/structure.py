@@ -16,22 +16,13 @@ the vehicle never pitches near 90 deg.
 
 import numpy as np
 
+from ..rigid_body import skew, symmetric_mass_columns
 from . import parameters as P
-
-
-def skew(a):
-    """S(a): S(a) b = a x b."""
-    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
 
 
 def w_mass(a):
     """(6, 8): M a = w_mass(a) theta_M; column (i, j) is a_j e_i + a_i e_j (a_i e_i if i = j)."""
-    w = np.zeros((6, len(P.MASS_ENTRIES)))
-    for k, (i, j) in enumerate(P.MASS_ENTRIES):
-        w[i, k] += a[j]
-        if i != j:
-            w[j, k] += a[i]
-    return w
+    return symmetric_mass_columns(a, P.MASS_ENTRIES)
 
 
 def coriolis_operator(v):
