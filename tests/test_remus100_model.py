@@ -21,8 +21,39 @@ def random_state(rng):
 
 
 def random_theta(rng):
+    """Around the published values, M positive definite."""
     theta = MODEL.theta_true * rng.uniform(0.5, 1.5, P) + 0.05 * rng.normal(size=P)
+    theta[:8] = MODEL.theta_true[:8] * rng.uniform(0.7, 1.3, 8)
     return theta
+
+
+@pytest.mark.parametrize("trial", range(10))
+def test_compiled_laws_equal_the_reference(trial):
+    """kernels.laws against base.reference_nsaid_rates from the numpy structure, with and
+    without a water track, and the compiled noise compensation against the base class's
+    composition of the laws."""
+    from fdi_drake.models import VehicleModel
+    rng = np.random.default_rng(300 + trial)
+    theta_hat = random_theta(rng)
+    q, v, xi = random_state(rng)
+    v_r = MODEL.relative_velocity(q, v, rng.normal(0.0, 0.4, 3))
+    vhat = v + 0.1 * rng.normal(size=6)
+    gains = rng.uniform(0.1, 2.0, size=len(MODEL.gain_names))
+    for water in (None, v_r):
+        reference = reference_nsaid_rates(MODEL, gains, q, v, xi, vhat, theta_hat, v_r=water)
+        fast = (MODEL.nsaid_rates(gains, q, v, xi, vhat, theta_hat) if water is None else
+                MODEL.nsaid_rates_water(gains, q, v, v_r, xi, vhat, theta_hat))
+        np.testing.assert_allclose(fast, reference, rtol=1e-10,
+                                   atol=1e-10 * np.abs(reference).max())
+    state, sigma = np.concatenate([vhat, theta_hat]), np.array([0.01] * 3 + [0.002] * 3)
+    for fast, composed in (
+            (MODEL.nsaid_compensated_state_rates(gains, q, v, xi, state, sigma),
+             VehicleModel.nsaid_compensated_state_rates(MODEL, gains, q, v, xi, state, sigma)),
+            (MODEL.nsaid_compensated_state_rates_water(gains, q, v, v_r, xi, state, sigma),
+             VehicleModel.nsaid_compensated_state_rates_water(MODEL, gains, q, v, v_r, xi,
+                                                              state, sigma))):
+        np.testing.assert_allclose(fast, composed, rtol=1e-9, atol=1e-9 * np.abs(composed).max())
+    assert np.isnan(MODEL.acceleration(-theta_hat, q, v, xi)).all()  # M not definite
 
 
 def test_registered_and_sizes_consistent():

@@ -110,7 +110,7 @@ def _read_log(path, scenario, to_play=False):
     ``sensors.sampled`` plays it (``analyze`` checks it too, but only after Drake loads)."""
     from .recorded_log import LogError, check_sampled, read_log
     try:
-        log = read_log(path, scenario.vehicle())
+        log = read_log(path, scenario.vehicle(), scenario.log)
         if to_play and scenario.sensors.sampled:
             check_sampled(log, scenario.sensors.period)
         return log

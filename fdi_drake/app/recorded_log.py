@@ -15,6 +15,7 @@ another model), so the command can print it and exit 2 before writing anything.
 """
 
 import csv
+import gzip
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -123,14 +124,43 @@ def check_sampled(log: RecordedLog, period) -> RecordedLog:
     return log
 
 
+def open_text(path):
+    """A CSV file for reading as text, gzip-compressed (``.gz``) or not."""
+    path = Path(path)
+    if path.suffix.lower() == ".gz":
+        return gzip.open(path, "rt", newline="")
+    return open(path, newline="")
+
+
+def read_header(path) -> list[str]:
+    """The stripped names of a CSV file's first line; LogError if it cannot be read."""
+    try:
+        with open_text(path) as f:
+            return [h.strip() for h in next(csv.reader(f), [])]
+    except (OSError, UnicodeDecodeError, EOFError) as e:
+        raise LogError(f"{path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+
+
+def load_columns(path, header, columns) -> np.ndarray:
+    """The numbers of the CSV columns at indices `columns` ((n, len(columns)) floats),
+    or the one-line LogError of its first malformed line."""
+    try:  # numpy's C parser: a day-long log (10^6 rows) in bounded memory
+        with warnings.catch_warnings():  # no rows: _check says so, in one line
+            warnings.filterwarnings("ignore", "loadtxt: input contained no data")
+            data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=columns, ndmin=2,
+                              dtype=float)
+        widths_ok = True
+    except (ValueError, EOFError, OSError):
+        data, widths_ok = None, False
+    if not widths_ok or not _rows_have_width(path, len(header)):
+        _raise_first_bad_row(path, str(path), header, columns)
+    return data
+
+
 def read_csv(path, model) -> RecordedLog:
     path = Path(path)
     src = str(path)
-    try:
-        with open(path, newline="") as f:
-            header = [h.strip() for h in next(csv.reader(f), [])]
-    except (OSError, UnicodeDecodeError) as e:
-        raise LogError(f"{src}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+    header = read_header(path)
     if not header:
         raise LogError(f"{src}: empty file (expected a header: {', '.join(column_names(model))})")
     duplicates = sorted({h for h in header if header.count(h) > 1})
@@ -151,17 +181,7 @@ def read_csv(path, model) -> RecordedLog:
                        f"{', '.join(present)}: all of {', '.join(water)} or none)")
     if present:
         wanted = wanted + water
-    columns = [header.index(c) for c in wanted]
-    try:  # numpy's C parser: a day-long log (10^6 rows) in bounded memory
-        with warnings.catch_warnings():  # no rows: _check says so, in one line
-            warnings.filterwarnings("ignore", "loadtxt: input contained no data")
-            data = np.loadtxt(path, delimiter=",", skiprows=1, usecols=columns, ndmin=2,
-                              dtype=float)
-        widths_ok = True
-    except ValueError:
-        data, widths_ok = None, False
-    if not widths_ok or not _rows_have_width(path, len(header)):
-        _raise_first_bad_row(path, src, header, columns)
+    data = load_columns(path, header, [header.index(c) for c in wanted])
     nq, nv, nu = model.nq, model.nv, model.nu
     xi_end = 1 + nq + nv + nu
     return _check(RecordedLog(data[:, 0], data[:, 1:1 + nq], data[:, 1 + nq:1 + nq + nv],
@@ -172,16 +192,16 @@ def read_csv(path, model) -> RecordedLog:
 def _rows_have_width(path, width):
     """Every data line has `width` fields (np.loadtxt with usecols would not notice an
     extra one)."""
-    with open(path) as f:
-        next(f)
+    with open_text(path) as f:
+        next(f, None)
         return all(line.count(",") == width - 1 for line in f if line.strip())
 
 
 def _raise_first_bad_row(path, src, header, columns):
     """The precise one-line error for the first malformed data line (slow path)."""
-    with open(path, newline="") as f:
+    with open_text(path) as f:
         reader = csv.reader(f)
-        next(reader)
+        next(reader, None)
         for r, row in enumerate(reader):
             if not row:
                 continue
@@ -277,13 +297,20 @@ def run_log(logs, model, source="<run>") -> RecordedLog:
     return _check(RecordedLog(t, q, v, xi, source, v_water), model)
 
 
-def read_log(path, model) -> RecordedLog:
-    """A CSV or logs.npz log, checked against `model` (LogError otherwise)."""
+def read_log(path, model, columns=None) -> RecordedLog:
+    """A CSV (gzip or not) or logs.npz log, checked against `model` (LogError otherwise);
+    a CSV with its own column names read through `columns` (a scenario's ``log:``
+    section, ``app.log_columns``) when it maps them."""
     path = Path(path)
     if not path.is_file():
         raise LogError(f"{path}: no such file")
-    if path.suffix.lower() == ".npz":
+    suffixes = [x.lower() for x in path.suffixes[-2:]]
+    if suffixes[-1:] == [".npz"]:
         return read_npz(path, model)
-    if path.suffix.lower() in (".csv", ".txt"):
+    if suffixes[-1:] in ([".csv"], [".txt"]) or suffixes in ([".csv", ".gz"], [".txt", ".gz"]):
+        if columns is not None and columns.mapped:
+            from .log_columns import read_mapped_csv
+            return read_mapped_csv(path, model, columns)
         return read_csv(path, model)
-    raise LogError(f"{path}: unknown log format {path.suffix!r} (expected .csv or .npz)")
+    raise LogError(f"{path}: unknown log format {''.join(path.suffixes) or path.name!r} "
+                   "(expected .csv, .csv.gz or .npz)")

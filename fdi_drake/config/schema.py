@@ -16,7 +16,8 @@ from ..fdi.nsaid import NsAidGains
 from ..models import DEFAULT_MODEL, get_model
 from ..models.asymmetric import asymmetric
 from .sections import (ARM_TIME_AUTO, NOMINAL_SOURCES, Actuator, Current, Detection,
-                       Estimator, Fault, Gains, Inputs, Integrator, Isolation, Plant,
+                       Estimator, Fault, Gains, Inputs, Integrator, Isolation, LogColumns,
+                       Plant,
                        SensorChannels, Sensors, _gains_schema, _scale_parameters,
                        _summed_inputs_schema)
 
@@ -41,6 +42,7 @@ class Scenario:
     plant: Plant = field(default_factory=Plant)
     actuator: Actuator = field(default_factory=Actuator)
     estimator: Estimator = field(default_factory=Estimator)
+    log: LogColumns = field(default_factory=LogColumns)  # a vehicle's own log's columns
     log_period: float = 0.1  # s, sampling period of the logs
     seed: int = 0  # for reproducibility of any random parts
     name: str = ""  # optional label

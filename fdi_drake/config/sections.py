@@ -11,6 +11,7 @@ are ``fdi_drake.config.validation``.
 
 import dataclasses
 import functools
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -266,6 +267,38 @@ class Actuator:
     def time_constants(self, nu) -> np.ndarray | None:
         """time_constant per input, or None without a lag."""
         return _per_input(self.time_constant, nu) if any(self.time_constant) else None
+
+
+#: Units a log's column may be given in (`LogColumns.units`), and the factor to the
+#: model's: SI, angles in rad, propeller speed in rpm.
+LOG_UNITS = {"": 1.0, "s": 1.0, "ms": 1e-3, "m": 1.0, "m/s": 1.0, "rad": 1.0,
+             "deg": math.pi / 180.0, "rad/s": 1.0, "deg/s": math.pi / 180.0, "rpm": 1.0,
+             "rev/s": 60.0}
+
+
+@dataclass
+class LogColumns:
+    """A vehicle's own CSV log (gzip or not) read as the model's q, v, xi, for
+    ``fdi-drake analyze`` and ``calibrate --logs`` (docs/recorded-logs.md). Without
+    `time` the log has fdi-drake's own columns (t, q_*, v_*, xi_*, vw_*)."""
+
+    time: str = ""  # the time column (s, or as units says)
+    # the configuration: position (3 columns, NED, m) and ZYX Euler angles (roll, pitch,
+    # yaw), turned into the model's q by the model (``configuration_from_pose``); or q
+    # itself, one column per entry of the model's q
+    position: list[str] = field(default_factory=list)
+    euler: list[str] = field(default_factory=list)
+    q: list[str] = field(default_factory=list)
+    v: list[str] = field(default_factory=list)  # one per entry of the model's v (body frame)
+    # the velocity through the water (a DVL's water track), optional: one column per
+    # entry of v, or the linear part alone (3) of a 6-DOF model, its rates then v's
+    water_track: list[str] = field(default_factory=list)
+    xi: list[str] = field(default_factory=list)  # one per command, in the model's order
+    units: dict[str, str] = field(default_factory=dict)  # column -> one of LOG_UNITS
+
+    @property
+    def mapped(self) -> bool:
+        return bool(self.time)
 
 
 @dataclass

@@ -107,6 +107,37 @@ def _integration_schemes():
 # --------------------------------------------------------------------------- API
 
 
+def _check_log_columns(log, model, error):
+    """The `log:` section against the model's sizes (the file's columns are checked when
+    it is read: ``app.log_columns``)."""
+    from .sections import LOG_UNITS
+    if not log.mapped:
+        for name in ("position", "euler", "q", "v", "water_track", "xi", "units"):
+            if getattr(log, name):
+                raise error(f"log.{name}", "needs log.time: the log's time column")
+        return
+    if log.q and (log.position or log.euler):
+        raise error("log.q", "give log.q or log.position with log.euler, not both")
+    sizes = [("v", log.v, (model.nv,)), ("xi", log.xi, (model.nu,))]
+    if log.q:
+        sizes.append(("q", log.q, (model.nq,)))
+    else:
+        sizes += [("position", log.position, (3,)), ("euler", log.euler, (3,))]
+    if log.water_track:
+        sizes.append(("water_track", log.water_track,
+                      (model.nv, 3) if model.nv == 6 else (model.nv,)))
+    for name, columns, allowed in sizes:
+        if len(columns) not in allowed:
+            what = " or ".join(str(n) for n in allowed)
+            raise error(f"log.{name}", f"expected {what} column name(s) for model "
+                                       f"{model.name}, got {len(columns)}")
+    for column, unit in log.units.items():
+        if unit not in LOG_UNITS:
+            hint = suggest(unit, list(LOG_UNITS))
+            raise error(f"log.units.{column}", f"unknown unit {unit!r}{hint}; one of "
+                                               f"{', '.join(u for u in LOG_UNITS if u)}")
+
+
 def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     """Checks `scenario` (types, finiteness, names, ranges); returns it unchanged.
 
@@ -297,6 +328,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
         for i, x in enumerate(plant.unmodelled_drag):
             non_negative(f"plant.unmodelled_drag[{i}]", x)
     per_input("actuator.time_constant", s.actuator.time_constant, non_negative)
+    _check_log_columns(s.log, model, error)
 
     est = s.estimator
     one_of("estimator.method", est.method, ESTIMATOR_METHODS)

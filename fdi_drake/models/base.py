@@ -461,6 +461,12 @@ class VehicleModel:
         self.nsaid_rates_water(gains, q, v, v, xi, v, theta)
         return time.perf_counter() - start
 
+    def configuration_from_pose(self, position, euler) -> np.ndarray:
+        """q (n, nq) from positions (n, 3: NED, m) and ZYX Euler angles (n, 3: roll,
+        pitch, yaw, rad), as a vehicle's log writes them (``LogColumns``). A model that
+        cannot say gives None (the log then names its q columns)."""
+        return None
+
     def normalize_q(self, q) -> np.ndarray:
         """q with any unit-norm part (a quaternion) renormalised; identity by default."""
         return np.asarray(q, dtype=float)

@@ -190,6 +190,14 @@ class BlueROV2Heavy(VehicleModel):
             self._compiled = kernels.bound_kernels(self.gain_weights)
         return self._compiled
 
+    def configuration_from_pose(self, position, euler):
+        """The (w, x, y, z) quaternion of each row's ZYX Euler angles."""
+        half = 0.5 * np.asarray(euler, dtype=float)
+        (cr, cp, cy), (sr, sp, sy) = np.cos(half).T, np.sin(half).T
+        quaternion = np.column_stack([cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy,
+                                      cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy])
+        return np.column_stack([position, quaternion])
+
     def normalize_q(self, q):
         q = np.array(q, dtype=float)
         q[3:7] /= np.linalg.norm(q[3:7])

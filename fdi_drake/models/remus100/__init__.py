@@ -27,12 +27,25 @@ rpm), applied to the lagged commands.
 """
 
 import functools
+import math
 
 import numpy as np
 
-from ..base import ParameterBlock, VehicleModel, reference_nsaid_rates
+from ...fdi.nsaid import EstimatorDiverged
+from ..base import ParameterBlock, VehicleModel
+from . import kernels, structure
 from . import parameters as P
-from . import structure
+
+
+def _f64(a):
+    return np.asarray(a, dtype=np.float64)
+
+
+def _finite_state(state):
+    state = _f64(state)
+    if not math.isfinite(state.sum()):
+        raise EstimatorDiverged("NS-AID state is not finite")
+    return state
 
 
 class Remus100(VehicleModel):
@@ -58,7 +71,7 @@ class Remus100(VehicleModel):
     non_negative = tuple(range(6)) + (9, 10, 11, 12, 13, 14)  # M's diagonal, dl4.. cross_flow
     scale_indices = (0,)
     q0 = (0.0, 0.0, 10.0, 0.0, 0.0, 0.0)
-    v0 = (1.5, 0.0, 0.0, 0.0, 0.0, 0.0)
+    v0 = (0.0,) * 6  # at rest, as a log starts
     # Only what a sinusoid can be: fins swept about zero; the propeller's command is
     # clipped at 0, so it runs half the time (a simulated REMUS needs its own inputs).
     default_inputs = {"amplitude": [0.1, 0.05, 1500.0], "frequency": [0.2, 0.13, 0.01],
@@ -110,17 +123,11 @@ class Remus100(VehicleModel):
     def mass_matrix(self, theta):
         return structure.mass_matrix(theta)
 
+    # fast kernels (numba): both velocities, v_r = v in still water
     def acceleration(self, theta, q, v, xi, v_relative=None):
-        theta = np.asarray(theta, float)
-        m = P.SLICE_M
-        if v_relative is None:
-            coriolis, other = (self.coriolis_operator(v) @ self.w_mass(v),
-                               self.w_other(v, q, xi))
-        else:
-            coriolis = self.coriolis_columns_water(v, v_relative)
-            other = self.w_other_water(v, v_relative, q, xi)
-        force = -(coriolis @ theta[m] + other @ theta[m.stop:])
-        return np.linalg.solve(self.mass_matrix(theta), force)
+        v = _f64(v)
+        return kernels.acceleration(_f64(theta), _f64(q), v, _f64(xi),
+                                    v if v_relative is None else _f64(v_relative))
 
     def kinematics(self, q, v):
         q, v = np.asarray(q, float), np.asarray(v, float)
@@ -136,13 +143,30 @@ class Remus100(VehicleModel):
         return np.asarray(v, float) - np.concatenate([rotation.T @ np.asarray(current, float),
                                                       np.zeros(3)])
 
-    # The laws from the structure (``base.reference_nsaid_rates``); in still water as the
-    # water track's with v_r = v, so that the two agree to the last bit there.
+    # The laws: in still water as with a water track v_r = v (bit for bit the same).
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
-        return reference_nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat, v_r=v)
+        v = _f64(v)
+        return kernels.laws(_f64(gain_vector), self.gain_weights, _f64(q), v, v, _f64(xi),
+                            _f64(vhat), _f64(theta_hat))
 
     def nsaid_rates_water(self, gain_vector, q, v, v_r, xi, vhat, theta_hat):
-        return reference_nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat, v_r=v_r)
+        return kernels.laws(_f64(gain_vector), self.gain_weights, _f64(q), _f64(v), _f64(v_r),
+                            _f64(xi), _f64(vhat), _f64(theta_hat))
+
+    def nsaid_compensated_state_rates(self, gain_vector, q, v, xi, state, noise_std):
+        state, v = _finite_state(state), _f64(v)
+        return kernels.compensated_laws(_f64(gain_vector), self.gain_weights, _f64(q), v, v,
+                                        _f64(xi), state[:6], state[6:], _f64(noise_std), False)
+
+    def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
+                                            noise_std):
+        state = _finite_state(state)
+        return kernels.compensated_laws(_f64(gain_vector), self.gain_weights, _f64(q), _f64(v),
+                                        _f64(v_r), _f64(xi), state[:6], state[6:],
+                                        _f64(noise_std), True)
+
+    def configuration_from_pose(self, position, euler):
+        return np.column_stack([position, euler])  # q is the pose itself
 
 
 def envelope_samples(count=400, seed=0):

@@ -163,6 +163,11 @@ class Uuv3Dof(VehicleModel):
         """d vdot / d v (3 x 3), analytic (``fdi_drake.fdi.ekf``'s derivation)."""
         return dynamics.acceleration_jacobian_v(theta, q, v, xi)
 
+    def configuration_from_pose(self, position, euler):
+        """(x, z, pitch): the vertical plane's part of the pose."""
+        position, euler = np.asarray(position, float), np.asarray(euler, float)
+        return np.column_stack([position[:, 0], position[:, 2], euler[:, 1]])
+
 
 MODEL = Uuv3Dof()
 
