@@ -196,6 +196,12 @@ isolation:
   # that entry's estimation error. Not tuned: the least evidence a column can give;
   # looked at on seeds 21-24 (not evaluation seeds; docs/plant-mismatch.md).
   thruster_min_parameters: 2
+  # The same for the hull's drag (12 coefficients): a payload or a changed shape moves
+  # several at once, while one alone (dq4 for about 800 s after T5, while a45
+  # re-converges on little |p|p excitation) is another part's fault taken up by it. On
+  # seeds 21-24: wrong reports after T5 30 of 588 -> 0 of 623, the payload's last
+  # report still exact on 4 of 4; 3 loses the payload's drag (docs/plant-mismatch.md).
+  component_min_parameters: {drag: 2}
   rel_tols: {m11: 0.127, m22: 0.201, m33: 0.191, m44: 0.147, m55: 0.162, m66: 0.197,
       dl1: 0.63, dl3: 0.426, dl5: 0.243, dq1: 0.744, dq2: 0.611, dq3: 0.672, dq4: 0.191,
       dq5: 0.564, dq6: 0.156, net_weight: 0.7, moment_z: 0.141, a11: 0.127, a12: 0.14,
