@@ -2,6 +2,7 @@
 
 import gzip
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -129,3 +130,42 @@ def test_without_a_section_the_own_format_is_read_as_before(tmp_path):
     write_log(tmp_path / "log.csv", vehicle_rows(), compress=False)
     with pytest.raises(LogError, match="missing column"):
         read_log(tmp_path / "log.csv", scenario.vehicle(), scenario.log)
+
+
+SHARED_LOG = Path(__file__).resolve().parents[2] / "shared/logs/remus100/healthy_1.csv.gz"
+SHARED_HEADER = ["t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r",
+                 "ur", "vr", "wr", "rudder", "stern", "rpm"]
+
+
+def test_the_remus100_scenario_reads_its_logs_format(tmp_path):
+    """scenarios/remus100.yaml's log: section against the shared logs' header."""
+    from fdi_drake.config.scenario_yaml import load_scenario
+    scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios/remus100.yaml")
+    rows = np.zeros((3, len(SHARED_HEADER)))
+    rows[:, 0] = [0.0, 0.1, 0.2]
+    rows[:, SHARED_HEADER.index("ur")] = 1.5
+    rows[:, SHARED_HEADER.index("rpm")] = 1000.0
+    write_log(tmp_path / "log.csv.gz", rows, SHARED_HEADER)
+    log = read_log(tmp_path / "log.csv.gz", scenario.vehicle(), scenario.log)
+    assert log.v_water[0, 0] == 1.5 and log.xi[0, 2] == 1000.0 and log.q.shape == (3, 6)
+
+
+@pytest.mark.skipif(not SHARED_LOG.is_file(), reason="the shared REMUS 100 logs are absent")
+def test_analyze_of_a_remus100_log_keeps_what_it_pins(tmp_path):
+    """The first 300 s of a healthy shared log through scenarios/remus100.yaml: the
+    propeller's and the stern planes' pitch coefficients, which the logs determine
+    (docs/models.md), stay within 2 % of the published values."""
+    from fdi_drake.app.analyze import analyze
+    from fdi_drake.config.scenario_yaml import load_scenario
+    scenario = load_scenario(Path(__file__).resolve().parents[1] / "scenarios/remus100.yaml")
+    with gzip.open(SHARED_LOG, "rt") as f:
+        lines = [next(f) for _ in range(3002)]
+    with gzip.open(tmp_path / "head.csv.gz", "wt") as f:
+        f.writelines(lines)
+    log = read_log(tmp_path / "head.csv.gz", scenario.vehicle(), scenario.log)
+    result = analyze(scenario, log)
+    theta = np.asarray(result.summary["final_estimate"])
+    model = scenario.vehicle()
+    for name in ("prop_x1", "prop_x2", "stern_m", "hull_drag"):
+        i = model.index[name]
+        assert abs(theta[i] / model.theta_true[i] - 1.0) < 0.02, name

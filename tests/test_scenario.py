@@ -119,7 +119,7 @@ def test_yaml_anchors_and_private_keys():
     assert scenario.faults[1] == Fault(time=100.0, scale={"a11": 0.5}, ramp=20.0)
 
 
-@pytest.mark.parametrize("name", ["paper_3dof.yaml", "no_fault.yaml", None])
+@pytest.mark.parametrize("name", ["paper_3dof.yaml", "no_fault.yaml", "remus100.yaml", None])
 def test_round_trip(tmp_path, name):
     if name is None:
         scenario = Scenario(
