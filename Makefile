@@ -19,7 +19,7 @@ STAMP := $(VENV)/.installed
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
 	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
-	mismatch-sweep-real-3dof baselines-real-3dof
+	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100
 
 venv: $(STAMP)
 
@@ -342,3 +342,15 @@ twin-isolation-real-bluerov2: venv
 montecarlo-real-bluerov2: venv
 	$(FDI) montecarlo $(REAL_ROV) --seeds $(REAL_MC_SEEDS) --estimators nsaid --fault-free \
 		--methods relative+gate --workers 2 --out docs/real/bluerov2/montecarlo
+
+# The REMUS 100 from the shared logs (issue 17): thresholds, scales, tolerances and the
+# healthy nominal from its three healthy logs (the fragment is pasted into the scenario)
+REMUS := scenarios/remus100.yaml
+REMUS_LOGS := ../shared/logs/remus100
+
+calibrate-remus100: venv
+	mkdir -p results/remus100
+	$(PY) tools/without_tolerances.py $(REMUS) > results/remus100/untuned.yaml
+	$(FDI) calibrate results/remus100/untuned.yaml --workers 2 --arm-time auto \
+		--logs $(foreach n,1 2 3,$(REMUS_LOGS)/healthy_$(n).csv.gz) \
+		--out docs/remus100/calibration
