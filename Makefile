@@ -19,7 +19,7 @@ STAMP := $(VENV)/.installed
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
 	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
-	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100
+	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100 leave-one-out-remus100
 
 venv: $(STAMP)
 
@@ -354,3 +354,30 @@ calibrate-remus100: venv
 	$(FDI) calibrate results/remus100/untuned.yaml --workers 2 --arm-time auto \
 		--logs $(foreach n,1 2 3,$(REMUS_LOGS)/healthy_$(n).csv.gz) \
 		--out docs/remus100/calibration
+
+REMUS_FAULT_LOGS := stern_0.5_at_3600 flood_5N_at_3600
+
+# $(1): the healthy log held out; $(2) $(3): the two calibrated on
+define remus_leave_out
+	mkdir -p results/remus100/leave_out_$(1)
+	$(FDI) calibrate results/remus100/untuned.yaml --workers 2 --arm-time auto --quiet \
+		--logs $(REMUS_LOGS)/healthy_$(2).csv.gz $(REMUS_LOGS)/healthy_$(3).csv.gz \
+		--out results/remus100/leave_out_$(1)/calibration
+	$(FDI) merge $(REMUS) results/remus100/leave_out_$(1)/calibration/calibration.yaml \
+		--out results/remus100/leave_out_$(1)/scenario.yaml
+	$(foreach log,healthy_$(1) $(REMUS_FAULT_LOGS),$(FDI) analyze $(REMUS_LOGS)/$(log).csv.gz \
+		--scenario results/remus100/leave_out_$(1)/scenario.yaml --quiet \
+		--out results/remus100/leave_out_$(1)/$(log) &&) true
+endef
+
+# Calibrated on two healthy logs, the third and the fault logs analysed (all three ways
+# round); the table in results/remus100/leave_one_out.md
+leave-one-out-remus100: venv
+	mkdir -p results/remus100
+	$(PY) tools/without_tolerances.py $(REMUS) > results/remus100/untuned.yaml
+	$(call remus_leave_out,1,2,3)
+	$(call remus_leave_out,2,1,3)
+	$(call remus_leave_out,3,1,2)
+	$(PY) tools/summarize_analyses.py --fault-time 3600 \
+		$(foreach n,1 2 3,$(foreach log,healthy_$(n) $(REMUS_FAULT_LOGS),results/remus100/leave_out_$(n)/$(log))) \
+		> results/remus100/leave_one_out.md
