@@ -44,6 +44,9 @@ and an instance of it that a scenario's ``model:`` names (``fdi_drake.models.reg
 in the user's own package, declared as an entry point in the group ``fdi_drake.models``
 or named by its module path ``package.module:NAME``; a built-in one is a folder under
 ``fdi_drake/models/`` listed in ``fdi_drake.models.MODELS``.
+
+Size: the interface is one class, every method a model may override beside its default,
+read as a whole by whoever writes a model; the reference laws share its structure.
 """
 
 import functools
