@@ -4,7 +4,7 @@
 # FDI's model of its actuators and sensors; the nominal, thresholds and tolerances are
 # calibrate --logs's on the three healthy logs (make calibrate-remus100, the fragment
 # docs/remus100/calibration/calibration.yaml pasted below; docs/models.md, "The REMUS 100
-# against its logs"). Not yet checked: leave-one-out.
+# against its logs", also for the leave-one-out: make leave-one-out-remus100).
 name: remus100
 model: remus100
 log_period: 0.5         # s: the detector's sampling and the logs
