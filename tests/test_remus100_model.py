@@ -138,16 +138,18 @@ def test_acceleration_is_in_the_nullspace_of_the_regressor(trial):
 
 def test_no_munk_moment_but_the_roll_row_keeps_v_cross_mv():
     """Pure surge with heave: the Kirchhoff form would put (m11 - m33) u w in pitch; the
-    published model has none. Sway with heave keeps (m22 - m33) v w in roll, here 0."""
+    published model has none. Sway with heave keeps (m33 - m22) v w in roll."""
     theta = MODEL.theta_true
     w = MODEL.regressor(np.zeros(6), np.array([1.5, 0, 0.2, 0, 0, 0]), np.zeros(6),
                         np.zeros(3))
     mass_part = w[:, parameters.SLICE_M] @ theta[parameters.SLICE_M]
     np.testing.assert_allclose(mass_part, 0.0, atol=1e-12)
-    a = structure.coriolis_operator(np.array([0.0, 0.3, 0.2, 0, 0, 0]))
-    m = MODEL.mass_matrix(theta)
+    # roll keeps v x (M v): (m33 - m22) v w, here with m22 != m33
     v = np.array([0.0, 0.3, 0.2, 0, 0, 0])
-    np.testing.assert_allclose((a @ m @ v)[3], 0.3 * 0.2 * (60.47 - 60.47) + 0.0, atol=1e-12)
+    theta = theta.copy()
+    theta[MODEL.index["m22"]] = 50.0
+    force = structure.coriolis_operator(v) @ MODEL.mass_matrix(theta) @ v
+    np.testing.assert_allclose(force, [0, 0, 0, 0.3 * 0.2 * (60.47 - 50.0), 0, 0], atol=1e-12)
 
 
 def test_kinematics_by_hand():

@@ -12,6 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..compiled_linalg import matvec
 from .parameters import THRUST_COEFFICIENTS as _THRUST
 
 # theta offsets (parameters.SLICE_*). numba freezes these globals at compile time, and its
@@ -65,15 +66,6 @@ def down_in_body(q):
     """k = R^T e_z, the world's down direction in the body frame."""
     w, x, y, z = unit_quaternion(q)
     return np.array([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)])
-
-
-@njit(cache=True)
-def matvec(a, x):
-    out = np.zeros(a.shape[0])
-    for i in range(a.shape[0]):
-        for j in range(x.shape[0]):
-            out[i] += a[i, j] * x[j]
-    return out
 
 
 @njit(cache=True)

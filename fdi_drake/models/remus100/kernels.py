@@ -12,6 +12,7 @@ import math
 import numba
 import numpy as np
 
+from ..compiled_linalg import matvec, tmatvec
 from . import parameters as P
 
 _N_MASS = len(P.MASS_ENTRIES)
@@ -115,26 +116,6 @@ def _solve_mass(theta, b):
 
 
 @numba.njit(cache=True)
-def _matvec(a, x):
-    """a @ x without BLAS (numba's @ needs scipy)."""
-    out = np.zeros(a.shape[0])
-    for i in range(a.shape[0]):
-        for j in range(a.shape[1]):
-            out[i] += a[i, j] * x[j]
-    return out
-
-
-@numba.njit(cache=True)
-def _tmatvec(a, x):
-    """a.T @ x without BLAS."""
-    out = np.zeros(a.shape[1])
-    for i in range(a.shape[0]):
-        for j in range(a.shape[1]):
-            out[j] += a[i, j] * x[i]
-    return out
-
-
-@numba.njit(cache=True)
 def _ground_speed(v):
     return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
 
@@ -146,7 +127,7 @@ def acceleration(theta, q, v, xi, v_r):
     wo = np.empty((6, _NP - _D))
     _mass_columns(v, v_r, wm)
     _w_other(v_r, q, xi, _ground_speed(v), wo)
-    force = -(_matvec(wm, theta[:_D]) + _matvec(wo, theta[_D:]))
+    force = -(matvec(wm, theta[:_D]) + matvec(wo, theta[_D:]))
     return _solve_mass(theta, force)
 
 
@@ -159,13 +140,13 @@ def laws(gains, weights, q, v, v_r, xi, vhat, theta):
     _w_other(v_r, q, xi, _ground_speed(v), wo)
     alpha = gains[0]
     dv = vhat - v
-    psi2 = _solve_mass(theta, -(_matvec(wm, theta[:_D]) + _matvec(wo, theta[_D:])))
+    psi2 = _solve_mass(theta, -(matvec(wm, theta[:_D]) + matvec(wo, theta[_D:])))
     out = np.empty(6 + _NP)
     out[:6] = psi2 - alpha * dv
     wd = np.empty((6, _N_MASS))
     _w_mass(dv, wd)
-    out[6:6 + _D] = _tmatvec(wm, dv) + _tmatvec(wd, psi2)
-    out[6 + _D:] = _tmatvec(wo, dv)
+    out[6:6 + _D] = tmatvec(wm, dv) + tmatvec(wd, psi2)
+    out[6 + _D:] = tmatvec(wo, dv)
     for i in range(_NP):
         out[6 + i] *= gains[1 + _BLOCK[i]] * weights[i]
     return out
