@@ -67,9 +67,16 @@ def natural_gain_weights(model, theta=None, duration=300.0, settle=50.0,
                 raise ValueError(f"{model.name}: the plant left finite values at {t:g} s "
                                  "under its default_inputs: natural gain weights need a "
                                  "bounded motion")
+    return weights_from_power(model, power, samples, "its default_inputs")
+
+
+def weights_from_power(model, power, samples, source):
+    """w_i = samples / power_i (module docstring; `power` the sum over `samples` states
+    of sum_r W_ri^2 / m_r), a parameter never excited given its block's geometric mean.
+    ValueError naming `source` (what moved the vehicle) if nothing is excited."""
     excited = power > 0.0
     if not excited.any():
-        raise ValueError(f"{model.name}: its default_inputs excite no column of W")
+        raise ValueError(f"{model.name}: {source} excite no column of W")
     weights = np.full(model.num_parameters, np.nan)
     weights[excited] = samples / power[excited]
     for block in model.blocks:

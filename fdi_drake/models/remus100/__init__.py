@@ -17,9 +17,10 @@ water track v_r both measured, it is exact in the measured signals:
 so with a water track the mass block's columns are w_mass(omega x nu_c) + A(v_r)
 w_mass(v_r), every hydrodynamic column is on v_r, and the propeller's advance speed is
 the speed over ground |v|: the speed the logs' vehicle uses (on healthy_1 its surge
-residual is 0.14 N RMS so, 3.9 N with the speed through the water).
+residual is 0.16 N RMS so, 3.9 N with the speed through the water:
+tools/remus100_equation_fit.py).
 
-Left out, each under 1 % of its equation's forces on the logs (docs/remus100/README.md):
+Left out, each under 1 % of its equation's forces on the logs (docs/models.md):
 surge and sway linear damping (faded by e^(-3 U_r) to < 0.1 N above 1 m/s), the hull's
 induced drag (C_L^2 term: alpha^2 < 0.01), and the m z_g terms of v x (M v) in pitch and
 yaw (1e-4 N m). The fins' and propeller's saturation is in the regressor (15 deg, 0-1525
@@ -91,13 +92,12 @@ class Remus100(VehicleModel):
         over the published operating envelope (`envelope_samples`), not along a
         simulation under sinusoids: the vehicle only moves as it does under its
         autopilot, at speed."""
+        from ..natural_gains import weights_from_power
         vdot, v, q, xi = envelope_samples()
         masses = np.diag(self.mass_matrix(self.theta_true))
-        power = np.zeros(self.num_parameters)
-        for k in range(len(v)):
-            w = self.regressor(vdot[k], v[k], q[k], xi[k])
-            power += (w ** 2 / masses[:, None]).sum(axis=0)
-        return len(v) / power
+        power = sum((self.regressor(vdot[k], v[k], q[k], xi[k]) ** 2 / masses[:, None]).sum(axis=0)
+                    for k in range(len(v)))
+        return weights_from_power(self, power, len(v), "the envelope's states")
 
     # structure (numpy)
     def w_mass(self, a):
