@@ -19,7 +19,8 @@ STAMP := $(VENV)/.installed
 	docs-paper docs-bluerov2 docs-bluerov2-noisy docs real-logs-3dof calibrate-real-3dof \
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
 	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
-	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100 leave-one-out-remus100
+	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100 leave-one-out-remus100 \
+	analyze-remus100
 
 venv: $(STAMP)
 
@@ -381,3 +382,12 @@ leave-one-out-remus100: venv
 	$(PY) tools/summarize_analyses.py --fault-time 3600 \
 		$(foreach n,1 2 3,$(foreach log,healthy_$(n) $(REMUS_FAULT_LOGS),results/remus100/leave_out_$(n)/$(log))) \
 		> results/remus100/leave_one_out.md
+
+# Both fault logs through the committed (calibrated) scenario; the table in
+# results/remus100/fault_logs.md, the estimates in each folder's logs.npz and figures
+analyze-remus100: venv
+	mkdir -p results/remus100
+	$(foreach log,$(REMUS_FAULT_LOGS),$(FDI) analyze $(REMUS_LOGS)/$(log).csv.gz \
+		--scenario $(REMUS) --quiet --out results/remus100/$(log) &&) true
+	$(PY) tools/summarize_analyses.py --fault-time 3600 \
+		$(foreach log,$(REMUS_FAULT_LOGS),results/remus100/$(log)) > results/remus100/fault_logs.md
