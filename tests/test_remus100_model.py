@@ -190,3 +190,17 @@ def test_lyapunov_rate_is_minus_alpha_dv_m_dv_in_still_water_and_with_the_water_
             dissipation = -gains_dict["alpha"] * dv @ m @ dv
             np.testing.assert_allclose(v_dot, dissipation, rtol=1e-8,
                                        atol=1e-8 * abs(dissipation))
+
+
+def test_the_current_is_turned_by_the_heading_alone():
+    """MODELS-REMUS100.md's nu_c = [V_c cos(beta_c - psi), V_c sin(beta_c - psi), 0, ...]:
+    pitched and rolled, the vehicle still sees no heave of the current, and its vertical
+    component is not used."""
+    q = np.array([0.0, 0.0, 10.0, 0.1, 0.3, math.radians(30.0)])
+    v = np.array([1.5, 0.1, 0.05, 0.01, 0.02, 0.03])
+    current = np.array([0.3 * math.cos(math.radians(75.0)), 0.3 * math.sin(math.radians(75.0)),
+                        0.7])
+    v_r = MODEL.relative_velocity(q, v, current)
+    np.testing.assert_allclose(v_r, v - [0.3 * math.cos(math.radians(45.0)),
+                                         0.3 * math.sin(math.radians(45.0)), 0, 0, 0, 0],
+                               atol=1e-12)

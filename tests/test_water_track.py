@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
+from fdi_drake.app.analyze import analysis_scenario
 from fdi_drake.app.recorded_log import (
     LogError,
     RecordedLog,
@@ -27,6 +28,8 @@ from fdi_drake.config.scenario import (
     load_scenario_text,
     scenario_warnings,
 )
+from fdi_drake.fdi import current_fit
+from fdi_drake.fdi.current_fit import current_of
 from fdi_drake.models import get_model
 from fdi_drake.systems import NominalModelDetector, NsAidEstimator, VehiclePlant
 from fdi_drake.systems.diagram import build_fdi_diagram, build_replay_diagram, make_simulator
@@ -319,3 +322,66 @@ def test_a_baseline_estimator_ignores_the_water_track_and_the_nominal_model_take
     fdi = build_fdi_diagram(s)
     assert not fdi.estimator.HasInputPort("v_water")
     assert fdi.detector.HasInputPort("v_water")
+
+
+# ------------------------------------------------------------------ a fitted current
+
+
+def test_current_fit_time_is_checked_and_needs_the_water_track():
+    assert Scenario().sensors.current_fit_time == 0.0
+    s = load_scenario_text("sensors: {water_track: true, current_fit_time: 300}")
+    assert s.sensors.current_fit_time == 300.0
+    with pytest.raises(ValueError, match="sensors.current_fit_time: .*needs sensors.water_track"):
+        load_scenario_text("sensors: {current_fit_time: 300}", "bad.yaml")
+    with pytest.raises(ValueError, match="sensors.current_fit_time: must be >= 0"):
+        load_scenario_text("sensors: {water_track: true, current_fit_time: -1}", "bad.yaml")
+
+
+def test_the_replay_plays_the_fitted_currents_v_r_and_compensates_one_noise():
+    """With sensors.current_fit_time the estimator and the nominal model get v less the
+    fitted current, not the water track as logged; a simulated run refuses it in one line."""
+    n = 400
+    rng = np.random.default_rng(4)
+    t = np.arange(n) * 0.1
+    q = np.column_stack([np.zeros(n), np.zeros(n), 0.01 * t])
+    v = np.tile(V, (n, 1))
+    v_water = (np.array([MODEL.relative_velocity(q[k], v[k], CURRENT) for k in range(n)])
+               + 0.02 * rng.normal(size=(n, 3)))
+    log = RecordedLog(t, q, v, np.tile(XI, (n, 1)), v_water=v_water)
+    s = scenario(current=(0.0, 0.0))
+    s.sensors.current_fit_time = 20.0
+    s.gains.velocity_noise_std = list(STD_V)
+    assert analysis_scenario(s, log).sensors.current_fit_time == 20.0  # what analyze plays
+    replay = build_replay_diagram(s, log)
+    assert replay.estimator._shared_water_noise
+    played = replay.diagram.GetSubsystemByName("log_playback")
+    context = played.CreateDefaultContext()
+    context.SetTime(t[300])
+    np.testing.assert_allclose(
+        played.GetOutputPort("v_water").Eval(context),
+        current_fit.water_velocity(MODEL, t, q, v, v_water, 20.0)[300], atol=1e-12)
+    assert not build_replay_diagram(scenario(current=(0.0, 0.0)), log).estimator._shared_water_noise
+
+
+def test_a_simulated_run_fits_the_current_as_its_replay_does():
+    """In a steady current with a noisy water track, the fit (its sums updated every
+    sensors.period) finds the current and the FDI's v_water is the plant's velocity
+    through the water to within v's noise; its estimator compensates one noise."""
+    s = scenario(duration=60.0, current=(0.2, -0.1), noise=True)
+    s.sensors.current_fit_time = 20.0
+    s.gains.velocity_noise_std = list(STD_V)
+    fdi = build_fdi_diagram(s)
+    assert fdi.estimator._shared_water_noise
+    simulator = make_simulator(fdi, s)
+    simulator.AdvanceTo(s.duration)
+    fit = fdi.diagram.GetSubsystemByName("current_fit")
+    context = fit.GetMyContextFromRoot(simulator.get_context())
+    truth = fdi.diagram.GetSubsystemByName("plant").GetOutputPort("v_water").Eval(
+        fdi.diagram.GetSubsystemByName("plant").GetMyContextFromRoot(simulator.get_context()))
+    fitted = fit.GetOutputPort("v_water").Eval(context)
+    # v's own noise (STD_V) is in the fit's v_r; the water track's is averaged away
+    assert np.abs(fitted - truth).max() < 4 * max(STD_V)
+    nc = len(MODEL.current_labels)
+    sums = context.get_discrete_state(0).get_value()
+    current = current_of(sums[:nc * nc].reshape(nc, nc), sums[nc * nc:])
+    np.testing.assert_allclose(current, CURRENT, atol=0.003)

@@ -240,3 +240,34 @@ def test_w_other_depends_on_v_only_through_the_drag_columns(name, drag_blocks):
     change = model.mass_matrix(theta) @ (model.acceleration(theta, q, v, xi, v_relative=v_r)
                                          - model.acceleration(theta, q, v, xi))
     np.testing.assert_allclose(change, -(b - a) @ theta[m:], atol=1e-10 * np.abs(change).max())
+
+
+@pytest.mark.parametrize("name", MODELS)
+def test_shared_noise_compensation_moves_v_and_v_r_together(name):
+    """``shared_noise`` (v_r from a fitted current, ``fdi.current_fit``): every model's
+    form equals the base class's, which is the still-water compensation of the laws as a
+    function of v alone with v_r = v + (v_r - v) carried along; it differs from the
+    independent-noise one."""
+    model = get_model(name)
+    q, v, v_r, xi, vhat, theta_hat, gains = random_case(model, np.random.default_rng(8))
+    state = np.concatenate([vhat, theta_hat])
+    std = np.full(model.nv, 0.05)
+    shared = model.nsaid_compensated_state_rates_water(gains, q, v, v_r, xi, state, std,
+                                                       shared_noise=True)
+    generic = VehicleModel.nsaid_compensated_state_rates_water(model, gains, q, v, v_r, xi,
+                                                               state, std, shared_noise=True)
+    scale = np.abs(shared).max()
+    np.testing.assert_allclose(shared, generic, rtol=0, atol=1e-11 * scale)
+    # by hand: the second differences along (e_i, e_i) in (v, v_r)
+    base = model.nsaid_state_rates_water(gains, q, v, v_r, xi, state)
+    correction = sum(model.nsaid_state_rates_water(gains, q, v + s * step, v_r + s * step,
+                                                   xi, state) - base
+                     for step in np.diag(std) for s in (1.0, -1.0))
+    np.testing.assert_allclose(shared, base - 0.5 * correction, rtol=0, atol=1e-11 * scale)
+    independent = model.nsaid_compensated_state_rates_water(gains, q, v, v_r, xi, state, std)
+    assert np.abs(shared - independent).max() > 1e-8 * scale
+    for shared_noise in (False, True):
+        with pytest.raises(EstimatorDiverged):
+            model.nsaid_compensated_state_rates_water(gains, q, v, v_r, xi,
+                                                      np.full(state.size, np.inf), std,
+                                                      shared_noise=shared_noise)

@@ -25,10 +25,12 @@ def analysis_scenario(scenario: Scenario, log: RecordedLog) -> Scenario:
     """The scenario as the analysis runs it: the log's duration, no faults, sensors,
     current or plant mismatch (those are the simulated vehicle's, and the log already has
     them); but the sensors' sampling (``sensors.sampled``, `period`), which says how to
-    play the log, and ``sensors.water_track``, whether to play its water-track velocity."""
+    play the log, and ``sensors.water_track`` and `current_fit_time`, whether and how to
+    play its water-track velocity."""
     sensors = type(scenario.sensors)(period=scenario.sensors.period,
                                      sampled=scenario.sensors.sampled,
-                                     water_track=scenario.sensors.water_track)
+                                     water_track=scenario.sensors.water_track,
+                                     current_fit_time=scenario.sensors.current_fit_time)
     return dataclasses.replace(scenario, duration=log.duration, faults=[], sensors=sensors,
                                current=type(scenario.current)(), plant=type(scenario.plant)())
 

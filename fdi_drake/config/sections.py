@@ -168,7 +168,14 @@ class Sensors:
     `noise_std.v` per channel from a stream of its own), and the NS-AID estimator and the
     nominal model put their drag on it, as the plant does in a current (README,
     "Water-track velocity"); ``fdi-drake analyze`` then needs a log with the columns
-    ``vw_<v label>``."""
+    ``vw_<v label>``.
+
+    `current_fit_time` (s, default 0: the water track played as measured): with
+    `water_track`, the FDI fits a steady world-frame current to v minus the water track
+    (least squares forgetting over this time, causal) and takes its velocity through the
+    water as the model's relative velocity in that current: the water track's own noise
+    averaged away (``fdi.current_fit``; recorded logs: ``fdi-drake analyze``,
+    ``calibrate --logs``)."""
 
     seed: int = 1
     period: float = 0.1  # s
@@ -176,6 +183,7 @@ class Sensors:
     bias: SensorChannels = field(default_factory=SensorChannels)
     sampled: bool = False
     water_track: bool = False  # measured water-relative velocity: the FDI's drag acts on it
+    current_fit_time: float = 0.0  # s; > 0: a current fitted to the water track instead
 
     def enabled(self) -> bool:
         return any(x != 0.0 for c in (self.noise_std, self.bias) for x in (*c.q, *c.v))

@@ -291,6 +291,10 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     sensors = s.sensors
     non_negative("sensors.seed", sensors.seed)
     positive("sensors.period", sensors.period)
+    non_negative("sensors.current_fit_time", sensors.current_fit_time)
+    if sensors.current_fit_time > 0.0 and not sensors.water_track:
+        raise error("sensors.current_fit_time", "fits the current to the water track: it "
+                                                "needs sensors.water_track: true")
     if sensors.sampled and sensors.period != s.log_period:
         raise error("sensors.period", f"must equal log_period ({s.log_period:g} s) with "
                                       f"sensors.sampled (the log holds every sample), got "

@@ -238,14 +238,14 @@ class AsymmetricActuators(VehicleModel):
             gain_vector, q, v, x, s, noise_std), xi, state)
 
     def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
-                                            noise_std):
-        if self._fused is not None and "compensated_water" in self._fused:
+                                            noise_std, shared_noise=False):
+        if not shared_noise and self._fused is not None and "compensated_water" in self._fused:
             return self._fused["compensated_water"](
                 _f64(gain_vector), _f64(q), _f64(v), _f64(v_r), _f64(xi), _f64(state),
                 _f64(noise_std))
         base = self.base
         return self._compensated(lambda x, s: base.nsaid_compensated_state_rates_water(
-            gain_vector, q, v, v_r, x, s, noise_std), xi, state)
+            gain_vector, q, v, v_r, x, s, noise_std, shared_noise), xi, state)
 
     # The nominal observer (eq. 24 with theta held), in one compiled call: the detector
     # runs it at every derivative evaluation, where numpy's arithmetic on the result

@@ -380,11 +380,17 @@ class VehicleModel:
                                       state[self.nv:])
 
     def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
-                                            noise_std) -> np.ndarray:
+                                            noise_std, shared_noise=False) -> np.ndarray:
         """`nsaid_state_rates_water` compensated for independent noise of std `noise_std`
         in both the measured v and v_r: the second differences of
         ``fdi.nsaid.noise_compensated_rates`` in v and in v_r (independent noise: no cross
-        term), 4 nv + 2 evaluations of the laws."""
+        term), 4 nv + 2 evaluations of the laws. `shared_noise`: v_r is v less a fitted
+        current (``fdi.current_fit``), one noise in both: v and v_r moved together."""
+        if shared_noise:
+            offset = np.asarray(v_r, float) - np.asarray(v, float)
+            return noise_compensated_rates(
+                lambda v_m: self.nsaid_state_rates_water(gain_vector, q, v_m, v_m + offset,
+                                                         xi, state), v, noise_std)
         in_v = noise_compensated_rates(
             lambda v_m: self.nsaid_state_rates_water(gain_vector, q, v_m, v_r, xi, state),
             v, noise_std)

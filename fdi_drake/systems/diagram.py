@@ -4,6 +4,7 @@
 DiagramBuilder, wired to the caller's q, v and xi ports (the plant's, its sensors', or a
 log's): `build_fdi_diagram` puts it behind the simulated vehicle."""
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -20,6 +21,7 @@ from pydrake.systems.primitives import (
     VectorLogSink,
 )
 
+from ..fdi import current_fit
 from ..fdi.detection import Statistic
 from ..fdi.faults import FaultSchedule, ParameterFault
 from ..config.scenario import Scenario
@@ -38,6 +40,7 @@ from . import (
     seed_random_source,
 )
 from .actuators import add_actuator_stage, first_order_lag
+from .current_fit import FittedCurrentWaterTrack
 from .sensors import WaterTrackSensor, add_water_track
 from .log_playback import LogPlayback
 from .sampled_signal import add_sampled_signal
@@ -115,7 +118,8 @@ def make_estimator(scenario: Scenario, model=None, water_track=False):
     model = scenario.vehicle() if model is None else model
     theta0, est = scenario.theta_initial_estimate(), scenario.estimator
     if est.method == "nsaid":
-        return NsAidEstimator(model, theta0, scenario.nsaid_gains(), water_track=water_track)
+        return NsAidEstimator(model, theta0, scenario.nsaid_gains(), water_track=water_track,
+                              shared_water_noise=scenario.sensors.current_fit_time > 0.0)
     fixed = est.fixed_indices(model)
     if est.method == "rls":
         return RlsEstimator(model, theta0, fixed, scenario.gains.alpha, est.sample_period,
@@ -283,6 +287,12 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
             builder, plant.GetOutputPort("v_water"), scenario.sensors)
         if water_sensor is not None:
             random_sources.append(water_sensor)
+        if scenario.sensors.current_fit_time > 0.0:  # ... through a fitted current
+            fit = builder.AddNamedSystem("current_fit", FittedCurrentWaterTrack(
+                scenario.vehicle(), scenario.sensors.current_fit_time, scenario.sensors.period))
+            for name, port in (("q", measured_q), ("v", measured_v), ("v_water", seen["v_water"])):
+                builder.Connect(port, fit.GetInputPort(name))
+            seen["v_water"] = fit.GetOutputPort("v_water")
     if sampled:
         seen = sampled_measurements(builder, measured_q, measured_v, commands,
                                     scenario.sensors.period, seen.get("v_water"))
@@ -346,12 +356,15 @@ def build_replay_diagram(scenario: Scenario, log) -> ReplayDiagram:
     builder = DiagramBuilder()
     sampled = scenario.sensors.sampled
     period = scenario.sensors.period if sampled else None
-    playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
     water_track = scenario.sensors.water_track
     if water_track and log.v_water is None:  # (analyze says so first, as a LogError)
         columns = ", ".join(f"vw_{label}" for label in model.v_labels)
         raise ValueError(f"{log.source}: sensors.water_track needs a water-track velocity, "
                          f"and the log has none (columns {columns})")
+    if water_track and scenario.sensors.current_fit_time > 0.0:  # v_r of the fitted current
+        log = dataclasses.replace(log, v_water=current_fit.water_velocity(
+            model, log.t, log.q, log.v, log.v_water, scenario.sensors.current_fit_time))
+    playback = builder.AddNamedSystem("log_playback", LogPlayback(log, sample_period=period))
     names = ("q", "v", "xi") + (("v_water",) if water_track else ())
     ports = {name: playback.GetOutputPort(name) for name in names}
     if sampled:  # the samples seen as the vehicle's FDI saw them (build_fdi_diagram)

@@ -31,10 +31,12 @@ class NsAidEstimator(LeafSystem):
     `gains` defaults to the model's. With `water_track`, an input port ``v_water`` (nv):
     a measured velocity relative to the water (a DVL's water track), on which the drag
     of the laws acts (the model's `nsaid_state_rates_water`), as the plant's does in a
-    current.
+    current. `shared_water_noise`: that v_water is v less a fitted current
+    (``fdi.current_fit``), so the noise compensation moves v and v_water together.
     """
 
-    def __init__(self, model, theta_hat0=None, gains=None, vhat0=None, water_track=False):
+    def __init__(self, model, theta_hat0=None, gains=None, vhat0=None, water_track=False,
+                 shared_water_noise=False):
         super().__init__()
         self.model = model
         theta_hat0 = model.theta_initial_estimate if theta_hat0 is None else theta_hat0
@@ -53,6 +55,7 @@ class NsAidEstimator(LeafSystem):
         self._v = self.DeclareVectorInputPort("v", nv)
         self._xi = self.DeclareVectorInputPort("xi", model.nu)
         self._v_water = self.DeclareVectorInputPort("v_water", nv) if water_track else None
+        self._shared_water_noise = bool(shared_water_noise)
         self.DeclareContinuousState(
             BasicVector(np.concatenate([vhat0, theta_hat0]).astype(float)))
         state_only = {self.xc_ticket()}
@@ -91,8 +94,9 @@ class NsAidEstimator(LeafSystem):
         v_water = input_array(self._v_water, context)
         if self._noise_std is None:
             return self.model.nsaid_state_rates_water(self.gains, q, v, v_water, xi, x)
-        return self.model.nsaid_compensated_state_rates_water(self.gains, q, v, v_water, xi,
-                                                              x, self._noise_std)
+        return self.model.nsaid_compensated_state_rates_water(
+            self.gains, q, v, v_water, xi, x, self._noise_std,
+            shared_noise=self._shared_water_noise)
 
     def _calc_vhat(self, context, output: BasicVector):
         output.SetFromVector(continuous_state_array(context)[:self._nv])

@@ -177,7 +177,10 @@ class BlueROV2Heavy(VehicleModel):
                                          _f64(theta_hat))
 
     def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
-                                            noise_std):
+                                            noise_std, shared_noise=False):
+        if shared_noise:  # a fitted current's v_r (rare): the base class's composition
+            return super().nsaid_compensated_state_rates_water(
+                gain_vector, q, v, v_r, xi, state, noise_std, shared_noise=True)
         state = _f64(state)
         if not math.isfinite(state.sum()):
             raise EstimatorDiverged("NS-AID state is not finite")

@@ -139,9 +139,15 @@ class Remus100(VehicleModel):
         return np.concatenate([rotation @ v[:3], t @ v[3:]])
 
     def relative_velocity(self, q, v, current):
-        rotation = structure.euler_rotation(*np.asarray(q, float)[3:6])
-        return np.asarray(v, float) - np.concatenate([rotation.T @ np.asarray(current, float),
-                                                      np.zeros(3)])
+        # MODELS-REMUS100.md: nu_c = [V_c cos(beta_c - psi), V_c sin(beta_c - psi), 0, ...],
+        # the current turned by the heading alone (its vertical part unused); on the logs
+        # v - water track fits this to the noise (0.0223 m/s in w) and not the full
+        # rotation (0.0235 m/s: a 0.3 m/s current's share c sin(pitch) in w)
+        psi = float(np.asarray(q, float)[5])
+        c, s = math.cos(psi), math.sin(psi)
+        cx, cy = float(current[0]), float(current[1])
+        return np.asarray(v, float) - np.array([c * cx + s * cy, -s * cx + c * cy,
+                                                0.0, 0.0, 0.0, 0.0])
 
     # The laws: in still water as with a water track v_r = v (bit for bit the same).
     def nsaid_rates(self, gain_vector, q, v, xi, vhat, theta_hat):
@@ -159,11 +165,19 @@ class Remus100(VehicleModel):
                                         _f64(xi), state[:6], state[6:], _f64(noise_std), False)
 
     def nsaid_compensated_state_rates_water(self, gain_vector, q, v, v_r, xi, state,
-                                            noise_std):
-        state = _finite_state(state)
-        return kernels.compensated_laws(_f64(gain_vector), self.gain_weights, _f64(q), _f64(v),
-                                        _f64(v_r), _f64(xi), state[:6], state[6:],
-                                        _f64(noise_std), True)
+                                            noise_std, shared_noise=False):
+        # the estimator's hot call (13 laws per derivative evaluation): the finiteness
+        # check in the same compiled call
+        rates = kernels.compensated_state_laws(
+            _f64(gain_vector), self.gain_weights, _f64(q), _f64(v), _f64(v_r), _f64(xi),
+            _f64(state), _f64(noise_std), not shared_noise)
+        if rates.size == 0:
+            raise EstimatorDiverged("NS-AID state is not finite")
+        return rates
+
+    def observer_acceleration_water(self, theta, alpha, q, v, v_r, xi, v_obs):
+        return kernels.observer_acceleration(_f64(theta), float(alpha), _f64(q), _f64(v),
+                                             _f64(v_r), _f64(xi), _f64(v_obs))
 
     def configuration_from_pose(self, position, euler):
         return np.column_stack([position, euler])  # q is the pose itself

@@ -132,6 +132,16 @@ def acceleration(theta, q, v, xi, v_r):
 
 
 @numba.njit(cache=True)
+def observer_acceleration(theta, alpha, q, v, v_r, xi, v_obs):
+    """eq. (24) with theta held, the drag on v_r: `acceleration` - alpha (v_obs - v)
+    (the base class's `observer_acceleration_water`, in one compiled call)."""
+    out = acceleration(theta, q, v, xi, v_r)
+    for i in range(6):
+        out[i] -= alpha * (v_obs[i] - v[i])
+    return out
+
+
+@numba.njit(cache=True)
 def laws(gains, weights, q, v, v_r, xi, vhat, theta):
     """[vhat_dot, theta_dot] (6 + 27): ``base.reference_nsaid_rates`` with v_r."""
     wm = np.empty((6, _N_MASS))
@@ -155,8 +165,9 @@ def laws(gains, weights, q, v, v_r, xi, vhat, theta):
 @numba.njit(cache=True)
 def compensated_laws(gains, weights, q, v, v_r, xi, vhat, theta, noise_std, water):
     """`laws` with the mean bias of noise of std `noise_std` (6) removed
-    (``fdi.nsaid.noise_compensated_rates``): with a water track (`water`) in v and in v_r,
-    independent noise, no cross term; in still water (v_r is v) in v alone."""
+    (``fdi.nsaid.noise_compensated_rates``): with a measured water track (`water`) in v
+    and in v_r, independent noise, no cross term; else one noise in both (still water,
+    v_r is v, or v_r from a fitted current: ``fdi.current_fit``)."""
     base = laws(gains, weights, q, v, v_r, xi, vhat, theta)
     correction = np.zeros_like(base)
     for i in range(6):
@@ -165,10 +176,25 @@ def compensated_laws(gains, weights, q, v, v_r, xi, vhat, theta, noise_std, wate
             for sign in (1.0, -1.0):
                 shifted = v.copy()
                 shifted[i] += sign * sigma
-                correction += laws(gains, weights, q, shifted, v_r if water else shifted, xi,
+                along = v_r.copy()
+                along[i] += sign * sigma
+                correction += laws(gains, weights, q, shifted, v_r if water else along, xi,
                                    vhat, theta) - base
                 if water:
                     shifted_r = v_r.copy()
                     shifted_r[i] += sign * sigma
                     correction += laws(gains, weights, q, v, shifted_r, xi, vhat, theta) - base
     return base - 0.5 * correction
+
+
+@numba.njit(cache=True)
+def compensated_state_laws(gains, weights, q, v, v_r, xi, state, noise_std, water):
+    """`compensated_laws` on the estimator's whole state [vhat, theta]; an empty array
+    when the state is not finite (the caller raises EstimatorDiverged)."""
+    total = 0.0
+    for x in state:
+        total += x
+    if not math.isfinite(total):
+        return np.empty(0)
+    return compensated_laws(gains, weights, q, v, v_r, xi, state[:6], state[6:], noise_std,
+                            water)
