@@ -31,3 +31,16 @@ def test_onsets_after_arming_reports_split_at_the_fault_and_the_last(tmp_path):
     assert len(out) == 3
     assert out[2] == ("| run | some.csv.gz | 150, 410 | 410 s | 1 healthy; 1 undecided | "
                       "2 {stern_planes}; 1 {restoring, stern_planes} | {stern_planes} |")
+
+
+def test_a_title_makes_a_page_and_folders_of_one_name_are_told_apart(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    first = analysis(tmp_path / "a" / "healthy_1", [], [(200.0, "healthy", [])])
+    second = analysis(tmp_path / "b" / "healthy_1", [], [(200.0, "healthy", [])])
+    out = subprocess.run([sys.executable, str(ROOT / "tools/summarize_analyses.py"),
+                          "--title", "Held out", str(first), str(second)],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    assert out[0] == "# Held out"
+    rows = [line for line in out if line.startswith("| a/") or line.startswith("| b/")]
+    assert [r.split(" | ")[0] for r in rows] == ["| a/healthy_1", "| b/healthy_1"]

@@ -3,8 +3,10 @@ markdown table on stdout (docs/models.md, "The REMUS 100 against its logs"):
 
     python tools/remus100_equation_fit.py LOG.csv.gz [--scenario scenarios/remus100.yaml]
 
-The log is read through the scenario's `log:` section; the commands are lagged as its
-`actuator:` section says (first order, 0.1 s fins, 1 s propeller), every signal averaged
+The log is read through the scenario's `log:` section, its water track through the fitted
+current when the scenario sets `sensors.current_fit_time` (as the FDI reads it); the
+commands are lagged as its `actuator:` section says (first order, 0.1 s fins, 1 s
+propeller), every signal averaged
 over 5 s, v_dot their central differences, one sample a second from 600 to 7000 s. Per
 equation: the RMS of W_pa theta at the published values, then with that equation's own
 parameters fitted by least squares (the others held). Last, the surge equation's
@@ -22,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from fdi_drake.app.recorded_log import read_log  # noqa: E402
 from fdi_drake.config.scenario_yaml import load_scenario  # noqa: E402
+from fdi_drake.fdi import current_fit  # noqa: E402
 from fdi_drake.models.remus100 import structure  # noqa: E402
 
 #: equation (row of W) -> the parameters fitted in it
@@ -62,7 +65,11 @@ def main():
     log = read_log(args.log, model, scenario.log)
     t = log.t
     xi = lagged(t, log.xi, scenario.actuator.time_constants(model.nu))
-    v, v_r, q, xi = (averaged(t, x) for x in (log.v, log.v_water, log.q, xi))
+    v_water = log.v_water
+    if scenario.sensors.current_fit_time > 0.0:  # through the fitted current, as the FDI
+        v_water = current_fit.water_velocity(model, t, log.q, log.v, log.v_water,
+                                             scenario.sensors.current_fit_time)
+    v, v_r, q, xi = (averaged(t, x) for x in (log.v, v_water, log.q, xi))
     vdot = np.gradient(v, t, axis=0)
     rows = np.flatnonzero((t > SPAN[0]) & (t < SPAN[1]))[::int(round(1.0 / np.median(np.diff(t))))]
     theta, names = model.theta_true, model.parameter_names

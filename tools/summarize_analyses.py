@@ -1,12 +1,13 @@
 """What `fdi-drake analyze` found in each of several logs, as one markdown table on stdout:
 
-    python tools/summarize_analyses.py [--fault-time T] DIR [DIR ...]
+    python tools/summarize_analyses.py [--fault-time T] [--title TEXT] DIR [DIR ...]
 
 DIR is an analyze output folder (its summary.json). Per log: the detection onsets after
 arming, the first one after the fault (T s into the log, when it has one), and the
 component reports after arming: before T, after T (by the set of parts they name) and
-the last one. What the REMUS 100's leave-one-out check tabulates (make
-leave-one-out-remus100).
+the last one. What the REMUS 100's study tabulates (make analyze-remus100,
+leave-one-out-remus100). --title makes the table a page: a heading, then the command.
+Folders in several parents are labelled parent/name.
 """
 
 import argparse
@@ -47,7 +48,14 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("folders", nargs="+")
     parser.add_argument("--fault-time", type=float, default=None)
+    parser.add_argument("--title", default=None, help="a heading above the table")
     args = parser.parse_args()
+    if args.title:
+        print(f"# {args.title}\n\nMade by `python tools/summarize_analyses.py` from each "
+              f"log's `fdi-drake analyze` folder: the detection onsets after arming and "
+              f"the component reports before and after the fault"
+              + (f" ({args.fault_time:g} s)" if args.fault_time is not None else "") + ".\n")
+    by_parent = len({Path(f).resolve().parent for f in args.folders}) > 1
     print("| analysis | log | onsets after arming | first after the fault | reports before "
           "the fault | reports after it | last report |")
     print("|---|---|---|---|---|---|---|")
@@ -56,7 +64,10 @@ def main():
         onsets = ", ".join(f"{t:g}" for t in s["onsets"][:6]) + (
             f" (+{len(s['onsets']) - 6})" if len(s["onsets"]) > 6 else "") or "none"
         first = "-" if s["first_after_fault"] is None else f"{s['first_after_fault']:g} s"
-        print(f"| {Path(folder).name} | {s['log']} | {onsets} | {first} | {counts(s['before'])} "
+        label = Path(folder).name
+        if by_parent:
+            label = f"{Path(folder).resolve().parent.name}/{label}"
+        print(f"| {label} | {s['log']} | {onsets} | {first} | {counts(s['before'])} "
               f"| {counts(s['after'])} | {s['last']} |")
 
 
