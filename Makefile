@@ -372,22 +372,26 @@ define remus_leave_out
 endef
 
 # Calibrated on two healthy logs, the third and the fault logs analysed (all three ways
-# round); the table in results/remus100/leave_one_out.md
+# round); the table in docs/remus100/leave_one_out.md (docs/studies/remus100.md)
 leave-one-out-remus100: venv
 	mkdir -p results/remus100
 	$(PY) tools/without_tolerances.py $(REMUS) > results/remus100/untuned.yaml
 	$(call remus_leave_out,1,2,3)
 	$(call remus_leave_out,2,1,3)
 	$(call remus_leave_out,3,1,2)
-	$(PY) tools/summarize_analyses.py --fault-time 3600 \
+	$(PY) tools/summarize_analyses.py --fault-time 3600 --title "REMUS 100: leave one out" \
 		$(foreach n,1 2 3,$(foreach log,healthy_$(n) $(REMUS_FAULT_LOGS),results/remus100/leave_out_$(n)/$(log))) \
-		> results/remus100/leave_one_out.md
+		> docs/remus100/leave_one_out.md
 
-# Both fault logs through the committed (calibrated) scenario; the table in
-# results/remus100/fault_logs.md, the estimates in each folder's logs.npz and figures
+# Both fault logs through the committed (calibrated) scenario: the estimates in
+# results/remus100/<log>/logs.npz; the table (docs/remus100/fault_logs.md) and each log's
+# estimates and velocity errors (docs/remus100/<log>/) for docs/studies/remus100.md
 analyze-remus100: venv
 	mkdir -p results/remus100
 	$(foreach log,$(REMUS_FAULT_LOGS),$(FDI) analyze $(REMUS_LOGS)/$(log).csv.gz \
 		--scenario $(REMUS) --quiet --out results/remus100/$(log) &&) true
-	$(PY) tools/summarize_analyses.py --fault-time 3600 \
-		$(foreach log,$(REMUS_FAULT_LOGS),results/remus100/$(log)) > results/remus100/fault_logs.md
+	$(PY) tools/summarize_analyses.py --fault-time 3600 --title "REMUS 100: the fault logs" \
+		$(foreach log,$(REMUS_FAULT_LOGS),results/remus100/$(log)) > docs/remus100/fault_logs.md
+	$(foreach log,$(REMUS_FAULT_LOGS),mkdir -p docs/remus100/$(log) && \
+		cp results/remus100/$(log)/parameter_estimates.png results/remus100/$(log)/velocity_errors.png \
+		docs/remus100/$(log)/ &&) true

@@ -72,6 +72,7 @@ nav:
       - The 3-DOF study at DVL-grade noise: studies/noisy-3dof.md
       - "BlueROV2 Heavy: noise-free": studies/bluerov2.md
       - "BlueROV2 Heavy: noisy and sampled": studies/bluerov2-noisy.md
+      - "REMUS 100 from its logs": studies/remus100.md
   - Estimators and robust adaptation: estimators.md
   - Calibration: calibration.md
   - Recorded logs: recorded-logs.md
@@ -101,6 +102,8 @@ nav:
       - "BlueROV2 noisy: Monte Carlo": bluerov2/noisy/montecarlo/metrics.md
       - "BlueROV2 sampled: Monte Carlo": bluerov2/sampled/montecarlo/metrics.md
       - "BlueROV2: baselines side by side": bluerov2/baselines/metrics.md
+      - "REMUS 100: the fault logs": remus100/fault_logs.md
+      - "REMUS 100: leave one out": remus100/leave_one_out.md
       - "BlueROV2 baselines: NS-AID": bluerov2/baselines/nsaid/metrics.md
       - "BlueROV2 baselines: RLS": bluerov2/baselines/rls/metrics.md
       - "BlueROV2 baselines: EKF": bluerov2/baselines/ekf/metrics.md

@@ -3,8 +3,8 @@
 # simulator. Work in progress: this file reads the shared logs as they are and sets the
 # FDI's model of its actuators and sensors; the nominal, thresholds and tolerances are
 # calibrate --logs's on the three healthy logs (make calibrate-remus100, the fragment
-# docs/remus100/calibration/calibration.yaml pasted below; docs/models.md, "The REMUS 100
-# against its logs", also for the leave-one-out: make leave-one-out-remus100).
+# docs/remus100/calibration/calibration.yaml pasted below; the study, with the fault logs
+# and the leave-one-out: docs/studies/remus100.md).
 name: remus100
 model: remus100
 log_period: 0.5         # s: the detector's sampling and the logs
@@ -23,6 +23,10 @@ gains:
 
 sensors:
   water_track: true     # the log's ur, vr, wr: the model is in the velocity through the water
+  # ... through a steady current fitted to them (v - water track, forgetting over 300 s,
+  # long against the 120 s heading legs): the water track's 0.02 m/s noise per sample
+  # would sit on every lift, drag and fin term (docs/studies/remus100.md)
+  current_fit_time: 300.0
 
 actuator:
   time_constant: [0.1, 0.1, 1.0]   # s: fins, propeller (published)
@@ -37,13 +41,14 @@ log:
 
 # the vehicle's healthy model, identified from the logs (calibrate --logs)
 nominal: {m11: 31.87, m22: 60.47, m33: 60.47, m44: 0.158, m55: 7.466, m66: 7.454,
-  m15: 0.6206, m24: -0.6206, dl3: -20.4058, dl4: -0.179848, dl5: 2.04098, dl6: 7.40998,
-  hull_drag: 6.09279, hull_lift: 16.0097, cross_flow: 97.1719, net_weight: 0.0, moment_x: 0.0,
-  moment_y: 0.0, moment_z: 5.75038, rudder_y: -1.01514, rudder_n: 2.26955, stern_z: -2.39896,
-  stern_m: -3.73278, prop_x1: 0.161939, prop_x2: -1.00051, prop_k1: 0.000382999, prop_k2: -0.00219926}
+  m15: 0.6206, m24: -0.6206, dl3: 34.3296, dl4: 0.649909, dl5: 12.3979, dl6: 7.67958,
+  hull_drag: 6.11268, hull_lift: 46.8124, cross_flow: 127.867, net_weight: 0.0, moment_x: 0.0,
+  moment_y: 0.0, moment_z: 5.96821, rudder_y: -3.13826, rudder_n: 2.61924, stern_z: -7.99271,
+  stern_m: -3.74805, prop_x1: 0.162148, prop_x2: -0.998399, prop_k1: 0.000384833,
+  prop_k2: -0.00218915}
 
 detection: {  # calibrate --logs
-  statistic: instantaneous, velocity_error_threshold: 0.1186, nominal_error_threshold: 0.1992,
+  statistic: instantaneous, velocity_error_threshold: 0.1091, nominal_error_threshold: 0.1672,
   arm_time: 1200.0}
 
 isolation:
@@ -51,10 +56,13 @@ isolation:
   gate: true
   average_window: 30.0
   persistence: 4
-  rel_tols: {m11: 0.0515, m22: 0.0515, m33: 0.0515, m44: 0.0515, m55: 0.0515, m66: 0.0515,
-    m15: 0.0515, m24: 0.0515, dl3: 0.927, dl4: 7.54, dl5: 16.6, dl6: 0.262, hull_drag: 0.0507,
-    hull_lift: 0.631, cross_flow: 0.254, moment_z: 0.0562, rudder_y: 2.28, rudder_n: 0.193,
-    stern_z: 1.36, stern_m: 0.082, prop_x1: 0.0508, prop_x2: 0.0543, prop_k1: 0.0589,
-    prop_k2: 0.0967}
-  zero_floors: {net_weight: 0.115, moment_x: 0.0201, moment_y: 0.01}
-  gate_rate_tol: 0.00336
+  # a fault set named only after a detection: calibrated on two healthy logs, the third
+  # got 14 decided {drag} reports with no alarm (make leave-one-out-remus100, healthy_1)
+  after_detection: true
+  rel_tols: {m11: 0.0451, m22: 0.0451, m33: 0.0451, m44: 0.0451, m55: 0.0451, m66: 0.0451,
+    m15: 0.0451, m24: 0.0451, dl3: 0.932, dl4: 0.748, dl5: 0.552, dl6: 0.172, hull_drag: 0.0444,
+    hull_lift: 0.386, cross_flow: 0.239, moment_z: 0.0534, rudder_y: 0.407, rudder_n: 0.0958,
+    stern_z: 0.685, stern_m: 0.0594, prop_x1: 0.0458, prop_x2: 0.0453, prop_k1: 0.0465,
+    prop_k2: 0.0495}
+  zero_floors: {net_weight: 0.0707, moment_x: 0.01, moment_y: 0.01}
+  gate_rate_tol: 0.00187
