@@ -20,7 +20,7 @@ STAMP := $(VENV)/.installed
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
 	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
 	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100 leave-one-out-remus100 \
-	analyze-remus100
+	analyze-remus100 twin-logs-remus100
 
 venv: $(STAMP)
 
@@ -395,3 +395,17 @@ analyze-remus100: venv
 	$(foreach log,$(REMUS_FAULT_LOGS),mkdir -p docs/remus100/$(log) && \
 		cp results/remus100/$(log)/parameter_estimates.png results/remus100/$(log)/velocity_errors.png \
 		docs/remus100/$(log)/ &&) true
+
+# Logs of the shared logs' format from the model's own plant under its autopilot, with
+# faults and currents the shared logs do not have (scenarios/cases/remus100_twin_logs.yaml),
+# each through the scenario: the table in docs/remus100/twin_logs.md
+REMUS_TWIN_CASES := scenarios/cases/remus100_twin_logs.yaml
+REMUS_TWINS := healthy_0.5_at_90 rudder_0.5 propeller_0.7 stern_0.5 flood_5N fouled_hull
+
+twin-logs-remus100: venv
+	$(PY) tools/remus100_twin_logs.py $(REMUS_TWIN_CASES) --out results/remus100/twin_logs
+	$(foreach log,$(REMUS_TWINS),$(FDI) analyze results/remus100/twin_logs/$(log).csv.gz \
+		--scenario $(REMUS) --quiet --out results/remus100/twin_logs/$(log) &&) true
+	$(PY) tools/summarize_analyses.py --fault-time 3600 \
+		--title "REMUS 100: logs of the twin under its autopilot" \
+		$(foreach log,$(REMUS_TWINS),results/remus100/twin_logs/$(log)) > docs/remus100/twin_logs.md

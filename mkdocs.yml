@@ -104,6 +104,7 @@ nav:
       - "BlueROV2: baselines side by side": bluerov2/baselines/metrics.md
       - "REMUS 100: the fault logs": remus100/fault_logs.md
       - "REMUS 100: leave one out": remus100/leave_one_out.md
+      - "REMUS 100: the twin logs": remus100/twin_logs.md
       - "BlueROV2 baselines: NS-AID": bluerov2/baselines/nsaid/metrics.md
       - "BlueROV2 baselines: RLS": bluerov2/baselines/rls/metrics.md
       - "BlueROV2 baselines: EKF": bluerov2/baselines/ekf/metrics.md

@@ -48,7 +48,13 @@ nominal: {m11: 31.87, m22: 60.47, m33: 60.47, m44: 0.158, m55: 7.466, m66: 7.454
   prop_k2: -0.00218915}
 
 detection: {  # calibrate --logs
-  statistic: instantaneous, velocity_error_threshold: 0.1091, nominal_error_threshold: 0.1672,
+  # rms over 30 s of the residuals, each channel over its healthy level: the healthy
+  # logs' largest instantaneous errors come at the manoeuvres (a new heading, depth and
+  # propeller speed every 120-400 s), where the model is least exact; a fault's error
+  # persists (docs/studies/remus100.md, "Detection")
+  statistic: rms, window: 30.0, velocity_error_threshold: 4.533, nominal_error_threshold: 3.583,
+  velocity_error_scale: [0.01042, 0.009914, 0.01101, 0.01806, 0.002175, 0.002484],
+  nominal_error_scale: [0.01066, 0.01006, 0.01125, 0.02174, 0.00224, 0.002565],
   arm_time: 1200.0}
 
 isolation:

@@ -62,7 +62,7 @@ def shared_format_log(tmp_path, duration, fault_time=None):
 def test_a_propeller_fault_in_another_current_is_detected_and_the_propeller_named(tmp_path):
     """The calibrated scenario, unchanged, on 1600 s of the plant with the propeller at
     0.7 x from 1300 s: the log read, its current found to 1 cm/s, the fault detected
-    within 2 s, and the last report names the propeller (with parts its open-loop motion
+    within 5 s, and the last report names the propeller (with parts its open-loop motion
     excites unlike the autopilot's: the calibration's tolerances are its logs'; at 0.02
     m/s of velocity noise every report is undecided)."""
     from fdi_drake.app.recorded_log import read_log
@@ -82,5 +82,5 @@ def test_a_propeller_fault_in_another_current_is_detected_and_the_propeller_name
                              scenario.sensors.current_fit_time)
     assert np.abs(current[log.t >= 300.0] - CURRENT).max() < 0.01
     onsets = [d["time"] for d in summary["detections"] if d["time"] >= 1200.0]
-    assert onsets and 1300.0 < onsets[0] < 1302.0
+    assert onsets and 1300.0 < onsets[0] < 1305.0  # 2.0 s (the rms over 30 s)
     assert "propeller" in summary["isolations"][-1]["components"]
