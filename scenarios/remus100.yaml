@@ -65,6 +65,11 @@ isolation:
   # a fault set named only after a detection: calibrated on two healthy logs, the third
   # got 14 decided {drag} reports with no alarm (make leave-one-out-remus100, healthy_1)
   after_detection: true
+  # a parameter whose healthy tolerance is over 15 % names no component (fdi.components):
+  # chosen on the twin logs (make twin-logs-remus100: any value from rudder_n's 0.096,
+  # which must name the rudder, to dl6's 0.172 gives the same reports), not on the
+  # shared fault logs (docs/studies/remus100.md)
+  naming_max_tolerance: 0.15
   rel_tols: {m11: 0.0451, m22: 0.0451, m33: 0.0451, m44: 0.0451, m55: 0.0451, m66: 0.0451,
     m15: 0.0451, m24: 0.0451, dl3: 0.932, dl4: 0.748, dl5: 0.552, dl6: 0.172, hull_drag: 0.0444,
     hull_lift: 0.386, cross_flow: 0.239, moment_z: 0.0534, rudder_y: 0.407, rudder_n: 0.0958,

@@ -160,3 +160,30 @@ def test_any_component_can_be_given_its_own_least_parameters():
     assert component_names(component_result(fault(MODEL, ["a13", "a12"]), member, count,
                                             least), MODEL.component_names) == ["t3"]
 
+
+
+def test_a_parameter_with_too_wide_a_tolerance_names_no_component():
+    """isolation.naming_max_tolerance: a flagged parameter whose rel_tols entry exceeds it
+    names nothing (the others still do; a report left naming none is undecided); off at 0;
+    parameters without an entry always name."""
+    from fdi_drake.fdi.components import naming_parameters
+    from fdi_drake.fdi.isolation_report import component_naming
+    member = membership(MODEL.component_list, MODEL.index)
+    count = len(MODEL.component_list)
+    tols = {"d2_11": 0.4, "m11": 0.05, "a13": 0.15}
+    naming = naming_parameters(MODEL.parameter_names, tols, 0.15)
+    assert [n for n, ok in zip(MODEL.parameter_names, naming) if not ok] == ["d2_11"]
+    assert naming_parameters(MODEL.parameter_names, tols, 0.0) is None
+    both = fault(MODEL, ["d2_11", "m11"])
+    assert component_names(component_result(both, member, count), MODEL.component_names) == [
+        "mass", "drag"]
+    named = component_result(both, member, count, None, naming)
+    assert component_names(named, MODEL.component_names) == ["mass"] and named.k == 1
+    assert component_result(fault(MODEL, ["d2_11"]), member, count, None,
+                            naming).status == "undecided"
+    # at the limit it still names (a13's 0.15)
+    assert component_names(component_result(fault(MODEL, ["a13"]), member, count, None,
+                                            naming), MODEL.component_names) == ["t3"]
+    settings = Isolation(rel_tols=tols, naming_max_tolerance=0.15)
+    assert list(component_naming(settings, MODEL)) == list(naming)
+    assert component_naming(Isolation(rel_tols=tols), MODEL) is None

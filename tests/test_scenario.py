@@ -219,6 +219,8 @@ ERROR_CASES = [
      ["isolation.component_min_parameters.drag", "must be > 0"]),
     ("component_min_unknown", "isolation: {component_min_parameters: {hull: 2}}\n",
      ["isolation.component_min_parameters.hull", "'hull' is not a component"]),
+    ("naming_max_negative", "isolation: {naming_max_tolerance: -0.1}\n",
+     ["isolation.naming_max_tolerance", "must be >= 0"]),
     ("k_max_negative", "isolation: {k_max: -1}\n", ["isolation.k_max", "must be >= 0"]),
     ("settle_time_negative", "isolation: {settle_time: -1}\n",
      ["isolation.settle_time", "must be >= 0"]),

@@ -298,16 +298,15 @@ def test_isolator_with_persistence_equals_its_replay():
     assert [c.status for _, _, c in both] == [r["component_status"] for r in logged]
 
 
-def test_isolator_names_a_thruster_on_its_least_parameters_as_its_replay_does():
-    """isolation.thruster_min_parameters = 2: the in-run component report does not name a
-    thruster on one coefficient (a12 alone changed here) and equals its replay."""
+def a12_fault_reports_as_replayed(**isolation):
+    """The component reports of a run with a12 at 0.3 x from 400 s under the relative
+    method and `isolation`, after checking they equal their replay."""
     from fdi_drake.app.run import simulate
     from fdi_drake.app.summary import isolations
     from fdi_drake.fdi.isolation_report import replay_with_components
 
     scenario = Scenario(duration=900.0, faults=[Fault(time=400.0, scale={"a12": 0.3})],
-                        isolation=Isolation(method="relative", period=10.0,
-                                            thruster_min_parameters=2))
+                        isolation=Isolation(method="relative", period=10.0, **isolation))
     result = simulate(scenario)
     logged = isolations(result.logs["isolation"], MODEL.parameter_names,
                         result.logs["components"], MODEL.component_names)
@@ -315,7 +314,26 @@ def test_isolator_names_a_thruster_on_its_least_parameters_as_its_replay_does():
     assert [[MODEL.component_names[i] for i in c.faulty] for _, _, c in both] == [
         r["components"] for r in logged]
     assert [c.status for _, _, c in both] == [r["component_status"] for r in logged]
+    return logged
+
+
+def test_isolator_names_a_thruster_on_its_least_parameters_as_its_replay_does():
+    """isolation.thruster_min_parameters = 2: the in-run component report does not name a
+    thruster on one coefficient (a12 alone changed here) and equals its replay."""
+    logged = a12_fault_reports_as_replayed(thruster_min_parameters=2)
     # a12 is named on its own at the parameter level, and then t2 is not
     lone = [r for r in logged if r["time"] > 400.0 and r["faulty"] == ["a12"]]
     assert len(lone) > 10
     assert all(r["component_status"] == "undecided" for r in lone)
+
+
+def test_isolator_keeps_a_wide_tolerance_parameter_from_naming_as_its_replay_does():
+    """isolation.naming_max_tolerance: a12 given a tolerance over it (and changed alone)
+    is flagged at the parameter level and names no thruster, in the run and its replay."""
+    logged = a12_fault_reports_as_replayed(rel_tols={"a12": 0.25}, naming_max_tolerance=0.2)
+    t2 = set(dict(MODEL.component_list)["t2"])
+    # a12 the only one of t2's coefficients flagged: t2 not named
+    lone = [r for r in logged if r["time"] > 400.0 and t2 & set(r["faulty"]) == {"a12"}]
+    assert len(lone) > 10
+    assert all("t2" not in r["components"] for r in lone)
+    assert any(r["component_status"] == "undecided" for r in lone)

@@ -397,6 +397,10 @@ class Isolation:
     # overriding the above (e.g. drag: 2: a hull's drag does not change in one coefficient
     # alone: fdi.components).
     component_min_parameters: dict[str, int] = field(default_factory=dict)
+    # > 0: a parameter whose rel_tols entry exceeds this never names its component (its
+    # healthy wander too wide to tell its own fault from re-convergence: fdi.components);
+    # 0: every flagged parameter names its part
+    naming_max_tolerance: float = 0.0
     after_detection: bool = False  # a fault set only once the detector raised an onset
     # undecided until the detector has armed (the default of a model that gives no
     # default_arm_time: its estimate is converging until then)

@@ -428,6 +428,7 @@ def validate(scenario, source="<scenario>", *, _lines=None) -> Scenario:
     non_negative("isolation.average_window", iso.average_window)
     positive("isolation.persistence", iso.persistence)
     positive("isolation.thruster_min_parameters", iso.thruster_min_parameters)
+    non_negative("isolation.naming_max_tolerance", iso.naming_max_tolerance)
     for name, least in iso.component_min_parameters.items():
         path = f"isolation.component_min_parameters.{name}"
         if name not in model.component_names:

@@ -32,6 +32,13 @@ hull's drag changes with its shape or what it carries, in more than one coeffici
 once, while one drag coefficient alone out of tolerance is more often another part's
 fault taken up by it during re-convergence (on the BlueROV2 after a thruster fault, dq4
 for several hundred seconds while a45 re-converges: docs/plant-mismatch.md).
+
+A parameter that healthy data cannot pin can be kept from naming its part at all
+(``isolation.naming_max_tolerance``): one whose calibrated tolerance is wider than that
+wanders by so much on healthy data that its crossing the tolerance after a fault is more
+often the re-convergence of an unpinned direction, taking up another part's change, than
+its own part's fault (on the REMUS 100, the heave equation's lift coefficients taking up
+a flooding's weight: docs/studies/remus100.md). It is still in the parameter report.
 """
 
 from __future__ import annotations
@@ -73,8 +80,19 @@ def least_parameters(component_names, input_labels, thruster_min_parameters,
                      for name in component_names], dtype=np.int64)
 
 
+def naming_parameters(parameter_names, rel_tols, max_tolerance) -> np.ndarray | None:
+    """Which parameters may name their component (bool array over `parameter_names`), or
+    None when all may: with `max_tolerance` > 0, not those whose calibrated tolerance
+    (`rel_tols`: name -> tolerance) exceeds it (module docstring, ``isolation.
+    naming_max_tolerance``)."""
+    if not max_tolerance > 0.0:
+        return None
+    return np.array([not rel_tols.get(name, 0.0) > max_tolerance for name in parameter_names])
+
+
 def component_result(result: IsolationResult, member: np.ndarray,
-                     count: int, least: np.ndarray | None = None) -> IsolationResult:
+                     count: int, least: np.ndarray | None = None,
+                     naming: np.ndarray | None = None) -> IsolationResult:
     """`result` (over parameters) as a result over `count` components: undecided,
     unexplained and "no fault" as they are; a fault names the components of its
     flagged parameters (k = how many). A fault that flags no parameter (QS-FI: several
@@ -82,7 +100,8 @@ def component_result(result: IsolationResult, member: np.ndarray,
     flagged parameter in no component makes the result unexplained: no component
     accounts for it. With `least` (`least_parameters`), a component is named only when
     at least that many of its parameters are flagged; a fault left naming none is
-    undecided."""
+    undecided. With `naming` (`naming_parameters`), only the flagged parameters it allows
+    name their components; a fault left naming none is undecided."""
     if result.k is None:
         return undecided(count)
     if result.k == UNEXPLAINED:
@@ -90,6 +109,8 @@ def component_result(result: IsolationResult, member: np.ndarray,
     if result.k == 0:
         return no_fault(count)
     faulty = result.faulty
+    if naming is not None:
+        faulty = faulty[naming[faulty]]
     if faulty.size == 0:
         return undecided(count)
     parts = member[faulty]

@@ -24,7 +24,7 @@ import math
 import numpy as np
 
 from . import isolation
-from .components import component_result, least_parameters, membership
+from .components import component_result, least_parameters, membership, naming_parameters
 from .detection import alarm_on, ever_detected, is_armed, last_unsettled_time
 from .settling import is_settled
 
@@ -216,15 +216,22 @@ def component_minimums(settings, model):
                             getattr(settings, "component_min_parameters", None))
 
 
+def component_naming(settings, model):
+    """The parameters that may name their components under `settings`
+    (``components.naming_parameters``; None: all)."""
+    return naming_parameters(model.parameter_names, getattr(settings, "rel_tols", {}),
+                             getattr(settings, "naming_max_tolerance", 0.0))
+
+
 def replay_with_components(settings, logs, model):
     """`replay` for `model`, with each report also read as the model's components (the
     isolator's ``component_report``: each evaluation's own result mapped onto them, then
     persistence on those): [(t, result, component result)]."""
     member = membership(model.component_list, model.index)
     count = len(model.component_list)
-    least = component_minimums(settings, model)
+    least, naming = component_minimums(settings, model), component_naming(settings, model)
     raw = raw_results(settings, logs, model.index, scale_blocks(settings, model))
-    parts = [(t, component_result(r, member, count, least)) for t, r in raw]
+    parts = [(t, component_result(r, member, count, least, naming)) for t, r in raw]
     return [(t, r, c) for (t, r), (_, c) in zip(persisted(settings, raw),
                                               persisted(settings, parts))]
 

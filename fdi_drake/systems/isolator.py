@@ -11,6 +11,7 @@ from ..fdi.detection import DETECTION_FIELDS
 from ..fdi.isolation import IsolationResult
 from ..fdi.isolation_report import (
     component_minimums,
+    component_naming,
     evaluate_with_history,
     history_length,
     persistence_samples,
@@ -61,6 +62,7 @@ class QsFiIsolator(LeafSystem):
         self._member = membership(model.component_list, model.index)
         self._nc = len(model.component_list)
         self._least = component_minimums(self.settings, model)
+        self._naming = component_naming(self.settings, model)
         self._component_report = self.DeclareDiscreteState(
             np.concatenate([[math.nan, -1.0], np.full(self._nc, -1.0)]))
         # 1 where the latched nominal takes theta_hat, 0 at the given nominal's zeros
@@ -106,7 +108,7 @@ class QsFiIsolator(LeafSystem):
         result = evaluate_with_history(
             self.settings, t, theta_hat, context.get_discrete_state(self._nominal).CopyToVector(),
             history, self._detection.Eval(context), self.model.index, self._scale_blocks)
-        parts = component_result(result, self._member, self._nc, self._least)
+        parts = component_result(result, self._member, self._nc, self._least, self._naming)
         if self._recent is not None:
             rows = context.get_discrete_state(self._recent).CopyToVector().reshape(
                 -1, 1 + self._p)
@@ -117,7 +119,8 @@ class QsFiIsolator(LeafSystem):
                 np.concatenate([rows[1:].ravel(), [k_raw], result.flags]))
             result = persistent(self.settings, result, previous)
             parts = persistent(self.settings, parts, [
-                component_result(r, self._member, self._nc, self._least) for r in previous])
+                component_result(r, self._member, self._nc, self._least, self._naming)
+                for r in previous])
         for state, report in ((self._report, result), (self._component_report, parts)):
             k = -1.0 if report.k is None else float(report.k)
             discrete_state.get_mutable_vector(state).SetFromVector(
