@@ -162,3 +162,35 @@ def test_the_tool_writes_a_log_analyze_reads(tmp_path):
                          cwd=ROOT)
     assert bad.returncode == 1 and "no case named ['nonesuch']" in bad.stderr
     assert len(bad.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.slow
+def test_a_twin_flooding_in_a_crossing_current_is_detected_and_named_alone(tmp_path):
+    """The committed scenario on a twin log it was not calibrated or tuned on (a mission
+    and current of its own: 0.45 m/s towards 200 deg, 5 N of water at 2400 s of 4200 s):
+    detected within 60 s, and every decided report after it names the restoring alone
+    (the heave coefficients that take up part of the weight name nothing:
+    isolation.naming_max_tolerance), the last one too."""
+    import json
+
+    cases = tmp_path / "cases.yaml"
+    cases.write_text(yaml.safe_dump({"duration": 4200.0, "fault_time": 2400.0, "cases": [
+        {"name": "flood", "current": {"speed": 0.45, "direction": 200.0}, "mission_seed": 21,
+         "fault": {"offset": {"net_weight": 5.0}}}]}))
+    done = subprocess.run([sys.executable, str(ROOT / "tools/remus100_twin_logs.py"),
+                           str(cases), "--out", str(tmp_path)], capture_output=True,
+                          text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    done = subprocess.run([sys.executable, "-m", "fdi_drake.app.cli", "analyze",
+                           str(tmp_path / "flood.csv.gz"), "--scenario",
+                           "scenarios/remus100.yaml", "--out", str(tmp_path / "analysis"),
+                           "--quiet"], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads((tmp_path / "analysis" / "summary.json").read_text())
+    onsets = [d["time"] for d in summary["detections"] if d["time"] >= 1200.0]
+    assert onsets and 2400.0 < onsets[0] < 2460.0
+    after = [r for r in summary["isolations"] if r["time"] > 2400.0]
+    decided = [r for r in after if r["component_status"] == "fault"]
+    assert len(decided) > len(after) / 2
+    assert all(r["components"] == ["restoring"] for r in decided)
+    assert after[-1]["components"] == ["restoring"]
