@@ -68,6 +68,15 @@ def test_run_tasks_keeps_task_order_serially_and_on_a_cluster():
     assert run_tasks(math.hypot, [], workers=2) == []
 
 
+def test_large_task_arguments_reach_the_workers_whole_and_unwarned(recwarn):
+    # a list stays one argument; 16 MB of array is scattered, not put in the task graph
+    big = np.ones(2_000_000)
+    tasks = [([1.0, 2.0, 3.0],), (big,)]
+    assert run_tasks(sum, tasks[:1], workers=2, progress=False) == [6.0]
+    assert run_tasks(np.sum, tasks[1:], workers=2, progress=False) == [2_000_000.0]
+    assert not [w for w in recwarn if "large graph" in str(w.message)]
+
+
 @pytest.mark.parametrize("workers", [0, -1, 1.5, "2", True])
 def test_run_tasks_refuses_bad_worker_counts(workers):
     with pytest.raises(EngineError, match="workers: must be an integer >= 1"):

@@ -173,7 +173,8 @@ def _run_on_dask(client, function, tasks, finished):
     from dask.distributed import as_completed
 
     # pure=False: two equal tasks are still two runs (never deduplicated by Dask).
-    futures = [client.submit(function, *task, pure=False) for task in tasks]
+    futures = [client.submit(function, *_scattered(client, task), pure=False)
+               for task in tasks]
     index = {future.key: i for i, future in enumerate(futures)}
     try:
         for future in as_completed(futures, loop=client.loop):
@@ -181,6 +182,18 @@ def _run_on_dask(client, function, tasks, finished):
     except BaseException:
         client.cancel(futures)
         raise
+
+
+#: Task arguments of these types go in the task itself; any other (a recorded log, a
+#: replay's arrays: megabytes) is scattered to the workers first, as Dask asks of large
+#: data instead of a task graph that carries it (and warns of).
+_INLINE = (str, bytes, int, float, bool, type(None))
+
+
+def _scattered(client, task):
+    # one object each: scatter([a]), since scatter(a) of a list scatters its elements
+    return [a if isinstance(a, _INLINE) else client.scatter([a], hash=False)[0]
+            for a in task]
 
 
 __all__ = ["CONNECT_TIMEOUT_S", "EngineError", "connect", "probe_scheduler", "run_tasks"]
