@@ -147,7 +147,7 @@ def test_settle_time_is_the_smallest_with_no_wrong_held_out_report(monkeypatch):
                                                                      labels))
     held = {}
 
-    def reports(scenario, case, logs, fragment):
+    def reports(scenario, case, logs, fragment, components):
         held.setdefault(fragment["settle_time"], []).append(logs)
         t = fragment["settle_time"]
         return HeldOut(wrong.get((logs, t), 0), decided.get((logs, t), 10), 1.0)
@@ -185,7 +185,7 @@ def test_held_out_runs_are_isolated_with_the_widened_fragment(monkeypatch):
     monkeypatch.setattr(ofc, "tolerance_fragment",
                         lambda scenario, tables, t, labels, pooled: (
                             {"settle_time": t, "zero_floors": {"a31": 0.1}}, None))
-    monkeypatch.setattr(ofc, "held_out_reports", lambda scenario, case, logs, fragment:
+    monkeypatch.setattr(ofc, "held_out_reports", lambda scenario, case, logs, fragment, _:
                         HeldOut(0 if fragment["zero_floors"]["a31"] >= 0.25 else 3, 5, 1.0))
     logs = {k: k for k in cases}
     assert ofc.choose_settle_time(STUDY, cases, logs, None, (0.0, 100.0))[0] is None
@@ -363,3 +363,163 @@ def test_calibrate_isolation_mistakes_are_one_line_and_write_nothing(tmp_path, c
     err = capsys.readouterr().err
     assert err.startswith("fdi-drake: error: ") and message in err and err.count("\n") == 1
     assert list(tmp_path.iterdir()) == [source]
+
+
+# ------------------------------------------------------------ the command on recorded logs
+
+# A digital 3-DOF (sensors.sampled: a run's log replays bit for bit, as in
+# test_log_calibration), short, with T2 halved in one of its runs; the detector quiet and
+# the gate's rate loose enough (the sampled velocity's error, the short convergence) for
+# the gate to open on it
+SAMPLED_3DOF = """\
+duration: 1200.0
+detection: {arm_time: 600.0, velocity_error_threshold: 1.0, nominal_error_threshold: 1.0}
+sensors: {sampled: true}
+isolation: {method: relative, gate: true, gate_rate_tol: 0.002}
+integrator: {use_error_control: false, max_step_size: 0.05}
+"""
+T2_HALF = "- name: t2_half\n  faults: [{time: 300.0, scale: {a12: 0.5, a22: 0.5, a32: 0.5}}]\n"
+T2_CASES = T2_HALF + SHORT_CASES.split("\n", 2)[2]   # and "t2 x0.6"
+
+
+def test_calibrate_isolation_on_the_runs_logs_equals_it_on_the_runs(tmp_path, capsys):
+    """The fault-free run and T2's two, simulated by calibrate-isolation, and the same
+    runs as recorded logs (a CSV, logs.npz files: named by file and folder) with --logs:
+    the same fragment and the same held-out table."""
+    import json
+
+    import yaml
+
+    from fdi_drake.app.analyze import export_csv
+    from fdi_drake.app.cli import main
+    from fdi_drake.app.logstore import write_npz
+    from fdi_drake.app.run import simulate
+
+    source, cases = tmp_path / "sampled.yaml", tmp_path / "cases.yaml"
+    source.write_text(SAMPLED_3DOF)
+    cases.write_text(T2_CASES)
+    scenario = load_scenario(source)
+    base = iso.calibration_base(scenario)
+    faulted = iso.load_cases(cases, base)
+    for label, run in (("healthy", base), ("t2_half", faulted["t2_half"]),
+                       ("t2 x0.6", faulted["t2 x0.6"])):
+        result = simulate(run)
+        assert result.error is None
+        (tmp_path / label).mkdir()
+        write_npz(tmp_path / label / "logs.npz", result.logs)
+        result.logs.close()
+    export_csv(tmp_path / "healthy" / "logs.npz", scenario, tmp_path / "healthy.csv")
+
+    common = ["--cases", str(cases), "--settle-times", "0", "200", "--workers", "1", "--quiet"]
+    assert main(["calibrate-isolation", str(source), "--out", str(tmp_path / "runs"),
+                 *common]) == 0
+    assert main(["calibrate-isolation", str(source), "--out", str(tmp_path / "logs"),
+                 "--logs", str(tmp_path / "healthy.csv"), str(tmp_path / "t2_half" / "logs.npz"),
+                 str(tmp_path / "t2 x0.6" / "logs.npz"), *common]) == 0
+    assert capsys.readouterr().err == ""
+    fragments = [yaml.safe_load((tmp_path / d / "calibration.yaml").read_text())
+                 for d in ("runs", "logs")]
+    assert fragments[0] == fragments[1]
+    numbers = [json.loads((tmp_path / d / "isolation_tolerances.json").read_text())
+               for d in ("runs", "logs")]
+    assert numbers[0]["held_out"] == numbers[1]["held_out"]
+    assert list(numbers[1]["cases"]) == ["healthy", "t2_half", "t2 x0.6"]
+    assert numbers[1]["cases"]["t2_half"]["faults"][0]["scale"]["a12"] == 0.5
+    largest = [n["largest_deviation_per_case"] for n in numbers]
+    assert largest[1] == {"healthy": largest[0]["fault-free"], "t2_half": largest[0]["t2_half"],
+                          "t2 x0.6": largest[0]["t2 x0.6"]}
+    assert "# logs: healthy, t2_half, t2 x0.6 " in \
+        (tmp_path / "logs" / "calibration.yaml").read_text()
+    assert numbers[1]["judge"] == "parameters" and not numbers[1]["settle_time_given"]
+
+    # a settle time given, held-out reports judged by component: written for the record
+    given = tmp_path / "given"
+    assert main(["calibrate-isolation", str(source), "--out", str(given), "--logs",
+                 str(tmp_path / "healthy.csv"), str(tmp_path / "t2_half" / "logs.npz"),
+                 str(tmp_path / "t2 x0.6" / "logs.npz"), "--cases", str(cases),
+                 "--settle-time", "300", "--judge", "components", "--workers", "1",
+                 "--quiet"]) == 0
+    text = (given / "calibration.yaml").read_text()
+    assert "# settle_time: given (--settle-time)" in text
+    assert yaml.safe_load(text)["isolation"]["settle_time"] == 300.0
+    record = json.loads((given / "isolation_tolerances.json").read_text())
+    assert record["judge"] == "components" and record["settle_time_given"]
+    assert list(record["held_out"]) == ["300"]
+    assert set(record["held_out"]["300"]) == {"t2_half", "t2 x0.6"}
+
+
+def test_log_cases_name_their_logs_and_the_others_are_fault_free(tmp_path):
+    from fdi_drake.app.recorded_log import RecordedLog
+
+    model = PAPER.vehicle()
+    n = 2001
+    log = RecordedLog(np.arange(n) * 0.5, np.zeros((n, model.nq)), np.zeros((n, model.nv)),
+                      np.zeros((n, model.nu)))
+    cases = tmp_path / "cases.yaml"
+    cases.write_text(T2_HALF)
+    got = iso.load_log_cases(cases, PAPER, {"a": log, "t2_half": log})
+    assert list(got) == ["a", "t2_half"]
+    assert got["a"].faults == [] and got["a"].duration == 1000.0
+    assert got["t2_half"].faults[0].scale["a12"] == 0.5 and got["t2_half"].duration == 1000.0
+    for text, match in [
+            (T2_HALF.replace("t2_half", "t3"), r"cases\[0\]\.name: no log 't3' among"),
+            (T2_HALF.replace("300.0", "1000.0"),
+             r"faults\[0\]\.time: 1000 s is not before the end of its log \(1000 s\)"),
+            ("- {name: t2_half, duration: 100, faults: []}\n", "keys name and faults"),
+            ("- {name: t2_half, faults: []}\n", "a case needs faults")]:
+        cases.write_text(text)
+        with pytest.raises(ScenarioError, match=match):
+            iso.load_log_cases(cases, PAPER, {"a": log, "t2_half": log})
+    assert [iso.log_label(p) for p in ("x/run_1.csv.gz", "x/run_2.csv", "x/r3/logs.npz",
+                                       "x/other.npz")] == ["run_1", "run_2", "r3", "other"]
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--twin"], "--twin: not with --logs"),
+    (["--fault-time", "100"], "--fault-time: not with --logs"),
+    (["--no-cases"], "--logs: give --cases"),
+    (["--same-name"], "--logs: two logs named 'log'"),
+    (["--short"], "short.csv: 500 s long, it does not reach detection.arm_time = 600 s"),
+    (["--jitter"], "t2_half.csv: sample 5 is"),
+    (["--judge", "thrusters"], "--judge: must be one of parameters, components, got"),
+    (["--settle-time", "-1"], "--settle-time: expected a finite number of seconds >= 0"),
+    (["--settle-time", "100", "--settle-times", "0", "100"],
+     "--settle-time: not with --settle-times"),
+])
+def test_calibrate_isolation_log_mistakes_are_one_line_and_write_nothing(tmp_path, capsys,
+                                                                        extra, message):
+    from fdi_drake.app.cli import main
+    from fdi_drake.app.recorded_log import RecordedLog, write_csv
+
+    source, cases = tmp_path / "sampled.yaml", tmp_path / "cases.yaml"
+    source.write_text(SAMPLED_3DOF)
+    cases.write_text(T2_HALF)
+    model = PAPER.vehicle()
+
+    def log(name, duration):
+        n = int(round(duration / 0.1)) + 1
+        (tmp_path / name).parent.mkdir(exist_ok=True)
+        write_csv(tmp_path / name, model, RecordedLog(np.arange(n) * 0.1, np.zeros((n, 3)),
+                                                      np.zeros((n, 3)), np.zeros((n, 3))))
+        return str(tmp_path / name)
+
+    logs = [log("t2_half.csv", 1000.0)]
+    args = ["--cases", str(cases)]
+    if extra == ["--no-cases"]:
+        args, extra = [], []
+    elif extra == ["--same-name"]:
+        logs, extra = [log("log.csv", 1000.0), log("b/log.csv.gz", 1000.0)], []
+    elif extra == ["--short"]:
+        logs, extra = [log("short.csv", 500.0)], []
+    elif extra == ["--jitter"]:
+        text = (tmp_path / "t2_half.csv").read_text().splitlines()
+        row = text[6].split(",")
+        row[0] = f"{float(row[0]) + 0.03:.6f}"
+        (tmp_path / "t2_half.csv").write_text("\n".join(text[:6] + [",".join(row)] + text[7:]))
+        extra = []
+    before = sorted(tmp_path.rglob("*"))
+    assert main(["calibrate-isolation", str(source), "--out", str(tmp_path / "iso"),
+                 "--logs", *logs, *args, *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fdi-drake: error: ") and message in err and err.count("\n") == 1
+    assert sorted(tmp_path.rglob("*")) == before

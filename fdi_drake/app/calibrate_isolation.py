@@ -14,6 +14,12 @@ should not depend on the last calibration's. The runs go to the campaign engine
 (``engine.run_tasks``) and come back thinned (``thin_for_replay``); the held-out replays
 run here.
 
+With ``--logs`` the cases are recorded logs instead of runs (`load_log_cases`): a vehicle
+known only from its logs, with logs of known faults (a fault trial, or the identified
+twin under its own autopilot: the REMUS 100's ``tools/remus100_twin_logs.py``). A case
+of the file names a log by its file name (`log_label`) and gives its faults; every other
+log is a fault-free case. Each log is replayed as ``analyze`` replays it.
+
 Writes DIR/calibration.yaml (the fragment: ``isolation: {settle_time, rel_tols,
 zero_floors}``, to paste into the scenario) and DIR/isolation_tolerances.json (the
 margin, the fragment, the held-out table per settle-time candidate, each case's faults
@@ -23,6 +29,7 @@ and largest deviations).
 import dataclasses
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 import yaml
@@ -112,6 +119,85 @@ def load_cases(path, scenario) -> dict:
     return cases
 
 
+#: What a log's file name ends with, cut off for its case name (`log_label`).
+LOG_SUFFIXES = (".csv.gz", ".csv", ".npz")
+
+
+def log_label(path) -> str:
+    """A log's case name: its file name without `LOG_SUFFIXES` (an analyze folder's
+    logs.npz: the folder's name)."""
+    path = Path(path)
+    name = path.name
+    for suffix in LOG_SUFFIXES:
+        if name.endswith(suffix):
+            name = name[: -len(suffix)]
+            break
+    return path.parent.resolve().name if name == "logs" and path.name.endswith(".npz") \
+        else name
+
+
+def load_log_cases(path, scenario, logs) -> dict:
+    """{label: scenario} for the recorded `logs` ({label: RecordedLog}, in order): a log
+    named by a case of the YAML file `path` (``{name, faults}``, faults as in a scenario,
+    at least one, before the log's end) runs with that case's faults, every other log is
+    fault-free; each lasts its log's duration. ScenarioError naming the file and the case
+    for a mistake, a case with no log among `logs`, or none with faults."""
+    source = str(path)
+    base = yaml.safe_load(scenario_to_yaml(scenario))
+    listed = {}
+    for where, name, item in read_case_list(path, "case", ("name", "faults")):
+        if not item.get("faults"):
+            raise ScenarioError("a case needs faults (a log no case names is fault-free)",
+                                source=source, field=f"{where}.faults")
+        if name not in logs:
+            raise ScenarioError(f"no log {name!r} among the --logs given (a case names its "
+                                f"log by file name: {', '.join(logs)})", source=source,
+                                field=f"{where}.name")
+        listed[name] = (where, item)
+    cases = {}
+    for label, log in logs.items():
+        if label not in listed:
+            cases[label] = dataclasses.replace(scenario, faults=[], duration=log.duration)
+            continue
+        where, item = listed[label]
+        text = yaml.safe_dump({**base, "faults": item["faults"], "duration": log.duration},
+                              sort_keys=False)
+        case = load_scenario_text(text, f"{source}: {where}")
+        for j, fault in enumerate(case.faults):
+            if fault.time >= log.duration:
+                raise ScenarioError(f"{fault.time:g} s is not before the end of its log "
+                                    f"({log.duration:g} s)", source=source,
+                                    field=f"{where}.faults[{j}].time")
+        cases[label] = case
+    return cases
+
+
+def _log_case_run(scenario_yaml, log):
+    """Worker: one recorded log replayed as ``analyze`` replays it; its logs thinned for
+    replay, its stop message."""
+    from .analyze import analyze  # Drake's systems: built here, in the worker
+
+    start = time.perf_counter()
+    result = analyze(load_scenario_text(scenario_yaml, "<calibration case>"), log)
+    try:
+        return {"logs": thin_for_replay(result.logs), "error": result.error,
+                "wall_time_s": round(time.perf_counter() - start, 2)}
+    finally:
+        result.logs.close()
+
+
+def run_log_cases(scenario, logs, *, workers=None, scheduler=None, progress=True) -> dict:
+    """{label: _log_case_run's result} of every log ({label: RecordedLog}) replayed
+    through `scenario`'s FDI (its faults unused: the log is the vehicle), on the campaign
+    engine."""
+    labels = list(logs)
+    text = scenario_to_yaml(dataclasses.replace(scenario, faults=[]))
+    results = run_tasks(_log_case_run, [(text, logs[k]) for k in labels], workers=workers,
+                        scheduler=scheduler, description="isolation calibration replays",
+                        progress=progress)
+    return dict(zip(labels, results))
+
+
 def _case_run(scenario_yaml):
     """Worker: one calibration run; its logs thinned for replay, its stop message."""
     from .run import simulate  # Drake's systems: built here, in the worker
@@ -145,19 +231,28 @@ def case_summary(scenario) -> dict:
 
 def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario, cases,
                                 held_out, per_case, wall_time_s=None,
-                                kept_from_scenario=None):
+                                kept_from_scenario=None, from_logs=False,
+                                judge="parameters", settle_time_given=False):
     """DIR/calibration.yaml and DIR/isolation_tolerances.json (module docstring).
-    `kept_from_scenario`: with ``--twin``, the parameters whose tolerance is the
-    scenario's (its healthy logs'), wider than the twin's."""
+    `kept_from_scenario`: with ``--twin`` or ``--logs``, the parameters whose tolerance
+    is the scenario's (its healthy logs'), wider than the runs'. `from_logs`: the cases
+    are recorded logs (``--logs``). `judge`: what made a held-out report wrong
+    (``--judge``); `settle_time_given`: the settle time was given (``--settle-time``),
+    not chosen."""
     names = scenario.vehicle().parameter_names
     header = [f"fdi-drake calibrate-isolation: isolation tolerances for {scenario_source}"
               + (f" ({scenario.name})" if scenario.name else ""),
-              f"runs: {', '.join(cases)} (the scenario's own faults never run)",
+              (f"logs: {', '.join(cases)} (the faults their cases give)" if from_logs else
+               f"runs: {', '.join(cases)} (the scenario's own faults never run)"),
               f"each tolerance is {DEFAULT_MARGIN:g} x the largest deviation from the scaled "
               "nominal while unchanged, where the gate is open after arming; symmetric "
               "thrusters' entries pooled",
-              "settle_time: the smallest candidate with no wrong report in any held-out "
-              "faulted run"]
+              ("settle_time: given (--settle-time); the held-out reports in "
+               "isolation_tolerances.json are for the record" if settle_time_given else
+               "settle_time: the smallest candidate with no wrong report in any held-out "
+               "faulted run"
+               + ("" if judge == "parameters" else f" (wrong: naming a {judge[:-1]} that "
+                                                   "did not change)"))]
     if kept_from_scenario is not None:
         header.append("each tolerance at least the scenario's (its healthy logs'): "
                       f"{len(kept_from_scenario)} kept ("
@@ -165,6 +260,7 @@ def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario,
     header.append("paste into the scenario:")
     numbers = {
         "scenario_file": str(scenario_source), "margin": DEFAULT_MARGIN,
+        "judge": judge, "settle_time_given": bool(settle_time_given),
         "tolerances": fragment,
         "held_out": {f"{t:g}": {label: {"wrong": r.wrong, "decided": r.decided,
                                         "named": round(r.named, 3)}
@@ -185,6 +281,7 @@ def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario,
         (folder / "isolation_tolerances.json").write_text(json_text(numbers))
 
 
-__all__ = ["FAULT_FREE", "HALF", "OUTPUT_FILES", "calibration_base", "case_summary",
-           "component_fault", "default_cases", "load_cases", "run_cases", "tables_of",
+__all__ = ["FAULT_FREE", "HALF", "LOG_SUFFIXES", "OUTPUT_FILES", "calibration_base",
+           "case_summary", "component_fault", "default_cases", "load_cases",
+           "load_log_cases", "log_label", "run_cases", "run_log_cases", "tables_of",
            "write_isolation_calibration"]

@@ -204,16 +204,28 @@ def make_parser():
     ci.add_argument("--cases", metavar="FILE",
                     help="YAML list of {name, faults, duration} runs with other faults "
                          "(default: each thruster the scenario's faults leave unchanged at "
-                         "half thrust; the fault-free run is always made)")
+                         "half thrust; the fault-free run is always made); with --logs, "
+                         "{name, faults}: a log's file name and its faults")
     ci.add_argument("--fault-time", metavar="T",
                     help="without --cases: the default cases' fault time, s (default: the "
                          "scenario's first fault's)")
     ci.add_argument("--settle-times", nargs="+", metavar="S",
                     default=[f"{t:g}" for t in settle_time_defaults],
                     help="settle-time candidates, s (default 0 100 ... 1000)")
+    ci.add_argument("--settle-time", metavar="S",
+                    help="this settle time, s, instead of the held-out choice (the held-out "
+                         "reports still made and written, for the record)")
+    ci.add_argument("--judge", metavar="WHAT",
+                    help="what makes a held-out report wrong: parameters (default: naming a "
+                         "parameter that did not change) or components (a component, as "
+                         "the scenario's naming rules read the reports)")
     ci.add_argument("--no-pooling", action="store_true",
                     help="a tolerance per parameter (default: symmetric thrusters' entries "
                          "share theirs)")
+    ci.add_argument("--logs", nargs="+", metavar="LOG",
+                    help="recorded logs instead of runs (CSV or logs.npz, as analyze reads "
+                         "them): --cases names each faulted log by file name and gives its "
+                         "faults, every other log is fault-free")
     ci.add_argument("--twin", action="store_true",
                     help="run the scenario's identified twin (its nominal as the plant, "
                          "the FDI's lag and reverse thrust; a calibration seed) instead of "

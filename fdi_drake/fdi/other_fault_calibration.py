@@ -37,10 +37,11 @@ from typing import NamedTuple
 import numpy as np
 
 from .detection import last_unsettled_time
+from .components import changed_components
 from .isolation import relative_scales
 from .isolation_calibration import DEFAULT_MARGIN, _round_up
 from .isolation_report import (averaged_estimates, evaluation_inputs, gate_samples, replay,
-                               scale_blocks, tolerances)
+                               replay_with_components, scale_blocks, tolerances)
 from .metrics import changed_parameters
 from .settling import direction_rate, quiet_long_enough
 
@@ -215,19 +216,29 @@ def tolerance_fragment(scenario, tables, settle_time, labels=None, pooled=True,
     return fragment, per_case
 
 
-def held_out_reports(scenario, case, logs, fragment) -> HeldOut:
+def held_out_reports(scenario, case, logs, fragment, components=False) -> HeldOut:
     """The :class:`HeldOut` numbers of the run `logs` of `case` (a scenario: its faults
-    say what changed when), isolated anew with `scenario`'s settings and `fragment`'s."""
+    say what changed when), isolated anew with `scenario`'s settings and `fragment`'s.
+    `components`: judge the component reports instead (``replay_with_components``, the
+    scenario's naming rules with the fragment's tolerances): what a user reads, where a
+    model keeps loosely pinned parameters from naming their parts."""
     settings = dataclasses.replace(scenario.isolation, **fragment)
-    names = scenario.vehicle().parameter_names
-    wrong, decided, named = 0, 0, []
     model = scenario.vehicle()
-    for t, result in replay(settings, logs, model.index, scale_blocks(settings, model)):
+    names = model.parameter_names
+    wrong, decided, named = 0, 0, []
+    if components:
+        reports = [(t, c) for t, _, c in replay_with_components(settings, logs, model)]
+        names = model.component_names
+    else:
+        reports = replay(settings, logs, model.index, scale_blocks(settings, model))
+    for t, result in reports:
         if t < scenario.detection.arm_time or result.k is None:
             continue
         decided += 1
         flagged = {names[i] for i in result.faulty} if result.k > 0 else set()
         changed = set(changed_parameters(case, t))
+        if components:
+            changed = set(changed_components(changed, model.component_list))
         if flagged - changed:
             wrong += 1
         elif changed:
@@ -236,7 +247,7 @@ def held_out_reports(scenario, case, logs, fragment) -> HeldOut:
 
 
 def choose_settle_time(scenario, cases, logs, tables, settle_times=DEFAULT_SETTLE_TIMES,
-                       pooled=True, progress=None, widen=None):
+                       pooled=True, progress=None, widen=None, components=False):
     """(the smallest of `settle_times` with no wrong report in any held-out faulted run,
     each with at least one decided report (none is no evidence), or None when none
     passes; {settle time: {held-out label: HeldOut}} for every
@@ -245,7 +256,8 @@ def choose_settle_time(scenario, cases, logs, tables, settle_times=DEFAULT_SETTL
     tolerances calibrated on all the others. `progress(settle_time, row)`: called per
     candidate. `widen(fragment)`: the fragment each held-out run is isolated with (None:
     as calibrated); given when the final fragment is widened the same way (the twin's
-    raised to the healthy logs' tolerances), so the check tests what will be used."""
+    raised to the healthy logs' tolerances), so the check tests what will be used.
+    `components`: held-out reports judged by component (`held_out_reports`)."""
     table, chosen = {}, None
     faulted = [label for label, case in cases.items() if case.faults]
     for settle_time in settle_times:
@@ -256,7 +268,8 @@ def choose_settle_time(scenario, cases, logs, tables, settle_times=DEFAULT_SETTL
                                              pooled)
             if widen is not None:
                 fragment = widen(fragment)
-            row[held] = held_out_reports(scenario, cases[held], logs[held], fragment)
+            row[held] = held_out_reports(scenario, cases[held], logs[held], fragment,
+                                         components)
         table[settle_time] = row
         if progress is not None:
             progress(settle_time, row)
