@@ -20,7 +20,7 @@ STAMP := $(VENV)/.installed
 	twin-isolation-real-3dof montecarlo-real-3dof real-logs-bluerov2 calibrate-real-bluerov2 \
 	twin-isolation-real-bluerov2 montecarlo-real-bluerov2 workflow-other-3dof \
 	mismatch-sweep-real-3dof baselines-real-3dof calibrate-remus100 leave-one-out-remus100 \
-	analyze-remus100 twin-logs-remus100
+	analyze-remus100 twin-logs-remus100 isolation-remus100 remus100-twin-log-files
 
 venv: $(STAMP)
 
@@ -358,6 +358,33 @@ calibrate-remus100: venv
 
 REMUS_FAULT_LOGS := stern_0.5_at_3600 flood_5N_at_3600
 
+# The twin's logs (tools/remus100_twin_logs.py), written when missing: the isolation's
+# logs with known faults
+REMUS_TWIN_CASES := scenarios/cases/remus100_twin_logs.yaml
+REMUS_TWINS := healthy_0.5_at_90 rudder_0.5 propeller_0.7 stern_0.5 flood_5N fouled_hull
+REMUS_TWIN_DIR := results/remus100/twin_logs
+REMUS_TWIN_LOGS := $(foreach log,$(REMUS_TWINS),$(REMUS_TWIN_DIR)/$(log).csv.gz)
+
+remus100-twin-log-files: venv
+	$(foreach log,$(REMUS_TWIN_LOGS),test -f $(log) &&) true || \
+		$(PY) tools/remus100_twin_logs.py $(REMUS_TWIN_CASES) --out $(REMUS_TWIN_DIR)
+
+# $(1): a scenario whose rel_tols are its healthy logs'; $(2): its healthy logs; $(3): the
+# output folder. The tolerances from the healthy logs and the twin's with known faults
+# (scenarios/cases/remus100_isolation_logs.yaml), no tighter than $(1)'s, held-out reports
+# judged by component; the settle time 0 given: the twin's propeller and fouled-hull logs
+# teach each other's tolerances (drag against thrust), so no held-out choice passes
+define remus_isolation
+	$(FDI) calibrate-isolation $(1) --cases scenarios/cases/remus100_isolation_logs.yaml \
+		--logs $(2) $(REMUS_TWIN_LOGS) --settle-time 0 --judge components --workers 2 \
+		--quiet --out $(3)
+endef
+
+# The isolation tolerances of scenarios/remus100.yaml (docs/remus100/isolation, pasted)
+isolation-remus100: remus100-twin-log-files
+	$(call remus_isolation,$(REMUS),$(foreach n,1 2 3,$(REMUS_LOGS)/healthy_$(n).csv.gz),\
+		docs/remus100/isolation)
+
 # $(1): the healthy log held out; $(2) $(3): the two calibrated on
 define remus_leave_out
 	mkdir -p results/remus100/leave_out_$(1)
@@ -365,15 +392,22 @@ define remus_leave_out
 		--logs $(REMUS_LOGS)/healthy_$(2).csv.gz $(REMUS_LOGS)/healthy_$(3).csv.gz \
 		--out results/remus100/leave_out_$(1)/calibration
 	$(FDI) merge $(REMUS) results/remus100/leave_out_$(1)/calibration/calibration.yaml \
+		--out results/remus100/leave_out_$(1)/healthy.yaml
+	$(call remus_isolation,results/remus100/leave_out_$(1)/healthy.yaml,\
+		$(REMUS_LOGS)/healthy_$(2).csv.gz $(REMUS_LOGS)/healthy_$(3).csv.gz,\
+		results/remus100/leave_out_$(1)/isolation)
+	$(FDI) merge results/remus100/leave_out_$(1)/healthy.yaml \
+		results/remus100/leave_out_$(1)/isolation/calibration.yaml \
 		--out results/remus100/leave_out_$(1)/scenario.yaml
 	$(foreach log,healthy_$(1) $(REMUS_FAULT_LOGS),$(FDI) analyze $(REMUS_LOGS)/$(log).csv.gz \
 		--scenario results/remus100/leave_out_$(1)/scenario.yaml --quiet \
 		--out results/remus100/leave_out_$(1)/$(log) &&) true
 endef
 
-# Calibrated on two healthy logs, the third and the fault logs analysed (all three ways
-# round); the table in docs/remus100/leave_one_out.md (docs/studies/remus100.md)
-leave-one-out-remus100: venv
+# Calibrated on two healthy logs (and the twin's), the third and the fault logs analysed
+# (all three ways round); the table in docs/remus100/leave_one_out.md
+# (docs/studies/remus100.md)
+leave-one-out-remus100: remus100-twin-log-files
 	mkdir -p results/remus100
 	$(PY) tools/without_tolerances.py $(REMUS) > results/remus100/untuned.yaml
 	$(call remus_leave_out,1,2,3)
@@ -399,9 +433,6 @@ analyze-remus100: venv
 # Logs of the shared logs' format from the model's own plant under its autopilot, with
 # faults and currents the shared logs do not have (scenarios/cases/remus100_twin_logs.yaml),
 # each through the scenario: the table in docs/remus100/twin_logs.md
-REMUS_TWIN_CASES := scenarios/cases/remus100_twin_logs.yaml
-REMUS_TWINS := healthy_0.5_at_90 rudder_0.5 propeller_0.7 stern_0.5 flood_5N fouled_hull
-
 twin-logs-remus100: venv
 	$(PY) tools/remus100_twin_logs.py $(REMUS_TWIN_CASES) --out results/remus100/twin_logs
 	$(foreach log,$(REMUS_TWINS),$(FDI) analyze results/remus100/twin_logs/$(log).csv.gz \

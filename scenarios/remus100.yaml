@@ -1,10 +1,11 @@
 # The REMUS 100 from its logs (issue 17; ../shared/MODELS-REMUS100.md): a torpedo AUV
 # under its own depth and heading autopilots, logged at 10 Hz by an independent
-# simulator. Work in progress: this file reads the shared logs as they are and sets the
-# FDI's model of its actuators and sensors; the nominal, thresholds and tolerances are
-# calibrate --logs's on the three healthy logs (make calibrate-remus100, the fragment
-# docs/remus100/calibration/calibration.yaml pasted below; the study, with the fault logs
-# and the leave-one-out: docs/studies/remus100.md).
+# simulator. This file reads the shared logs as they are and sets the FDI's model of its
+# actuators and sensors; the nominal and thresholds are calibrate --logs's on the three
+# healthy logs (make calibrate-remus100, the fragment docs/remus100/calibration/
+# calibration.yaml pasted below), the isolation tolerances calibrate-isolation --logs's
+# on those and the twin's fault logs (make isolation-remus100, pasted after it; the
+# study, with the fault logs and the leave-one-out: docs/studies/remus100.md).
 name: remus100
 model: remus100
 log_period: 0.5         # s: the detector's sampling and the logs
@@ -65,15 +66,19 @@ isolation:
   # a fault set named only after a detection: calibrated on two healthy logs, the third
   # got 14 decided {drag} reports with no alarm (make leave-one-out-remus100, healthy_1)
   after_detection: true
-  # a parameter whose healthy tolerance is over 15 % names no component (fdi.components):
-  # chosen on the twin logs (make twin-logs-remus100: any value from rudder_n's 0.096,
-  # which must name the rudder, to dl6's 0.172 gives the same reports), not on the
-  # shared fault logs (docs/studies/remus100.md)
-  naming_max_tolerance: 0.15
-  rel_tols: {m11: 0.0451, m22: 0.0451, m33: 0.0451, m44: 0.0451, m55: 0.0451, m66: 0.0451,
-    m15: 0.0451, m24: 0.0451, dl3: 0.932, dl4: 0.748, dl5: 0.552, dl6: 0.172, hull_drag: 0.0444,
-    hull_lift: 0.386, cross_flow: 0.239, moment_z: 0.0534, rudder_y: 0.407, rudder_n: 0.0958,
-    stern_z: 0.685, stern_m: 0.0594, prop_x1: 0.0458, prop_x2: 0.0453, prop_k1: 0.0465,
-    prop_k2: 0.0495}
-  zero_floors: {net_weight: 0.0707, moment_x: 0.01, moment_y: 0.01}
+  # a parameter whose tolerance is over 40 % names no component (fdi.components): chosen
+  # on the twin logs (any value from rudder_n's 0.308, which must name the rudder, to
+  # hull_lift's 0.613 lets the same parameters name their parts), not on the shared
+  # fault logs (docs/studies/remus100.md)
+  naming_max_tolerance: 0.4
+  # the healthy logs' tolerances widened by the twin's fault logs (how far a part that did
+  # not change moves while another re-converges): make isolation-remus100, the fragment
+  # docs/remus100/isolation/calibration.yaml pasted (docs/studies/remus100.md)
+  settle_time: 0.0
+  rel_tols: {m11: 0.076, m22: 0.076, m33: 0.076, m44: 0.076, m55: 0.076, m66: 0.076,
+    m15: 0.076, m24: 0.076, dl3: 1.5, dl4: 2.17, dl5: 2.54, dl6: 1.27,
+    hull_drag: 0.285, hull_lift: 0.613, cross_flow: 0.921, moment_z: 0.087,
+    rudder_y: 2.58, rudder_n: 0.308, stern_z: 2.69, stern_m: 0.0991, prop_x1: 0.157,
+    prop_x2: 0.137, prop_k1: 0.0785, prop_k2: 0.0783}
+  zero_floors: {net_weight: 0.0707, moment_x: 0.0163, moment_y: 0.01}
   gate_rate_tol: 0.00187
