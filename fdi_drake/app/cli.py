@@ -1,8 +1,8 @@
 """The command line: ``fdi-drake run SCENARIO.yaml --out DIR`` and friends.
 
 The parser is ``cli_parser.make_parser``; the handlers live by kind in ``cli_commands``
-(single runs), ``cli_calibration`` (calibration and commissioning) and ``cli_campaigns``;
-what they share in ``cli_common``.
+(single runs), ``cli_calibration`` and ``cli_calibrate_isolation`` (calibration and
+commissioning) and ``cli_campaigns``; what they share in ``cli_common``.
 """
 
 import os

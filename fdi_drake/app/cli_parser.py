@@ -3,9 +3,9 @@
 
 import argparse
 
-from .cli_calibration import (DEFAULT_CALIBRATION_HOURS, cmd_calibrate,
-                              cmd_calibrate_isolation, cmd_explore_gains, cmd_identify_lag,
-                              cmd_tune_baseline)
+from .cli_calibrate_isolation import cmd_calibrate_isolation
+from .cli_calibration import (DEFAULT_CALIBRATION_HOURS, cmd_calibrate, cmd_explore_gains,
+                              cmd_identify_lag, cmd_tune_baseline)
 from .cli_campaigns import cmd_isolability, cmd_montecarlo, cmd_sweep
 from .cli_commands import (cmd_analyze, cmd_convergence, cmd_diagram, cmd_explain,
                            cmd_export, cmd_merge, cmd_models, cmd_run)
