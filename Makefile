@@ -265,8 +265,14 @@ calibrate-real-3dof: real-logs-3dof
 		--fragment docs/real/paper_3dof/lag.yaml
 	$(call real_calibration,$(REAL_3DOF),paper_3dof,$(REAL_3DOF_SEEDS),docs/real/paper_3dof/lag.yaml)
 
+# On the scenario with its healthy logs' tolerances (their fragment merged): on the pasted
+# scenario each held-out run's fragment would be raised to this very fragment's, and the
+# held-out check would hold nothing out (measured: settle time 0 instead of 500 s)
 twin-isolation-real-3dof: venv
-	$(FDI) calibrate-isolation $(REAL_3DOF) --twin --workers 2 \
+	mkdir -p results/real/paper_3dof
+	$(FDI) merge $(REAL_3DOF) docs/real/paper_3dof/calibration/calibration.yaml \
+		--out results/real/paper_3dof/healthy.yaml
+	$(FDI) calibrate-isolation results/real/paper_3dof/healthy.yaml --twin --workers 2 \
 		--out docs/real/paper_3dof/twin_isolation
 
 montecarlo-real-3dof: venv
@@ -336,7 +342,10 @@ calibrate-real-bluerov2: real-logs-bluerov2
 	$(call real_calibration,$(REAL_ROV),bluerov2,$(REAL_ROV_SEEDS),docs/real/bluerov2/lag.yaml)
 
 twin-isolation-real-bluerov2: venv
-	$(FDI) calibrate-isolation $(REAL_ROV) --twin --workers 2 \
+	mkdir -p results/real/bluerov2
+	$(FDI) merge $(REAL_ROV) docs/real/bluerov2/calibration/calibration.yaml \
+		--out results/real/bluerov2/healthy.yaml
+	$(FDI) calibrate-isolation results/real/bluerov2/healthy.yaml --twin --workers 2 \
 		--cases scenarios/cases/bluerov2_heavy_isolation.yaml \
 		--out docs/real/bluerov2/twin_isolation
 
@@ -380,10 +389,15 @@ define remus_isolation
 		--quiet --out $(3)
 endef
 
-# The isolation tolerances of scenarios/remus100.yaml (docs/remus100/isolation, pasted)
+# The isolation tolerances of scenarios/remus100.yaml (docs/remus100/isolation, pasted),
+# made on the scenario with its healthy logs' tolerances (calibrate-remus100's fragment):
+# on one that holds this fragment already, each held-out run would be widened to it
 isolation-remus100: remus100-twin-log-files
-	$(call remus_isolation,$(REMUS),$(foreach n,1 2 3,$(REMUS_LOGS)/healthy_$(n).csv.gz),\
-		docs/remus100/isolation)
+	mkdir -p results/remus100
+	$(FDI) merge $(REMUS) docs/remus100/calibration/calibration.yaml \
+		--out results/remus100/healthy.yaml
+	$(call remus_isolation,results/remus100/healthy.yaml,\
+		$(foreach n,1 2 3,$(REMUS_LOGS)/healthy_$(n).csv.gz),docs/remus100/isolation)
 
 # $(1): the healthy log held out; $(2) $(3): the two calibrated on
 define remus_leave_out

@@ -1,4 +1,4 @@
-# fdi-drake calibrate-isolation: isolation tolerances for scenarios/remus100.yaml (on 9 logs) (remus100)
+# fdi-drake calibrate-isolation: isolation tolerances for results/remus100/healthy.yaml (on 9 logs) (remus100)
 # logs: healthy_1, healthy_2, healthy_3, healthy_0.5_at_90, rudder_0.5, propeller_0.7, stern_0.5, flood_5N, fouled_hull (the faults their cases give)
 # each tolerance is 1.5 x the largest deviation from the scaled nominal while unchanged, where the gate is open after arming; symmetric thrusters' entries pooled
 # settle_time: given (--settle-time); the held-out reports in isolation_tolerances.json are for the record
