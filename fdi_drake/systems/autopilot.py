@@ -10,15 +10,12 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import BasicVector, Diagram, DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, VectorLogSink
+from pydrake.systems.primitives import LogVectorOutput, VectorLogSink
 
 from ._fast import input_array
 from .actuators import add_actuator_stage
-from .current import add_current
-from .diagram import fault_schedule
-from .fault_injector import FaultInjector
-from .plant import VehiclePlant
-from .sensors import add_sensors, add_water_track, seed_random_source
+from .diagram import add_measurements, add_plant
+from .sensors import add_water_track, seed_random_source
 
 
 class Autopilot(LeafSystem):
@@ -75,24 +72,10 @@ def build_autopilot_vehicle(scenario, law, xi0, period, command_bounds,
     track's noise, when it is not the sensors' v noise (a DVL's is often larger)."""
     model = scenario.plant_model()
     builder = DiagramBuilder()
-    injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
-    with_current = scenario.current.enabled()
+    _, plant = add_plant(builder, scenario)
     water_track = scenario.sensors.water_track
-    plant = builder.AddNamedSystem("plant", VehiclePlant(
-        model, with_current=with_current, unmodelled_drag=scenario.plant.drag_coefficients(),
-        water_track=water_track))
-    builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
     random_sources = []
-    if with_current:
-        random_sources.append((add_current(builder, plant.GetInputPort("current"),
-                                           scenario.current), scenario.current.seed))
-    split = builder.AddNamedSystem("plant_state_split", Demultiplexer([model.nq, model.nv]))
-    builder.Connect(plant.GetOutputPort("x"), split.get_input_port(0))
-    q, v = split.get_output_port(0), split.get_output_port(1)
-    if scenario.sensors.enabled():
-        sensors, _ = add_sensors(builder, q, v, scenario.sensors)
-        random_sources.append((sensors, scenario.sensors.seed))
-        q, v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
+    _, _, q, v = add_measurements(builder, scenario, plant, random_sources)
     autopilot = builder.AddNamedSystem("autopilot", Autopilot(law, model.nq, model.nv, xi0,
                                                               period))
     builder.Connect(q, autopilot.GetInputPort("q"))

@@ -238,6 +238,41 @@ def sampled_measurements(builder, q_port, v_port, commands, period, v_water_port
     return seen
 
 
+def add_plant(builder, scenario: Scenario):
+    """The scenario's plant (its model, true parameters, unmodelled drag, water-track
+    output) fed by its fault injector: (fault injector, plant); the plant's ``xi`` input
+    is left for the caller (through the actuator stage)."""
+    injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
+    plant = builder.AddNamedSystem("plant", VehiclePlant(
+        scenario.plant_model(), with_current=scenario.current.enabled(),
+        unmodelled_drag=scenario.plant.drag_coefficients(),
+        water_track=scenario.sensors.water_track))
+    builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
+    return injector, plant
+
+
+def add_measurements(builder, scenario: Scenario, plant, random_sources):
+    """The plant's current (if any) and what is measured of it: (current or None, sensors
+    or None, q port, v port), the random sources they add appended to `random_sources`.
+    The state reaches the measurement through the plant's C++ state port and a C++
+    Demultiplexer ("plant_state_split"), so the ~50 derivative evaluations per simulated
+    second make no Python output calls."""
+    model = scenario.plant_model()
+    current = None
+    if scenario.current.enabled():
+        current = add_current(builder, plant.GetInputPort("current"), scenario.current)
+        random_sources.append((current, scenario.current.seed))
+    split = builder.AddNamedSystem("plant_state_split", Demultiplexer([model.nq, model.nv]))
+    builder.Connect(plant.GetOutputPort("x"), split.get_input_port(0))
+    q, v = split.get_output_port(0), split.get_output_port(1)
+    sensors = None
+    if scenario.sensors.enabled():
+        sensors, _ = add_sensors(builder, q, v, scenario.sensors)
+        random_sources.append((sensors, scenario.sensors.seed))
+        q, v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
+    return current, sensors, q, v
+
+
 def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     """Wire the scenario's systems in a DiagramBuilder, with a VectorLogSink per signal.
     The plant runs the scenario's model (`Scenario.plant_model`); the FDI systems the
@@ -245,12 +280,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     model = scenario.plant_model()
     builder = DiagramBuilder()
     control_input, input_sinusoids = add_control_input(builder, scenario.inputs, model.nu)
-    injector = builder.AddNamedSystem("fault_injector", FaultInjector(fault_schedule(scenario)))
-    with_current = scenario.current.enabled()
+    injector, plant = add_plant(builder, scenario)
     water_track = scenario.sensors.water_track
-    plant = builder.AddNamedSystem("plant", VehiclePlant(
-        model, with_current=with_current,
-        unmodelled_drag=scenario.plant.drag_coefficients(), water_track=water_track))
 
     xi = control_input.get_output_port(0)
     sampled = scenario.sensors.sampled  # a digital vehicle: commands sent every period
@@ -262,22 +293,10 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
     actuated = add_actuator_stage(builder, commands.GetOutputPort("held") if sampled else xi,
                                   model, scenario.plant, scenario.inputs.rows()[0])
     builder.Connect(actuated, plant.GetInputPort("xi"))
-    builder.Connect(injector.GetOutputPort("theta_pa"), plant.GetInputPort("theta_pa"))
-    current, random_sources = None, []
-    if with_current:
-        current = add_current(builder, plant.GetInputPort("current"), scenario.current)
-        random_sources.append((current, scenario.current.seed))
-    # What the FDI systems see: the plant's state, or with sensors its measurement. The
-    # state reaches them through the plant's C++ state port and a C++ Demultiplexer, so
-    # the ~50 derivative evaluations per simulated second make no Python output calls.
-    split = builder.AddNamedSystem("plant_state_split", Demultiplexer([model.nq, model.nv]))
-    builder.Connect(plant.GetOutputPort("x"), split.get_input_port(0))
-    measured_q, measured_v = split.get_output_port(0), split.get_output_port(1)
-    sensors = None
-    if scenario.sensors.enabled():
-        sensors, _ = add_sensors(builder, measured_q, measured_v, scenario.sensors)
-        random_sources.append((sensors, scenario.sensors.seed))
-        measured_q, measured_v = sensors.GetOutputPort("q"), sensors.GetOutputPort("v")
+    # What the FDI systems see: the plant's state, or with sensors its measurement.
+    random_sources = []
+    current, sensors, measured_q, measured_v = add_measurements(builder, scenario, plant,
+                                                                random_sources)
     # The loggers log the measurement itself: with sampled sensors, at each t_k exactly
     # the sample taken then (SampledSignal), so a run's log holds all its FDI saw.
     seen = {"q": measured_q, "v": measured_v, "xi": xi}
@@ -318,8 +337,8 @@ def build_fdi_diagram(scenario: Scenario) -> FdiDiagram:
             signals["v_water_measured"] = ("water_track", "v_water")
     if detector.HasOutputPort("sampled_residuals"):  # a statistic with memory
         signals["sampled_residuals"] = ("detector", "sampled_residuals")
-    loggers = add_loggers(builder, dict(parts, plant_state_split=split), signals,
-                          scenario.log_period)
+    loggers = add_loggers(builder, dict(parts, plant_state_split=builder.GetSubsystemByName(
+        "plant_state_split")), signals, scenario.log_period)
     diagram = builder.Build()
     diagram.set_name(f"fdi_{model.name}")
     return FdiDiagram(diagram=diagram, loggers=loggers, random_sources=random_sources, **parts)
