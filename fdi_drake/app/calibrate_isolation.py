@@ -172,13 +172,15 @@ def load_log_cases(path, scenario, logs) -> dict:
     return cases
 
 
-def _log_case_run(scenario_yaml, log):
-    """Worker: one recorded log replayed as ``analyze`` replays it; its logs thinned for
-    replay, its stop message."""
+def _case_run(scenario_yaml, log=None):
+    """Worker: one calibration run, or with `log` that recorded log replayed as
+    ``analyze`` replays it; its logs thinned for replay, its stop message."""
     from .analyze import analyze  # Drake's systems: built here, in the worker
+    from .run import simulate
 
     start = time.perf_counter()
-    result = analyze(load_scenario_text(scenario_yaml, "<calibration case>"), log)
+    scenario = load_scenario_text(scenario_yaml, "<calibration case>")
+    result = simulate(scenario) if log is None else analyze(scenario, log)
     try:
         return {"logs": thin_for_replay(result.logs), "error": result.error,
                 "wall_time_s": round(time.perf_counter() - start, 2)}
@@ -186,34 +188,17 @@ def _log_case_run(scenario_yaml, log):
         result.logs.close()
 
 
-def run_log_cases(scenario, logs, *, workers=None, scheduler=None, progress=True) -> dict:
-    """{label: _log_case_run's result} of every log ({label: RecordedLog}) replayed
-    through `scenario`'s FDI (its faults unused: the log is the vehicle), on the campaign
-    engine."""
-    labels = list(logs)
-    text = scenario_to_yaml(dataclasses.replace(scenario, faults=[]))
-    results = run_tasks(_log_case_run, [(text, logs[k]) for k in labels], workers=workers,
-                        scheduler=scheduler, description="isolation calibration replays",
-                        progress=progress)
-    return dict(zip(labels, results))
-
-
-def _case_run(scenario_yaml):
-    """Worker: one calibration run; its logs thinned for replay, its stop message."""
-    from .run import simulate  # Drake's systems: built here, in the worker
-
-    start = time.perf_counter()
-    result = simulate(load_scenario_text(scenario_yaml, "<calibration case>"))
-    return {"logs": thin_for_replay(result.logs), "error": result.error,
-            "wall_time_s": round(time.perf_counter() - start, 2)}
-
-
-def run_cases(cases, *, workers=None, scheduler=None, progress=True) -> dict:
-    """{label: _case_run's result} of every case, on the campaign engine."""
+def run_cases(cases, *, logs=None, workers=None, scheduler=None, progress=True) -> dict:
+    """{label: _case_run's result} of every case, on the campaign engine; with `logs`
+    ({label: RecordedLog}), each case's log replayed through its FDI instead (its faults
+    unused there: the log is the vehicle)."""
     labels = list(cases)
-    results = run_tasks(_case_run, [(scenario_to_yaml(cases[k]),) for k in labels],
-                        workers=workers, scheduler=scheduler,
-                        description="isolation calibration runs", progress=progress)
+    tasks = [(scenario_to_yaml(cases[k]),) + (() if logs is None else (logs[k],))
+             for k in labels]
+    results = run_tasks(_case_run, tasks, workers=workers, scheduler=scheduler,
+                        description="isolation calibration "
+                                    + ("runs" if logs is None else "replays"),
+                        progress=progress)
     return dict(zip(labels, results))
 
 
@@ -283,5 +268,5 @@ def write_isolation_calibration(out_dir, fragment, *, scenario_source, scenario,
 
 __all__ = ["FAULT_FREE", "HALF", "LOG_SUFFIXES", "OUTPUT_FILES", "calibration_base",
            "case_summary", "component_fault", "default_cases", "load_cases",
-           "load_log_cases", "log_label", "run_cases", "run_log_cases", "tables_of",
+           "load_log_cases", "log_label", "run_cases", "tables_of",
            "write_isolation_calibration"]

@@ -17,7 +17,8 @@ def cmd_calibrate_isolation(args):
     import time
 
     from . import calibrate_isolation as iso
-    from ..fdi.other_fault_calibration import choose_settle_time, tolerance_fragment
+    from ..fdi.other_fault_calibration import (DEFAULT_SETTLE_TIMES, choose_settle_time,
+                                               tolerance_fragment)
 
     scenario = load_scenario(args.scenario)
     scenario, _ = _resolve_arm_time(scenario, args.scenario, args.quiet)
@@ -43,16 +44,15 @@ def cmd_calibrate_isolation(args):
             raise UsageError(f"--twin: {args.scenario}: {e}") from None
         source = f"{args.scenario} (its identified twin, seed {CALIBRATION_SEED_START})"
     out = _check_out_dir(args.out)
-    settle_times = sorted({_number(t, "--settle-times") for t in args.settle_times})
+    if args.settle_time is not None and args.settle_times is not None:
+        raise UsageError("--settle-time: not with --settle-times (one is given, the other "
+                         "chosen among)")
+    settle_times = sorted({_number(t, "--settle-times")
+                           for t in args.settle_times or DEFAULT_SETTLE_TIMES})
     if not all(math.isfinite(t) and t >= 0.0 for t in settle_times):
         raise UsageError("--settle-times: expected finite numbers of seconds >= 0")
     given = None
     if args.settle_time is not None:
-        from ..fdi.other_fault_calibration import DEFAULT_SETTLE_TIMES
-
-        if args.settle_times != [f"{t:g}" for t in DEFAULT_SETTLE_TIMES]:  # the parser's
-            raise UsageError("--settle-time: not with --settle-times (one is given, the "
-                             "other chosen among)")
         given = _number(args.settle_time, "--settle-time")
         if not (math.isfinite(given) and given >= 0.0):
             raise UsageError("--settle-time: expected a finite number of seconds >= 0")
@@ -89,8 +89,8 @@ def cmd_calibrate_isolation(args):
         runs = iso.run_cases(cases, workers=workers, scheduler=args.scheduler,
                              progress=not args.quiet)
     else:
-        runs = iso.run_log_cases(base, recorded, workers=workers, scheduler=args.scheduler,
-                                 progress=not args.quiet)
+        runs = iso.run_cases(cases, logs=recorded, workers=workers,
+                             scheduler=args.scheduler, progress=not args.quiet)
     stopped = [f"{label}: {r['error']}" for label, r in runs.items() if r["error"]]
     if stopped:
         print(f"fdi-drake: error: a calibration run stopped ({'; '.join(stopped)}); "

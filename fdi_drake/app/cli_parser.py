@@ -210,8 +210,9 @@ def make_parser():
                     help="without --cases: the default cases' fault time, s (default: the "
                          "scenario's first fault's)")
     ci.add_argument("--settle-times", nargs="+", metavar="S",
-                    default=[f"{t:g}" for t in settle_time_defaults],
-                    help="settle-time candidates, s (default 0 100 ... 1000)")
+                    help="settle-time candidates, s (default "
+                         f"{settle_time_defaults[0]:g} {settle_time_defaults[1]:g} ... "
+                         f"{settle_time_defaults[-1]:g})")
     ci.add_argument("--settle-time", metavar="S",
                     help="this settle time, s, instead of the held-out choice (the held-out "
                          "reports still made and written, for the record)")
